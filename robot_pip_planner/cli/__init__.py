@@ -1,0 +1,59 @@
+"""Command-line interface: ``robot-pip-planner`` and ``python -m robot_pip_planner``.
+
+Each subcommand lives in its own module ``robot_pip_planner.cli.cmd_<name>`` that
+defines ``register(subparsers)``; the module adds its parser and sets ``func`` (a
+callable taking the parsed namespace and returning an exit code).  Library errors
+become one ``error: ...`` line on stderr and exit status 2.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from ..errors import PipPlannerError
+
+__all__ = ["main", "build_parser", "EXIT_USAGE"]
+
+EXIT_USAGE = 2
+
+#: Subcommand modules, in the order they appear in ``--help``.
+SUBCOMMANDS: tuple[str, ...] = (
+    "plan",
+    "pip",
+    "complex",
+)
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one ``error:`` line and exit status 2."""
+
+    def error(self, message: str) -> None:  # pragma: no cover - exercised via CLI tests
+        self.exit(EXIT_USAGE, f"error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Build the top-level parser with every registered subcommand."""
+    parser = _Parser(
+        prog="robot-pip-planner",
+        description="Optimal motion plans for reconfigurable robots with CAT(0) state complexes.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for name in SUBCOMMANDS:
+        module = importlib.import_module(f"{__name__}.cmd_{name}")
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; return the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except PipPlannerError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        return 130
