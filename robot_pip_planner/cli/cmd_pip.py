@@ -1,0 +1,75 @@
+"""``robot-pip-planner pip``: the PIP of an arm, optionally rerooted at a state."""
+from __future__ import annotations
+
+import argparse
+
+from ..arms import Arm
+from ..pip import PIP
+from .common import add_arm_arguments, arm_from_args, print_json
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("pip", help="print the PIP (elements, covers, minimal inconsistent pairs)")
+    add_arm_arguments(p)
+    p.add_argument("--root", default=None, help="reroot at this state (default: home)")
+    fmt = p.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true", help="print one JSON object")
+    fmt.add_argument("--dot", action="store_true", help="print a Graphviz digraph")
+    p.set_defaults(func=run)
+
+
+def pip_description(arm: Arm, root: str | None) -> tuple[str, PIP, list[dict]]:
+    """The root's word, the (rerooted) PIP and each element's id, name and move."""
+    word = arm.parse_state(root) if root is not None else arm.home
+    ideal = arm.ideal(word)
+    pip = arm.pip.reroot(ideal) if ideal else arm.pip
+    elements = []
+    for i in range(len(pip)):
+        move = arm.describe_element(i)
+        if i in ideal:
+            move = move.inverse()
+        elements.append({"id": i, "name": arm.element_name(i), "move": move.to_json(), "undo": i in ideal})
+    return word, pip, elements
+
+
+def run(args: argparse.Namespace) -> int:
+    arm = arm_from_args(args)
+    word, pip, elements = pip_description(arm, args.root)
+    if args.json:
+        print_json(
+            {
+                "arm": arm.name,
+                "links": arm.links,
+                "width": arm.width,
+                "root": word,
+                "elements": elements,
+                "covers": [list(c) for c in pip.covers()],
+                "inconsistent_pairs": [list(c) for c in pip.minimal_inconsistent_pairs()],
+            }
+        )
+    elif args.dot:
+        print(to_dot(pip, elements, title=f"{arm.name} n={arm.links} rooted at {word}"))
+    else:
+        print(f"PIP of the {arm.name} arm with {arm.links} links, rooted at {word}: "
+              f"{len(pip)} elements, {len(pip.covers())} covers, "
+              f"{len(pip.minimal_inconsistent_pairs())} minimal inconsistent pairs")
+        for e in elements:
+            m = e["move"]
+            print(f"  {e['id']:>4} {e['name']:>9}  links {','.join(map(str, m['links']))} {m['from']}->{m['to']}")
+        print("covers (lower < upper): " + ", ".join(f"{a}<{b}" for a, b in pip.covers()))
+        pairs = pip.minimal_inconsistent_pairs()
+        print("minimal inconsistent pairs: " + (", ".join(f"{a}~{b}" for a, b in pairs) or "none"))
+    return 0
+
+
+def to_dot(pip: PIP, elements: list[dict], title: str) -> str:
+    """Graphviz source: solid cover edges upward, dotted minimal inconsistent pairs."""
+    lines = ["digraph PIP {", f'  label="{title}";', "  rankdir=BT;", "  node [shape=circle, fontsize=10];"]
+    for e in elements:
+        m = e["move"]
+        tip = f"{','.join(map(str, m['links']))} {m['from']}->{m['to']}"
+        lines.append(f'  {e["id"]} [label="{e["name"]}", tooltip="{tip}"];')
+    lines += [f"  {a} -> {b};" for a, b in pip.covers()]
+    lines += [f"  {a} -> {b} [style=dotted, dir=none, constraint=false];" for a, b in pip.minimal_inconsistent_pairs()]
+    lines.append("}")
+    return "\n".join(lines)
