@@ -227,6 +227,10 @@ class Arm:
                 )
         return _apply_all(word, moves)
 
+    def advance(self, word: str, moves: Iterable[Move]) -> str:
+        """Apply moves known to be legal together (no checks): what a plan does."""
+        return _apply_all(word, moves)
+
     def _why_illegal(self, word: str, m: Move) -> str:
         n = self.links
         if not isinstance(m, Move) or not m.links:

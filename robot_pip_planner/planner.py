@@ -24,7 +24,7 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from .arms import Arm, _apply_all
+from .arms import Arm
 from .errors import InvalidInputError
 from .moves import Move
 from .paths import Interval, count_linear_extensions, interval, normal_cube_path
@@ -134,7 +134,7 @@ def plan(arm: Arm, start: str, goal: str, metric: str = "steps", *, move_duratio
     steps = tuple(tuple(move_of(x) for x in layer) for layer in layers)
     states = [a]
     for step in steps:
-        states.append(_apply_all(states[-1], step))
+        states.append(arm.advance(states[-1], step))
     if states[-1] != b:  # pragma: no cover - would be a bug in the PIP
         raise AssertionError(f"plan ends in {states[-1]!r}, not the goal {b!r}")
     count = count_linear_extensions(iv) if len(iv) <= COUNT_MAX_ELEMENTS else None
