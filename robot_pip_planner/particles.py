@@ -16,7 +16,7 @@ Examples
 >>> ParticleMove(8, 9) in board.moves_at(frozenset({3, 5, 6, 8}))
 True
 >>> particle_move(arm, "EENENNENE", arm.moves_at("EENENNENE")[-1])
-ParticleMove(src=9, dst=None)
+ParticleMove(src=None, dst=9)
 """
 from __future__ import annotations
 
