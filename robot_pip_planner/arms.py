@@ -59,6 +59,7 @@ ALIASES = {"e": "E", "r": "E", "n": "N", "u": "N", "s": "S", "d": "S"}
 
 _LABEL = re.compile(r"^\{?\s*(\d+(\s*,\s*\d+)*)?\s*,?\s*\}?$")
 _HEIGHT = {"E": 0, "N": 1, "S": -1}
+_FOLD = {"N", "S"}
 
 
 class _ChainLabels(Sequence):
@@ -188,19 +189,29 @@ class Arm:
 
     # ------------------------------------------------------------- moves
     def moves_at(self, word: str) -> list[Move]:
-        """Every single legal move in state ``word``."""
+        """Every single legal move in the (legal) state ``word``.
+
+        Each candidate changes one height (the joint between the two switched links,
+        or the end) and two adjacencies, so it is checked locally: O(links) in all.
+        """
+        n, top = self.links, self.width
+        h = [0]
+        for d in word:
+            h.append(h[-1] + _HEIGHT[d])
+
+        def fits(i: int, d: str) -> bool:
+            """Whether link ``i`` (0-based) may face ``d`` next to its unchanged neighbours."""
+            return (i == 0 or {word[i - 1], d} != _FOLD) and (i + 1 >= n or {word[i + 1], d} != _FOLD)
+
         out = []
-        n = self.links
         for i in range(n - 1):
             a, b = word[i], word[i + 1]
-            if a != b and "E" in (a, b):
-                new = word[:i] + b + a + word[i + 2 :]
-                if self.is_legal(new):
+            if a != b and "E" in (a, b) and 0 <= h[i] + _HEIGHT[b] <= top:
+                if (i == 0 or {word[i - 1], b} != _FOLD) and (i + 2 >= n or {word[i + 2], a} != _FOLD):
                     out.append(Move((i + 1, i + 2), a + b, b + a))
         last = word[-1]
         for d in (("N", "S") if last == "E" else ("E",)):
-            new = word[:-1] + d
-            if d in self.alphabet and self.is_legal(new):
+            if d in self.alphabet and 0 <= h[n - 1] + _HEIGHT[d] <= top and fits(n - 1, d):
                 out.append(Move((n,), last, d))
         return out
 
