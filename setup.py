@@ -25,6 +25,8 @@ setup(
     entry_points={
         "console_scripts": [
             "robot-pip-planner = robot_pip_planner.cli:main",
+            "planner_node = robot_pip_planner.ros.planner_node:main",
+            "sim_arm_node = robot_pip_planner.ros.sim_arm_node:main",
         ],
     },
 )

@@ -39,7 +39,7 @@ if [[ ! -f "$stamp" || $(cat "$stamp") != "$want" ]]; then
 fi
 
 istamp="$venv/.robot_pip_planner_interfaces-stamp"
-iwant=$( { echo "$want"; cd "$iface" && find . -type f | LC_ALL=C sort | xargs sha256sum; } \
+iwant=$( { cat "$root/requirements.txt" "$0"; cd "$iface" && find . -type f | LC_ALL=C sort | xargs sha256sum; } \
   | sha256sum | cut -d' ' -f1)
 if [[ ! -f "$istamp" || $(cat "$istamp") != "$iwant" ]]; then
   echo "bootstrap: building robot_pip_planner_interfaces" >&2

@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from conftest import wait_until
+from ros_support import wait_until
 
 
 def test_interfaces_have_the_documented_fields() -> None:

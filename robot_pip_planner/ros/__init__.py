@@ -1,0 +1,14 @@
+"""The ROS 2 layer of robot_pip_planner: nodes, parameters and message conversions.
+
+Nothing in the core imports this package.  Modules:
+
+``conversions``   core values <-> robot_pip_planner_interfaces / standard messages,
+                  and the joint angles of a direction word.
+``params``        the arm parameters shared by both nodes, declared with descriptors.
+``planner_node``  the planner node (``planner_node`` entry point).
+``sim_arm_node``  the simulated arm (``sim_arm_node`` entry point).
+``markers``       RViz markers of an arm and its grid.
+
+Every topic, service and action is created with a relative name, so
+``--ros-args -r __ns:=/robot1`` moves a planner and its arm under ``/robot1``.
+"""

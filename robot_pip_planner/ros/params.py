@@ -1,0 +1,84 @@
+"""The arm parameters both nodes declare, with descriptors, ranges and validation.
+
+``arm``            quadrant | strip (read-only)
+``links``          number of links, 1..MAX_LINKS (read-only)
+``width``          grid height; 0 = the arm's own (read-only)
+``initial_state``  the state until the arm reports (planner) / the start state (sim arm);
+                   a word, a label such as ``{1,4,7,9}`` or ``home`` (read-only)
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                ParameterType)
+from rclpy.exceptions import ParameterException
+from rclpy.node import Node
+
+from ..arms import ARM_NAMES, MAX_LINKS, Arm, make_arm
+from ..errors import InvalidInputError, PipPlannerError
+
+__all__ = ["ParameterError", "declare_arm", "declare_float", "declare_string"]
+
+
+class ParameterError(InvalidInputError):
+    """A node's parameters are invalid; the message names the parameter and the value."""
+
+
+def _declare(node: Node, name: str, default: Any, descriptor: ParameterDescriptor) -> Any:
+    try:
+        node.declare_parameter(name, default, descriptor)
+    except ParameterException as exc:
+        raise ParameterError(f"parameter '{name}': {exc}") from None
+    return node.get_parameter(name).value
+
+
+def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 9) -> tuple[Arm, str]:
+    """Declare ``arm``, ``links``, ``width`` and ``initial_state``; build the arm.
+
+    Returns the arm and the canonical initial state.  Raises :class:`ParameterError`
+    with a message naming the offending parameter.
+    """
+    name = _declare(node, "arm", default_arm, ParameterDescriptor(
+        type=ParameterType.PARAMETER_STRING, read_only=True,
+        description="Arm model", additional_constraints=" | ".join(ARM_NAMES)))
+    links = _declare(node, "links", default_links, ParameterDescriptor(
+        type=ParameterType.PARAMETER_INTEGER, read_only=True, description="Number of links",
+        integer_range=[IntegerRange(from_value=1, to_value=MAX_LINKS, step=1)]))
+    width = _declare(node, "width", 0, ParameterDescriptor(
+        type=ParameterType.PARAMETER_INTEGER, read_only=True,
+        description="Height of the grid; 0: the arm's own (links for quadrant, 1 for strip)",
+        integer_range=[IntegerRange(from_value=0, to_value=MAX_LINKS, step=1)]))
+    initial = _declare(node, "initial_state", "home", ParameterDescriptor(
+        dynamic_typing=True, read_only=True,
+        description="Initial state: a direction word (E/N/S per link), a label like "
+                    "'{1,4,7,9}', or 'home'"))
+    if name not in ARM_NAMES:
+        raise ParameterError(f"parameter 'arm': unknown arm {name!r} (choose from: {', '.join(ARM_NAMES)})")
+    try:
+        arm = make_arm(name, links, width or None)
+    except PipPlannerError as exc:
+        raise ParameterError(f"parameters 'arm'/'links'/'width': {exc}") from None
+    if isinstance(initial, int) and not isinstance(initial, bool):
+        initial = str(initial)  # e.g. -p initial_state:=1479 arrives as an integer
+    if not isinstance(initial, str):
+        raise ParameterError(f"parameter 'initial_state' must be a string, got {initial!r}")
+    try:
+        word = arm.parse_state(initial)
+    except PipPlannerError as exc:
+        raise ParameterError(f"parameter 'initial_state': {exc}") from None
+    return arm, word
+
+
+def declare_float(node: Node, name: str, default: float, description: str, *,
+                  low: float, high: float) -> float:
+    """Declare a double parameter with a closed range."""
+    return float(_declare(node, name, float(default), ParameterDescriptor(
+        type=ParameterType.PARAMETER_DOUBLE, description=description,
+        floating_point_range=[FloatingPointRange(from_value=float(low), to_value=float(high))])))
+
+
+def declare_string(node: Node, name: str, default: str, description: str) -> str:
+    """Declare a string parameter."""
+    return str(_declare(node, name, default, ParameterDescriptor(
+        type=ParameterType.PARAMETER_STRING, description=description)))

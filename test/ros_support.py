@@ -1,0 +1,260 @@
+"""Helpers of the ROS tests: node processes, an in-process rclpy session, waiting.
+
+:class:`NodeProcess` starts a node's real entry point as a separate process and tears
+it down with terminate -> wait -> kill; :class:`RosSession` is an rclpy node in the
+test process spun by a background executor; :func:`start_pair` starts a planner and a
+simulated arm (optionally in a namespace) and waits until they serve.
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+#: Directory holding the venv's console scripts (planner_node, sim_arm_node, ...).
+BIN_DIR = Path(sys.executable).parent
+
+
+class NodeProcess:
+    """A node started from its console entry point as a separate process.
+
+    Output goes to a log file, shown by :meth:`output` (and in failure messages).
+    """
+
+    def __init__(self, argv: Sequence[str], log_path: Path,
+                 env: dict[str, str] | None = None) -> None:
+        self.argv = list(argv)
+        self.log_path = log_path
+        self._log = open(log_path, "wb")
+        self.proc = subprocess.Popen(
+            self.argv, stdout=self._log, stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL, env=env)
+
+    def output(self) -> str:
+        self._log.flush()
+        return self.log_path.read_text(errors="replace")
+
+    def alive(self) -> bool:
+        return self.proc.poll() is None
+
+    def stop(self, timeout: float = 5.0) -> int:
+        """Terminate, wait, then kill; return the exit status."""
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait(timeout)
+        self._log.close()
+        return self.proc.returncode
+
+
+class ProcessGroup:
+    """Starts node processes and stops them all (in reverse order) on :meth:`stop_all`."""
+
+    def __init__(self, log_dir: Path) -> None:
+        self.log_dir = log_dir
+        self.started: list[NodeProcess] = []
+
+    def __call__(self, entry_point: str | Sequence[str], *args: str,
+                 env: dict[str, str] | None = None) -> NodeProcess:
+        """Start ``entry_point`` (a console script of the venv, e.g. ``planner_node``,
+        or a full argv list) with extra ``args`` (``"--ros-args", "-p", "links:=5"``)."""
+        if isinstance(entry_point, str):
+            argv = [str(BIN_DIR / entry_point)]
+            name = entry_point
+        else:
+            argv = list(entry_point)
+            name = Path(argv[-1]).stem
+        argv += list(args)
+        log = self.log_dir / f"{len(self.started):02d}-{name}.log"
+        proc = NodeProcess(argv, log, env=env)
+        self.started.append(proc)
+        return proc
+
+    def stop_all(self) -> None:
+        for proc in reversed(self.started):
+            proc.stop()
+        self.started.clear()
+
+
+class RosSession:
+    """An rclpy context and node in the test process, spun in a background thread."""
+
+    def __init__(self, name: str = "test_client") -> None:
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.executors import MultiThreadedExecutor
+
+        self.context = Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node(name, context=self.context)
+        self.executor = MultiThreadedExecutor(num_threads=4, context=self.context)
+        self.executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _spin(self) -> None:
+        from rclpy.executors import ExternalShutdownException
+
+        try:
+            self.executor.spin()
+        except (ExternalShutdownException, Exception):  # pragma: no cover - shutdown race
+            pass
+
+    def close(self) -> None:
+        self.executor.shutdown(timeout_sec=2.0)
+        self.node.destroy_node()
+        self.context.try_shutdown()
+        self._thread.join(timeout=2.0)
+
+    # -- helpers ---------------------------------------------------------------------
+    def collect(self, msg_type: Any, topic: str, qos: Any = 10) -> list[Any]:
+        """Subscribe to ``topic`` and return the list the messages are appended to."""
+        received: list[Any] = []
+        self.node.create_subscription(msg_type, topic, received.append, qos)
+        return received
+
+    def call(self, srv_type: Any, name: str, request: Any, timeout: float = 10.0) -> Any:
+        """Call a service (waiting for it first) and return the response."""
+        client = self._client(srv_type, name)
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise TimeoutError(f"service {name} not available after {timeout} s")
+        future = client.call_async(request)
+        return wait_future(future, timeout)
+
+    def _client(self, srv_type: Any, name: str) -> Any:
+        cache = self.__dict__.setdefault("_clients", {})
+        key = (srv_type, name)
+        if key not in cache:
+            cache[key] = self.node.create_client(srv_type, name)
+        return cache[key]
+
+
+def wait_future(future: Any, timeout: float = 10.0) -> Any:
+    """Wait for an rclpy future completed by another thread's executor."""
+    done = threading.Event()
+    future.add_done_callback(lambda _f: done.set())
+    if not done.wait(timeout):
+        raise TimeoutError(f"no answer after {timeout} s")
+    return future.result()
+
+
+def wait_until(predicate: Callable[[], Any], timeout: float = 10.0,
+               interval: float = 0.02, what: str = "condition") -> Any:
+    """Poll ``predicate`` until it returns something truthy; return that value."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = predicate()
+        if value:
+            return value
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+        time.sleep(interval)
+
+
+@dataclass
+class Pair:
+    """A planner node and a simulated arm started together, maybe in a namespace."""
+
+    ns: str
+    planner: NodeProcess
+    sim: NodeProcess
+    states: list[Any] = field(default_factory=list)
+
+    def topic(self, name: str) -> str:
+        """Absolute name of a relative topic (``arm/state``)."""
+        return f"{self.ns}/{name}"
+
+    def planner_name(self, name: str) -> str:
+        """Absolute name of a private planner name (``plan`` for ``~/plan``)."""
+        return f"{self.ns}/robot_pip_planner/{name}"
+
+    def logs(self) -> str:
+        return (f"--- planner ---\n{self.planner.output()}\n"
+                f"--- sim arm ---\n{self.sim.output()}")
+
+    def check_alive(self) -> None:
+        assert self.planner.alive() and self.sim.alive(), self.logs()
+
+    def word(self) -> str | None:
+        """The arm's last reported state word."""
+        return self.states[-1].word if self.states else None
+
+
+def start_pair(group: ProcessGroup, ros: RosSession, *, ns: str = "", arm: str = "strip",
+               links: int = 9, time_scale: float = 1.0, move_duration: float = 0.02,
+               planner_args: tuple[str, ...] = (), sim_args: tuple[str, ...] = (),
+               initial_state: str | None = None) -> Pair:
+    """Start ``sim_arm_node`` and ``planner_node`` and wait until both are serving."""
+    from robot_pip_planner.ros.qos import STATE_QOS
+    from robot_pip_planner_interfaces.msg import ArmState
+
+    common = ["-p", f"arm:={arm}", "-p", f"links:={links}"]
+    if ns:
+        common += ["-r", f"__ns:={ns}"]
+    sim_params = list(common) + ["-p", f"time_scale:={time_scale}"]
+    if initial_state is not None:
+        sim_params += ["-p", f"initial_state:={initial_state}"]
+    sim = group("sim_arm_node", "--ros-args", *sim_params, *sim_args)
+    planner = group("planner_node", "--ros-args", *common,
+                    "-p", f"move_duration:={move_duration}", *planner_args)
+    pair = Pair(ns, planner, sim)
+    ros.node.create_subscription(ArmState, pair.topic("arm/state"), pair.states.append, STATE_QOS)
+    wait_ready(ros, pair)
+    return pair
+
+
+def wait_ready(ros: RosSession, pair: Pair, timeout: float = 20.0) -> None:
+    """Wait for the planner's plan service and the arm's first state."""
+    from robot_pip_planner_interfaces.srv import PlanPath
+
+    client = ros._client(PlanPath, pair.planner_name("plan"))
+    wait_until(lambda: pair.check_alive() or client.service_is_ready(), timeout,
+               interval=0.05, what=f"{pair.planner_name('plan')}\n{pair.logs()}")
+    wait_until(lambda: pair.check_alive() or pair.states, timeout, interval=0.05,
+               what=f"{pair.topic('arm/state')}\n{pair.logs()}")
+
+
+def plan_request(ros: RosSession, pair: Pair, goal: str, start: str = "", metric: str = "") -> Any:
+    """Call the pair's ``~/plan`` and return the response."""
+    from robot_pip_planner_interfaces.srv import PlanPath
+
+    return ros.call(PlanPath, pair.planner_name("plan"),
+                    PlanPath.Request(start=start, goal=goal, metric=metric))
+
+
+class Execution:
+    """A goal sent to a pair's ``~/execute`` action, with its feedback."""
+
+    def __init__(self, ros: RosSession, pair: Pair, goal: str, metric: str = "",
+                 timeout: float = 15.0) -> None:
+        from rclpy.action import ActionClient
+        from robot_pip_planner_interfaces.action import ExecutePlan
+
+        cache = ros.__dict__.setdefault("_action_clients", {})
+        name = pair.planner_name("execute")
+        if name not in cache:
+            cache[name] = ActionClient(ros.node, ExecutePlan, name)
+        client = cache[name]
+        assert client.wait_for_server(timeout_sec=timeout), pair.logs()
+        self.feedback: list[Any] = []
+        self.handle = wait_future(
+            client.send_goal_async(ExecutePlan.Goal(goal=goal, metric=metric),
+                                   feedback_callback=lambda m: self.feedback.append(m.feedback)),
+            timeout)
+        self.pair = pair
+
+    def result(self, timeout: float = 30.0) -> tuple[int, Any]:
+        """Wait for the end; return (goal status, result)."""
+        answer = wait_future(self.handle.get_result_async(), timeout)
+        return answer.status, answer.result
+
+    def cancel(self, timeout: float = 10.0) -> Any:
+        return wait_future(self.handle.cancel_goal_async(), timeout)
