@@ -23,6 +23,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "plan",
     "pip",
     "complex",
+    "geodesic",
 )
 
 

@@ -1,0 +1,135 @@
+"""``robot-pip-planner geodesic``: the CAT(0) geodesic through the complex of a poset.
+
+The poset file is JSON: ``{"elements": [names...], "covers": [[lower, upper], ...]}``
+(``covers`` may be omitted for an antichain; relations implied by transitivity are
+allowed).  The output is the geodesic from the empty ideal to the whole poset in
+its interval complex: ``length``, ``certified_gap`` (length minus a certified lower
+bound) and ``breakpoints``, each a map element -> progress in [0, 1], at the
+fractions ``times`` of the length where the path bends.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from ..errors import InvalidInputError
+from ..geodesic import Geodesic, geodesic
+from .common import print_json
+
+__all__ = ["register", "run", "load_poset", "geodesic_to_json", "format_geodesic"]
+
+_KEYS = ("elements", "covers")
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "geodesic",
+        help="exact Euclidean (CAT(0)) geodesic through the cube complex of a poset",
+        description="The shortest path from the empty ideal to the whole poset B in the "
+        "cube complex of its order ideals, with a certified lower bound.",
+    )
+    p.add_argument("--poset", required=True, metavar="FILE.json",
+                   help='JSON file {"elements": [names], "covers": [[lower, upper], ...]}')
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def load_poset(path: str | Path) -> tuple[list[str], list[tuple[int, int]]]:
+    """Read a poset file; return the element names and the covers as index pairs.
+
+    Every problem with the file is an :class:`InvalidInputError` naming it.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InvalidInputError(f"poset file {str(path)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InvalidInputError(f"cannot read poset file {str(path)!r}: {exc}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InvalidInputError(
+            f"poset file {str(path)!r} is not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"
+        ) from None
+    where = f"poset file {str(path)!r}"
+    if not isinstance(data, dict):
+        raise InvalidInputError(f"{where}: expected a JSON object with keys 'elements' and 'covers'")
+    unknown = sorted(set(data) - set(_KEYS))
+    if unknown:
+        raise InvalidInputError(f"{where}: unknown key {unknown[0]!r} (expected 'elements' and 'covers')")
+    if "elements" not in data:
+        raise InvalidInputError(f"{where}: missing key 'elements'")
+    elements = data["elements"]
+    if not isinstance(elements, list):
+        raise InvalidInputError(f"{where}: 'elements' must be a list of names")
+    names: list[str] = []
+    index: dict[str, int] = {}
+    for k, name in enumerate(elements):
+        if not isinstance(name, str):
+            raise InvalidInputError(f"{where}: element #{k} must be a string name, got {json.dumps(name)}")
+        if name in index:
+            raise InvalidInputError(f"{where}: element {name!r} is listed twice")
+        index[name] = len(names)
+        names.append(name)
+    covers_data = data.get("covers", [])
+    if not isinstance(covers_data, list):
+        raise InvalidInputError(f"{where}: 'covers' must be a list of [lower, upper] pairs")
+    covers: list[tuple[int, int]] = []
+    for k, pair in enumerate(covers_data):
+        if not isinstance(pair, list) or len(pair) != 2:
+            raise InvalidInputError(f"{where}: cover #{k} must be a pair [lower, upper], got {json.dumps(pair)}")
+        ends = []
+        for name in pair:
+            if not isinstance(name, str) or name not in index:
+                raise InvalidInputError(f"{where}: cover #{k} {json.dumps(pair)}: unknown element {json.dumps(name)}")
+            ends.append(index[name])
+        covers.append((ends[0], ends[1]))
+    return names, covers
+
+
+def geodesic_to_json(g: Geodesic, names: list[str]) -> dict:
+    """The geodesic as the CLI's JSON object."""
+    return {
+        "elements": list(names),
+        "length": g.length,
+        "lower_bound": g.lower_bound,
+        "certified_gap": g.certified_gap,
+        "intervals": {name: [float(g.starts[i]), float(g.ends[i])] for i, name in enumerate(names)},
+        "times": [float(t) for t in g.times],
+        "breakpoints": [{name: float(row[i]) for i, name in enumerate(names)} for row in g.breakpoints],
+    }
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.6g}"
+
+
+def format_geodesic(g: Geodesic, names: list[str]) -> str:
+    """The geodesic as text for people."""
+    lines = [
+        f"poset of {len(names)} elements",
+        f"length: {g.length!r}",
+        f"certified_gap: {g.certified_gap:.3g} (lower bound {g.lower_bound!r})",
+    ]
+    if names:
+        lines.append("intervals (fraction of the length during which each element moves):")
+        width = max(len(n) for n in names)
+        for i, name in enumerate(names):
+            lines.append(f"  {name:<{width}}  [{_fmt(g.starts[i])}, {_fmt(g.ends[i])}]")
+    lines.append("breakpoints (fraction t of the length: progress of every element):")
+    for t, row in zip(g.times, g.breakpoints):
+        cells = "  ".join(f"{name}={_fmt(row[i])}" for i, name in enumerate(names))
+        lines.append(f"  t={_fmt(t):<10} {cells}".rstrip())
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    names, covers = load_poset(args.poset)
+    g = geodesic(len(names), covers, names=names)
+    if args.json:
+        print_json(geodesic_to_json(g, names))
+    else:
+        print(format_geodesic(g, names))
+    return 0
