@@ -12,6 +12,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("pip", help="print the PIP (elements, covers, minimal inconsistent pairs)")
     add_arm_arguments(p)
     p.add_argument("--root", default=None, help="reroot at this state (default: home)")
+    p.add_argument("--render", metavar="FILE", default=None,
+                   help="also draw the Hasse diagram (.png, .svg, .pdf): solid covers, dotted minimal inconsistent pairs")
+    p.add_argument("--goal", default=None,
+                   help="with --render: highlight the ideal B of this state in the PIP rooted at --root, "
+                        "layered by the steps of the normal cube path")
     fmt = p.add_mutually_exclusive_group()
     fmt.add_argument("--json", action="store_true", help="print one JSON object")
     fmt.add_argument("--dot", action="store_true", help="print a Graphviz digraph")
@@ -34,6 +39,10 @@ def pip_description(arm: Arm, root: str | None) -> tuple[str, PIP, list[dict]]:
 
 def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
+    if args.render or args.goal:
+        from ..render import cli_render_pip  # matplotlib only when a picture is asked for
+
+        cli_render_pip(arm, args.root, args.goal, args.render)
     word, pip, elements = pip_description(arm, args.root)
     if args.json:
         print_json(

@@ -15,12 +15,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--metric", default="steps", help=f"what to minimise: {' | '.join(METRICS)} (default: steps)")
     p.add_argument("--move-duration", type=float, default=1.0, help="seconds per move (default: 1.0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--render", metavar="FILE", default=None,
+                   help="also draw the plan: a picture (.png, .svg, .pdf) or an animation (.gif)")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
     result = plan(arm, args.start, args.goal, args.metric, move_duration=args.move_duration)
+    if args.render:
+        from ..render import cli_render_plan  # matplotlib only when a picture is asked for
+
+        cli_render_plan(result, args.render)
     if args.json:
         print_json(result.to_json())
     else:
