@@ -8,6 +8,9 @@ takes the ideal ``B`` of the goal, and returns a :class:`Plan` for one metric:
 ``time``   least time with partial moves allowed (the l-infinity metric): the same
            ``d(B)`` steps, as a timed schedule where each move of step ``k`` runs
            during ``[k-1, k] * move_duration``.
+``euclidean``  the CAT(0) geodesic of the state complex (:mod:`robot_pip_planner.euclidean`):
+           ``euclidean_length`` and :attr:`Plan.euclidean`, every move with its interval
+           of the path parameter; ``steps`` stay those of the normal cube path.
 
 Examples
 --------
@@ -26,13 +29,14 @@ from typing import NamedTuple
 
 from .arms import Arm
 from .errors import InvalidInputError
+from .euclidean import EuclideanPath, euclidean_path
 from .moves import Move
 from .paths import Interval, count_linear_extensions, interval, normal_cube_path
 
 __all__ = ["Plan", "ScheduledMove", "plan", "plan_interval", "METRICS", "COUNT_MAX_ELEMENTS"]
 
 #: The metrics :func:`plan` accepts.
-METRICS: tuple[str, ...] = ("moves", "steps", "time")
+METRICS: tuple[str, ...] = ("moves", "steps", "time", "euclidean")
 
 #: Above this ``|B|`` the number of optimal move sequences is reported as unknown.
 COUNT_MAX_ELEMENTS = 400
@@ -63,6 +67,8 @@ class Plan:
     states: tuple[str, ...]
     optimal_move_sequences: int | None
     euclidean_length: float | None = None
+    #: The geodesic (metric ``euclidean`` only).
+    euclidean: EuclideanPath | None = None
 
     @property
     def duration(self) -> float:
@@ -96,7 +102,7 @@ class Plan:
             "optimal_move_sequences": self.optimal_move_sequences,
             "steps": [[m.to_json() for m in step] for step in self.steps],
             "states": list(self.states),
-        }
+        } | ({} if self.euclidean is None else {"schedule": self.euclidean.schedule_json()})
 
 
 def plan_interval(arm: Arm, start: str, goal: str) -> tuple[str, str, Interval]:
@@ -138,6 +144,7 @@ def plan(arm: Arm, start: str, goal: str, metric: str = "steps", *, move_duratio
     if states[-1] != b:  # pragma: no cover - would be a bug in the PIP
         raise AssertionError(f"plan ends in {states[-1]!r}, not the goal {b!r}")
     count = count_linear_extensions(iv) if len(iv) <= COUNT_MAX_ELEMENTS else None
+    euclid = euclidean_path(a, iv, move_of, arm.advance, normal) if metric == "euclidean" else None
     return Plan(
         arm=arm.name,
         links=arm.links,
@@ -151,4 +158,6 @@ def plan(arm: Arm, start: str, goal: str, metric: str = "steps", *, move_duratio
         steps=steps,
         states=tuple(states),
         optimal_move_sequences=count,
+        euclidean_length=None if euclid is None else euclid.length,
+        euclidean=euclid,
     )

@@ -48,4 +48,6 @@ def format_plan(p: Plan) -> str:
     for k, (step, state) in enumerate(zip(p.steps, p.states[1:]), 1):
         moves = "; ".join(str(m) for m in step)
         lines.append(f"{k:>{max(width, 3)}}  {state}  {moves}")
+    if p.euclidean is not None:
+        lines.extend(p.euclidean.summary_lines())
     return "\n".join(lines)

@@ -1,0 +1,135 @@
+"""The ``euclidean`` metric of a plan: the CAT(0) geodesic in the state complex.
+
+The planner hands over the interval poset ``B`` (the moves from the start to the
+goal, ordered by ``P_a``); :func:`euclidean_path` computes the geodesic through its
+interval complex with :func:`robot_pip_planner.geodesic.geodesic` and ties it back
+to the arm: every move of ``B`` runs during an interval ``[start, end]`` of the path
+parameter (the fraction of the Euclidean length), and every breakpoint is the state
+of the moves already completed plus the moves in progress with their fractions.
+It also measures the two cube paths the geodesic improves on: the normal cube path
+(a step of ``k`` simultaneous moves has length ``sqrt(k)``) and a fewest-moves path
+(``|B|`` single moves, length ``|B|``).
+
+Examples
+--------
+>>> from robot_pip_planner.planner import plan
+>>> from robot_pip_planner.arms import make_arm
+>>> p = plan(make_arm("strip", links=9), "home", "{1,4,7,9}", "euclidean")
+>>> e = p.euclidean
+>>> round(e.length, 6), round(e.normal_cube_length, 6), e.fewest_moves_length
+(13.156232, 13.438793, 19.0)
+>>> e.certified_gap <= 1e-9 * e.length
+True
+>>> first = e.schedule_json()[0]
+>>> first["links"], first["from"], first["to"], first["start"], round(first["end"], 6)
+([9], 'E', 'N', 0.0, 0.07601)
+>>> e.base_states[-1] == p.goal, sum(e.vertices), len(e.times)
+(True, 10, 11)
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from .moves import Move
+from .paths import Interval
+
+__all__ = ["EuclideanPath", "euclidean_path"]
+
+
+@dataclass(frozen=True, eq=False)
+class EuclideanPath:
+    """The geodesic of a plan, with the moves of ``B`` in ``B``'s element order.
+
+    ``starts[i]``, ``ends[i]``: the interval of the path parameter (fraction of
+    :attr:`length`) during which ``moves[i]`` runs.  Breakpoint ``k`` is at parameter
+    ``times[k]``; ``progress[k][i]`` is the fraction of ``moves[i]`` done there;
+    ``base_states[k]`` is the state with exactly the moves completed by then applied
+    (so the point is ``base_states[k]`` plus the moves with ``0 < progress < 1``);
+    ``vertices[k]`` tells whether the breakpoint is a state (no move in progress).
+    """
+
+    length: float
+    lower_bound: float
+    certified_gap: float
+    moves: tuple[Move, ...]
+    starts: tuple[float, ...]
+    ends: tuple[float, ...]
+    times: tuple[float, ...]
+    progress: tuple[tuple[float, ...], ...]
+    base_states: tuple[str, ...]
+    vertices: tuple[bool, ...]
+    normal_cube_length: float
+    fewest_moves_length: float
+
+    def in_progress(self, k: int) -> list[tuple[Move, float]]:
+        """The moves partly done at breakpoint ``k``, with their fractions."""
+        return [(m, f) for m, f in zip(self.moves, self.progress[k]) if 0.0 < f < 1.0]
+
+    def schedule_json(self) -> list[dict]:
+        """Every move ``{"links", "from", "to", "start", "end"}``, in order of start."""
+        order = sorted(range(len(self.moves)), key=lambda i: (self.starts[i], self.ends[i], self.moves[i].links))
+        return [{**self.moves[i].to_json(), "start": self.starts[i], "end": self.ends[i]} for i in order]
+
+    def summary_lines(self) -> list[str]:
+        """Text lines for the CLI: the geodesic against the two cube paths."""
+        def vs(name: str, other: float) -> str:
+            saved = 100.0 * (1.0 - self.length / other) if other > 0 else 0.0
+            return f"  {name} {other:.9g} (the geodesic is {saved:.1f}% shorter)"
+
+        return [
+            f"Euclidean length: geodesic {self.length:.9g} (certified gap {self.certified_gap:.1e}; "
+            f"{len(self.times)} breakpoints, {sum(self.vertices)} of them states)",
+            vs("normal cube path", self.normal_cube_length),
+            vs("fewest-moves path", self.fewest_moves_length),
+        ]
+
+
+def euclidean_path(
+    start: str,
+    iv: Interval,
+    move_of: Callable[[int], Move],
+    advance: Callable[[str, Sequence[Move]], str],
+    normal_layers: Sequence[Sequence[int]],
+) -> EuclideanPath:
+    """The geodesic from ``start`` through the interval poset ``iv``.
+
+    ``move_of`` turns an element of ``iv`` into the move it performs from ``start``'s
+    side, ``advance`` applies moves known to be legal to a state (``Arm.advance``),
+    and ``normal_layers`` is the normal cube path of ``iv`` (for its length).
+    """
+    from .geodesic import euclidean_length_of_steps, geodesic  # scipy only when asked for
+
+    elements = list(iv.elements)
+    g = geodesic(len(elements), iv.positional_covers())
+    moves = tuple(move_of(x) for x in elements)
+    starts = tuple(float(s) for s in g.starts)
+    ends = tuple(float(t) for t in g.ends)
+    progress = tuple(tuple(float(v) for v in row) for row in g.breakpoints)
+    # Completed moves applied in order of completion, which respects the order of B.
+    by_end = sorted(range(len(elements)), key=lambda i: (ends[i], starts[i]))
+    base_states: list[str] = []
+    word, done = start, 0
+    for row in progress:
+        newly = []
+        while done < len(by_end) and row[by_end[done]] == 1.0:
+            newly.append(moves[by_end[done]])
+            done += 1
+        for m in newly:
+            word = advance(word, [m])
+        base_states.append(word)
+    vertices = tuple(all(v in (0.0, 1.0) for v in row) for row in progress)
+    return EuclideanPath(
+        length=g.length,
+        lower_bound=g.lower_bound,
+        certified_gap=g.certified_gap,
+        moves=moves,
+        starts=starts,
+        ends=ends,
+        times=tuple(float(t) for t in g.times),
+        progress=progress,
+        base_states=tuple(base_states),
+        vertices=vertices,
+        normal_cube_length=euclidean_length_of_steps(normal_layers),
+        fewest_moves_length=euclidean_length_of_steps([1] * len(elements)),
+    )
