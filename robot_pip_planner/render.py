@@ -583,11 +583,12 @@ def pip_figure(arm: Arm, root: str | None = None, goal: str | None = None) -> Fi
     ux, uy = ux * scale, uy * scale
     show_labels = show_labels and ux >= 0.38
     axis_w, axis_h = (xhi - xlo) * ux, (yhi - ylo) * uy
-    left, right, bottom = 0.75, 0.25, 0.55
+    left, bottom = 0.75, 0.55
+    right = 0.25 if goal is None else 0.7
     top = 1.15 if b is None else 1.35
     width, height = max(axis_w + left + right, 7.5), axis_h + top + bottom
     fig = _new_figure(width, height)
-    left = max(left, (width - axis_w) / 2)
+    left = max(left, (width - axis_w - right + left) / 2)
     ax = fig.add_axes((left / width, bottom / height, axis_w / width, axis_h / height))
     ax.set_xlim(xlo, xhi)
     ax.set_ylim(ylo, yhi)
@@ -607,7 +608,8 @@ def pip_figure(arm: Arm, root: str | None = None, goal: str | None = None) -> Fi
     # step bands
     for s in range(len(steps)):
         ax.axhspan(s - 0.5, s + 0.5, color="#ebfbee" if s % 2 == 0 else "#d3f9d8", zorder=0, lw=0)
-        ax.text(xlo + 0.1, s, f"step {s + 1}", fontsize=7, color=DO_COLOR, va="center", ha="left", zorder=1)
+        ax.text(xhi + 0.05, s, f"step {s + 1}", fontsize=7, color=DO_COLOR, va="center", ha="left", zorder=1,
+                clip_on=False)
     # covers
     cov = pip.covers()
     in_b = [(b is None or (u in B and v in B)) for u, v in cov]

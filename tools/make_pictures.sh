@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Draw the pictures in docs/ from real data (run tools/bootstrap.sh first):
+#   docs/plan.png  the plan of SR_9 from {2,4,6,8} to {1,9}, one panel per state
+#   docs/pip.png   the PIP rerooted at {2,4,6,8}, the ideal B of {1,9} layered by
+#                  the steps of the normal cube path (the plan's steps)
+# With --gif also docs/plan.gif, the animation of the same plan (not committed).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+py=${PYTHON:-$root/.venv/bin/python}
+cd "$root"
+mkdir -p docs
+arm=(--arm strip --links 9)
+start="{2,4,6,8}"
+goal="{1,9}"
+"$py" -m robot_pip_planner plan "${arm[@]}" --start "$start" --goal "$goal" --render docs/plan.png > /dev/null
+"$py" -m robot_pip_planner pip "${arm[@]}" --root "$start" --goal "$goal" --render docs/pip.png > /dev/null
+if [[ "${1:-}" == "--gif" ]]; then
+  "$py" -m robot_pip_planner plan "${arm[@]}" --start "$start" --goal "$goal" --metric time \
+    --render docs/plan.gif > /dev/null
+fi
