@@ -43,9 +43,9 @@ class EuclideanPath:
 
     ``starts[i]``, ``ends[i]``: the interval of the path parameter (fraction of
     :attr:`length`) during which ``moves[i]`` runs.  Breakpoint ``k`` is at parameter
-    ``times[k]``; ``progress[k][i]`` is the fraction of ``moves[i]`` done there;
+    ``times[k]``; :meth:`progress` gives the fraction of every move done there;
     ``base_states[k]`` is the state with exactly the moves completed by then applied
-    (so the point is ``base_states[k]`` plus the moves with ``0 < progress < 1``);
+    (so the point is ``base_states[k]`` plus the moves of :meth:`in_progress`);
     ``vertices[k]`` tells whether the breakpoint is a state (no move in progress).
     """
 
@@ -56,15 +56,19 @@ class EuclideanPath:
     starts: tuple[float, ...]
     ends: tuple[float, ...]
     times: tuple[float, ...]
-    progress: tuple[tuple[float, ...], ...]
     base_states: tuple[str, ...]
     vertices: tuple[bool, ...]
     normal_cube_length: float
     fewest_moves_length: float
 
+    def progress(self, k: int) -> tuple[float, ...]:
+        """Fraction done of every move at breakpoint ``k`` (0 at the first, 1 at the last)."""
+        t = self.times[k]
+        return tuple(min(1.0, max(0.0, (t - s) / (e - s))) for s, e in zip(self.starts, self.ends))
+
     def in_progress(self, k: int) -> list[tuple[Move, float]]:
         """The moves partly done at breakpoint ``k``, with their fractions."""
-        return [(m, f) for m, f in zip(self.moves, self.progress[k]) if 0.0 < f < 1.0]
+        return [(m, f) for m, f in zip(self.moves, self.progress(k)) if 0.0 < f < 1.0]
 
     def schedule_json(self) -> list[dict]:
         """Every move ``{"links", "from", "to", "start", "end"}``, in order of start."""
@@ -98,36 +102,35 @@ def euclidean_path(
     side, ``advance`` applies moves known to be legal to a state (``Arm.advance``),
     and ``normal_layers`` is the normal cube path of ``iv`` (for its length).
     """
+    import numpy as np
+
     from .geodesic import euclidean_length_of_steps, geodesic  # scipy only when asked for
 
     elements = list(iv.elements)
     g = geodesic(len(elements), iv.positional_covers())
     moves = tuple(move_of(x) for x in elements)
-    starts = tuple(float(s) for s in g.starts)
-    ends = tuple(float(t) for t in g.ends)
-    progress = tuple(tuple(float(v) for v in row) for row in g.breakpoints)
-    # Completed moves applied in order of completion, which respects the order of B.
-    by_end = sorted(range(len(elements)), key=lambda i: (ends[i], starts[i]))
+    s, e, times = g.starts, g.ends, g.times
+    # Breakpoint k lies in the cube of the moves with s < t_k < e over the state of
+    # the moves with e <= t_k: apply those in order of completion (which respects B).
+    by_end = np.argsort(e, kind="stable")
+    done_by = np.searchsorted(e[by_end], times, side="right")  # moves with e <= t_k
     base_states: list[str] = []
     word, done = start, 0
-    for row in progress:
-        newly = []
-        while done < len(by_end) and row[by_end[done]] == 1.0:
-            newly.append(moves[by_end[done]])
+    for k in range(len(times)):
+        while done < done_by[k]:
+            word = advance(word, [moves[int(by_end[done])]])
             done += 1
-        for m in newly:
-            word = advance(word, [m])
         base_states.append(word)
-    vertices = tuple(all(v in (0.0, 1.0) for v in row) for row in progress)
+    started = np.searchsorted(np.sort(s), times, side="left")  # moves with s < t_k
+    vertices = tuple(bool(x) for x in started - done_by == 0)  # none with s < t_k < e
     return EuclideanPath(
         length=g.length,
         lower_bound=g.lower_bound,
         certified_gap=g.certified_gap,
         moves=moves,
-        starts=starts,
-        ends=ends,
-        times=tuple(float(t) for t in g.times),
-        progress=progress,
+        starts=tuple(float(x) for x in s),
+        ends=tuple(float(x) for x in e),
+        times=tuple(float(t) for t in times),
         base_states=tuple(base_states),
         vertices=vertices,
         normal_cube_length=euclidean_length_of_steps(normal_layers),

@@ -89,6 +89,7 @@ import math
 import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg
@@ -133,7 +134,8 @@ class Geodesic:
     breakpoints:
         ``breakpoints[k, e]`` is the progress in ``[0, 1]`` of element ``e`` at
         ``times[k]``; the first row is all zeros and the last all ones, and the path is
-        straight between consecutive rows.
+        straight between consecutive rows.  (Computed on first use: a dense
+        ``len(times) x |B|`` array; :meth:`point_at` gives one row.)
     """
 
     length: float
@@ -142,7 +144,12 @@ class Geodesic:
     starts: np.ndarray
     ends: np.ndarray
     times: np.ndarray
-    breakpoints: np.ndarray
+
+    @cached_property
+    def breakpoints(self) -> np.ndarray:
+        s, e, t = self.starts, self.ends, self.times
+        bp = np.clip((t[:, None] - s[None, :]) / (e - s)[None, :], 0.0, 1.0)
+        return _frozen(bp)
 
     @property
     def num_elements(self) -> int:
@@ -668,8 +675,7 @@ def _polish(prob: _Problem, x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, n
 
 
 def _progress(starts: np.ndarray, ends: np.ndarray, t: float) -> np.ndarray:
-    w = ends - starts
-    return np.clip((t - starts) / w, 0.0, 1.0)
+    return np.clip((t - starts) / (ends - starts), 0.0, 1.0)
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -683,9 +689,6 @@ def _result(x: np.ndarray, n: int, lower: float) -> Geodesic:
     length = math.sqrt(float(np.sum(1.0 / (t - s))))
     lower = min(lower, length)
     times = np.unique(np.concatenate([[0.0, 1.0], s, t]))
-    bp = np.array([_progress(s, t, tau) for tau in times])
-    bp[0] = 0.0
-    bp[-1] = 1.0
     return Geodesic(
         length=length,
         lower_bound=lower,
@@ -693,7 +696,6 @@ def _result(x: np.ndarray, n: int, lower: float) -> Geodesic:
         starts=_frozen(s),
         ends=_frozen(t),
         times=_frozen(times),
-        breakpoints=_frozen(bp),
     )
 
 
@@ -725,7 +727,7 @@ def geodesic(
     n = int(num_elements)
     if n == 0:
         return Geodesic(0.0, 0.0, 0.0, _frozen(np.zeros(0)), _frozen(np.zeros(0)),
-                        _frozen(np.zeros(1)), _frozen(np.zeros((1, 0))))
+                        _frozen(np.zeros(1)))
     prob = _Problem(n, cov, order)
     if not cov:  # antichain: every element moves throughout, L = sqrt(n)
         x = np.concatenate([np.zeros(n), np.ones(n)])

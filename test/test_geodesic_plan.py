@@ -52,8 +52,9 @@ def _check_schedule(arm, p) -> None:
         running = [m for m, _f in e.in_progress(k)]
         if running:
             arm.apply(e.base_states[k], running)  # raises if not a cube
-        if e.vertices[k]:
-            assert not running
+        assert e.vertices[k] == (not running)
+    if e.moves:
+        assert set(e.progress(0)) == {0.0} and set(e.progress(len(e.times) - 1)) == {1.0}
     assert e.base_states[0] == p.start and e.base_states[-1] == p.goal
     assert e.length <= e.normal_cube_length * (1 + 1e-12) <= e.fewest_moves_length * (1 + 1e-12)
     assert e.certified_gap <= 1e-9 * max(e.length, 1.0)
