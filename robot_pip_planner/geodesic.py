@@ -39,13 +39,15 @@ Lagrange multipliers of the program (they form a flow of value ``L^2``).
 
 Method
 ------
-1. *Primal-dual interior point* (Mehrotra predictor-corrector) on the program in the
-   event times ``(s, t = s + w)``, started from a strictly feasible point built from
-   the heights of the elements.  The Newton system is ``2|B| x 2|B|``, sparse (the
-   Hessian is block diagonal, the constraints are the Hasse diagram's incidence
-   matrix); it is solved with a dense Cholesky factorisation for small posets and a
-   sparse LU (SuperLU) for large ones.  Its multipliers are a flow on the Hasse
-   diagram extended by a source and a sink.
+1. *Primal-dual interior point* on the barrier problems
+   ``min f(s, t) - mu sum log(slacks)`` in the event times ``(s, t = s + w)``, started
+   from a strictly feasible point built from the heights of the elements, ``mu``
+   divided by 10 per stage.  Each Newton direction solves the ``2|B| x 2|B|`` system
+   ``H + G^T diag(z/r) G`` (``H`` block diagonal, ``G`` the incidence matrix of the
+   Hasse diagram), a dense Cholesky factorisation for ``|B| <= 50`` and a sparse LU
+   (SuperLU) beyond; an Armijo line search on the barrier function keeps it robust
+   against the strong curvature of ``1/w`` (plain Mehrotra steps were not).  The
+   multipliers ``z`` are a flow on the Hasse diagram extended by a source and a sink.
 2. *Active-set polish.*  Constraints whose multiplier exceeds their slack are taken
    as equalities.  They merge event times into groups pinned at 0, at 1 or free; the
    objective is then a strictly convex function of the free group times,
