@@ -119,18 +119,36 @@ def grid_extent(arm: str | object, links: int | None = None, width: int | None =
     return (0, int(links), 0, int(width))
 
 
-def link_vectors(word: str, moves: Iterable[_MoveLike] = (), fraction: float = 0.0) -> np.ndarray:
-    """The ``len(word) x 2`` array of link vectors with ``moves`` done to ``fraction``.
+def _fractions(moves: Sequence[_MoveLike], fraction) -> list[float]:
+    """One fraction per move: ``fraction`` itself, or its entries (one per move)."""
+    if isinstance(fraction, (int, float, np.floating, np.integer)):
+        if not 0.0 <= fraction <= 1.0:
+            raise ValueError(f"fraction must be between 0 and 1, got {fraction!r}")
+        out = [float(fraction)] * len(moves)
+    else:
+        out = [float(f) for f in fraction]
+        if len(out) != len(moves):
+            raise ValueError(f"{len(out)} fractions for {len(moves)} moves")
+    for f in out:
+        if not 0.0 <= f <= 1.0:
+            raise ValueError(f"fraction must be between 0 and 1, got {f!r}")
+    return out
 
-    The moves are one step of a plan: legal in ``word``, on disjoint links.
+
+def link_vectors(word: str, moves: Iterable[_MoveLike] = (), fraction: float | Sequence[float] = 0.0) -> np.ndarray:
+    """The ``len(word) x 2`` array of link vectors with ``moves`` done to ``fraction``
+    (one number for all, or one per move: a point of the geodesic runs its moves at
+    different paces).
+
+    The moves are legal in ``word``, on disjoint links, and span a cube (a step of a
+    plan, or the moves in progress at a point of the state complex).
     Raises :class:`ValueError` if a move does not fit ``word``.
     """
-    if not 0.0 <= fraction <= 1.0:
-        raise ValueError(f"fraction must be between 0 and 1, got {fraction!r}")
+    moves = list(moves)
+    fracs = _fractions(moves, fraction)
     n = len(word)
     vec = np.array([_step(d) for d in word], dtype=float).reshape(n, 2)
-    f = float(fraction)
-    for m in moves:
+    for m, f in zip(moves, fracs):
         have = "".join(word[i - 1] for i in m.links if 1 <= i <= n)
         if have != m.from_dirs or len(m.to_dirs) != len(m.links):
             raise ValueError(f"move {m} does not fit the state {word!r}")
@@ -157,9 +175,10 @@ def link_vectors(word: str, moves: Iterable[_MoveLike] = (), fraction: float = 0
     return vec
 
 
-def interpolated_points(word: str, moves: Iterable[_MoveLike] = (), fraction: float = 0.0) -> list[tuple[float, float]]:
+def interpolated_points(word: str, moves: Iterable[_MoveLike] = (),
+                        fraction: float | Sequence[float] = 0.0) -> list[tuple[float, float]]:
     """Joint coordinates of ``word`` with the simultaneous ``moves`` done to ``fraction``
-    (``0``: ``word`` itself; ``1``: the state after the step).
+    (``0``: ``word`` itself; ``1``: the state after the step; or one fraction per move).
 
     >>> interpolated_points("NE", [Move((1, 2), "NE", "EN")], 1.0)
     [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0)]
@@ -192,8 +211,10 @@ class Particle(NamedTuple):
     direction: str
 
 
-def particle_positions(word: str, moves: Sequence[_MoveLike] = (), fraction: float = 0.0) -> list[Particle]:
-    """The particles of ``word`` with the ``moves`` done to ``fraction``.
+def particle_positions(word: str, moves: Sequence[_MoveLike] = (),
+                       fraction: float | Sequence[float] = 0.0) -> list[Particle]:
+    """The particles of ``word`` with the ``moves`` done to ``fraction`` (one number,
+    or one per move).
 
     A corner switch hops a particle one slot (left for ``EV -> VE``); an end flip
     lets a particle enter at slot ``n`` from slot ``n + 1`` (off the board) or leave
@@ -204,12 +225,11 @@ def particle_positions(word: str, moves: Sequence[_MoveLike] = (), fraction: flo
     >>> particle_positions("EE", [Move((2,), "E", "S")], 0.5)
     [Particle(slot=2.5, direction='S')]
     """
-    if not 0.0 <= fraction <= 1.0:
-        raise ValueError(f"fraction must be between 0 and 1, got {fraction!r}")
+    moves = list(moves)
+    fracs = _fractions(moves, fraction)
     n = len(word)
-    f = float(fraction)
     moved: dict[int, Particle] = {}  # keyed by the particle's slot in ``word`` (n + 1: entering)
-    for m in moves:
+    for m, f in zip(moves, fracs):
         if len(m.links) == 2:
             i = m.links[0]
             if m.from_dirs[0] == "E":  # E V -> V E: particle at i + 1 hops to i

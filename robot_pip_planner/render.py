@@ -34,6 +34,7 @@ True
 """
 from __future__ import annotations
 
+import bisect
 import math
 import sys
 from collections.abc import Sequence
@@ -210,22 +211,24 @@ class _StateArtist:
                                          edgecolors=MOVE_COLOR, linestyles="dashed", zorder=4)
         ax.add_collection(self.outside)
 
-    def draw(self, word: str, step: Sequence[Move] = (), fraction: float = 0.0, *, ghost: bool = True,
-             hops: bool = True) -> None:
-        """Show ``word`` with the moves ``step`` done to ``fraction``; highlight them."""
+    def draw(self, word: str, step: Sequence[Move] = (), fraction: float | Sequence[float] = 0.0, *,
+             ghost: bool = True, hops: bool = True) -> None:
+        """Show ``word`` with the moves ``step`` done to ``fraction`` (one number or one
+        per move) and highlight them; before they start, also where they go."""
         pts = np.asarray(interpolated_points(word, step, fraction) if step else arm_points(word), dtype=float)
+        at_rest = np.all(np.asarray(fraction, dtype=float) == 0.0)
         self.arm_line.set_data(pts[:, 0], pts[:, 1])
         self.joints.set_data(pts[1:, 0], pts[1:, 1])
         moving = sorted(moving_links(step))
         self.moving.set_segments([pts[i - 1:i + 1] for i in moving])
-        if ghost and step and fraction == 0.0:
+        if ghost and step and at_rest:
             after = np.asarray(interpolated_points(word, step, 1.0))
             self.ghost.set_segments([after[i - 1:i + 1] for i in moving])
         else:
             self.ghost.set_segments([])
         # particles
         parts = particle_positions(word, step, fraction)
-        if fraction == 0.0:  # a particle about to enter is not on the board yet
+        if at_rest:  # a particle about to enter is not on the board yet
             parts = [q for q in parts if q.slot <= self.links]
         y = self.frame.board_y + 0.5
         n = len(parts)
@@ -240,13 +243,13 @@ class _StateArtist:
             h.remove()
         self.hops = []
         entering = [m for m in step if len(m.links) == 1 and m.from_dirs == "E"]
-        k = len(entering) if fraction == 0.0 else 0
+        k = len(entering) if at_rest else 0
         self.outside.set_offsets(np.array([(self.links + 0.5, y)] * k).reshape(k, 2))
         self.outside.set_widths(np.full(k, 0.78))
         self.outside.set_heights(np.full(k, 0.78))
         self.outside.set_angles(np.zeros(k))
         self.outside.stale = True
-        if hops and fraction == 0.0:
+        if hops and at_rest:
             lw = max(0.6, min(1.5, self.ppu / 18))
             for m in step:
                 src, dst = _hop(m, self.links)
@@ -274,6 +277,9 @@ def _header(p: Plan) -> tuple[str, str]:
              f"metric: {p.metric}")
     line2 = (f"{_short(_label(p.start), 60)}  \u2192  {_short(_label(p.goal), 60)}:   "
              f"{p.num_moves} moves in {p.num_steps} steps, {p.duration:g} s")
+    length = getattr(p, "euclidean_length", None)
+    if length is not None:
+        line2 += f";   geodesic length {length:.4g} (shown: the states of the normal cube path)"
     return line1, line2
 
 
@@ -423,38 +429,107 @@ def _compact_figure(p: Plan) -> Figure:
 
 # --------------------------------------------------------- animations
 class GifFrame(NamedTuple):
-    """One frame: the step (0-based) being run, how far it is done, how long it shows (ms)."""
+    """One frame of an animation.
+
+    ``step``: the piece of the motion shown (a step of the plan; for the ``euclidean``
+    metric, the piece of the geodesic between two breakpoints, inside one cube);
+    ``fraction``: how far into it; ``duration_ms``: how long the frame shows;
+    ``time``: seconds into the motion.
+    """
 
     step: int
     fraction: float
     duration_ms: int
+    time: float = 0.0
+
+
+def _durations(total_ms: float, count: int) -> list[int]:
+    """``count`` frame times adding up to ``total_ms``: GIF frame times are multiples of
+    10 ms, so the running time is rounded, not each frame."""
+    ends = [int(round(total_ms * j / count, -1)) for j in range(count + 1)]
+    return [max(10, b - a) for a, b in zip(ends, ends[1:])]
 
 
 def gif_frames(p: Plan, *, fps: float = 10.0, max_frames: int = 600,
                hold_ms: int = 800) -> list[GifFrame]:
     """The frames of the animation of ``p``: the start, then ``F`` frames per step
     (``F = round(fps * move_duration)``, fewer if the total would pass
-    ``max_frames``), each step lasting ``move_duration``; the first and the last
-    frame are held ``hold_ms`` longer."""
+    ``max_frames``), each step lasting ``move_duration``; the first frame is held
+    ``hold_ms``, the last ``hold_ms + 400`` longer.
+
+    For the ``euclidean`` metric the arm follows the geodesic at unit speed (no move
+    runs faster than one per ``move_duration``): ``length * move_duration`` seconds in
+    evenly spaced frames.
+    """
+    if _geodesic(p):
+        return _geodesic_frames(p, fps=fps, max_frames=max_frames, hold_ms=hold_ms)
     k = len(p.steps)
     if k > MAX_GIF_STEPS:
         raise InvalidInputError(f"{k} steps are too many to animate (at most {MAX_GIF_STEPS}); draw a PNG instead")
     per = max(1, round(fps * p.move_duration))
     if k and k * per > max_frames:
         per = max(1, max_frames // k)
-    # GIF frame times are multiples of 10 ms: round the running time, so each step
-    # still lasts move_duration (to the nearest 10 ms)
-    step_ms = 1000 * p.move_duration
-    ends = [int(round(step_ms * j / per, -1)) for j in range(per + 1)]
-    durations = [max(10, b - a) for a, b in zip(ends, ends[1:])]
-    frames = [GifFrame(0, 0.0, hold_ms)]
+    durations = _durations(1000 * p.move_duration, per)
+    frames = [GifFrame(0, 0.0, hold_ms, 0.0)]
     for s in range(k):
         for j in range(1, per + 1):
-            frames.append(GifFrame(s, j / per, durations[j - 1]))
+            frames.append(GifFrame(s, j / per, durations[j - 1], (s + j / per) * p.move_duration))
     if k:
-        last = frames[-1]
-        frames[-1] = last._replace(duration_ms=last.duration_ms + hold_ms + 400)
+        frames[-1] = frames[-1]._replace(duration_ms=frames[-1].duration_ms + hold_ms + 400)
     return frames
+
+
+def _geodesic(p: Plan) -> bool:
+    e = getattr(p, "euclidean", None)
+    return e is not None and len(e.times) >= 2
+
+
+def _geodesic_frames(p: Plan, *, fps: float, max_frames: int, hold_ms: int) -> list[GifFrame]:
+    e = p.euclidean
+    times = e.times
+    total_s = e.length * p.move_duration
+    count = max(1, min(max_frames, round(fps * total_s)))
+    durations = _durations(1000 * total_s, count)
+    frames = [GifFrame(0, 0.0, hold_ms, 0.0)]
+    last = len(times) - 2
+    for j in range(1, count + 1):
+        tau = times[0] + (times[-1] - times[0]) * j / count
+        k = min(last, max(0, bisect.bisect_right(times, tau) - 1))
+        span = times[k + 1] - times[k]
+        w = 1.0 if span <= 0 else min(1.0, max(0.0, (tau - times[k]) / span))
+        frames.append(GifFrame(k, w, durations[j - 1], total_s * j / count))
+    frames[-1] = frames[-1]._replace(duration_ms=frames[-1].duration_ms + hold_ms + 400)
+    return frames
+
+
+def _pose(p: Plan, fm: GifFrame) -> tuple[str, list[Move], list[float], str]:
+    """The state, the moves under way with their fractions, and a caption for a frame."""
+    if _geodesic(p):
+        e = p.euclidean
+        k, w = fm.step, fm.fraction
+        tau = (1 - w) * e.times[k] + w * e.times[k + 1]
+
+        def done(t: float) -> list[float]:  # every move runs evenly through [start, end]
+            return [min(1.0, max(0.0, (t - a) / (b - a))) for a, b in zip(e.starts, e.ends)]
+
+        under_way = [(m, f) for m, f, before in zip(e.moves, done(tau), done(e.times[k]))
+                     if before < 1.0 and f > 0.0]
+        if fm.time == 0.0:
+            return p.start, [], [], f"geodesic of length {e.length:.4g}"
+        if k == len(e.times) - 2 and w == 1.0:
+            return p.goal, [], [], f"goal reached: geodesic of length {e.length:.4g}"
+        n = len(under_way)
+        return (e.base_states[k], [m for m, _ in under_way], [f for _, f in under_way],
+                ("1 move under way" if n == 1 else f"{n} moves under way, each at its own pace")
+                + f"   (geodesic, length {e.length:.4g})")
+    if not p.steps:
+        return p.states[0], [], [], "start = goal: nothing to do"
+    step = list(p.steps[fm.step])
+    if fm.fraction == 1.0 and fm.step == len(p.steps) - 1:
+        what = "goal reached"
+    else:
+        what = f"step {fm.step + 1} of {len(p.steps)}: {len(step)} move{'s' if len(step) != 1 else ''} at once"
+    return p.states[fm.step], step, [fm.fraction] * len(step), what
 
 
 def _gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_frames: int = 600) -> Path:
@@ -463,7 +538,6 @@ def _gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_frames:
     frames = gif_frames(p, fps=fps, max_frames=max_frames)
     extent = grid_extent(p.arm, p.links, p.width)
     fr = _frame(extent)
-    x0, x1, y0, y1 = extent
     square = _tall(extent)
     panel_w = min(8.0, max(4.5, 0.4 * p.links + 1.5)) if square else min(12.0, max(5.5, 0.45 * p.links + 1.0))
     unit = panel_w / (fr.xmax - fr.xmin)
@@ -471,28 +545,17 @@ def _gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_frames:
     head = 0.75
     width, height = panel_w + 0.4, panel_h + head + 0.2
     fig = _new_figure(width, height)
-    line1, line2 = _header(p)
+    line1, _ = _header(p)
     fig.text(0.2 / width, 1 - 0.08 / height, line1, ha="left", va="top", fontsize=9, weight="bold")
     status = fig.text(0.2 / width, 1 - 0.38 / height, "", ha="left", va="top", fontsize=8.5)
     ax = fig.add_axes((0.2 / width, 0.2 / height, panel_w / width, panel_h / height))
     art = _StateArtist(ax, extent, p.links)
     canvas = fig.canvas
     images = []
-    total = len(p.steps)
     for fm in frames:
-        if total == 0:
-            art.draw(p.states[0])
-            status.set_text("start = goal: nothing to do")
-        else:
-            word = p.states[fm.step]
-            step = p.steps[fm.step]
-            art.draw(word, step, fm.fraction, ghost=fm.fraction == 0.0, hops=fm.fraction == 0.0)
-            t = (fm.step + fm.fraction) * p.move_duration
-            if fm.fraction == 1.0 and fm.step == total - 1:
-                what = "goal reached"
-            else:
-                what = f"step {fm.step + 1} of {total}: {len(step)} move{'s' if len(step) != 1 else ''} at once"
-            status.set_text(f"t = {t:5.2f} s   {what}")
+        word, moves, fractions, caption = _pose(p, fm)
+        art.draw(word, moves, fractions)
+        status.set_text(f"t = {fm.time:5.2f} s   {caption}")
         canvas.draw()
         rgba = np.asarray(canvas.buffer_rgba())
         images.append(Image.fromarray(rgba[..., :3].copy()).convert("P", palette=Image.Palette.ADAPTIVE, colors=64))

@@ -118,6 +118,17 @@ def test_simultaneous_moves_of_a_step():
     assert [p.slot for p in slots] == [1.0, 4.5, 7.0, 9.5]
 
 
+def test_one_fraction_per_move():
+    step = [Move((4, 5), "SE", "ES"), Move((9,), "S", "E")]
+    pts = interpolated_points(S1479, step, [1.0, 0.0])
+    close(pts, arm_points("NEEESENES"))  # the corner switched, the end not yet flipped
+    mid = interpolated_points(S1479, step, [0.5, 1.0])
+    assert mid[4] == pytest.approx((2.5, 0.5)) and mid[9] == pytest.approx((6, 1))
+    assert [p.slot for p in particle_positions(S1479, step, [0.25, 0.5])] == [1.0, 4.25, 7.0, 9.5]
+    with pytest.raises(ValueError, match="2 moves"):
+        interpolated_points(S1479, step, [0.5])
+
+
 def test_bad_moves_and_fractions():
     with pytest.raises(ValueError, match="does not fit"):
         interpolated_points(Q3568, [Move((1, 2), "NE", "EN")], 0.5)

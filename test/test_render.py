@@ -17,7 +17,7 @@ from PIL import Image  # noqa: E402
 from robot_pip_planner import render  # noqa: E402
 from robot_pip_planner.arms import make_arm  # noqa: E402
 from robot_pip_planner.cli import main  # noqa: E402
-from robot_pip_planner.geometry import moving_links  # noqa: E402
+from robot_pip_planner.geometry import interpolated_points, moving_links  # noqa: E402
 from robot_pip_planner.paths import interval, normal_cube_path  # noqa: E402
 from robot_pip_planner.planner import plan  # noqa: E402
 
@@ -113,6 +113,25 @@ def test_gif_animation(tmp_path):
         assert im.info.get("loop") == 0
         im.seek(1)
         assert im.info["duration"] == expected[1].duration_ms
+
+
+def test_geodesic_animation_is_continuous(tmp_path):
+    p = plan(make_arm("strip", 6), "home", "{2,4,6}", "euclidean", move_duration=0.5)
+    e = p.euclidean
+    frames = render.gif_frames(p, fps=4)
+    assert len(frames) == 1 + round(4 * e.length * 0.5)
+    assert frames[-1].time == pytest.approx(e.length * 0.5)  # unit speed along the geodesic
+    assert render._pose(p, frames[-1])[0] == p.goal
+    # where one piece of the geodesic ends, the next begins: the drawn arm does not jump
+    for k in range(len(e.times) - 2):
+        end = render._pose(p, render.GifFrame(k, 1.0, 10, 1.0))
+        begin = render._pose(p, render.GifFrame(k + 1, 0.0, 10, 1.0))
+        a = interpolated_points(end[0], end[1], end[2])
+        b = interpolated_points(begin[0], begin[1], begin[2])
+        assert np.allclose(a, b), k
+    out = render.render_plan(p, tmp_path / "geodesic.gif", fps=2, dpi=30)
+    with Image.open(out) as im:
+        assert im.n_frames == len(render.gif_frames(p, fps=2))
 
 
 def test_pip_diagram(tmp_path):
