@@ -36,11 +36,12 @@ __all__ = [
     "normal_cube_path",
     "linear_extension",
     "count_linear_extensions",
-    "COUNT_STATE_LIMIT",
+    "COUNT_WORK_LIMIT",
 ]
 
-#: Most ideals the exact count of linear extensions may visit before giving up.
-COUNT_STATE_LIMIT = 200_000
+#: Most work (ideals visited times component size) the exact count of linear
+#: extensions may take before giving up; a few milliseconds of Python.
+COUNT_WORK_LIMIT = 3_000
 
 
 @dataclass(frozen=True)
@@ -101,16 +102,16 @@ def linear_extension(iv: Interval) -> list[int]:
     return [x for step in normal_cube_path(iv) for x in step]
 
 
-def count_linear_extensions(iv: Interval, *, state_limit: int = COUNT_STATE_LIMIT) -> int | None:
+def count_linear_extensions(iv: Interval, *, work_limit: int = COUNT_WORK_LIMIT) -> int | None:
     """The exact number ``e(B)`` of linear extensions (= optimal move sequences), or
-    ``None`` if the dynamic program over the ideals of ``B`` would visit more than
-    ``state_limit`` ideals.
+    ``None`` if the dynamic program over the ideals of ``B`` would need more than
+    ``work_limit`` steps (ideals visited times component size).
 
     Connected components are counted separately and combined with a multinomial.
     """
     comps = _components(iv)
     total = factorial(len(iv))
-    budget = state_limit
+    budget = work_limit
     for comp in comps:
         total //= factorial(len(comp))
         if len(comp) <= 2 or _is_chain(iv, comp):
@@ -151,21 +152,38 @@ def _components(iv: Interval) -> list[list[int]]:
 
 
 def _count_component(iv: Interval, comp: list[int], budget: int) -> tuple[int, int] | None:
-    """Count linear extensions of one component by DP over its ideals (bitsets)."""
+    """Count linear extensions of one component by DP over its ideals (bitsets),
+    level by level; each ideal carries the mask of elements that can be added next,
+    updated from the upper covers of the element just added."""
     pos = {x: i for i, x in enumerate(comp)}
     low = [sum(1 << pos[y] for y in iv.lower[x]) for x in comp]
-    full = (1 << len(comp)) - 1
-    ways: dict[int, int] = {0: 1}
+    ups: list[list[int]] = [[] for _ in comp]
+    for x in comp:
+        for y in iv.lower[x]:
+            ups[pos[y]].append(pos[x])
+    start = sum(1 << i for i, need in enumerate(low) if need == 0)
+    level: dict[int, list[int]] = {0: [1, start]}  # ideal -> [count, addable mask]
     used = 0
-    for _ in range(len(comp)):  # level by level: ideals of size k, then k + 1
-        nxt: dict[int, int] = {}
-        for ideal, w in ways.items():
-            for i, need in enumerate(low):
-                bit = 1 << i
-                if not ideal & bit and need & ~ideal == 0:
-                    nxt[ideal | bit] = nxt.get(ideal | bit, 0) + w
-        used += len(nxt)
+    for _ in range(len(comp)):
+        nxt: dict[int, list[int]] = {}
+        for ideal, (w, addable) in level.items():
+            bits = addable
+            while bits:
+                low_bit = bits & -bits
+                bits ^= low_bit
+                new = ideal | low_bit
+                entry = nxt.get(new)
+                if entry is None:
+                    add = addable ^ low_bit
+                    for j in ups[low_bit.bit_length() - 1]:
+                        if low[j] & ~new == 0:
+                            add |= 1 << j
+                    nxt[new] = [w, add]
+                else:
+                    entry[0] += w
+            used += 1 + addable.bit_count()
         if used > budget:
             return None
-        ways = nxt
-    return ways[full], used
+        level = nxt
+    (count, _), = level.values()
+    return count, used

@@ -33,13 +33,10 @@ from .euclidean import EuclideanPath, euclidean_path
 from .moves import Move
 from .paths import Interval, count_linear_extensions, interval, normal_cube_path
 
-__all__ = ["Plan", "ScheduledMove", "plan", "plan_interval", "METRICS", "COUNT_MAX_ELEMENTS"]
+__all__ = ["Plan", "ScheduledMove", "plan", "plan_interval", "METRICS"]
 
 #: The metrics :func:`plan` accepts.
 METRICS: tuple[str, ...] = ("moves", "steps", "time", "euclidean")
-
-#: Above this ``|B|`` the number of optimal move sequences is reported as unknown.
-COUNT_MAX_ELEMENTS = 400
 
 
 class ScheduledMove(NamedTuple):
@@ -143,7 +140,7 @@ def plan(arm: Arm, start: str, goal: str, metric: str = "steps", *, move_duratio
         states.append(arm.advance(states[-1], step))
     if states[-1] != b:  # pragma: no cover - would be a bug in the PIP
         raise AssertionError(f"plan ends in {states[-1]!r}, not the goal {b!r}")
-    count = count_linear_extensions(iv) if len(iv) <= COUNT_MAX_ELEMENTS else None
+    count = count_linear_extensions(iv)  # None when too many to count quickly
     euclid = euclidean_path(a, iv, move_of, arm.advance, normal) if metric == "euclidean" else None
     return Plan(
         arm=arm.name,

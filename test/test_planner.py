@@ -92,11 +92,12 @@ def test_linear_extension_count_matches_networkx_on_random_intervals():
         assert count_linear_extensions(iv) == sum(1 for _ in nx.all_topological_sorts(g))
 
 
-def test_count_gives_up_past_its_state_limit():
+def test_count_gives_up_past_its_work_limit():
     arm = make_arm("quadrant", 12)
     iv = interval(arm.pip, arm.ideal(arm.home), arm.ideal("NENENENENENE"))
-    assert count_linear_extensions(iv, state_limit=50) is None
-    assert count_linear_extensions(iv) > 10**10
+    assert count_linear_extensions(iv, work_limit=500) is None
+    assert count_linear_extensions(iv, work_limit=10**7) == 9490348077234178440  # e(B), 42 elements
+    assert plan(arm, arm.home, "NENENENENENE").optimal_move_sequences is None  # the default is quick
 
 
 def test_time_metric_schedule():
