@@ -38,6 +38,7 @@ Move(links=(9,), from_dirs='E', to_dirs='S')
 from __future__ import annotations
 
 import itertools
+from bisect import bisect_right
 import re
 from collections.abc import Iterable, Sequence
 from functools import cached_property
@@ -66,10 +67,10 @@ class _ChainLabels(Sequence):
     """Lazy labels ``(k, t)`` of a PIP stored chain by chain."""
 
     def __init__(self, offsets: np.ndarray) -> None:
-        self._off = offsets
+        self._off = offsets.tolist()
 
     def __len__(self) -> int:
-        return int(self._off[-1])
+        return self._off[-1]
 
     def __getitem__(self, i):  # type: ignore[override]
         if isinstance(i, slice):
@@ -77,8 +78,8 @@ class _ChainLabels(Sequence):
         if not -len(self) <= i < len(self):
             raise IndexError(i)
         i %= len(self)
-        k = int(np.searchsorted(self._off, i, side="right"))
-        return (k, i - int(self._off[k - 1]) + 1)
+        k = bisect_right(self._off, i)
+        return (k, i - self._off[k - 1] + 1)
 
 
 class Arm:

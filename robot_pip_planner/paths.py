@@ -37,7 +37,11 @@ __all__ = [
     "linear_extension",
     "count_linear_extensions",
     "COUNT_WORK_LIMIT",
+    "COUNT_MAX_ELEMENTS",
 ]
+
+#: Above this ``|B|`` the count is not even attempted.
+COUNT_MAX_ELEMENTS = 300
 
 #: Most work (ideals visited times component size) the exact count of linear
 #: extensions may take before giving up; a few milliseconds of Python.
@@ -109,6 +113,8 @@ def count_linear_extensions(iv: Interval, *, work_limit: int = COUNT_WORK_LIMIT)
 
     Connected components are counted separately and combined with a multinomial.
     """
+    if len(iv) > COUNT_MAX_ELEMENTS:
+        return None
     comps = _components(iv)
     total = factorial(len(iv))
     budget = work_limit
@@ -182,8 +188,8 @@ def _count_component(iv: Interval, comp: list[int], budget: int) -> tuple[int, i
                 else:
                     entry[0] += w
             used += 1 + addable.bit_count()
-        if used > budget:
-            return None
+            if used > budget:
+                return None
         level = nxt
     (count, _), = level.values()
     return count, used
