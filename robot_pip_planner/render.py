@@ -78,6 +78,8 @@ __all__ = [
 MAX_PANELS = 21
 #: Arms with more links than this are drawn in the compact view.
 MAX_PANEL_LINKS = 30
+#: Most frames of an animation (long plans get fewer frames per step).
+MAX_GIF_FRAMES = 400
 #: Most steps an animation shows.
 MAX_GIF_STEPS = 2000
 #: Most elements a Hasse diagram draws.
@@ -450,7 +452,7 @@ def _durations(total_ms: float, count: int) -> list[int]:
     return [max(10, b - a) for a, b in zip(ends, ends[1:])]
 
 
-def gif_frames(p: Plan, *, fps: float = 10.0, max_frames: int = 600,
+def gif_frames(p: Plan, *, fps: float = 10.0, max_frames: int = MAX_GIF_FRAMES,
                hold_ms: int = 800) -> list[GifFrame]:
     """The frames of the animation of ``p``: the start, then ``F`` frames per step
     (``F = round(fps * move_duration)``, fewer if the total would pass
@@ -532,7 +534,7 @@ def _pose(p: Plan, fm: GifFrame) -> tuple[str, list[Move], list[float], str]:
     return p.states[fm.step], step, [fm.fraction] * len(step), what
 
 
-def _gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_frames: int = 600) -> Path:
+def _gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_frames: int = MAX_GIF_FRAMES) -> Path:
     from PIL import Image
 
     frames = gif_frames(p, fps=fps, max_frames=max_frames)
@@ -569,10 +571,9 @@ def _pip_positions(arm: Arm, pip, rank: dict[int, int]) -> dict[int, tuple[float
     """``(x, y)``: ``y`` the rank; ``x`` the slot the element's move brings its particle
     to (arms with particle labels ``(k, t)``) or a barycentre ordering of each rank."""
     n = len(pip)
-    labels = [pip.label(i) for i in range(n)]
     pos: dict[int, tuple[float, float]] = {}
-    if all(isinstance(lab, tuple) and len(lab) == 2 for lab in labels):
-        for i, (k, t) in enumerate(labels):
+    if _particle_labels(pip):
+        for i, (k, t) in enumerate(pip.label(i) for i in range(n)):
             pos[i] = (float(arm.links + 1 - t), float(rank[i]))
     else:
         layers: dict[int, list[int]] = {}
@@ -597,6 +598,20 @@ def _pip_positions(arm: Arm, pip, rank: dict[int, int]) -> dict[int, tuple[float
             for j, i in enumerate(sorted(same)):
                 pos[i] = (x + 0.5 * (j - (len(same) - 1) / 2), y)
     return pos
+
+
+def _particle_labels(pip) -> bool:
+    """Whether every element is labelled ``(k, t)``: particle ``k``'s ``t``-th move."""
+    return all(isinstance(lab, tuple) and len(lab) == 2 and all(isinstance(v, (int, np.integer)) for v in lab)
+               for lab in (pip.label(i) for i in range(len(pip))))
+
+
+def _node_text(arm: Arm, pip, i: int) -> str:
+    try:
+        text = arm.element_name(i)
+    except Exception:  # an arm without particle names
+        text = str(pip.label(i))
+    return _short(text.strip("()"), 7)
 
 
 def _ranks(pip) -> dict[int, int]:
@@ -706,14 +721,18 @@ def pip_figure(arm: Arm, root: str | None = None, goal: str | None = None) -> Fi
         fs = max(5.0, min(7.0, ux * 11))
         for i in range(n):
             color = "white" if (b is not None and i in B) else "#212529"
-            ax.text(pts[i, 0], pts[i, 1], arm.element_name(i).strip("()"), fontsize=fs, ha="center",
+            ax.text(pts[i, 0], pts[i, 1], _node_text(arm, pip, i), fontsize=fs, ha="center",
                     va="center", color=color, zorder=4)
-    ax.set_xlabel("slot the move brings its particle to (labels k,t: particle k's t-th move)", fontsize=8)
+    particles = _particle_labels(pip)
+    ax.set_xlabel("slot the move brings its particle to (labels k,t: particle k's t-th move)" if particles
+                  else "elements of each rank, ordered by their lower covers", fontsize=8)
     ax.set_ylabel("rank in the PIP" + (" = step of the normal cube path inside B" if b is not None else ""),
                   fontsize=8)
-    if all(isinstance(pip.label(i), tuple) for i in range(min(n, 1))):
-        ticks = range(1, arm.links + 1, 1 if arm.links <= 20 else 5)
-        ax.set_xticks(list(ticks))
+    if particles:
+        step = 1 if arm.links <= 20 else 5 * math.ceil(arm.links / 100)
+        ax.set_xticks([1] + list(range(step, arm.links + 1, step)) if step > 1 else list(range(1, arm.links + 1)))
+    else:
+        ax.set_xticks([])
     ax.yaxis.set_major_locator(_int_locator())
     # legend
     handles = [Line2D([], [], color="#343a40", lw=1.2, label="cover (lower < upper)")]

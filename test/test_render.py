@@ -172,6 +172,16 @@ def test_rerooted_pip_highlights_B_by_steps(tmp_path):
     png_ok(out, fig.get_size_inches())
 
 
+def test_generic_pips_are_laid_out_by_rank():
+    from robot_pip_planner.pip import PIP
+
+    P = PIP.from_relations("abcde", [("a", "c"), ("b", "c"), ("c", "d")], [("d", "e")])
+    rank = render._ranks(P)
+    pos = render._pip_positions(make_arm("strip", 3), P, rank)
+    assert [pos[P.index(x)][1] for x in "abcde"] == [0, 0, 1, 2, 0]
+    assert len(set(pos.values())) == 5  # no two elements on one spot
+
+
 def test_bad_file_names(strip_plan, tmp_path):
     with pytest.raises(ValueError, match="must end in"):
         render.render_plan(strip_plan, tmp_path / "plan.jpg")
