@@ -1,0 +1,1 @@
+"""Reconfigurable systems, their explicit state complexes and CAT(0) decisions."""

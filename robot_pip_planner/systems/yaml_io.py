@@ -1,0 +1,325 @@
+"""Reconfigurable systems defined in YAML files.
+
+The format
+----------
+A YAML mapping with these keys (``description``, ``trace``, ``guard`` and ``at``
+are optional)::
+
+    name: two hopping particles          # any text
+    description: particles hop to an empty slot; they enter and leave at slot 3
+    labels: [0, 1]                       # the label set A (numbers or strings)
+    vertices:                            # the vertices of the graph G: a list of
+      grid: [[1, 3]]                     #   names, or of integer points [x, y, ...], or
+                                         #   grid: [[x0, x1], [y0, y1], ...] (inclusive box)
+    home: {default: 0, where: {1: [[3]]}}   # a list of labels in vertex order, a word
+                                         #   (one character per vertex), or default/where
+    generators:
+      - name: hop                        # names must be unique once placed
+        cells: [[0], [1]]                # the support minus the guard
+        from: [1, 0]                     # local state u0 on the cells (list, or a word)
+        to: [0, 1]                       # local state u1; the trace is where they differ
+      - name: enter
+        cells: [[3]]
+        from: [0]
+        to: [1]
+        at: [[0]]                        # place only at these offsets (default: everywhere)
+
+On integer-point vertices, ``cells`` (and ``guard``'s ``at``) are *offsets*: the
+generator is placed at every translation that lands all of its support on vertices,
+and the placed copy is named ``name@(x, y)``.  ``at`` restricts the translations.  On
+named vertices the cells are vertex names and the generator is placed once.
+``trace`` may list the trace explicitly (it must contain every cell where the local
+states differ).  ``guard`` is a list of ``{at: vertex, allowed: [labels]}``: the
+generator is admissible only where those vertices carry allowed labels (see
+:mod:`robot_pip_planner.systems.model` for how guards commute).  The graph's edges play
+no role in the state complex, so they are not part of the format.
+
+The shipped example ``hexagonal_robot.yaml`` (in ``robot_pip_planner/systems/data``) is
+the paper's metamorphic robot of five hexagonal cells in a tunnel of width 3.
+
+Examples
+--------
+>>> text = '''
+... name: hopping particles on 3 slots
+... labels: [0, 1]
+... vertices: {grid: [[1, 3]]}
+... home: [0, 0, 0]
+... generators:
+...   - {name: hop, cells: [[0], [1]], from: [1, 0], to: [0, 1]}
+...   - {name: enter, cells: [[3]], from: [0], to: [1], at: [[0]]}
+... '''
+>>> R = load_system(text)
+>>> [g.name for g in R.generators]
+['hop@(1,)', 'hop@(2,)', 'enter@(0,)']
+>>> load_system("name: x\\nlabels: [0, 1]\\nvertices: [a]\\nhome: [0]\\ngenerators: []")
+Traceback (most recent call last):
+...
+robot_pip_planner.systems.model.SystemDefinitionError: system 'x': it has no generators
+"""
+from __future__ import annotations
+
+import os
+from collections.abc import Hashable
+from pathlib import Path
+from typing import Any
+
+from ..errors import InvalidStateError
+from .model import Generator, ReconfigurableSystem, SystemDefinitionError
+
+__all__ = ["load_system", "parse_system", "state_from_spec", "DATA_DIR", "example_path"]
+
+#: Directory of the shipped YAML systems.
+DATA_DIR = Path(__file__).with_name("data")
+
+_KEYS = {"name", "description", "labels", "vertices", "home", "generators"}
+_GEN_KEYS = {"name", "cells", "from", "to", "trace", "guard", "at"}
+
+
+def example_path(name: str) -> Path:
+    """Path of a shipped YAML system, e.g. ``example_path("hexagonal_robot")``."""
+    return DATA_DIR / f"{name}.yaml"
+
+
+def load_system(source: str | os.PathLike) -> ReconfigurableSystem:
+    """A system from a YAML file path or from YAML text (text containing a newline).
+
+    Errors (unreadable file, malformed YAML, missing or ill-typed keys, ill-formed
+    generators) raise :class:`SystemDefinitionError` with the file and the key.
+    """
+    import yaml
+
+    if isinstance(source, os.PathLike) or (isinstance(source, str) and "\n" not in source):
+        path = Path(source)
+        where = str(path)
+        try:
+            text = path.read_text()
+        except OSError as exc:
+            raise SystemDefinitionError(f"cannot read system file {where}: {exc.strerror or exc}") from None
+    else:
+        text, where = str(source), "<yaml text>"
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise SystemDefinitionError(f"{where}: not valid YAML{at}: {problem}") from None
+    return parse_system(data, where=where)
+
+
+def _err(where: str, msg: str) -> SystemDefinitionError:
+    return SystemDefinitionError(f"{where}: {msg}")
+
+
+def _vertex(x: Any, where: str) -> Hashable:
+    if isinstance(x, list):
+        if not x or not all(isinstance(c, int) and not isinstance(c, bool) for c in x):
+            raise _err(where, f"a point vertex must be a non-empty list of integers, got {x!r}")
+        return tuple(x)
+    if isinstance(x, (str, int)) and not isinstance(x, bool):
+        return x
+    raise _err(where, f"a vertex must be a name, a number or a list of integers, got {x!r}")
+
+
+def _vertices(spec: Any, where: str) -> list[Hashable]:
+    if isinstance(spec, dict):
+        if set(spec) != {"grid"}:
+            raise _err(where, f"'vertices' as a mapping takes only the key 'grid', got {sorted(map(str, spec))}")
+        box = spec["grid"]
+        if not isinstance(box, list) or not box or not all(
+            isinstance(r, list) and len(r) == 2 and all(isinstance(c, int) for c in r) and r[0] <= r[1] for r in box
+        ):
+            raise _err(where, f"'grid' must be a list of [low, high] integer ranges, got {box!r}")
+        return _order_grid(box)
+    if not isinstance(spec, list) or not spec:
+        raise _err(where, "'vertices' must be a non-empty list or {grid: [[x0, x1], ...]}")
+    return [_vertex(v, f"{where}: vertices[{i}]") for i, v in enumerate(spec)]
+
+
+def _order_grid(box: list[list[int]]) -> list[tuple[int, ...]]:
+    """Grid points with the first coordinate varying fastest (row by row for 2-d)."""
+    pts: list[tuple[int, ...]] = [()]
+    for lo, hi in box:
+        pts = [p + (c,) for c in range(lo, hi + 1) for p in pts]
+    return pts
+
+
+def _labels_list(x: Any, n: int, labels: dict[str, Hashable], where: str) -> list[Hashable]:
+    if isinstance(x, list):
+        if len(x) != n:
+            raise _err(where, f"{len(x)} labels given for {n} vertices")
+        vals: list[Any] = x
+    elif isinstance(x, str) and len(x) == n and all(ch in labels for ch in x):
+        vals = list(x)
+    elif n == 1 and isinstance(x, (str, int)) and str(x) in labels:
+        vals = [x]
+    elif isinstance(x, str):
+        raise _err(where, f"the word {x!r} does not give one label for each of the {n} vertices")
+    else:
+        raise _err(where, f"expected a list of {n} labels, got {x!r}")
+    out = []
+    for v in vals:
+        key = str(v)
+        if key not in labels:
+            raise _err(where, f"{v!r} is not one of the labels {list(labels.values())}")
+        out.append(labels[key])
+    return out
+
+
+def state_from_spec(system: ReconfigurableSystem, spec: Any, *, what: str = "state") -> tuple:
+    """A state from the YAML forms: labels in vertex order, a word, or ``{default, where}``
+    (``spec`` may be YAML text)."""
+    import yaml
+
+    if isinstance(spec, str) and spec.strip().startswith("{"):
+        try:
+            spec = yaml.safe_load(spec)
+        except yaml.YAMLError as exc:
+            raise InvalidStateError(f"{what}: not a valid mapping: {str(exc).splitlines()[0]}") from None
+    labels = {str(a): a for a in system.labels}
+    try:
+        vals = _state_values(spec, list(system.vertices), labels, what)
+    except SystemDefinitionError as exc:
+        raise InvalidStateError(str(exc)) from None
+    return system.state_from(vals, what=what)
+
+
+def _state_values(spec: Any, vertices: list[Hashable], labels: dict[str, Hashable], where: str) -> list[Hashable]:
+    if isinstance(spec, dict):
+        extra = set(map(str, spec)) - {"default", "where"}
+        if extra or "default" not in spec:
+            raise _err(where, "a state mapping needs 'default' and optionally 'where' (label -> list of vertices)")
+        default = spec["default"]
+        if str(default) not in labels:
+            raise _err(where, f"default label {default!r} is not one of {list(labels.values())}")
+        vals = {v: labels[str(default)] for v in vertices}
+        where_spec = spec.get("where") or {}
+        if not isinstance(where_spec, dict):
+            raise _err(where, "'where' must map labels to lists of vertices")
+        for lab, vs in where_spec.items():
+            if str(lab) not in labels:
+                raise _err(where, f"{lab!r} is not one of the labels {list(labels.values())}")
+            if not isinstance(vs, list):
+                raise _err(where, f"'where: {lab}' must be a list of vertices")
+            for x in vs:
+                v = _vertex(x, where)
+                if v not in vals:
+                    raise _err(where, f"{x!r} is not a vertex")
+                vals[v] = labels[str(lab)]
+        return [vals[v] for v in vertices]
+    return _labels_list(spec, len(vertices), labels, where)
+
+
+def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
+    """A system from already-parsed YAML data (see the module docstring for the format)."""
+    if not isinstance(data, dict):
+        raise _err(where, f"a system file must be a YAML mapping with keys {sorted(_KEYS)}, got {type(data).__name__}")
+    unknown = set(map(str, data)) - _KEYS
+    if unknown:
+        raise _err(where, f"unknown key(s) {sorted(unknown)}; the keys are {sorted(_KEYS)}")
+    for key in ("name", "labels", "vertices", "home", "generators"):
+        if key not in data:
+            raise _err(where, f"missing key '{key}'")
+    name = data["name"]
+    if not isinstance(name, str) or not name.strip():
+        raise _err(where, "'name' must be a non-empty string")
+    raw_labels = data["labels"]
+    if not isinstance(raw_labels, list) or not all(isinstance(a, (str, int)) and not isinstance(a, bool) for a in raw_labels):
+        raise _err(where, "'labels' must be a list of strings or integers")
+    labels = {str(a): a for a in raw_labels}
+    if len(labels) != len(raw_labels):
+        raise _err(where, "'labels' lists a label twice")
+    vertices = _vertices(data["vertices"], where)
+    points = all(isinstance(v, tuple) for v in vertices)
+    if points and len({len(v) for v in vertices}) != 1:
+        raise _err(where, "all point vertices must have the same dimension")
+    vset = set(vertices)
+    gens_spec = data["generators"]
+    if not isinstance(gens_spec, list):
+        raise _err(where, "'generators' must be a list")
+    generators: list[Generator] = []
+    for i, gs in enumerate(gens_spec):
+        gw = f"{where}: generators[{i}]"
+        if not isinstance(gs, dict):
+            raise _err(gw, "a generator must be a mapping with keys name, cells, from, to")
+        if isinstance(gs.get("name"), str):
+            gw += f" ({gs['name']!r})"
+        bad = set(map(str, gs)) - _GEN_KEYS
+        if bad:
+            raise _err(gw, f"unknown key(s) {sorted(bad)}; a generator has {sorted(_GEN_KEYS)}")
+        for key in ("name", "cells", "from", "to"):
+            if key not in gs:
+                raise _err(gw, f"missing key '{key}'")
+        if not isinstance(gs["cells"], list) or not gs["cells"]:
+            raise _err(gw, "'cells' must be a non-empty list of vertices")
+        cells = [_vertex(c, gw) for c in gs["cells"]]
+        l0 = _labels_list(gs["from"], len(cells), labels, f"{gw}: 'from'")
+        l1 = _labels_list(gs["to"], len(cells), labels, f"{gw}: 'to'")
+        trace = [_vertex(c, gw) for c in gs["trace"]] if "trace" in gs else None
+        guard = []
+        for j, gd in enumerate(gs.get("guard") or []):
+            if not isinstance(gd, dict) or set(gd) != {"at", "allowed"} or not isinstance(gd["allowed"], list):
+                raise _err(gw, f"guard[{j}] must be {{at: vertex, allowed: [labels]}}")
+            allowed = []
+            for a in gd["allowed"]:
+                if str(a) not in labels:
+                    raise _err(gw, f"guard[{j}]: {a!r} is not one of the labels {list(labels.values())}")
+                allowed.append(labels[str(a)])
+            guard.append((_vertex(gd["at"], gw), allowed))
+        if points:
+            dim = len(vertices[0])
+            for c in cells + [v for v, _ in guard] + (trace or []):
+                if not isinstance(c, tuple) or len(c) != dim:
+                    raise _err(gw, f"on {dim}-dimensional point vertices the cells are offsets [dx, ...] of length {dim}, got {c!r}")
+            if "at" in gs:
+                if not isinstance(gs["at"], list) or not gs["at"]:
+                    raise _err(gw, "'at' must be a non-empty list of offsets")
+                offsets = [_vertex(o, gw) for o in gs["at"]]
+            else:
+                offsets = _translations(cells + [v for v, _ in guard], vertices)
+            for off in offsets:
+                def mv(c: tuple, off: tuple = off) -> tuple:
+                    return tuple(a + b for a, b in zip(c, off))
+                placed = [mv(c) for c in cells] + [mv(v) for v, _ in guard]
+                outside = [p for p in placed if p not in vset]
+                if outside:
+                    if "at" in gs:
+                        raise _err(gw, f"placed at {list(off)} its support vertex {list(outside[0])} is not a vertex")
+                    continue
+                generators.append(_make(gw, f"{gs['name']}@{_fmt(off)}", [mv(c) for c in cells], l0, l1,
+                                        None if trace is None else [mv(c) for c in trace],
+                                        [(mv(v), a) for v, a in guard]))
+        else:
+            if "at" in gs:
+                raise _err(gw, "'at' (placement offsets) needs integer-point vertices")
+            generators.append(_make(gw, str(gs["name"]), cells, l0, l1, trace, guard))
+    home = _state_values(data["home"], vertices, labels, f"{where}: home")
+    try:
+        return ReconfigurableSystem(name.strip(), vertices, list(labels.values()), generators, home,
+                                    description=str(data.get("description") or ""))
+    except SystemDefinitionError as exc:
+        raise SystemDefinitionError(str(exc) if where.startswith("<") else f"{where}: {exc}") from None
+
+
+def _fmt(p: tuple) -> str:
+    return "(" + ",".join(map(str, p)) + ("," if len(p) == 1 else "") + ")"
+
+
+def _translations(cells: list[tuple], vertices: list[Hashable]) -> list[tuple]:
+    """Offsets moving every cell onto a vertex (candidates: vertex minus first cell)."""
+    vset = set(vertices)
+    first = cells[0]
+    out = []
+    for v in vertices:
+        off = tuple(a - b for a, b in zip(v, first))
+        if all(tuple(a + b for a, b in zip(c, off)) in vset for c in cells):
+            out.append(off)
+    return out
+
+
+def _make(where: str, name: str, cells, l0, l1, trace, guard) -> Generator:
+    try:
+        return Generator(name, tuple(cells), tuple(l0), tuple(l1),
+                         None if trace is None else tuple(trace), tuple(guard))
+    except SystemDefinitionError as exc:
+        raise SystemDefinitionError(f"{where}: {exc}") from None
