@@ -24,20 +24,6 @@ from robot_pip_planner.planner import plan  # noqa: E402
 from robot_pip_planner.stategraph import state_graph  # noqa: E402
 
 
-def random_state(arm, rng: random.Random) -> str:
-    """Uniform-ish random legal word."""
-    if arm.name == "quadrant":
-        return "".join(rng.choice("EN") for _ in range(arm.links))
-    pos, i = [], 1
-    while i <= arm.links:
-        if rng.random() < 0.3:
-            pos.append(i)
-            i += 2
-        else:
-            i += 1
-    return arm.from_vertical(pos)
-
-
 def cube_neighbours(arm, graph, v: str) -> list[str]:
     """Far corners of every cube at ``v``: sets of pairwise commuting moves (graph edges)."""
     moves = [graph.edges[v, u]["move"] for u in graph[v]]
@@ -100,7 +86,7 @@ def main() -> None:
             t0 = time.perf_counter()
             arm.pip  # noqa: B018 - built once, as the planner node does
             build = time.perf_counter() - t0
-            pairs = [(random_state(arm, rng), random_state(arm, rng)) for _ in range(21)]
+            pairs = [(arm.random_state(rng), arm.random_state(rng)) for _ in range(21)]
             pip_ms = median_ms(lambda a, b: plan(arm, a, b, "steps"), pairs)
             bfs = ratio = ""
             if n <= bfs_max:

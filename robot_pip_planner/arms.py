@@ -38,6 +38,7 @@ Move(links=(9,), from_dirs='E', to_dirs='S')
 from __future__ import annotations
 
 import itertools
+import random
 from bisect import bisect_right
 import re
 from collections.abc import Iterable, Sequence
@@ -187,6 +188,14 @@ class Arm:
 
     def _word_from_vertical(self, pos: list[int]) -> str:
         raise NotImplementedError
+
+    def random_state(self, rng: random.Random) -> str:
+        """A random state: the end of a random walk of ``4 n`` moves from home
+        (subclasses may draw more uniformly)."""
+        w = self.home
+        for _ in range(4 * self.links):
+            w = self.advance(w, [rng.choice(self.moves_at(w))])
+        return w
 
     # ------------------------------------------------------------- moves
     def moves_at(self, word: str) -> list[Move]:
@@ -351,6 +360,10 @@ class QuadrantArm(Arm):
             w[p - 1] = "N"
         return "".join(w)
 
+    def random_state(self, rng: random.Random) -> str:
+        """A uniformly random NE-path."""
+        return "".join(rng.choice("EN") for _ in range(self.links))
+
     def paper_coordinates(self, i: int) -> tuple[int, int]:
         """Element ``i`` as the lattice point ``(x, y)`` of ``QP_n`` (``0 <= y <= x <= n-1``)."""
         k, t = self.pip.label(i)
@@ -370,6 +383,17 @@ class StripArm(Arm):
 
     def vertical_direction(self, k: int) -> str:
         return "N" if k % 2 else "S"
+
+    def random_state(self, rng: random.Random) -> str:
+        """A random spread-out label: each free slot is vertical with probability 0.3."""
+        pos, i = [], 1
+        while i <= self.links:
+            if rng.random() < 0.3:
+                pos.append(i)
+                i += 2
+            else:
+                i += 1
+        return self._word_from_vertical(pos)
 
     def _word_from_vertical(self, pos: list[int]) -> str:
         for p, q in zip(pos, pos[1:]):

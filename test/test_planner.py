@@ -117,25 +117,11 @@ def test_large_arms_plan_and_end_at_the_goal(name):
     arm = make_arm(name, 300)
     rng = random.Random(11)
     for _ in range(3):
-        words = [random_state(arm, rng), random_state(arm, rng)]
+        words = [arm.random_state(rng), arm.random_state(rng)]
         p = plan(arm, *words)
         assert p.states[-1] == words[1] and p.num_steps <= p.num_moves
         for step, (before, after) in zip(p.steps, zip(p.states, p.states[1:])):
             assert arm.apply(before, step) == after  # the arm's own validation accepts every step
-
-
-def random_state(arm, rng: random.Random) -> str:
-    """A random legal word: random E/N in the quadrant, a random spread-out label in the strip."""
-    if arm.name == "quadrant":
-        return "".join(rng.choice("EN") for _ in range(arm.links))
-    pos, i = [], 1
-    while i <= arm.links:
-        if rng.random() < 0.3:
-            pos.append(i)
-            i += 2
-        else:
-            i += 1
-    return arm.from_vertical(pos)
 
 
 def test_bad_requests():
