@@ -20,6 +20,7 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from math import comb
 
 from .errors import InvalidInputError
@@ -49,6 +50,23 @@ class CubeComplex:
         """Alternating sum of the f-vector; 1 for every finite CAT(0) cube complex."""
         return sum((-1) ** d * f for d, f in enumerate(self.f_vector))
 
+    def cubes(self, dim: int | None = None):
+        """Yield every cube ``C(I, M)`` (of dimension ``dim``, or all) as the pair
+        ``(I, M)`` of frozensets; its vertices are ``I - S`` for ``S`` within ``M``.
+
+        >>> from robot_pip_planner.pip import PIP
+        >>> sorted((sorted(i), sorted(m)) for i, m in cube_complex(PIP(2, [])).cubes(1))
+        [([0], [0]), ([0, 1], [0]), ([0, 1], [1]), ([1], [1])]
+        """
+        from itertools import combinations
+
+        for ideal in self.ideals:
+            top = sorted(_bits(ideal & self._maximal_mask(ideal)))
+            sizes = range(len(top) + 1) if dim is None else (dim,)
+            for d in sizes:
+                for m in combinations(top, d):
+                    yield _bits(ideal), frozenset(m)
+
     def ideal_sets(self) -> list[frozenset[int]]:
         """The vertices as frozensets of elements."""
         return [_bits(b) for b in self.ideals]
@@ -62,8 +80,12 @@ class CubeComplex:
         return out
 
     def _maximal_mask(self, ideal: int) -> int:
-        up = _masks(self.pip)[1]
+        up = self._upper_masks
         return sum(1 << x for x in _bits(ideal) if not up[x] & ideal)
+
+    @cached_property
+    def _upper_masks(self) -> list[int]:
+        return _masks(self.pip)[1]
 
 
 def _bits(b: int) -> frozenset[int]:

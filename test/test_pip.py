@@ -129,6 +129,21 @@ def test_consistent_ideals_match_brute_force(seed):
     assert X.euler_characteristic == 1  # X(P) is CAT(0), hence contractible
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_cubes_are_listed_with_consistent_vertices(seed):
+    P = random_pip(random.Random(50 + seed), 7)
+    X = cube_complex(P)
+    vertices = set(X.ideal_sets())
+    for d, f in enumerate(X.f_vector):
+        cubes = list(X.cubes(d))
+        assert len(cubes) == f
+        for ideal, m in cubes:
+            for size in range(len(m) + 1):
+                for s in combinations(sorted(m), size):
+                    assert ideal - set(s) in vertices
+    assert len(X.edges()) == (X.f_vector[1] if len(X.f_vector) > 1 else 0)
+
+
 def test_cube_count_limit():
     with pytest.raises(InvalidInputError, match="more than 10 vertices"):
         consistent_ideals(PIP(5, []), limit=10)
