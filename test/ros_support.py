@@ -84,6 +84,12 @@ class ProcessGroup:
         self.started.clear()
 
 
+class Received(list):
+    """Messages received on a subscription (``.subscription``), oldest first."""
+
+    subscription: Any = None
+
+
 class RosSession:
     """An rclpy context and node in the test process, spun in a background thread."""
 
@@ -115,10 +121,10 @@ class RosSession:
         self._thread.join(timeout=2.0)
 
     # -- helpers ---------------------------------------------------------------------
-    def collect(self, msg_type: Any, topic: str, qos: Any = 10) -> list[Any]:
+    def collect(self, msg_type: Any, topic: str, qos: Any = 10) -> Received:
         """Subscribe to ``topic`` and return the list the messages are appended to."""
-        received: list[Any] = []
-        self.node.create_subscription(msg_type, topic, received.append, qos)
+        received = Received()
+        received.subscription = self.node.create_subscription(msg_type, topic, received.append, qos)
         return received
 
     def call(self, srv_type: Any, name: str, request: Any, timeout: float = 10.0) -> Any:
@@ -191,8 +197,9 @@ class Pair:
 def start_pair(group: ProcessGroup, ros: RosSession, *, ns: str = "", arm: str = "strip",
                links: int = 9, time_scale: float = 1.0, move_duration: float = 0.02,
                planner_args: tuple[str, ...] = (), sim_args: tuple[str, ...] = (),
-               initial_state: str | None = None) -> Pair:
-    """Start ``sim_arm_node`` and ``planner_node`` and wait until both are serving."""
+               initial_state: str | None = None, wait: bool = True) -> Pair:
+    """Start ``sim_arm_node`` and ``planner_node`` and (unless ``wait`` is false) wait
+    until both are serving."""
     from robot_pip_planner.ros.qos import STATE_QOS
     from robot_pip_planner_interfaces.msg import ArmState
 
@@ -207,12 +214,15 @@ def start_pair(group: ProcessGroup, ros: RosSession, *, ns: str = "", arm: str =
                     "-p", f"move_duration:={move_duration}", *planner_args)
     pair = Pair(ns, planner, sim)
     ros.node.create_subscription(ArmState, pair.topic("arm/state"), pair.states.append, STATE_QOS)
-    wait_ready(ros, pair)
+    if wait:
+        wait_ready(ros, pair)
     return pair
 
 
 def wait_ready(ros: RosSession, pair: Pair, timeout: float = 20.0) -> None:
-    """Wait for the planner's plan service and the arm's first state."""
+    """Wait for the planner's plan service and the arm's first state, and make one
+    plan call: a service is 'ready' once we see its server, but its answer is lost
+    if the server has not discovered us yet, so retry until one answer arrives."""
     from robot_pip_planner_interfaces.srv import PlanPath
 
     client = ros._client(PlanPath, pair.planner_name("plan"))
@@ -220,6 +230,15 @@ def wait_ready(ros: RosSession, pair: Pair, timeout: float = 20.0) -> None:
                interval=0.05, what=f"{pair.planner_name('plan')}\n{pair.logs()}")
     wait_until(lambda: pair.check_alive() or pair.states, timeout, interval=0.05,
                what=f"{pair.topic('arm/state')}\n{pair.logs()}")
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            wait_future(client.call_async(PlanPath.Request(goal="home")), 2.0)
+            break
+        except TimeoutError:
+            pair.check_alive()
+            if time.monotonic() > deadline:
+                raise
 
 
 def plan_request(ros: RosSession, pair: Pair, goal: str, start: str = "", metric: str = "") -> Any:

@@ -1,26 +1,41 @@
 """Running a node: init, build, spin on a multi-threaded executor, shut down."""
 from __future__ import annotations
 
+import signal
 import sys
+import threading
 from collections.abc import Callable, Sequence
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 
 from ..errors import PipPlannerError
 
 __all__ = ["run_node"]
 
+#: Seconds between checks for a stop signal while spinning.
+POLL = 0.1
+
 
 def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None, *,
              num_threads: int = 4) -> int:
-    """Spin the node ``factory()`` builds until shutdown; return the exit status.
+    """Spin the node ``factory()`` builds until SIGINT or SIGTERM; return the exit status.
 
     A :class:`~robot_pip_planner.errors.PipPlannerError` while building the node (bad
     parameters) becomes one ``error: ...`` line on stderr and exit status 2.
+
+    The signals are handled here rather than by rclpy: with rclpy's handlers a
+    multi-threaded node occasionally missed a signal.  The main thread spins in short
+    slices and stops at the next one after a signal; a node's ``close()`` method, if it
+    has one, is called first so that callbacks blocked waiting can return.
     """
-    rclpy.init(args=None if args is None else list(args))
+    stop = threading.Event()
+    rclpy.init(args=None if args is None else list(args),
+               signal_handler_options=SignalHandlerOptions.NO)
+    previous = {sig: signal.signal(sig, lambda *_: stop.set())
+                for sig in (signal.SIGINT, signal.SIGTERM)}
     node = None
     try:
         try:
@@ -31,13 +46,19 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None, *,
         executor = MultiThreadedExecutor(num_threads=num_threads)
         executor.add_node(node)
         try:
-            executor.spin()
-        except (KeyboardInterrupt, ExternalShutdownException):
+            while not stop.is_set() and rclpy.ok():
+                executor.spin_once(timeout_sec=POLL)
+        except KeyboardInterrupt:
             pass
         finally:
-            executor.shutdown(timeout_sec=1.0)
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()
+            executor.shutdown(timeout_sec=2.0)
         return 0
     finally:
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)

@@ -80,6 +80,7 @@ class PlannerNode(Node):
         self._statuses: OrderedDict[int, CommandStatus] = OrderedDict()
         self._sequence = time.time_ns() // 1000  # increasing across restarts
         self._busy = False
+        self._closing = False
         self._pips: OrderedDict[str, PIP] = OrderedDict()
         self._pip_lock = threading.Lock()
 
@@ -117,6 +118,12 @@ class PlannerNode(Node):
             elif p.name == "max_replans":
                 self._max_replans = int(p.value)
         return SetParametersResult(successful=True)
+
+    def close(self) -> None:
+        """Wake every callback waiting for the arm so that the node can shut down."""
+        with self._cond:
+            self._closing = True
+            self._cond.notify_all()
 
     # -------------------------------------------------------------- arm tracking
     def _on_arm_state(self, msg: ArmState) -> None:
@@ -278,7 +285,8 @@ class PlannerNode(Node):
         except PipPlannerError as exc:
             return finish(False, str(exc), "abort")
         with self._cond:
-            if not self._cond.wait_for(lambda: self._arm_reported, timeout=self._step_timeout):
+            if not self._cond.wait_for(lambda: self._arm_reported or self._closing,
+                                       timeout=self._step_timeout) or self._closing:
                 topic = self.resolve_topic_name("arm/state")
                 return finish(False, f"no state from the arm on {topic} within "
                                      f"{self._step_timeout:g} s", "abort")
@@ -303,6 +311,8 @@ class PlannerNode(Node):
                     step=k + 1, num_steps=len(p.steps), state=p.states[k + 1]))
             if failure is None:
                 continue  # the loop's head checks the goal was reached
+            if self._closing:
+                return finish(False, f"{failure} after {done} steps", "abort")
             replans += 1
             if replans > self._max_replans:
                 return finish(False, f"{failure}; giving up after {replans - 1} replans", "abort")
@@ -310,6 +320,13 @@ class PlannerNode(Node):
 
     def _do_step(self, before: str, step, after: str, duration: float) -> str | None:
         """Send one step and wait for the arm; return why it failed, or ``None``."""
+        # A command published before the arm's subscription matched would be lost.
+        deadline = time.monotonic() + self._step_timeout
+        while self._command_pub.get_subscription_count() == 0:
+            if self._closing or time.monotonic() > deadline:
+                topic = self.resolve_topic_name("arm/move_command")
+                return f"no arm subscribed to {topic}"
+            time.sleep(0.01)
         with self._cond:
             self._sequence += 1
             seq = self._sequence
@@ -320,17 +337,21 @@ class PlannerNode(Node):
         timeout = 2 * duration + self._step_timeout
 
         def answered() -> bool:
+            # Applied once the arm reports the command; rejected once its status says so.
+            if self._closing or self._arm_last_command >= seq:
+                return True
             status = self._statuses.get(seq)
-            return status is not None and (not status.accepted or self._arm_last_command >= seq)
+            return status is not None and not status.accepted
 
         with self._cond:
             if not self._cond.wait_for(answered, timeout=timeout):
                 return f"command {seq}: no answer from the arm within {timeout:g} s"
-            status = self._statuses[seq]
-        if not status.accepted:
-            return f"command {seq} rejected by the arm: {status.message}"
-        if status.state != after:
-            return f"command {seq}: the arm reports {status.state}, the plan expected {after}"
+            if self._closing:
+                return "the planner is shutting down"
+            if self._arm_last_command < seq:
+                return f"command {seq} rejected by the arm: {self._statuses[seq].message}"
+            if self._word != after:
+                return f"command {seq}: the arm reports {self._word}, the plan expected {after}"
         return None
 
 

@@ -1,0 +1,53 @@
+"""The planner replans from the arm's actual state when a step goes wrong."""
+from __future__ import annotations
+
+from robot_pip_planner.arms import make_arm
+from robot_pip_planner.ros.qos import COMMAND_QOS
+from ros_support import Execution, start_pair, wait_until
+
+ARM = make_arm("strip", links=9)
+GOAL = "{1,4,7,9}"
+
+
+def test_a_rejected_step_is_replanned(ros, node_processes):
+    """Someone else takes the planner's next sequence number: the arm rejects the
+    planner's second command as a duplicate, and the planner replans and arrives."""
+    from robot_pip_planner_interfaces.msg import CommandStatus, MoveCommand
+
+    pair = start_pair(node_processes, ros, ns="/replan1", move_duration=0.1)
+    commands = ros.collect(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
+    statuses = ros.collect(CommandStatus, pair.topic("arm/command_status"), COMMAND_QOS)
+    intruder = ros.node.create_publisher(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
+    wait_until(lambda: intruder.get_subscription_count() >= 2, 10, what="discovery")
+
+    run = Execution(ros, pair, GOAL)
+    first = wait_until(lambda: commands[:1], 10, what="the planner's first command")[0]
+    intruder.publish(MoveCommand(sequence=first.sequence + 1, expected_state="?"))
+    status, result = run.result()
+    assert result.success, pair.logs()
+    assert result.final_state == ARM.parse_state(GOAL)
+    assert "(1 replans)" in result.message
+    rejected = [s for s in statuses if s.sequence == first.sequence + 1]
+    assert [s.message for s in rejected][-1] == f"duplicate sequence number {first.sequence + 1}: ignored"
+    assert "replanning" in pair.planner.output()
+    # After the replan the feedback starts again at step 1 of the new plan.
+    assert [f.step for f in run.feedback].count(1) == 2
+
+
+def test_an_arm_restarted_elsewhere_is_followed(ros, node_processes):
+    """The arm dies mid-plan and comes back in another state: the step times out and the
+    planner replans from the state the new arm reports."""
+    pair = start_pair(node_processes, ros, ns="/replan2", move_duration=0.15,
+                      planner_args=("-p", "step_timeout:=1.0", "-p", "max_replans:=20"))
+    run = Execution(ros, pair, GOAL)
+    wait_until(lambda: len(run.feedback) >= 2, 10, what="two steps")
+    pair.sim.stop()
+    elsewhere = "{2,5}"
+    pair.sim = node_processes("sim_arm_node", "--ros-args", "-r", "__ns:=/replan2",
+                              "-p", f"initial_state:='{elsewhere}'")
+    status, result = run.result(timeout=30)
+    assert result.success, pair.logs()
+    assert result.final_state == ARM.parse_state(GOAL)
+    assert "no answer from the arm" in pair.planner.output()
+    # It replanned from the new arm's state.
+    assert ARM.parse_state(elsewhere) in pair.planner.output()

@@ -1,0 +1,205 @@
+"""The simulated arm on its own: it checks every command and rejects bad ones untouched."""
+from __future__ import annotations
+
+import itertools
+
+import pytest
+
+from robot_pip_planner.arms import make_arm
+from robot_pip_planner.moves import Move
+from robot_pip_planner.ros.conversions import joint_angles
+from ros_support import wait_until
+
+ARM = make_arm("strip", links=9)
+NS = "/simtest"
+#: A state with two moves that are legal alone but fold the arm together.
+START = "EEEEEENEE"
+
+
+class ArmClient:
+    """Sends commands to the simulated arm and collects what it publishes."""
+
+    def __init__(self, ros, sim):
+        from robot_pip_planner.ros.qos import COMMAND_QOS, STATE_QOS
+        from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
+        from sensor_msgs.msg import JointState
+        from visualization_msgs.msg import MarkerArray
+
+        self.sim = sim
+        self.states = ros.collect(ArmState, f"{NS}/arm/state", STATE_QOS)
+        self.statuses = ros.collect(CommandStatus, f"{NS}/arm/command_status", COMMAND_QOS)
+        self.joints = ros.collect(JointState, f"{NS}/joint_states")
+        self.markers = ros.collect(MarkerArray, f"{NS}/arm/markers", STATE_QOS)
+        self.pub = ros.node.create_publisher(MoveCommand, f"{NS}/arm/move_command", COMMAND_QOS)
+        status_sub = self.statuses.subscription
+        wait_until(lambda: self._check() or (self.states and self.pub.get_subscription_count()
+                                             and status_sub.get_publisher_count()),
+                   20, what="the simulated arm")
+        self.sequence = 100
+
+    def _check(self):
+        assert self.sim.alive(), self.sim.output()
+
+    @property
+    def word(self):
+        return self.states[-1].word
+
+    def send(self, moves, expected=None, duration=0.0, sequence=None):
+        from robot_pip_planner.ros.conversions import move_to_msg
+        from robot_pip_planner_interfaces.msg import MoveCommand
+
+        if sequence is None:
+            self.sequence += 1
+            sequence = self.sequence
+        expected = self.word if expected is None else expected
+        seen = len([s for s in self.statuses if s.sequence == sequence])
+        self.pub.publish(MoveCommand(sequence=sequence, expected_state=expected,
+                                     moves=[move_to_msg(m) for m in moves], duration=duration))
+        answers = wait_until(
+            lambda: self._check() or [s for s in self.statuses if s.sequence == sequence][seen:],
+            10, what=f"the status of command {sequence}")
+        return answers[0]
+
+
+@pytest.fixture(scope="module")
+def arm(module_processes, ros):
+    sim = module_processes("sim_arm_node", "--ros-args", "-r", f"__ns:={NS}",
+                           "-p", "arm:=strip", "-p", "links:=9", "-p", f"initial_state:={START}",
+                           "-p", "time_scale:=0.0", "-p", "publish_rate:=50.0",
+                           "-p", "joint_prefix:=j")
+    return ArmClient(ros, sim)
+
+
+def _commute(word, moves):
+    from robot_pip_planner.errors import IllegalMoveError
+
+    try:
+        ARM.apply(word, list(moves))
+    except IllegalMoveError:
+        return False
+    return True
+
+
+def _unchanged(arm, before_states, before_word):
+    assert arm.word == before_word
+    assert len(arm.states) == before_states, "a rejected command must not publish a new state"
+
+
+def test_initial_state_and_transient_local_state(arm):
+    state = arm.states[-1]
+    assert (state.arm, state.links, state.width, state.word) == ("strip", 9, 1, START)
+    assert list(state.vertical) == [7] and state.last_command == 0
+
+
+def test_rejects_a_wrong_expected_state(arm):
+    n, word = len(arm.states), arm.word
+    status = arm.send([Move((9,), "E", "N")], expected=ARM.home)
+    assert not status.accepted
+    assert status.message == f"expected state {ARM.home!r} is not the arm's state {word!r}"
+    assert status.state == word
+    _unchanged(arm, n, word)
+
+
+@pytest.mark.parametrize("move, message", [
+    (Move((3,), "E", "N"), r"flips link 3, but only the end \(link 9\) can flip"),
+    (Move((1, 2), "NE", "EN"), r"expects NE at links 1,2 but state 'EEEEEENEE' has EE"),
+    (Move((8, 9), "EE", "EE"), r"not a legal move"),
+    (Move((12,), "E", "N"), r"outside 1\.\.9"),
+])
+def test_rejects_an_illegal_move(arm, move, message):
+    import re
+
+    n, word = len(arm.states), arm.word
+    status = arm.send([move])
+    assert not status.accepted and re.search(message, status.message), status.message
+    _unchanged(arm, n, word)
+
+
+def test_rejects_moves_that_do_not_commute(arm):
+    n, word = len(arm.states), arm.word
+    legal = ARM.moves_at(word)
+    fold = Move((7, 8), "NE", "EN"), Move((9,), "E", "S")
+    assert set(fold) <= set(legal)
+    status = arm.send(list(fold))
+    assert not status.accepted
+    assert "do not commute" in status.message and "fold the arm" in status.message
+    _unchanged(arm, n, word)
+
+
+def test_rejects_an_empty_command(arm):
+    n, word = len(arm.states), arm.word
+    status = arm.send([])
+    assert not status.accepted and status.message == "the command has no moves"
+    _unchanged(arm, n, word)
+
+
+def test_accepts_a_cube_and_publishes_state_joints_and_markers(arm):
+    from robot_pip_planner.ros.markers import link_points
+
+    word = arm.word
+    moves = next(list(pair) for pair in itertools.combinations(ARM.moves_at(word), 2)
+                 if ARM.is_legal(ARM.apply(word, [pair[0]])) and _commute(word, pair))
+    target = ARM.apply(word, moves)
+    status = arm.send(moves)
+    assert status.accepted and status.message == "ok" and status.state == target
+    wait_until(lambda: arm.word == target, 5, what="the new state")
+    assert arm.states[-1].last_command == status.sequence
+    wait_until(lambda: arm.joints and list(arm.joints[-1].position) == pytest.approx(joint_angles(target)),
+               5, what="joint_states of the new state")
+    assert list(arm.joints[-1].name) == [f"j{i}" for i in range(1, 10)]
+    wait_until(lambda: arm.markers and len(arm.markers[-1].markers[0].points) == 10, 5, what="markers")
+    tip = arm.markers[-1].markers[0].points[-1]
+    assert (round(tip.x / 0.1), round(tip.y / 0.1)) == link_points(target)[-1]
+    # and back again with the inverse moves
+    back = arm.send([m.inverse() for m in moves])
+    assert back.accepted and back.state == word
+
+
+def test_ignores_a_duplicate_sequence_number(arm):
+    word = arm.word
+    move = ARM.moves_at(word)[0]
+    first = arm.send([move])
+    assert first.accepted
+    wait_until(lambda: arm.word != word, 5, what="the first command's state")
+    n, now = len(arm.states), arm.word
+    again = arm.send([move.inverse()], sequence=first.sequence)
+    assert not again.accepted
+    assert again.message == f"duplicate sequence number {first.sequence}: ignored"
+    _unchanged(arm, n, now)
+    assert arm.send([move.inverse()]).accepted
+
+
+def test_rejects_commands_while_moving(arm, ros):
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+
+    def time_scale(value):
+        pv = ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=value)
+        answer = ros.call(SetParameters, f"{NS}/sim_arm/set_parameters",
+                          SetParameters.Request(parameters=[Parameter(name="time_scale", value=pv)]))
+        assert answer.results[0].successful
+
+    word = arm.word
+    time_scale(1.0)
+    try:
+        from robot_pip_planner.ros.conversions import move_to_msg
+        from robot_pip_planner_interfaces.msg import MoveCommand
+
+        move = ARM.moves_at(word)[0]
+        arm.sequence += 1
+        slow = arm.sequence
+        arm.pub.publish(MoveCommand(sequence=slow, expected_state=word, duration=0.5,
+                                    moves=[move_to_msg(move)]))
+        busy = arm.send([move])
+        assert not busy.accepted and busy.message == f"busy: still carrying out command {slow}"
+        # a turning joint passes through intermediate angles
+        before, after = joint_angles(word), joint_angles(ARM.apply(word, [move]))
+        j = next(i for i, (a, b) in enumerate(zip(before, after)) if a != b)
+        low, high = sorted((before[j], after[j]))
+        wait_until(lambda: low + 0.05 < arm.joints[-1].position[j] < high - 0.05, 5,
+                   interval=0.005, what="an intermediate joint angle")
+        done = wait_until(lambda: [s for s in arm.statuses if s.sequence == slow], 5, what="the slow command")
+        assert done[0].accepted
+    finally:
+        time_scale(0.0)
+    assert arm.send([move.inverse()]).accepted
