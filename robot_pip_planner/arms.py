@@ -416,6 +416,8 @@ def _apply_all(word: str, moves: Iterable[Move]) -> str:
 
 
 ARMS: dict[str, type[Arm]] = {"quadrant": QuadrantArm, "strip": StripArm}
+
+from . import tunnel as _tunnel  # noqa: E402,F401  (the arm in a tunnel registers itself)
 ARM_NAMES: tuple[str, ...] = tuple(ARMS)
 
 
@@ -428,7 +430,7 @@ def make_arm(name: str, links: int, width: int | None = None) -> Arm:
     >>> make_arm("hexapod", 4)
     Traceback (most recent call last):
     ...
-    robot_pip_planner.errors.InvalidInputError: unknown arm 'hexapod' (choose from: quadrant, strip)
+    robot_pip_planner.errors.InvalidInputError: unknown arm 'hexapod' (choose from: quadrant, strip, tunnel)
     """
     cls = ARMS.get(name)
     if cls is None:
@@ -437,6 +439,8 @@ def make_arm(name: str, links: int, width: int | None = None) -> Arm:
         raise InvalidInputError(f"links must be an integer, got {links!r}")
     if not 1 <= links <= MAX_LINKS:
         raise InvalidInputError(f"links must be between 1 and {MAX_LINKS}, got {links}")
+    if hasattr(cls, "from_options"):  # arms whose width is a free parameter
+        return cls.from_options(int(links), width)
     own = int(links) if cls is QuadrantArm else 1
     if width is not None and width != own:
         raise InvalidInputError(f"the {name} arm with {links} links has width {own}, not {width}")
