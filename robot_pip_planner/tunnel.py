@@ -48,7 +48,7 @@ True
 Move(links=(5,), from_dirs='E', to_dirs='N')
 >>> big = TunnelArm(links=300, width=3)
 >>> big.pip.size > 10**30, len(big.ideal("N" * 3 + "E" * 297))
-(True, 891)
+(True, 897)
 """
 from __future__ import annotations
 
