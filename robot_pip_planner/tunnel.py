@@ -240,6 +240,19 @@ class CoralPIP:
     def has_inconsistent_pairs(self) -> bool:
         return self.w >= 2 and self.n >= 3
 
+    # whole-PIP operations need the materialized PIP (a clear error when it is too big)
+    def covers(self) -> list[tuple[int, int]]:
+        return self.materialize().covers()
+
+    def minimal_inconsistent_pairs(self) -> list[tuple[int, int]]:
+        return self.materialize().minimal_inconsistent_pairs()
+
+    def reroot(self, ideal: Iterable[int]) -> PIP:
+        return self.materialize().reroot(ideal)
+
+    def to_networkx(self):
+        return self.materialize().to_networkx()
+
     # ------------------------------------------------------- materialize
     def materialize(self, *, limit: int = MATERIALIZE_LIMIT) -> PIP:
         """The whole PIP as a :class:`~robot_pip_planner.pip.PIP` (same element ids)."""

@@ -25,6 +25,8 @@ SUBCOMMANDS: tuple[str, ...] = (
     "pip",
     "complex",
     "geodesic",
+    "shorten",
+    "demo",
 )
 
 

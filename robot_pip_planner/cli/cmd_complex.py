@@ -1,17 +1,26 @@
-"""``robot-pip-planner complex``: face counts of the state complex X(P)."""
+"""``robot-pip-planner complex``: the explicit state complex and whether it is CAT(0).
+
+Builds the state complex of the arm (``--arm quadrant | strip | tunnel | snake``) or of
+a YAML system (``--system FILE.yaml``) by breadth-first search from the home state,
+decides CAT(0) in two independent ways (Gromov's link and simple-connectivity test,
+and the paper's hyperplane/PIP test; they must agree) and prints the f-vector, the
+Euler characteristic, ``cat0``, a ``witness`` when it is not CAT(0), the size of the
+extracted PIP and the number of states.
+"""
 from __future__ import annotations
 
 import argparse
 
-from ..cubes import cube_complex
-from .common import add_arm_arguments, arm_from_args, print_json
+from ..systems.cat0 import decide, extract_pip
+from ..systems.complex import explore
+from .common import add_arm_arguments, print_json, system_from_args
 
 #: Default bound on the number of states enumerated.
 DEFAULT_MAX_STATES = 300_000
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("complex", help="f-vector and Euler characteristic of the state complex")
+    p = sub.add_parser("complex", help="the state complex: f-vector, Euler characteristic, CAT(0) or not")
     add_arm_arguments(p)
     p.add_argument("--max-states", type=int, default=DEFAULT_MAX_STATES,
                    help=f"refuse to enumerate more states than this (default: {DEFAULT_MAX_STATES})")
@@ -19,22 +28,44 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def run(args: argparse.Namespace) -> int:
-    arm = arm_from_args(args)
-    x = cube_complex(arm.pip, limit=args.max_states)
-    out = {
-        "arm": arm.name,
-        "links": arm.links,
-        "width": arm.width,
+def describe(system, max_states: int) -> dict:
+    """The JSON object of ``complex`` for a system."""
+    x = explore(system, max_states=max_states)
+    gromov, hyper = decide(x)
+    witness = gromov.witness or hyper.witness
+    return {
         "f_vector": list(x.f_vector),
         "euler_characteristic": x.euler_characteristic,
-        "pip_size": len(arm.pip),
-        "states": len(x.ideals),
+        "cat0": gromov.cat0,
+        "witness": None if witness is None else str(witness),
+        "witnesses": {"gromov": None if gromov.witness is None else str(gromov.witness),
+                      "hyperplanes": None if hyper.witness is None else str(hyper.witness)},
+        "pip_size": len(extract_pip(x).pip) if gromov.cat0 else None,
+        "states": x.num_states,
     }
+
+
+def run(args: argparse.Namespace) -> int:
+    system = system_from_args(args)
+    out: dict = {}
+    if args.system:
+        out.update(arm="system", system=system.name, links=len(system.vertices), width=None)
+    else:
+        width = getattr(system, "width", None) or args.width
+        if args.arm == "quadrant":
+            width = args.links
+        elif args.arm == "snake":
+            width = args.width or 1
+            out["columns"] = args.columns or args.links
+        out.update(arm=args.arm, links=args.links, width=width)
+    out.update(describe(system, args.max_states))
     if args.json:
         print_json(out)
     else:
-        print(f"{arm.name} arm, {arm.links} links: {out['states']} states, PIP of {out['pip_size']} elements")
+        what = f"system {system.name!r}" if args.system else f"{args.arm} arm, {args.links} links"
+        pip = f", PIP of {out['pip_size']} elements" if out["pip_size"] is not None else ""
+        print(f"{what}: {out['states']} states{pip}")
         print("f-vector (d-cubes for d = 0, 1, ...): " + " ".join(map(str, out["f_vector"])))
         print(f"Euler characteristic: {out['euler_characteristic']}")
+        print("CAT(0): yes (both tests)" if out["cat0"] else f"CAT(0): no -- {out['witness']}")
     return 0

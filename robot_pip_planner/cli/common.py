@@ -1,4 +1,4 @@
-"""Options shared by the subcommands: which arm, and JSON output."""
+"""Options shared by the subcommands: which arm or system, and JSON output."""
 from __future__ import annotations
 
 import argparse
@@ -7,19 +7,48 @@ import sys
 
 from ..arms import ARM_NAMES, MAX_LINKS, Arm, make_arm
 
-__all__ = ["add_arm_arguments", "arm_from_args", "print_json"]
+__all__ = ["add_arm_arguments", "arm_from_args", "system_from_args", "print_json", "SYSTEM_ARMS"]
+
+#: Arms that exist only as reconfigurable systems (no closed-form PIP).
+SYSTEM_ARMS: tuple[str, ...] = ("snake",)
 
 
 def add_arm_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add ``--arm``, ``--links`` and ``--width``."""
-    parser.add_argument("--arm", default="strip", help=f"which arm: {', '.join(ARM_NAMES)} (default: strip)")
+    """Add ``--arm``, ``--links``, ``--width``, ``--columns`` and ``--system``."""
+    parser.add_argument("--arm", default="strip",
+                        help=f"which arm: {', '.join(ARM_NAMES + SYSTEM_ARMS)} (default: strip)")
     parser.add_argument("--links", type=int, default=9, help=f"number of links n, 1..{MAX_LINKS} (default: 9)")
-    parser.add_argument("--width", type=int, default=None, help="grid height, where the arm takes one")
+    parser.add_argument("--width", type=int, default=None,
+                        help="grid height, where the arm takes one (tunnel: required; snake: rows)")
+    parser.add_argument("--columns", type=int, default=None, help="snake only: columns of the grid (default: links)")
+    parser.add_argument("--system", metavar="FILE.yaml", default=None,
+                        help="a reconfigurable system from a YAML file (or a shipped one: hexagonal_robot) "
+                             "instead of --arm")
 
 
 def arm_from_args(args: argparse.Namespace) -> Arm:
-    """The arm the options name (errors are :class:`InvalidInputError`)."""
+    """The arm the options name (errors are :class:`InvalidInputError`); a
+    :class:`~robot_pip_planner.systems.SystemArm` for ``--system`` and the snake."""
+    if getattr(args, "system", None) or getattr(args, "arm", None) in SYSTEM_ARMS:
+        from ..systems.adapter import SystemArm
+
+        kwargs = {"max_states": args.max_states} if getattr(args, "max_states", None) else {}
+        return SystemArm(system_from_args(args), **kwargs)  # type: ignore[return-value]
     return make_arm(args.arm, args.links, args.width)
+
+
+def system_from_args(args: argparse.Namespace):
+    """The reconfigurable system the options name: ``--system FILE``, the snake, or an
+    arm as a system (quadrant, strip, tunnel)."""
+    from ..systems.adapter import load_system_arm
+    from ..systems.library import arm_system, snake
+
+    if getattr(args, "system", None):
+        return load_system_arm(args.system).system
+    if args.arm == "snake":
+        return snake(args.links, args.width or 1, args.columns or args.links)
+    make_arm(args.arm, args.links, args.width)  # same checks and messages as the arms
+    return arm_system(args.arm, args.links, args.width)
 
 
 def print_json(obj: object) -> None:
