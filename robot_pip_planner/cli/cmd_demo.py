@@ -1,0 +1,249 @@
+"""``robot-pip-planner demo``: the planner node and a simulated arm, end to end.
+
+Starts ``sim_arm_node`` and ``planner_node`` as processes in a namespace of their own,
+asks the planner for the plan, executes it through the ``~/execute`` action, prints
+each step as the arm reports it and a summary, and stops both nodes.  ROS 2 (rclpy
+and robot_pip_planner_interfaces) is imported only when the demo runs.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+from ..arms import Arm
+from ..errors import InvalidInputError
+from ..planner import METRICS
+from .common import add_arm_arguments, arm_from_args
+
+__all__ = ["register", "run", "DEFAULT_GOAL"]
+
+#: The paper's example state of the strip arm (its Figure of SR_9).
+DEFAULT_GOAL = "{1,4,7,9}"
+
+EXIT_FAILED = 1
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("demo", help="run the planner node and a simulated arm and execute a plan")
+    add_arm_arguments(p)
+    p.add_argument("--start", default="home", help="the simulated arm's initial state (default: home)")
+    p.add_argument("--goal", default=DEFAULT_GOAL, help=f"goal state (default: {DEFAULT_GOAL})")
+    p.add_argument("--metric", default="steps", help=f"what to minimise: {' | '.join(METRICS)} (default: steps)")
+    p.add_argument("--move-duration", type=float, default=0.25,
+                   help="seconds per move (default: 0.25)")
+    p.add_argument("--time-scale", type=float, default=1.0,
+                   help="the simulated arm takes duration x time-scale per step (default: 1.0)")
+    p.add_argument("--namespace", default=None,
+                   help="namespace of the two nodes (default: /pip_demo_<pid>, so that the demo "
+                        "never meets another robot)")
+    p.add_argument("--timeout", type=float, default=60.0, help="give up after this many seconds (default: 60)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    # Check everything with the core first: bad input fails fast, before any ROS.
+    arm = arm_from_args(args)
+    start = arm.parse_state(args.start)
+    goal = arm.parse_state(args.goal)
+    if args.metric not in METRICS:
+        raise InvalidInputError(f"unknown metric {args.metric!r} (choose from: {', '.join(METRICS)})")
+    if not args.move_duration > 0:
+        raise InvalidInputError(f"--move-duration must be positive, got {args.move_duration}")
+    if not args.time_scale >= 0:
+        raise InvalidInputError(f"--time-scale must not be negative, got {args.time_scale}")
+    ns = args.namespace or f"/pip_demo_{os.getpid()}"
+    if not ns.startswith("/"):
+        ns = "/" + ns
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    # SIGTERM unwinds like Ctrl-C, so that the node processes are always stopped.
+    previous = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        with tempfile.TemporaryDirectory(prefix="pip_demo_") as logs:
+            demo = _Demo(arm, start, goal, args, ns, Path(logs))
+            try:
+                return demo.run()
+            finally:
+                demo.close()
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _interrupt(_signum, _frame) -> None:
+    raise KeyboardInterrupt
+
+
+def _label(arm: Arm, word: str) -> str:
+    return "{" + ",".join(map(str, arm.vertical(word))) + "}"
+
+
+class _Demo:
+    def __init__(self, arm: Arm, start: str, goal: str, args: argparse.Namespace, ns: str,
+                 logs: Path) -> None:
+        self.arm, self.start, self.goal, self.args, self.ns, self.logs = arm, start, goal, args, ns, logs
+        self.procs: list[tuple[str, subprocess.Popen, Path]] = []
+        self.session = None
+
+    # ---------------------------------------------------------------- processes
+    def _spawn(self, module: str, *params: str) -> None:
+        log = self.logs / f"{module.rsplit('.', 1)[-1]}.log"
+        argv = [sys.executable, "-m", module, "--ros-args", "-r", f"__ns:={self.ns}", *params]
+        with open(log, "wb") as out:
+            proc = subprocess.Popen(argv, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        self.procs.append((module, proc, log))
+
+    def _check_alive(self) -> None:
+        for module, proc, log in self.procs:
+            if proc.poll() is not None:
+                raise _Failed(f"{module} exited with status {proc.returncode}:\n{log.read_text()}")
+
+    def close(self) -> None:
+        if self.session is not None:
+            self.session.close()
+        for _module, proc, _log in reversed(self.procs):
+            if proc.poll() is None:
+                proc.terminate()
+        for _module, proc, _log in reversed(self.procs):
+            try:
+                proc.wait(5)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait(5)
+
+    # ---------------------------------------------------------------------- run
+    def run(self) -> int:
+        a, arm = self.args, self.arm
+        common = ["-p", f"arm:={arm.name}", "-p", f"links:={arm.links}"]
+        if a.width is not None:
+            common += ["-p", f"width:={a.width}"]
+        self._spawn("robot_pip_planner.ros.sim_arm_node", *common,
+                    "-p", f"initial_state:='{self.start}'", "-p", f"time_scale:={float(a.time_scale)}")
+        self._spawn("robot_pip_planner.ros.planner_node", *common,
+                    "-p", f"move_duration:={float(a.move_duration)}")
+        print(f"demo: {arm.name} arm, {arm.links} links; nodes {self.ns}/sim_arm and "
+              f"{self.ns}/robot_pip_planner")
+        deadline = time.monotonic() + a.timeout
+        try:
+            self.session = _Session(self.ns)
+            response = self.session.plan(self.goal, a.metric, deadline, self._check_alive)
+            if not response.success:
+                raise _Failed(f"the planner refused: {response.message}")
+            print(f"plan ({response.metric}): {response.start} {_label(arm, response.start)} -> "
+                  f"{response.goal} {_label(arm, response.goal)}: {response.num_moves} moves in "
+                  f"{len(response.steps)} steps, {response.duration:g} s")
+            planned = [step for step in response.steps]
+            t0 = time.monotonic()
+
+            def on_feedback(fb) -> None:
+                moves = ""
+                if fb.num_steps == len(planned) and 1 <= fb.step <= len(planned) \
+                        and planned[fb.step - 1].state == fb.state:
+                    moves = "  " + "; ".join(
+                        f"links {','.join(map(str, m.links))} {m.from_directions}->{m.to_directions}"
+                        for m in planned[fb.step - 1].moves)
+                width = len(str(fb.num_steps))
+                print(f"step {fb.step:>{width}}/{fb.num_steps}  {fb.state}  "
+                      f"{_label(arm, fb.state):<12}{moves}", flush=True)
+
+            result = self.session.execute(self.goal, a.metric, on_feedback, deadline, self._check_alive)
+            wall = time.monotonic() - t0
+        except _Failed as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return EXIT_FAILED
+        if not result.success:
+            print(f"error: execution failed: {result.message}", file=sys.stderr)
+            return EXIT_FAILED
+        print(f"done: the arm reports {result.final_state} {_label(arm, result.final_state)}; "
+              f"{response.num_moves} moves, {len(response.steps)} steps, {response.duration:g} s planned, "
+              f"{wall:.2f} s taken ({result.message})")
+        return 0
+
+
+class _Failed(Exception):
+    pass
+
+
+class _Session:
+    """An rclpy node of the demo, spun in a background thread."""
+
+    def __init__(self, ns: str) -> None:
+        import rclpy
+        from rclpy.action import ActionClient
+        from rclpy.context import Context
+        from rclpy.executors import MultiThreadedExecutor
+
+        from robot_pip_planner_interfaces.action import ExecutePlan
+        from robot_pip_planner_interfaces.srv import PlanPath
+
+        self.context = Context()
+        rclpy.init(args=[], context=self.context)
+        self.node = rclpy.create_node("pip_demo", namespace=ns, context=self.context)
+        self.plan_client = self.node.create_client(PlanPath, "robot_pip_planner/plan")
+        self.action = ActionClient(self.node, ExecutePlan, "robot_pip_planner/execute")
+        self.executor = MultiThreadedExecutor(num_threads=2, context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _spin(self) -> None:
+        try:
+            self.executor.spin()
+        except Exception:  # noqa: BLE001 - shutdown races end the thread
+            pass
+
+    def close(self) -> None:
+        self.executor.shutdown(timeout_sec=2.0)
+        self.node.destroy_node()
+        self.context.try_shutdown()
+
+    @staticmethod
+    def _wait(future, seconds: float, what: str, check) -> object:
+        done = threading.Event()
+        future.add_done_callback(lambda _f: done.set())
+        end = time.monotonic() + seconds
+        while not done.wait(0.1):
+            check()
+            if time.monotonic() > end:
+                raise TimeoutError(what)
+        return future.result()
+
+    def plan(self, goal: str, metric: str, deadline: float, check):
+        from robot_pip_planner_interfaces.srv import PlanPath
+
+        while not self.plan_client.wait_for_service(timeout_sec=0.2):
+            check()
+            if time.monotonic() > deadline:
+                raise _Failed("the planner's plan service did not appear")
+        # A server we can see may not see us yet, and then its answer is lost: retry.
+        while True:
+            try:
+                return self._wait(self.plan_client.call_async(PlanPath.Request(goal=goal, metric=metric)),
+                                  2.0, "plan", check)
+            except TimeoutError:
+                if time.monotonic() > deadline:
+                    raise _Failed("no answer from the planner's plan service") from None
+
+    def execute(self, goal: str, metric: str, on_feedback, deadline: float, check):
+        from robot_pip_planner_interfaces.action import ExecutePlan
+
+        while not self.action.wait_for_server(timeout_sec=0.2):
+            check()
+            if time.monotonic() > deadline:
+                raise _Failed("the planner's execute action did not appear")
+        try:
+            handle = self._wait(
+                self.action.send_goal_async(ExecutePlan.Goal(goal=goal, metric=metric),
+                                            feedback_callback=lambda m: on_feedback(m.feedback)),
+                max(1.0, deadline - time.monotonic()), "goal", check)
+            if not handle.accepted:
+                raise _Failed("the planner rejected the goal")
+            return self._wait(handle.get_result_async(), max(1.0, deadline - time.monotonic()),
+                              "result", check).result
+        except TimeoutError as exc:
+            raise _Failed(f"timed out waiting for the {exc}") from None

@@ -1,0 +1,44 @@
+"""``robot-pip-planner demo`` runs both nodes, executes the plan and exits 0."""
+from __future__ import annotations
+
+import re
+import subprocess
+
+from robot_pip_planner.arms import make_arm
+from robot_pip_planner.planner import plan
+from ros_support import BIN_DIR
+
+
+def _demo(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([str(BIN_DIR / "robot-pip-planner"), "demo", *args],
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_default_demo_executes_the_papers_example():
+    done = _demo("--move-duration", "0.05")
+    assert done.returncode == 0, done.stdout + done.stderr
+    expected = plan(make_arm("strip", links=9), "home", "{1,4,7,9}")
+    out = done.stdout
+    assert f"{expected.num_moves} moves in {expected.num_steps} steps" in out
+    steps = re.findall(r"^step +(\d+)/(\d+)  ([ENS]+) ", out, re.M)
+    assert [(int(k), int(n), w) for k, n, w in steps] == [
+        (k, expected.num_steps, w) for k, w in enumerate(expected.states[1:], 1)]
+    assert re.search(r"^done: the arm reports NEESEENES \{1,4,7,9\}; 19 moves, \d+ steps", out, re.M)
+
+
+def test_demo_with_another_arm_and_metric():
+    done = _demo("--arm", "quadrant", "--links", "5", "--start", "{2}", "--goal", "{1,3,5}",
+                 "--metric", "moves", "--move-duration", "0.02", "--time-scale", "0.5")
+    assert done.returncode == 0, done.stdout + done.stderr
+    expected = plan(make_arm("quadrant", links=5), "{2}", "{1,3,5}", "moves")
+    assert len(re.findall(r"^step ", done.stdout, re.M)) == expected.num_moves
+    assert f"done: the arm reports {expected.goal} {{1,3,5}}" in done.stdout
+
+
+def test_demo_rejects_bad_input_before_starting_ros():
+    done = _demo("--goal", "{3,4}")
+    assert done.returncode == 2
+    assert done.stderr.startswith("error: label positions 3 and 4 are adjacent")
+    assert "demo:" not in done.stdout
+    done = _demo("--metric", "fastest")
+    assert done.returncode == 2 and "unknown metric 'fastest'" in done.stderr
