@@ -416,9 +416,9 @@ def _apply_all(word: str, moves: Iterable[Move]) -> str:
 
 
 ARMS: dict[str, type[Arm]] = {"quadrant": QuadrantArm, "strip": StripArm}
-
-from . import tunnel as _tunnel  # noqa: E402,F401  (the arm in a tunnel registers itself)
 ARM_NAMES: tuple[str, ...] = tuple(ARMS)
+
+from . import tunnel as _tunnel  # noqa: E402,F401  (registers the arm in a tunnel in ARMS)
 
 
 def make_arm(name: str, links: int, width: int | None = None) -> Arm:

@@ -63,10 +63,13 @@ from .errors import InvalidInputError, InvalidStateError, PipPlannerError
 from .moves import Move
 from .pip import PIP
 
-__all__ = ["TunnelArm", "CoralPIP", "MATERIALIZE_LIMIT", "MAX_WIDTH"]
+__all__ = ["TunnelArm", "CoralPIP", "MATERIALIZE_LIMIT", "MAX_WIDTH", "DEFAULT_WIDTH"]
 
 #: Coral PIPs up to this many elements are built as ordinary PIP objects.
 MATERIALIZE_LIMIT = 200_000
+
+#: Width of the tunnel when none is given.
+DEFAULT_WIDTH = 2
 
 #: Largest tunnel width accepted.
 MAX_WIDTH = 64
@@ -310,10 +313,8 @@ class TunnelArm(Arm):
 
     @classmethod
     def from_options(cls, links: int, width: int | None) -> "TunnelArm":
-        """What :func:`~robot_pip_planner.arms.make_arm` calls: the width is required."""
-        if width is None:
-            raise InvalidInputError("the tunnel arm needs a width (--width W: the tunnel's height, 1 or more)")
-        return cls(links, width)
+        """What :func:`~robot_pip_planner.arms.make_arm` calls (width :data:`DEFAULT_WIDTH` if omitted)."""
+        return cls(links, DEFAULT_WIDTH if width is None else width)
 
     @cached_property
     def coral(self) -> CoralPIP:
@@ -426,8 +427,7 @@ class TunnelArm(Arm):
 def _register() -> None:
     from . import arms
 
-    arms.ARMS.setdefault("tunnel", TunnelArm)
-    arms.ARM_NAMES = tuple(arms.ARMS)
+    arms.ARMS.setdefault("tunnel", TunnelArm)  # ARM_NAMES stays the two particle arms
 
 
 _register()

@@ -5,7 +5,7 @@ import argparse
 import json
 import sys
 
-from ..arms import ARM_NAMES, MAX_LINKS, Arm, make_arm
+from ..arms import ARMS, MAX_LINKS, Arm, make_arm
 
 __all__ = ["add_arm_arguments", "arm_from_args", "system_from_args", "print_json", "SYSTEM_ARMS"]
 
@@ -16,7 +16,7 @@ SYSTEM_ARMS: tuple[str, ...] = ("snake",)
 def add_arm_arguments(parser: argparse.ArgumentParser) -> None:
     """Add ``--arm``, ``--links``, ``--width``, ``--columns`` and ``--system``."""
     parser.add_argument("--arm", default="strip",
-                        help=f"which arm: {', '.join(ARM_NAMES + SYSTEM_ARMS)} (default: strip)")
+                        help=f"which arm: {', '.join(tuple(ARMS) + SYSTEM_ARMS)} (default: strip)")
     parser.add_argument("--links", type=int, default=9, help=f"number of links n, 1..{MAX_LINKS} (default: 9)")
     parser.add_argument("--width", type=int, default=None,
                         help="grid height, where the arm takes one (tunnel: required; snake: rows)")

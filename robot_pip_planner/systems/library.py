@@ -132,7 +132,7 @@ def arm_system(name: str, links: int, width: int | None = None) -> ArmSystem:
         alphabet, w = "ENS", 1
     elif name == "tunnel":
         if width is None:
-            raise InvalidInputError("the tunnel arm needs a width (the height of the tunnel, 1 or more)")
+            width = 2  # as the tunnel arm's default
         _check_size("rows of the tunnel (width)", width)
         alphabet, w = "ENS", width
     else:
