@@ -338,10 +338,16 @@ def _hyperplane_pip(cx: StateComplex) -> ExtractedPIP | Witness:
         lay = order[bounds[d]:bounds[d + 1]]
         phi[lay] = phi[cx.parent[lay]]
         phi[lay, tree_h[lay]] ^= True
-    # 1. across every edge phi changes by exactly the edge's hyperplane
-    diff = phi[src] ^ phi[nbr]
-    own = diff[np.arange(len(src)), hyp]
-    bad = np.nonzero(~own | (diff.sum(axis=1) != 1))[0]
+    # 1. across every edge phi changes by exactly the edge's hyperplane (in chunks)
+    bad = np.zeros(0, dtype=np.int64)
+    for lo in range(0, len(src), _CHUNK):
+        sl = slice(lo, lo + _CHUNK)
+        diff = phi[src[sl]] ^ phi[nbr[sl]]
+        own = diff[np.arange(len(diff)), hyp[sl]]
+        b = np.nonzero(~own | (diff.sum(axis=1) != 1))[0]
+        if len(b):
+            bad = b + lo
+            break
     if len(bad):
         k = int(bad[0])
         u, v = int(src[k]), int(nbr[k])
@@ -362,8 +368,10 @@ def _hyperplane_pip(cx: StateComplex) -> ExtractedPIP | Witness:
                        f"states {cx.format(a)} and {cx.format(b)} are separated from home by the same hyperplanes",
                        (a, b))
     # 3. the PIP: order by inclusion of halfspaces, inconsistency by disjointness
-    phif = phi.astype(np.float32)
-    co = phif.T @ phif  # co[x, y] = number of states beyond both
+    co = np.zeros((h, h), dtype=np.float64)  # co[x, y] = number of states beyond both
+    for lo in range(0, N, _CHUNK):
+        pf = phi[lo:lo + _CHUNK].astype(np.float32)
+        co += pf.T @ pf
     size = np.diag(co)
     leq = co == size[None, :]  # leq[x, y]: every state beyond y is beyond x
     np.fill_diagonal(leq, True)
