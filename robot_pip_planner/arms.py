@@ -416,9 +416,10 @@ def _apply_all(word: str, moves: Iterable[Move]) -> str:
 
 
 ARMS: dict[str, type[Arm]] = {"quadrant": QuadrantArm, "strip": StripArm}
-ARM_NAMES: tuple[str, ...] = tuple(ARMS)
-
 from . import tunnel as _tunnel  # noqa: E402,F401  (registers the arm in a tunnel in ARMS)
+
+#: Names of every registered arm.
+ARM_NAMES: tuple[str, ...] = tuple(ARMS)
 
 
 def make_arm(name: str, links: int, width: int | None = None) -> Arm:

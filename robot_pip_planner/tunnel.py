@@ -427,7 +427,7 @@ class TunnelArm(Arm):
 def _register() -> None:
     from . import arms
 
-    arms.ARMS.setdefault("tunnel", TunnelArm)  # ARM_NAMES stays the two particle arms
+    arms.ARMS.setdefault("tunnel", TunnelArm)
 
 
 _register()

@@ -132,6 +132,10 @@ class GeometricArm:
         return [counts[d] // 2**d for d in sorted(counts)]
 
 
+#: The arms of the paper, whose PIPs come from the particle views.
+PARTICLE_ARMS = ("quadrant", "strip")
+
+
 def reference_arm(name: str, n: int) -> GeometricArm:
     """The geometric model of the package's ``quadrant`` or ``strip`` arm."""
     if name == "quadrant":

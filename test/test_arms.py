@@ -4,8 +4,8 @@ from __future__ import annotations
 import networkx as nx
 import pytest
 
-from reference import reference_arm
-from robot_pip_planner.arms import ARM_NAMES, MAX_LINKS, make_arm
+from reference import PARTICLE_ARMS, reference_arm
+from robot_pip_planner.arms import MAX_LINKS, make_arm
 from robot_pip_planner.cubes import cube_complex
 from robot_pip_planner.errors import IllegalMoveError, InvalidInputError, InvalidStateError
 from robot_pip_planner.moves import Move
@@ -73,7 +73,7 @@ def test_quadrant_pip_is_the_papers_triangle():
     assert len(arm.pip.covers()) == 2 * 7 * 6 // 2
 
 
-@pytest.mark.parametrize("name", ARM_NAMES)
+@pytest.mark.parametrize("name", PARTICLE_ARMS)
 @pytest.mark.parametrize("n", range(1, 8))
 def test_state_ideal_bijection_and_element_moves(name, n):
     """Ideals <-> reference states, and adding element x is the move describe_element(x)."""
@@ -196,7 +196,7 @@ def test_moves_that_do_not_commute_are_rejected():
         a6.apply(word, [m1, m2])
 
 
-@pytest.mark.parametrize("name", ARM_NAMES)
+@pytest.mark.parametrize("name", PARTICLE_ARMS)
 @pytest.mark.parametrize("n", range(1, 9))
 def test_particle_views_commute_with_moves(name, n):
     arm = make_arm(name, n)
@@ -232,7 +232,7 @@ def test_repellent_board_rules():
         b.apply(frozenset({2, 4}), (4, 3))
 
 
-@pytest.mark.parametrize("name", ARM_NAMES)
+@pytest.mark.parametrize("name", PARTICLE_ARMS)
 @pytest.mark.parametrize("n", range(1, 7))
 def test_poset_of_states_is_distributive_with_pip_as_join_irreducibles(name, n):
     """Birkhoff (remarks after prop:Qorder and for the strip), from the state graph only."""

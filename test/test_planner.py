@@ -7,8 +7,8 @@ from functools import lru_cache
 import networkx as nx
 import pytest
 
-from reference import reference_arm
-from robot_pip_planner.arms import ARM_NAMES, make_arm
+from reference import PARTICLE_ARMS, reference_arm
+from robot_pip_planner.arms import make_arm
 from robot_pip_planner.errors import InvalidInputError, InvalidStateError
 from robot_pip_planner.paths import count_linear_extensions, interval
 from robot_pip_planner.planner import METRICS, plan
@@ -50,7 +50,7 @@ def resimulate(ref, p) -> None:
     assert state == p.goal
 
 
-@pytest.mark.parametrize("name", ARM_NAMES)
+@pytest.mark.parametrize("name", PARTICLE_ARMS)
 @pytest.mark.parametrize("n", range(1, 7))
 def test_all_pairs_against_bfs(name, n):
     ref, dmove, dstep, _ = brute_force(name, n)
@@ -67,7 +67,7 @@ def test_all_pairs_against_bfs(name, n):
             resimulate(ref, pm)
 
 
-@pytest.mark.parametrize("name", ARM_NAMES)
+@pytest.mark.parametrize("name", PARTICLE_ARMS)
 def test_number_of_optimal_move_sequences_is_the_number_of_shortest_paths(name):
     n = 5
     ref, _, _, g = brute_force(name, n)
@@ -112,7 +112,7 @@ def test_time_metric_schedule():
     assert moves.duration == 2.0 * moves.num_moves
 
 
-@pytest.mark.parametrize("name", ARM_NAMES)
+@pytest.mark.parametrize("name", PARTICLE_ARMS)
 def test_large_arms_plan_and_end_at_the_goal(name):
     arm = make_arm(name, 300)
     rng = random.Random(11)
