@@ -1,0 +1,167 @@
+"""What a bag recorded of one planner / arm session: commands, states and statuses.
+
+:func:`load_session` finds the bag's ``MoveCommand`` topic (``<ns>/arm/move_command``)
+and, in the same namespace, the arm's ``arm/state`` and ``arm/command_status``; the
+replay works from the :class:`Session` it returns.  No rclpy here.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, NamedTuple
+
+from .bagfile import BagError, read_bag
+from .typestore import INTERFACES
+
+__all__ = [
+    "ARM_STATE",
+    "COMMAND_STATUS",
+    "MOVE_COMMAND",
+    "RecordedCommand",
+    "RecordedState",
+    "RecordedStatus",
+    "Session",
+    "load_session",
+    "label",
+]
+
+MOVE_COMMAND = f"{INTERFACES}/msg/MoveCommand"
+ARM_STATE = f"{INTERFACES}/msg/ArmState"
+COMMAND_STATUS = f"{INTERFACES}/msg/CommandStatus"
+
+#: Command topic relative to the namespace.
+COMMAND_SUFFIX = "/arm/move_command"
+
+
+def label(vertical: tuple[int, ...]) -> str:
+    """The paper's label of a state: ``{1,4,7,9}``."""
+    return "{" + ",".join(map(str, vertical)) + "}"
+
+
+class RecordedCommand(NamedTuple):
+    """A recorded ``MoveCommand``; ``rawdata`` holds the exact bytes received."""
+
+    timestamp: int
+    sequence: int
+    expected_state: str
+    duration: float
+    moves: str
+    rawdata: bytes
+
+
+class RecordedState(NamedTuple):
+    """A recorded ``ArmState`` (header left out: it is not compared)."""
+
+    timestamp: int
+    arm: str
+    links: int
+    width: int
+    word: str
+    vertical: tuple[int, ...]
+    last_command: int
+
+    def config(self) -> tuple[str, int, int, str, tuple[int, ...]]:
+        """What must match between a recorded and a live state, apart from the command."""
+        return (self.arm, self.links, self.width, self.word, self.vertical)
+
+    def describe(self) -> str:
+        return f"{self.word} {label(self.vertical)}"
+
+
+class RecordedStatus(NamedTuple):
+    timestamp: int
+    sequence: int
+    accepted: bool
+    message: str
+    state: str
+
+
+def state_from_msg(timestamp: int, msg: Any) -> RecordedState:
+    """A :class:`RecordedState` of a decoded ``ArmState`` (rosbags or rclpy message)."""
+    return RecordedState(int(timestamp), str(msg.arm), int(msg.links), int(msg.width), str(msg.word),
+                         tuple(int(v) for v in msg.vertical), int(msg.last_command))
+
+
+def _moves_text(msg: Any) -> str:
+    return "; ".join(f"links {','.join(str(int(i)) for i in m.links)} "
+                     f"{m.from_directions}->{m.to_directions}" for m in msg.moves)
+
+
+class Session(NamedTuple):
+    """The commands of one namespace in a bag, and what the arm answered."""
+
+    path: Path
+    namespace: str
+    commands: tuple[RecordedCommand, ...]
+    states: tuple[RecordedState, ...]
+    statuses: dict[int, RecordedStatus]
+
+    @property
+    def command_topic(self) -> str:
+        return f"{self.namespace}{COMMAND_SUFFIX}"
+
+    @property
+    def state_topic(self) -> str:
+        return f"{self.namespace}/arm/state"
+
+    @property
+    def status_topic(self) -> str:
+        return f"{self.namespace}/arm/command_status"
+
+    @property
+    def initial_state(self) -> RecordedState | None:
+        """The arm's state when the first command was sent: the last state recorded
+        before it (``None`` if the bag has none)."""
+        first = self.commands[0].timestamp
+        before = [s for s in self.states if s.timestamp <= first]
+        return before[-1] if before else None
+
+    @property
+    def later_states(self) -> tuple[RecordedState, ...]:
+        """The states recorded after the first command, in order."""
+        first = self.commands[0].timestamp
+        return tuple(s for s in self.states if s.timestamp > first)
+
+    @property
+    def final_state(self) -> RecordedState | None:
+        return self.states[-1] if self.states else None
+
+    def state_after(self, sequence: int) -> RecordedState | None:
+        """The state the recorded arm reported after applying command ``sequence``."""
+        for s in self.states:
+            if s.last_command == sequence and s.timestamp > self.commands[0].timestamp:
+                return s
+        return None
+
+
+def load_session(path: str | Path) -> Session:
+    """Read the session in the bag at ``path``.
+
+    Raises :class:`~robot_pip_planner.rosbag.bagfile.BagError` if the bag cannot be read
+    or has no move commands, or has them in more than one namespace.
+    """
+    path = Path(path)
+    messages = read_bag(path)
+    command_topics = sorted({m.topic for m in messages if m.msgtype == MOVE_COMMAND})
+    if not command_topics:
+        topics = sorted({m.topic for m in messages})
+        raise BagError(f"bag {path}: no {MOVE_COMMAND} messages to replay "
+                       f"(its topics with messages: {', '.join(topics) or 'none'})")
+    if len(command_topics) > 1:
+        raise BagError(f"bag {path}: move commands on several topics ({', '.join(command_topics)}); "
+                       "replay takes a bag of one arm")
+    topic = command_topics[0]
+    if not topic.endswith(COMMAND_SUFFIX):
+        raise BagError(f"bag {path}: the command topic {topic} is not <namespace>{COMMAND_SUFFIX}")
+    ns = topic[: -len(COMMAND_SUFFIX)]
+    commands, states, statuses = [], [], {}
+    for m in messages:
+        if m.topic == topic:
+            commands.append(RecordedCommand(m.timestamp, int(m.msg.sequence), str(m.msg.expected_state),
+                                            float(m.msg.duration), _moves_text(m.msg), m.rawdata))
+        elif m.topic == f"{ns}/arm/state" and m.msgtype == ARM_STATE:
+            states.append(state_from_msg(m.timestamp, m.msg))
+        elif m.topic == f"{ns}/arm/command_status" and m.msgtype == COMMAND_STATUS:
+            statuses.setdefault(int(m.msg.sequence), RecordedStatus(
+                m.timestamp, int(m.msg.sequence), bool(m.msg.accepted), str(m.msg.message),
+                str(m.msg.state)))
+    return Session(path, ns, tuple(commands), tuple(states), statuses)
