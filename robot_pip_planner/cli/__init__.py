@@ -27,6 +27,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "geodesic",
     "shorten",
     "demo",
+    "bag",
 )
 
 
