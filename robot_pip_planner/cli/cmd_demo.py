@@ -44,6 +44,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="namespace of the two nodes (default: /pip_demo_<pid>, so that the demo "
                         "never meets another robot)")
     p.add_argument("--timeout", type=float, default=60.0, help="give up after this many seconds (default: 60)")
+    p.add_argument("--record", metavar="DIR", default=None,
+                   help="also record the session into a rosbag2 bag (mcap) at DIR (must not exist)")
     p.set_defaults(func=run)
 
 
@@ -89,6 +91,7 @@ class _Demo:
         self.arm, self.start, self.goal, self.args, self.ns, self.logs = arm, start, goal, args, ns, logs
         self.procs: list[tuple[str, subprocess.Popen, Path]] = []
         self.session = None
+        self.recording = None
 
     # ---------------------------------------------------------------- processes
     def _spawn(self, module: str, *params: str) -> None:
@@ -104,6 +107,9 @@ class _Demo:
                 raise _Failed(f"{module} exited with status {proc.returncode}:\n{log.read_text()}")
 
     def close(self) -> None:
+        if self.recording is not None:
+            done = self.recording.stop(settle=0.25)
+            print(f"recorded {done.message_count} messages in {done.seconds:.1f} s to {done.path}")
         if self.session is not None:
             self.session.close()
         for _module, proc, _log in reversed(self.procs):
@@ -119,6 +125,10 @@ class _Demo:
     # ---------------------------------------------------------------------- run
     def run(self) -> int:
         a, arm = self.args, self.arm
+        if a.record:  # subscribed before the nodes start: the bag sees the whole session
+            from ..rosbag.recorder import Recording
+
+            self.recording = Recording(a.record, namespace=self.ns)
         common = ["-p", f"arm:={arm.name}", "-p", f"links:={arm.links}"]
         if a.width is not None:
             common += ["-p", f"width:={a.width}"]
@@ -138,6 +148,9 @@ class _Demo:
                   f"{response.goal} {_label(arm, response.goal)}: {response.num_moves} moves in "
                   f"{len(response.steps)} steps, {response.duration:g} s")
             planned = [step for step in response.steps]
+            if self.recording is not None and not self.recording.wait_for_publishers(
+                    max(0.0, deadline - time.monotonic())):
+                raise _Failed(f"the recorder did not connect to every topic: {self.recording.matched()}")
             t0 = time.monotonic()
 
             def on_feedback(fb) -> None:
