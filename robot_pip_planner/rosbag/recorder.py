@@ -11,6 +11,7 @@ to the output (see :class:`~robot_pip_planner.rosbag.bagfile.BagWriter`).
 """
 from __future__ import annotations
 
+import queue
 import threading
 import time
 from collections.abc import Iterable
@@ -58,6 +59,70 @@ def _known_type(topic: str, namespace: str) -> tuple[str, bool] | None:
     return None
 
 
+class _BagThread:
+    """Owns the :class:`BagWriter` in a thread of its own and writes what it is handed.
+
+    The sqlite3 storage may only be used from the thread that opened it, and the
+    subscriptions' callbacks run in the executor's thread; this thread also keeps file
+    writes out of the callbacks.  The first error is kept and raised by :meth:`finish`.
+    """
+
+    def __init__(self, output: str | Path, storage: str, typestore: Any) -> None:
+        self._queue: queue.SimpleQueue = queue.SimpleQueue()
+        self._ready = threading.Event()
+        self.error: BaseException | None = None
+        self.path: Path | None = None
+        self._thread = threading.Thread(target=self._run, args=(output, storage, typestore),
+                                        name="bag-writer", daemon=True)
+        self._thread.start()
+        self._ready.wait()
+        if self.error is not None:
+            raise self.error
+
+    def add_topic(self, topic: str, msgtype: str, qos: list) -> None:
+        self._queue.put(("add", (topic, msgtype, qos)))
+
+    def write(self, topic: str, stamp: int, data: bytes) -> None:
+        self._queue.put(("write", (topic, stamp, data)))
+
+    def _run(self, output: str | Path, storage: str, typestore: Any) -> None:
+        try:
+            writer = BagWriter(output, storage=storage, typestore=typestore)
+        except BaseException as exc:  # handed to the constructor's caller
+            self.error = exc
+            self._ready.set()
+            return
+        self._ready.set()
+        while True:
+            kind, args = self._queue.get()
+            if kind in ("close", "abort"):
+                break
+            if self.error is not None:
+                continue
+            try:
+                if kind == "add":
+                    writer.add_topic(*args)
+                else:
+                    writer.write(*args)
+            except Exception as exc:  # noqa: BLE001 - raised by finish()
+                self.error = exc
+        if kind == "close" and self.error is None:
+            try:
+                self.path = writer.close()
+                return
+            except Exception as exc:  # noqa: BLE001 - raised by finish()
+                self.error = exc
+        writer.abort()
+
+    def finish(self, *, keep: bool = True) -> Path | None:
+        """Write everything handed so far, then close (``keep``) or discard the bag."""
+        self._queue.put(("close" if keep else "abort", ()))
+        self._thread.join()
+        if keep and self.error is not None:
+            raise InvalidInputError(f"recording failed, bag discarded: {self.error}") from self.error
+        return self.path
+
+
 class Recording:
     """Record ``topics`` (default: the package's, in ``namespace``) into a bag at ``output``.
 
@@ -81,14 +146,17 @@ class Recording:
         self._pending: list[str] = []
         self._failed: dict[str, str] = {}
         self._subs: dict[str, Any] = {}
+        self._latched: set[str] = set()  # topics subscribed transient-local
         self._closed = False
         self._t0 = time.monotonic()
         self._last = self._t0  # when the last message other than joint_states arrived
-        self._writer = BagWriter(output, storage=storage, typestore=package_typestore())
+        self._counts: dict[str, int] = {}  # topics added to the bag, with their messages
+        self._typestore = package_typestore()
+        self._bag = _BagThread(output, storage, self._typestore)
         try:
             self._ros = BackgroundNode(node_name)
         except BaseException:
-            self._writer.abort()
+            self._bag.finish(keep=False)
             raise
         node = self._ros.node
         self.topics = list(dict.fromkeys(names))
@@ -105,6 +173,8 @@ class Recording:
     def _subscribe(self, topic: str, msgtype: str, qos: QoSProfile) -> None:
         cls = message_class(msgtype)
         self._types[topic] = msgtype
+        if qos.durability == DurabilityPolicy.TRANSIENT_LOCAL:
+            self._latched.add(topic)
         self._subs[topic] = self._ros.node.create_subscription(
             cls, topic, lambda data, info, topic=topic: self._on_message(topic, data, info),
             qos, raw=True)
@@ -123,7 +193,7 @@ class Recording:
             self._pending.remove(topic)
             msgtype = types[0]
             try:
-                typestore_for([msgtype], self._writer.typestore)
+                typestore_for([msgtype], self._typestore)
                 infos = self._ros.node.get_publishers_info_by_topic(topic)
                 self._subscribe(topic, msgtype, _adapted_qos(infos))
             except InvalidInputError as exc:
@@ -135,15 +205,17 @@ class Recording:
         with self._lock:
             if self._closed:
                 return
-            if not self._writer.has_topic(topic):
+            if topic not in self._counts:
                 self._add_topic(topic)
-            self._writer.write(topic, stamp, data)
+            self._bag.write(topic, stamp, data)
+            self._counts[topic] += 1
             if not topic.endswith("/joint_states"):
                 self._last = time.monotonic()
 
     def _add_topic(self, topic: str) -> None:
         infos = self._ros.node.get_publishers_info_by_topic(topic)
-        self._writer.add_topic(topic, self._types[topic], [to_bag_qos(i.qos_profile) for i in infos])
+        self._bag.add_topic(topic, self._types[topic], [to_bag_qos(i.qos_profile) for i in infos])
+        self._counts[topic] = 0
 
     # ------------------------------------------------------------------- status
     def matched(self) -> dict[str, int]:
@@ -151,12 +223,22 @@ class Recording:
         return {topic: sub.get_publisher_count() for topic, sub in list(self._subs.items())}
 
     def wait_for_publishers(self, timeout: float, topics: Iterable[str] | None = None) -> bool:
-        """Wait until every topic (default: all subscribed) has a connected publisher."""
+        """Wait until every topic (default: all subscribed) is connected both ways.
+
+        Our side is connected once a subscription has matched a publisher.  The
+        publisher's side cannot be seen from here; a message received on a
+        transient-local topic proves it, and since a participant learns of our
+        subscriptions in the order we created them, over a reliable channel, it then
+        knows the earlier ones too.  So the transient-local topics among ``topics`` must
+        also have delivered a message (the package's topics are ordered for this).
+        """
         want = list(self._subs) if topics is None else [join_name(self._namespace, t) for t in topics]
         deadline = time.monotonic() + timeout
         while True:
             matched = self.matched()
-            if all(matched.get(t, 0) > 0 for t in want):
+            with self._lock:
+                latched_ok = all(self._counts.get(t, 0) > 0 for t in want if t in self._latched)
+            if latched_ok and all(matched.get(t, 0) > 0 for t in want):
                 return True
             if time.monotonic() > deadline:
                 return False
@@ -185,26 +267,20 @@ class Recording:
             self._closed = True
             # Topics subscribed but silent are listed too (as ros2 bag does), with the
             # QoS of their publishers, if any.
-            silent = {topic: [to_bag_qos(i.qos_profile)
-                              for i in self._ros.node.get_publishers_info_by_topic(topic)]
-                      for topic in self._types if not self._writer.has_topic(topic)}
+            for topic in self._types:
+                if topic not in self._counts:
+                    self._add_topic(topic)
+            counts = dict(self._counts)
         self._ros.close()
-        with self._lock:
-            try:
-                for topic, qos in silent.items():
-                    self._writer.add_topic(topic, self._types[topic], qos)
-                path = self._writer.close()
-            except BaseException:
-                self._writer.abort()
-                raise
-        return RecordingSummary(path, dict(self._writer.counts), time.monotonic() - self._t0)
+        path = self._bag.finish()
+        return RecordingSummary(path, counts, time.monotonic() - self._t0)
 
     def abort(self) -> None:
         """Stop and discard the bag."""
-        self._ros.close()
         with self._lock:
             self._closed = True
-            self._writer.abort()
+        self._ros.close()
+        self._bag.finish(keep=False)
 
     def __enter__(self) -> Recording:
         return self

@@ -33,6 +33,8 @@ class BackgroundNode:
         except BaseException:
             self.context.try_shutdown()
             raise
+        self.error: Exception | None = None  #: what stopped the executor, if not close()
+        self._closing = False
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._thread = threading.Thread(target=self._spin, name=f"{name}-spin", daemon=True)
@@ -41,13 +43,18 @@ class BackgroundNode:
     def _spin(self) -> None:
         try:
             self.executor.spin()
-        except (ExternalShutdownException, Exception):  # shutdown races end the thread
+        except ExternalShutdownException:
             pass
+        except Exception as exc:  # a callback failed; shutdown races end here too
+            if not self._closing:
+                self.error = exc
+                self.node.get_logger().error(f"stopped: {exc!r}")
 
     def close(self) -> None:
         """Stop spinning and destroy the node (idempotent)."""
         if self._thread is None:
             return
+        self._closing = True
         self.executor.shutdown(timeout_sec=2.0)
         self._thread.join(timeout=2.0)
         self._thread = None

@@ -45,7 +45,11 @@ class TopicSpec(NamedTuple):
     latched: bool
 
 
-#: The topics ``bag record`` records by default, relative to the namespace.
+#: The topics ``bag record`` records by default, relative to the namespace.  Each node's
+#: last transient-local topic comes after its volatile ones (the planner's ``state`` after
+#: ``arm/move_command``, the arm's ``arm/markers`` after ``arm/command_status``): the
+#: recorder subscribes in this order and relies on it to know when it is connected (see
+#: :meth:`robot_pip_planner.rosbag.recorder.Recording.wait_for_publishers`).
 PACKAGE_TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec("arm/move_command", f"{INTERFACES}/msg/MoveCommand", False),
     TopicSpec("arm/state", f"{INTERFACES}/msg/ArmState", True),
