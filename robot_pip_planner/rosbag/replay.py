@@ -37,8 +37,9 @@ from .session import RecordedState, Session, label, load_session, state_from_msg
 
 __all__ = ["ReplayResult", "replay", "DEFAULT_ARM_WAIT"]
 
-#: Seconds to look for a running arm before starting one.
-DEFAULT_ARM_WAIT = 2.0
+#: Seconds to look for a running arm before starting one (discovery of another process
+#: usually takes well under a second, but can take a few).
+DEFAULT_ARM_WAIT = 3.0
 
 #: Seconds to wait for the arm's answer beyond twice a command's duration.
 ANSWER_MARGIN = 10.0
@@ -64,6 +65,10 @@ class ReplayResult(NamedTuple):
 
 
 class _Divergence(Exception):
+    pass
+
+
+class _Stop(Exception):
     pass
 
 
@@ -242,6 +247,9 @@ class _Replay:
         except _Divergence as exc:
             self.report(f"divergence: {exc}")
             return self._result(EXIT_FAILED, str(exc))
+        except _Stop as exc:
+            self.report(f"error: {exc}")
+            return self._result(EXIT_FAILED, None)
         status = EXIT_OK if self.rejected == 0 and self.unanswered == 0 else EXIT_FAILED
         return self._result(status, None)
 
@@ -277,6 +285,10 @@ class _Replay:
             delay = due - time.monotonic()
             if delay > 0:
                 time.sleep(delay)
+            if self.started and live.arm_publishers() > 1:
+                # a running arm was discovered only after ours started: never drive two
+                raise _Stop(f"another arm appeared on {live.state_topic}; stopping before "
+                            f"command {i + 1}")
             live.publisher.publish(cmd.rawdata)
             self.replayed.add(cmd.sequence)
             answered = live.wait(lambda: cmd.sequence in live.statuses, self._answer_timeout(cmd))
