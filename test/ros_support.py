@@ -116,9 +116,9 @@ class RosSession:
 
     def close(self) -> None:
         self.executor.shutdown(timeout_sec=2.0)
+        self._thread.join(timeout=2.0)
         self.node.destroy_node()
         self.context.try_shutdown()
-        self._thread.join(timeout=2.0)
 
     # -- helpers ---------------------------------------------------------------------
     def collect(self, msg_type: Any, topic: str, qos: Any = 10) -> Received:

@@ -212,6 +212,7 @@ class _Session:
 
     def close(self) -> None:
         self.executor.shutdown(timeout_sec=2.0)
+        self.thread.join(timeout=2.0)
         self.node.destroy_node()
         self.context.try_shutdown()
 

@@ -15,19 +15,23 @@ Node ``robot_pip_planner``.  Interfaces (all relative names):
 It follows the arm on ``arm/state`` and ``arm/command_status``.  Parameters: ``arm``,
 ``links``, ``width``, ``initial_state`` (see :mod:`robot_pip_planner.ros.params`),
 ``move_duration`` (s per move), ``joint_prefix``, ``max_replans``, ``step_timeout``.
+
+The node runs on a single-threaded executor (services answer fastest there); a goal's
+execution is a coroutine that awaits the arm's answers, so services, cancel requests
+and the arm's messages are handled while a goal runs.
 """
 from __future__ import annotations
 
 import math
-import threading
 import time
 from collections import OrderedDict
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, ParameterType, SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
+from rclpy.task import Future
 
 from robot_pip_planner_interfaces.action import ExecutePlan
 from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
@@ -73,7 +77,6 @@ class PlannerNode(Node):
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.arm.pip  # noqa: B018 - build the PIP once, before serving
 
-        self._cond = threading.Condition()
         self._word = initial
         self._arm_reported = False
         self._arm_last_command = 0
@@ -82,9 +85,11 @@ class PlannerNode(Node):
         self._busy = False
         self._closing = False
         self._pips: OrderedDict[str, PIP] = OrderedDict()
-        self._pip_lock = threading.Lock()
+        #: Coroutines waiting for a condition on the arm's messages.
+        self._waiters: list[tuple[Callable[[], bool], Future]] = []
 
-        group = ReentrantCallbackGroup()
+        # Reentrant: a goal's coroutine must not keep the arm's messages out.
+        self._group = group = ReentrantCallbackGroup()
         self._state_pub = self.create_publisher(ArmState, "~/state", STATE_QOS)
         self._command_pub = self.create_publisher(MoveCommand, "arm/move_command", COMMAND_QOS)
         self.create_subscription(ArmState, "arm/state", self._on_arm_state, STATE_QOS,
@@ -97,8 +102,7 @@ class PlannerNode(Node):
             self, ExecutePlan, "~/execute", execute_callback=self._execute,
             goal_callback=self._on_goal, cancel_callback=lambda _goal: CancelResponse.ACCEPT,
             callback_group=group)
-        with self._cond:
-            self._publish_state()
+        self._publish_state()
         self.get_logger().info(
             f"{self.arm.name} arm, {self.arm.links} links: PIP of {len(self.arm.pip)} elements; "
             f"state {self._word} until the arm reports")
@@ -119,11 +123,45 @@ class PlannerNode(Node):
                 self._max_replans = int(p.value)
         return SetParametersResult(successful=True)
 
+    @property
+    def busy(self) -> bool:
+        """Whether a goal is executing."""
+        return self._busy
+
     def close(self) -> None:
-        """Wake every callback waiting for the arm so that the node can shut down."""
-        with self._cond:
-            self._closing = True
-            self._cond.notify_all()
+        """Wake every coroutine waiting for the arm so that the node can shut down."""
+        self._closing = True
+        self._notify()
+
+    def _notify(self) -> None:
+        for predicate, future in list(self._waiters):
+            if not future.done() and (self._closing or predicate()):
+                future.set_result(True)
+
+    async def _wait(self, predicate: Callable[[], bool], timeout: float, *,
+                    poll: float | None = None) -> bool:
+        """Wait until ``predicate()`` holds (checked on every message from the arm, and
+        every ``poll`` seconds if given) or ``timeout`` seconds pass; return whether it
+        holds.  Returns at once when the node is closing."""
+        if self._closing or predicate():
+            return predicate()
+        future = Future()
+        entry = (predicate, future)
+        self._waiters.append(entry)
+        deadline = self.create_timer(timeout, lambda: future.done() or future.set_result(False),
+                                     callback_group=self._group)
+        ticker = None
+        if poll is not None:
+            ticker = self.create_timer(poll, self._notify, callback_group=self._group)
+        try:
+            await future
+        finally:
+            self._waiters.remove(entry)
+            for timer in (deadline, ticker):
+                if timer is not None:
+                    timer.cancel()
+                    self.destroy_timer(timer)
+        return predicate()
 
     # -------------------------------------------------------------- arm tracking
     def _on_arm_state(self, msg: ArmState) -> None:
@@ -133,21 +171,19 @@ class PlannerNode(Node):
                 f"this planner is for a {self.arm.name} arm with {self.arm.links} links",
                 throttle_duration_sec=5.0)
             return
-        with self._cond:
-            changed = msg.word != self._word or not self._arm_reported
-            self._word = msg.word
-            self._arm_reported = True
-            self._arm_last_command = max(self._arm_last_command, int(msg.last_command))
-            if changed:
-                self._publish_state()
-            self._cond.notify_all()
+        changed = msg.word != self._word or not self._arm_reported
+        self._word = msg.word
+        self._arm_reported = True
+        self._arm_last_command = max(self._arm_last_command, int(msg.last_command))
+        if changed:
+            self._publish_state()
+        self._notify()
 
     def _on_status(self, msg: CommandStatus) -> None:
-        with self._cond:
-            self._statuses[int(msg.sequence)] = msg
-            while len(self._statuses) > 1000:
-                self._statuses.popitem(last=False)
-            self._cond.notify_all()
+        self._statuses[int(msg.sequence)] = msg
+        while len(self._statuses) > 1000:
+            self._statuses.popitem(last=False)
+        self._notify()
 
     def _publish_state(self) -> None:
         msg = arm_state_msg(self.arm, self._word, self._arm_last_command)
@@ -157,8 +193,7 @@ class PlannerNode(Node):
     @property
     def current_state(self) -> str:
         """The planner's view of the arm's state."""
-        with self._cond:
-            return self._word
+        return self._word
 
     # ------------------------------------------------------------------- planning
     def _metric(self, text: str) -> str:
@@ -202,16 +237,15 @@ class PlannerNode(Node):
     def _rooted_pip(self, root: str) -> PIP:
         if root == self.arm.home:
             return self.arm.pip
-        with self._pip_lock:
-            pip = self._pips.get(root)
-            if pip is None:
-                pip = self.arm.pip.reroot(self.arm.ideal(root))
-                self._pips[root] = pip
-                while len(self._pips) > PIP_CACHE_SIZE:
-                    self._pips.popitem(last=False)
-            else:
-                self._pips.move_to_end(root)
-            return pip
+        pip = self._pips.get(root)
+        if pip is None:
+            pip = self.arm.pip.reroot(self.arm.ideal(root))
+            self._pips[root] = pip
+            while len(self._pips) > PIP_CACHE_SIZE:
+                self._pips.popitem(last=False)
+        else:
+            self._pips.move_to_end(root)
+        return pip
 
     def _on_get_pip(self, request: GetPip.Request, response: GetPip.Response) -> GetPip.Response:
         try:
@@ -247,16 +281,15 @@ class PlannerNode(Node):
 
     # ------------------------------------------------------------------ execution
     def _on_goal(self, _request: ExecutePlan.Goal) -> GoalResponse:
-        with self._cond:
-            if self._busy:
-                self.get_logger().warning("rejecting a goal: another goal is executing")
-                return GoalResponse.REJECT
-            self._busy = True
-            return GoalResponse.ACCEPT
+        if self._busy:
+            self.get_logger().warning("rejecting a goal: another goal is executing")
+            return GoalResponse.REJECT
+        self._busy = True
+        return GoalResponse.ACCEPT
 
-    def _execute(self, goal_handle) -> ExecutePlan.Result:
+    async def _execute(self, goal_handle) -> ExecutePlan.Result:
         try:
-            return self._run_goal(goal_handle)
+            return await self._run_goal(goal_handle)
         except Exception as exc:  # never leave a goal hanging
             self.get_logger().error(f"execute failed: {exc!r}")
             if goal_handle.is_active:
@@ -264,10 +297,9 @@ class PlannerNode(Node):
             return ExecutePlan.Result(success=False, message=f"internal error: {exc}",
                                       final_state=self.current_state)
         finally:
-            with self._cond:
-                self._busy = False
+            self._busy = False
 
-    def _run_goal(self, goal_handle) -> ExecutePlan.Result:
+    async def _run_goal(self, goal_handle) -> ExecutePlan.Result:
         request = goal_handle.request
 
         def finish(success: bool, message: str, how: str = "succeed") -> ExecutePlan.Result:
@@ -284,12 +316,10 @@ class PlannerNode(Node):
             goal = self.arm.parse_state(request.goal)
         except PipPlannerError as exc:
             return finish(False, str(exc), "abort")
-        with self._cond:
-            if not self._cond.wait_for(lambda: self._arm_reported or self._closing,
-                                       timeout=self._step_timeout) or self._closing:
-                topic = self.resolve_topic_name("arm/state")
-                return finish(False, f"no state from the arm on {topic} within "
-                                     f"{self._step_timeout:g} s", "abort")
+        if not await self._wait(lambda: self._arm_reported, self._step_timeout):
+            topic = self.resolve_topic_name("arm/state")
+            return finish(False, f"no state from the arm on {topic} within "
+                                 f"{self._step_timeout:g} s", "abort")
         replans = 0
         done = 0
         while True:
@@ -303,7 +333,7 @@ class PlannerNode(Node):
                 if goal_handle.is_cancel_requested:
                     return finish(False, f"canceled after {done} steps", "canceled")
                 duration = p.times[k + 1] - p.times[k]
-                failure = self._do_step(p.states[k], step, p.states[k + 1], duration)
+                failure = await self._do_step(p.states[k], step, p.states[k + 1], duration)
                 if failure is not None:
                     break
                 done += 1
@@ -318,18 +348,16 @@ class PlannerNode(Node):
                 return finish(False, f"{failure}; giving up after {replans - 1} replans", "abort")
             self.get_logger().warning(f"{failure}; replanning from {self.current_state}")
 
-    def _do_step(self, before: str, step, after: str, duration: float) -> str | None:
+    async def _do_step(self, before: str, step, after: str, duration: float) -> str | None:
         """Send one step and wait for the arm; return why it failed, or ``None``."""
         # A command published before the arm's subscription matched would be lost.
-        deadline = time.monotonic() + self._step_timeout
-        while self._command_pub.get_subscription_count() == 0:
-            if self._closing or time.monotonic() > deadline:
-                topic = self.resolve_topic_name("arm/move_command")
-                return f"no arm subscribed to {topic}"
-            time.sleep(0.01)
-        with self._cond:
-            self._sequence += 1
-            seq = self._sequence
+        if not await self._wait(lambda: self._command_pub.get_subscription_count() > 0,
+                                self._step_timeout, poll=0.01):
+            if self._closing:
+                return "the planner is shutting down"
+            return f"no arm subscribed to {self.resolve_topic_name('arm/move_command')}"
+        self._sequence += 1
+        seq = self._sequence
         cmd = MoveCommand(sequence=seq, expected_state=before, moves=[move_to_msg(m) for m in step],
                           duration=float(duration))
         cmd.header.stamp = self.get_clock().now().to_msg()
@@ -338,20 +366,19 @@ class PlannerNode(Node):
 
         def answered() -> bool:
             # Applied once the arm reports the command; rejected once its status says so.
-            if self._closing or self._arm_last_command >= seq:
+            if self._arm_last_command >= seq:
                 return True
             status = self._statuses.get(seq)
             return status is not None and not status.accepted
 
-        with self._cond:
-            if not self._cond.wait_for(answered, timeout=timeout):
-                return f"command {seq}: no answer from the arm within {timeout:g} s"
+        if not await self._wait(answered, timeout):
             if self._closing:
                 return "the planner is shutting down"
-            if self._arm_last_command < seq:
-                return f"command {seq} rejected by the arm: {self._statuses[seq].message}"
-            if self._word != after:
-                return f"command {seq}: the arm reports {self._word}, the plan expected {after}"
+            return f"command {seq}: no answer from the arm within {timeout:g} s"
+        if self._arm_last_command < seq:
+            return f"command {seq} rejected by the arm: {self._statuses[seq].message}"
+        if self._word != after:
+            return f"command {seq}: the arm reports {self._word}, the plan expected {after}"
         return None
 
 
