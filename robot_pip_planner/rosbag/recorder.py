@@ -223,7 +223,7 @@ class Recording:
         return {topic: sub.get_publisher_count() for topic, sub in list(self._subs.items())}
 
     def wait_for_publishers(self, timeout: float, topics: Iterable[str] | None = None) -> bool:
-        """Wait until every topic (default: all subscribed) is connected both ways.
+        """Wait until every topic (default: all to record) is connected both ways.
 
         Our side is connected once a subscription has matched a publisher.  The
         publisher's side cannot be seen from here; a message received on a
@@ -232,7 +232,7 @@ class Recording:
         knows the earlier ones too.  So the transient-local topics among ``topics`` must
         also have delivered a message (the package's topics are ordered for this).
         """
-        want = list(self._subs) if topics is None else [join_name(self._namespace, t) for t in topics]
+        want = self.topics if topics is None else [join_name(self._namespace, t) for t in topics]
         deadline = time.monotonic() + timeout
         while True:
             matched = self.matched()

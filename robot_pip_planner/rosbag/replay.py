@@ -231,6 +231,8 @@ class _Replay:
         self.report, self.started = report, started
         self.accepted = self.rejected = self.unanswered = 0
         self.seen_states = 0  # live states compared so far
+        self.first_sent: float | None = None  # monotonic times of the first and last command
+        self.last_sent: float | None = None
         self.replayed: set[int] = set()
 
     def run(self) -> ReplayResult:
@@ -256,9 +258,14 @@ class _Replay:
     def _result(self, status: int, divergence: str | None) -> ReplayResult:
         with self.live.cond:
             final = self.live.states[-1] if self.live.states else None
-        summary = (f"replayed {self.accepted + self.rejected + self.unanswered} of "
-                   f"{len(self.session.commands)} commands: {self.accepted} accepted, "
-                   f"{self.rejected} rejected")
+        sent = self.accepted + self.rejected + self.unanswered
+        summary = f"replayed {sent} of {len(self.session.commands)} commands"
+        if sent > 1:
+            cmds = self.session.commands
+            recorded = (cmds[sent - 1].timestamp - cmds[0].timestamp) / 1e9
+            summary += (f" over {self.last_sent - self.first_sent:.2f} s (recorded over "
+                        f"{recorded:.2f} s; at rate {self.rate:g}: {recorded / self.rate:.2f} s)")
+        summary += f": {self.accepted} accepted, {self.rejected} rejected"
         if self.unanswered:
             summary += f", {self.unanswered} unanswered"
         if final is not None:
@@ -290,6 +297,9 @@ class _Replay:
                 raise _Stop(f"another arm appeared on {live.state_topic}; stopping before "
                             f"command {i + 1}")
             live.publisher.publish(cmd.rawdata)
+            self.last_sent = time.monotonic()
+            if self.first_sent is None:
+                self.first_sent = self.last_sent
             self.replayed.add(cmd.sequence)
             answered = live.wait(lambda: cmd.sequence in live.statuses, self._answer_timeout(cmd))
             head = f"command {i + 1:>{width}}/{len(s.commands)} (sequence {cmd.sequence}, {cmd.moves})"

@@ -163,6 +163,15 @@ def test_killed_recording_leaves_no_bag(node_processes, tmp_path):
     assert not out.exists()
 
 
+def test_bag_record_stops_after_the_duration(tmp_path):
+    out = tmp_path / "timed"
+    done = _run("bag", "record", str(out), "--duration", "0.5", "--topics", "arm/state", "/rosout")
+    assert done.returncode == 0, done.stderr
+    assert "bag: recorded" in done.stdout
+    info = bag_info(out)
+    assert {t.name: t.msgtype for t in info.topics}["/arm/state"] == ARM_STATE
+
+
 def test_bag_record_refuses_an_existing_output(tmp_path):
     done = _run("bag", "record", str(tmp_path))
     assert done.returncode == 2
@@ -177,6 +186,9 @@ def test_replay_check_into_a_started_arm(demo_bag):
     assert f"started a simulated strip arm with {LINKS} links in state {HOME}" in out
     assert out.count(": accepted -> ") == 5
     assert f"check: 6 states match the recording; final state {GOAL} {GOAL_LABEL} as recorded" in out
+    # the recorded relative timing, four times as fast (never faster)
+    took, recorded = map(float, re.search(r"over ([\d.]+) s \(recorded over ([\d.]+) s", out).groups())
+    assert recorded > 4 * MOVE and recorded / 4 * 0.95 <= took < recorded / 4 + 1.0, out
 
 
 @pytest.fixture(scope="module")
@@ -190,7 +202,7 @@ def followed(follow_pair, demo_bag, ros):
                 "--rate", "4", *RUNNING_ARM)
     assert done.returncode == 0, done.stdout + done.stderr + follow_pair.logs()
     assert "started a simulated" not in done.stdout
-    assert f"check: 6 states match the recording" in done.stdout
+    assert "check: 6 states match the recording" in done.stdout
     return follow_pair, planner_states
 
 
