@@ -1,6 +1,7 @@
 """Plan latency with the PIP against breadth-first search on the explicit state graph.
 
-For each arm and n: the median time of ``plan(..., metric="steps")`` between random
+For each arm and n (the quadrant, the strip, and the arm in a tunnel of width 2 and 3):
+the median time of ``plan(..., metric="steps")`` between random
 states (the PIP is built once, as a planner node holds it), and, where the explicit
 networkx state graph fits, the median time of a BFS over cube steps (simultaneous
 commuting moves) between the same states, with the graph built beforehand.
@@ -97,6 +98,15 @@ def main() -> None:
                 b_ms = median_ms(lambda a, b: bfs_steps(arm, graph, a, b), few)
                 bfs, ratio = f"{b_ms:10.1f}", f"{b_ms / pip_ms:8.0f}x"
             print(f"{name:<9} {n:>5} {len(arm.pip):>8} {build:8.2f} {pip_ms:9.3f} {bfs:>10} {ratio:>9}", flush=True)
+    for w in (2, 3):  # the arm in a tunnel: its coral PIP is exponential, built lazily
+        for n in ([10, 100] if args.quick else [10, 16, 100, 300]):
+            arm = make_arm("tunnel", n, w)
+            t0 = time.perf_counter()
+            size = arm.pip_size
+            build = time.perf_counter() - t0
+            pairs = [(arm.random_state(rng), arm.random_state(rng)) for _ in range(21)]
+            pip_ms = median_ms(lambda a, b: plan(arm, a, b, "steps"), pairs)
+            print(f"{'tunnel w=' + str(w):<9} {n:>5} {size:>8.3g} {build:8.2f} {pip_ms:9.3f}", flush=True)
 
 
 if __name__ == "__main__":

@@ -190,12 +190,20 @@ class Arm:
         raise NotImplementedError
 
     def random_state(self, rng: random.Random) -> str:
-        """A random state: the end of a random walk of ``4 n`` moves from home
-        (subclasses may draw more uniformly)."""
-        w = self.home
-        for _ in range(4 * self.links):
-            w = self.advance(w, [rng.choice(self.moves_at(w))])
-        return w
+        """A random state, link by link: each link picks uniformly among the
+        directions that keep the arm legal (subclasses may draw otherwise)."""
+        word, h = [], 0
+        for _ in range(self.links):
+            prev = word[-1] if word else "E"
+            options = [
+                d
+                for d in self.alphabet
+                if 0 <= h + _HEIGHT[d] <= self.width and {prev, d} != _FOLD
+            ]
+            d = rng.choice(options)
+            word.append(d)
+            h += _HEIGHT[d]
+        return "".join(word)
 
     # ------------------------------------------------------------- moves
     def moves_at(self, word: str) -> list[Move]:

@@ -247,3 +247,13 @@ def test_poset_of_states_is_distributive_with_pip_as_join_irreducibles(name, n):
         assert all(set(range(min(arm.vertical(w)), max(arm.vertical(w)) + 1)) == set(arm.vertical(w)) for w in ji)
     else:  # ... and at slots {i, i+2, ..., j} in the strip
         assert all(set(range(min(arm.vertical(w)), max(arm.vertical(w)) + 1, 2)) == set(arm.vertical(w)) for w in ji)
+
+
+@pytest.mark.parametrize("name, width", [("quadrant", None), ("strip", None), ("tunnel", 2), ("tunnel", 3)])
+def test_random_states_are_legal_and_varied(name, width):
+    import random
+
+    arm = make_arm(name, 40, width)
+    rng = random.Random(9)
+    words = {arm.random_state(rng) for _ in range(50)}
+    assert len(words) > 40 and all(arm.is_legal(w) for w in words)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import itertools
 import random
-import time
 from collections import deque
 from functools import lru_cache
 
@@ -141,13 +140,12 @@ def _random_word(arm, rng, steps: int | None = None) -> str:
     return w
 
 
-def test_hundreds_of_links_plan_fast():
+def test_hundreds_of_links_plan():
+    """Arms of hundreds of links (the lazy coral PIP); speed is in benchmarks/bench_plan.py."""
     rng = random.Random(3)
     for n, w in ((300, 2), (300, 3)):
         arm = TunnelArm(n, w)
         a, b = _random_word(arm, rng, 3000), _random_word(arm, rng, 3000)
-        t = time.perf_counter()
         p = plan(arm, a, b, "steps")
-        assert time.perf_counter() - t < 1.0
         assert p.states[-1] == b
-        assert simulate(arm, p) == joints(b) if p.num_moves < 400 else True
+        assert simulate(arm, p) == joints(b)
