@@ -59,7 +59,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                      help="replay into this namespace (default: the recorded one)")
     rep.add_argument("--arm-wait", type=float, default=None, metavar="S",
                      help="seconds to look for a running arm before starting a simulated one "
-                          "(default: 2)")
+                          "(default: 3)")
     rep.add_argument("--arm", default=None,
                      help="arm model of a started arm when the bag records no state (default: strip)")
     rep.add_argument("--width", type=int, default=None,
@@ -171,7 +171,7 @@ def run_info(args: argparse.Namespace) -> int:
 
 # ------------------------------------------------------------------------- replay
 def run_replay(args: argparse.Namespace) -> int:
-    from ..rosbag.replay import DEFAULT_ARM_WAIT, replay
+    from ..rosbag.replay import DEFAULT_ARM_WAIT, replay  # (the help of --arm-wait says 3)
 
     result = replay(args.bag, rate=args.rate, check=args.check, namespace=args.namespace,
                     arm_wait=DEFAULT_ARM_WAIT if args.arm_wait is None else args.arm_wait,
