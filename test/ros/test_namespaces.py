@@ -54,7 +54,10 @@ def test_both_execute_at_once_without_crosstalk(ros, pairs):
     n1, n2 = len(robot1.states), len(robot2.states)
     run1 = Execution(ros, robot1, "{1,4,7,9}")
     run2 = Execution(ros, robot2, "{1,2,5}")
+    from action_msgs.msg import GoalStatus
+
     (s1, res1), (s2, res2) = run1.result(), run2.result()
+    assert s1 == s2 == GoalStatus.STATUS_SUCCEEDED
     assert res1.success and res2.success, (res1.message, res2.message)
     assert res1.final_state == STRIP.parse_state("{1,4,7,9}")
     assert res2.final_state == QUADRANT.parse_state("{1,2,5}")
