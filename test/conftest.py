@@ -1,8 +1,8 @@
 """Shared fixtures of the test suite.
 
-Every test session gets its own ``ROS_DOMAIN_ID`` from the domain coordinator (held
-for the whole session, so two test runs on one machine never see each other) and
-keeps discovery on this host.  Node processes started by tests inherit both.  The
+Every test run gets its own ``ROS_DOMAIN_ID`` from the domain coordinator (held
+until the run ends, so two test runs on one machine never see each other) and keeps
+discovery on this host.  Node processes started by tests inherit both.  The
 helpers behind the fixtures are in ``ros_support``.
 """
 from __future__ import annotations
@@ -13,12 +13,12 @@ from pathlib import Path
 
 import pytest
 
-from ros_support import Pair, ProcessGroup, RosSession, start_pair
+from ros_support import Pair, ProcessGroup, RosClient, start_pair
 
 
 @pytest.fixture(scope="session", autouse=True)
 def ros_domain(tmp_path_factory: pytest.TempPathFactory) -> Iterator[int]:
-    """Reserve a ROS_DOMAIN_ID for this test session and keep DDS on localhost."""
+    """Reserve a ROS_DOMAIN_ID for this test run and keep DDS on localhost."""
     from domain_coordinator import domain_id
 
     keys = ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_LOG_DIR")
@@ -54,14 +54,14 @@ def module_processes(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Proce
 
 
 @pytest.fixture(scope="session")
-def ros(ros_domain: int) -> Iterator[RosSession]:
-    """One rclpy node in the test process for the whole session."""
-    session = RosSession()
-    yield session
-    session.close()
+def ros(ros_domain: int) -> Iterator[RosClient]:
+    """One rclpy node in the test process for the whole run."""
+    client = RosClient()
+    yield client
+    client.close()
 
 
 @pytest.fixture(scope="module")
-def strip_pair(module_processes: ProcessGroup, ros: RosSession) -> Pair:
+def strip_pair(module_processes: ProcessGroup, ros: RosClient) -> Pair:
     """A strip arm with 9 links and its planner, in no namespace, for one module."""
     return start_pair(module_processes, ros)

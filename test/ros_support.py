@@ -1,7 +1,7 @@
-"""Helpers of the ROS tests: node processes, an in-process rclpy session, waiting.
+"""Helpers of the ROS tests: node processes, an in-process rclpy client node, waiting.
 
 :class:`NodeProcess` starts a node's real entry point as a separate process and tears
-it down with terminate -> wait -> kill; :class:`RosSession` is an rclpy node in the
+it down with terminate -> wait -> kill; :class:`RosClient` is an rclpy node in the
 test process spun by a background executor; :func:`start_pair` starts a planner and a
 simulated arm (optionally in a namespace) and waits until they serve.
 """
@@ -90,7 +90,7 @@ class Received(list):
     subscription: Any = None
 
 
-class RosSession:
+class RosClient:
     """An rclpy context and node in the test process, spun in a background thread."""
 
     def __init__(self, name: str = "test_client") -> None:
@@ -194,7 +194,7 @@ class Pair:
         return self.states[-1].word if self.states else None
 
 
-def start_pair(group: ProcessGroup, ros: RosSession, *, ns: str = "", arm: str = "strip",
+def start_pair(group: ProcessGroup, ros: RosClient, *, ns: str = "", arm: str = "strip",
                links: int = 9, time_scale: float = 1.0, move_duration: float = 0.02,
                planner_args: tuple[str, ...] = (), sim_args: tuple[str, ...] = (),
                initial_state: str | None = None, wait: bool = True) -> Pair:
@@ -219,7 +219,7 @@ def start_pair(group: ProcessGroup, ros: RosSession, *, ns: str = "", arm: str =
     return pair
 
 
-def wait_ready(ros: RosSession, pair: Pair, timeout: float = 20.0) -> None:
+def wait_ready(ros: RosClient, pair: Pair, timeout: float = 20.0) -> None:
     """Wait for the planner's plan service and the arm's first state, and make one
     plan call: a service is 'ready' once we see its server, but its answer is lost
     if the server has not discovered us yet, so retry until one answer arrives."""
@@ -241,7 +241,7 @@ def wait_ready(ros: RosSession, pair: Pair, timeout: float = 20.0) -> None:
                 raise
 
 
-def plan_request(ros: RosSession, pair: Pair, goal: str, start: str = "", metric: str = "") -> Any:
+def plan_request(ros: RosClient, pair: Pair, goal: str, start: str = "", metric: str = "") -> Any:
     """Call the pair's ``~/plan`` and return the response."""
     from robot_pip_planner_interfaces.srv import PlanPath
 
@@ -252,7 +252,7 @@ def plan_request(ros: RosSession, pair: Pair, goal: str, start: str = "", metric
 class Execution:
     """A goal sent to a pair's ``~/execute`` action, with its feedback."""
 
-    def __init__(self, ros: RosSession, pair: Pair, goal: str, metric: str = "",
+    def __init__(self, ros: RosClient, pair: Pair, goal: str, metric: str = "",
                  timeout: float = 15.0) -> None:
         from rclpy.action import ActionClient
         from robot_pip_planner_interfaces.action import ExecutePlan

@@ -90,7 +90,7 @@ class _Demo:
                  logs: Path) -> None:
         self.arm, self.start, self.goal, self.args, self.ns, self.logs = arm, start, goal, args, ns, logs
         self.procs: list[tuple[str, subprocess.Popen, Path]] = []
-        self.session = None
+        self.client = None
         self.recording = None
 
     # ---------------------------------------------------------------- processes
@@ -110,8 +110,8 @@ class _Demo:
         if self.recording is not None:
             done = self.recording.stop(settle=0.25)
             print(f"recorded {done.message_count} messages in {done.seconds:.1f} s to {done.path}")
-        if self.session is not None:
-            self.session.close()
+        if self.client is not None:
+            self.client.close()
         for _module, proc, _log in reversed(self.procs):
             if proc.poll() is None:
                 proc.terminate()
@@ -140,8 +140,8 @@ class _Demo:
               f"{self.ns}/robot_pip_planner")
         deadline = time.monotonic() + a.timeout
         try:
-            self.session = _Session(self.ns)
-            response = self.session.plan(self.goal, a.metric, deadline, self._check_alive)
+            self.client = _DemoClient(self.ns)
+            response = self.client.plan(self.goal, a.metric, deadline, self._check_alive)
             if not response.success:
                 raise _Failed(f"the planner refused: {response.message}")
             print(f"plan ({response.metric}): {response.start} {_label(arm, response.start)} -> "
@@ -164,7 +164,7 @@ class _Demo:
                 print(f"step {fb.step:>{width}}/{fb.num_steps}  {fb.state}  "
                       f"{_label(arm, fb.state):<12}{moves}", flush=True)
 
-            result = self.session.execute(self.goal, a.metric, on_feedback, deadline, self._check_alive)
+            result = self.client.execute(self.goal, a.metric, on_feedback, deadline, self._check_alive)
             wall = time.monotonic() - t0
         except _Failed as exc:
             print(f"error: {exc}", file=sys.stderr)
@@ -182,7 +182,7 @@ class _Failed(Exception):
     pass
 
 
-class _Session:
+class _DemoClient:
     """An rclpy node of the demo, spun in a background thread."""
 
     def __init__(self, ns: str) -> None:

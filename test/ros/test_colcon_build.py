@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from ros_support import NodeProcess, Pair, RosSession, plan_request, wait_ready
+from ros_support import NodeProcess, Pair, RosClient, plan_request, wait_ready
 
 ROOT = Path(__file__).resolve().parents[2]
 VENV = Path(sys.prefix)
@@ -71,7 +71,7 @@ def test_colcon_installs_the_ros_layout(workspace):
     assert (msgs / "msg" / "MoveCommand.msg").is_file() and (msgs / "action" / "ExecutePlan.action").is_file()
 
 
-def test_installed_nodes_start_and_answer(workspace, ros: RosSession, tmp_path):
+def test_installed_nodes_start_and_answer(workspace, ros: RosClient, tmp_path):
     env = _sourced_env(workspace)
     install = workspace / "install"
     check = subprocess.run(
