@@ -44,6 +44,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="namespace of the two nodes (default: /pip_demo_<pid>, so that the demo "
                         "never meets another robot)")
     p.add_argument("--timeout", type=float, default=60.0, help="give up after this many seconds (default: 60)")
+    p.add_argument("--picture", metavar="FILE", default="demo_plan.png",
+                   help="draw the plan into FILE (.png, .svg, .pdf or .gif; default: demo_plan.png; "
+                        "'' for none)")
     p.add_argument("--record", metavar="DIR", default=None,
                    help="also record the session into a rosbag2 bag (mcap) at DIR (must not exist)")
     p.set_defaults(func=run)
@@ -175,6 +178,12 @@ class _Demo:
         print(f"done: the arm reports {result.final_state} {_label(arm, result.final_state)}; "
               f"{response.num_moves} moves, {len(response.steps)} steps, {response.duration:g} s planned, "
               f"{wall:.2f} s taken ({result.message})")
+        if a.picture:
+            from ..planner import plan
+            from ..render import render_plan  # matplotlib only here
+
+            drawn = plan(arm, self.start, self.goal, a.metric, move_duration=a.move_duration)
+            print(f"picture of the plan: {render_plan(drawn, a.picture)}")
         return 0
 
 

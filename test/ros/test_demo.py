@@ -9,13 +9,13 @@ from robot_pip_planner.planner import plan
 from ros_support import BIN_DIR
 
 
-def _demo(*args: str) -> subprocess.CompletedProcess:
+def _demo(*args: str, cwd=None) -> subprocess.CompletedProcess:
     return subprocess.run([str(BIN_DIR / "robot-pip-planner"), "demo", *args],
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=120, cwd=cwd)
 
 
-def test_default_demo_executes_the_papers_example():
-    done = _demo("--move-duration", "0.05")
+def test_default_demo_executes_the_papers_example(tmp_path):
+    done = _demo("--move-duration", "0.05", cwd=tmp_path)
     assert done.returncode == 0, done.stdout + done.stderr
     expected = plan(make_arm("strip", links=9), "home", "{1,4,7,9}")
     out = done.stdout
@@ -24,15 +24,19 @@ def test_default_demo_executes_the_papers_example():
     assert [(int(k), int(n), w) for k, n, w in steps] == [
         (k, expected.num_steps, w) for k, w in enumerate(expected.states[1:], 1)]
     assert re.search(r"^done: the arm reports NEESEENES \{1,4,7,9\}; 19 moves, \d+ steps", out, re.M)
+    assert out.rstrip().endswith("picture of the plan: demo_plan.png")
+    assert (tmp_path / "demo_plan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_demo_with_another_arm_and_metric():
+def test_demo_with_another_arm_and_metric(tmp_path):
     done = _demo("--arm", "quadrant", "--links", "5", "--start", "{2}", "--goal", "{1,3,5}",
-                 "--metric", "moves", "--move-duration", "0.02", "--time-scale", "0.5")
+                 "--metric", "moves", "--move-duration", "0.02", "--time-scale", "0.5",
+                 "--picture", "", cwd=tmp_path)
     assert done.returncode == 0, done.stdout + done.stderr
     expected = plan(make_arm("quadrant", links=5), "{2}", "{1,3,5}", "moves")
     assert len(re.findall(r"^step ", done.stdout, re.M)) == expected.num_moves
     assert f"done: the arm reports {expected.goal} {{1,3,5}}" in done.stdout
+    assert "picture" not in done.stdout and not list(tmp_path.iterdir())
 
 
 def test_demo_rejects_bad_input_before_starting_ros():
