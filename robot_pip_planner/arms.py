@@ -404,15 +404,24 @@ class StripArm(Arm):
         return self._word_from_vertical(pos)
 
     def _word_from_vertical(self, pos: list[int]) -> str:
-        for p, q in zip(pos, pos[1:]):
-            if q == p + 1:
-                raise InvalidStateError(
-                    f"label positions {p} and {q} are adjacent: in the strip two vertical links never touch"
-                )
-        w = ["E"] * self.links
-        for k, p in enumerate(pos, 1):
-            w[p - 1] = self.vertical_direction(k)
-        return "".join(w)
+        return alternating_word(self.links, pos)
+
+
+def alternating_word(links: int, pos: list[int]) -> str:
+    """The word of a 1-high grid with vertical links at ``pos``: they alternate N, S, N, ...
+
+    >>> alternating_word(9, [1, 4, 7, 9])
+    'NEESEENES'
+    """
+    for p, q in zip(pos, pos[1:]):
+        if q == p + 1:
+            raise InvalidStateError(
+                f"label positions {p} and {q} are adjacent: in the strip two vertical links never touch"
+            )
+    w = ["E"] * links
+    for k, p in enumerate(pos):
+        w[p - 1] = "S" if k % 2 else "N"
+    return "".join(w)
 
 
 def _apply_all(word: str, moves: Iterable[Move]) -> str:

@@ -58,7 +58,7 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 
-from .arms import Arm
+from .arms import Arm, alternating_word
 from .errors import InvalidInputError, InvalidStateError, PipPlannerError
 from .moves import Move
 from .pip import PIP
@@ -334,16 +334,8 @@ class TunnelArm(Arm):
         return self.coral.size
 
     def _word_from_vertical(self, pos: list[int]) -> str:
-        if self.width == 1:
-            for p, q in zip(pos, pos[1:]):
-                if q == p + 1:
-                    raise InvalidStateError(
-                        f"label positions {p} and {q} are adjacent: in a tunnel of width 1 two vertical links never touch"
-                    )
-            w = ["E"] * self.links
-            for k, p in enumerate(pos, 1):
-                w[p - 1] = "N" if k % 2 else "S"
-            return "".join(w)
+        if self.width == 1:  # the strip: vertical links alternate N, S, N, ...
+            return alternating_word(self.links, pos)
         raise InvalidStateError(
             f"in a tunnel of width {self.width} the positions of the vertical links do not determine the state; "
             "give a direction word (E/N/S per link)"
