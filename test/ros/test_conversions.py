@@ -88,3 +88,68 @@ def test_markers_draw_the_arm_inside_its_grid():
     assert all(m.header.frame_id == "world" for m in markers)
     grid = markers[2].points
     assert len(grid) == 2 * ((len(word) + 1) + (1 + 1))
+
+
+def test_point_joint_angles_agree_with_the_direction_words():
+    from robot_pip_planner.geometry import arm_points
+    from robot_pip_planner.ros.conversions import point_joint_angles
+
+    for word in ("EEE", "NES", "ESEN", "NEESEENES"):
+        assert point_joint_angles(arm_points(word)) == joint_angles(word)
+
+
+def test_euclidean_trajectory_interpolates_partial_moves():
+    from robot_pip_planner.ros.conversions import point_joint_angles
+
+    p = plan(make_arm("strip", 9), "home", "{1,4,7,9}", "euclidean", move_duration=0.5)
+    e = p.euclidean
+    traj = plan_to_trajectory(p, "j")
+    assert len(traj.points) == len(e.times)
+    times = [pt.time_from_start.sec + pt.time_from_start.nanosec * 1e-9 for pt in traj.points]
+    assert times == pytest.approx([t * p.duration for t in e.times], abs=1e-9)
+    assert list(traj.points[0].positions) == joint_angles(p.start)
+    assert list(traj.points[-1].positions) == joint_angles(p.goal)
+    k = e.vertices.index(False)
+    (m1, f1), (m2, f2) = e.in_progress(k)  # two corner switches half done
+    assert (f1, f2) == pytest.approx((0.5, 0.5))
+    # links 1 and 2 both at 45 degrees (the corner half switched), link 3 back to E
+    assert list(traj.points[k].positions)[:3] == pytest.approx([HALF / 2, 0.0, -HALF / 2])
+    assert point_joint_angles([(0, 0), (1, 1)]) == pytest.approx([HALF / 2])
+
+
+def test_a_system_has_no_trajectory_and_its_moves_round_trip():
+    from robot_pip_planner.systems import load_system_arm
+
+    arm = load_system_arm("hexagonal_robot")
+    p = plan(arm, "home", "000000110000011100000000", "euclidean")
+    traj = plan_to_trajectory(p, "j", geometry=False)
+    assert list(traj.joint_names) == [] and list(traj.points) == []
+    steps = steps_to_msgs(p.steps, p.states, arm)
+    assert [[move_from_msg(m, arm) for m in s.moves] for s in steps] == [list(s) for s in p.steps]
+    g = arm.system.generator(p.steps[0][0].generator)
+    assert list(steps[0].moves[0].links) == [arm.system.vertex_index(v) + 1 for v in g.cells]
+    msg = arm_state_msg(arm, p.goal)
+    assert (msg.width, list(msg.vertical), msg.links) == (0, [], 24)
+    bad = move_to_msg(p.steps[0][0], arm)
+    bad.to_directions = "111111"
+    with pytest.raises(InvalidInputError, match="no generator of system"):
+        move_from_msg(bad, arm)
+
+
+def test_markers_use_the_shared_geometry():
+    from builtin_interfaces.msg import Time
+
+    from robot_pip_planner.geometry import arm_points, grid_extent, interpolated_points
+
+    arm = make_arm("quadrant", 4)
+    word = "ENEN"
+    markers = arm_markers(word, arm, frame_id="map", stamp=Time()).markers
+    assert [(round(q.x / 0.1), round(q.y / 0.1)) for q in markers[0].points] == arm_points(word)
+    xmin, xmax, ymin, ymax = grid_extent(arm)
+    grid = markers[2].points
+    assert len(grid) == 2 * ((xmax - xmin + 1) + (ymax - ymin + 1))
+    assert max(q.y for q in grid) == pytest.approx(0.1 * ymax)
+    move = Move((4,), "N", "E")
+    moving = arm_markers(word, arm, frame_id="map", stamp=Time(), moves=[move], fraction=0.5).markers
+    expected = [c for xy in interpolated_points(word, [move], 0.5) for c in xy]
+    assert [c / 0.1 for q in moving[0].points for c in (q.x, q.y)] == pytest.approx(expected)

@@ -8,7 +8,8 @@ import pytest
 from ros_support import wait_until
 from robot_pip_planner.arms import make_arm
 from robot_pip_planner.planner import METRICS, plan
-from robot_pip_planner.ros.conversions import joint_angles
+from robot_pip_planner.geometry import interpolated_points
+from robot_pip_planner.ros.conversions import joint_angles, point_joint_angles
 
 from ros_support import Execution, plan_request
 
@@ -39,10 +40,43 @@ def test_plan_service_answers_what_the_core_answers(ros, strip_pair, start, goal
         assert response.euclidean_length == pytest.approx(expected.euclidean_length)
     traj = response.trajectory
     assert traj.joint_names == [f"joint{i}" for i in range(1, 10)]
+    if metric == "euclidean":  # one point per breakpoint: test_euclidean_trajectory_...
+        assert len(traj.points) == len(expected.euclidean.times)
+        return
     assert len(traj.points) == len(expected.states)
     for point, word, t in zip(traj.points, expected.states, expected.times):
         assert list(point.positions) == pytest.approx(joint_angles(word))
         assert point.time_from_start.sec + point.time_from_start.nanosec * 1e-9 == pytest.approx(t)
+
+
+def _seconds(duration):
+    return duration.sec + duration.nanosec * 1e-9
+
+
+def test_euclidean_trajectory_has_one_point_per_breakpoint_timed_by_arc_length(ros, strip_pair):
+    response = plan_request(ros, strip_pair, PAPER_STATE, start="home", metric="euclidean")
+    assert response.success, response.message
+    expected = plan(ARM, "home", PAPER_STATE, "euclidean", move_duration=0.02)
+    e = expected.euclidean
+    points = response.trajectory.points
+    assert len(points) == len(e.times) > 2
+    times = [_seconds(p.time_from_start) for p in points]
+    assert times == sorted(times)
+    # proportional to the core's breakpoint times (arc length), the whole path in duration
+    assert times == pytest.approx([t * response.duration for t in e.times], abs=2e-9)
+    assert times[-1] == pytest.approx(response.duration)
+    assert list(points[0].positions) == joint_angles(expected.start)
+    assert list(points[-1].positions) == pytest.approx(joint_angles(expected.goal))
+    partial = [k for k, vertex in enumerate(e.vertices) if not vertex]
+    assert partial, "the geodesic of this plan crosses a square diagonally"
+    for k in partial:
+        here = list(points[k].positions)
+        # between states: every state's joint angles are multiples of pi/2, these are not
+        assert any(abs(a - round(a / (math.pi / 2)) * (math.pi / 2)) > 0.1 for a in here)
+        assert all(here != pytest.approx(joint_angles(w)) for w in e.base_states + expected.states)
+        moving, fractions = zip(*e.in_progress(k))
+        pts = interpolated_points(e.base_states[k], moving, fractions)
+        assert here == pytest.approx(point_joint_angles(pts))
 
 
 def test_empty_start_means_the_arms_current_state(ros, strip_pair):
