@@ -8,9 +8,10 @@
 /**:
   ros__parameters:
     # both nodes
-    arm: strip            # quadrant | strip
+    arm: strip            # quadrant | strip | tunnel
     links: 9
-    width: 0              # 0: the arm's own (links for quadrant, 1 for strip)
+    width: 0              # 0: the arm's own (links for quadrant, 1 for strip, 2 for tunnel)
+    system_file: ''       # a YAML system (or hexagonal_robot) instead of arm/links/width
     initial_state: home   # a word (NEESEENES), a label ('{1,4,7,9}', quoted) or home
     joint_prefix: joint   # joints are joint1 .. jointN
     # planner node

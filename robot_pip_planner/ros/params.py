@@ -1,10 +1,19 @@
 """The arm parameters both nodes declare, with descriptors, ranges and validation.
 
-``arm``            quadrant | strip (read-only)
+``arm``            quadrant | strip | tunnel (read-only)
 ``links``          number of links, 1..MAX_LINKS (read-only)
 ``width``          grid height; 0 = the arm's own (read-only)
+``system_file``    a reconfigurable system instead of the arm: a YAML file, or the name
+                   of a shipped one such as ``hexagonal_robot``; empty (the default): use
+                   ``arm``/``links``/``width``, which are ignored otherwise (read-only).
+                   The state complex is explored (at most
+                   :data:`~robot_pip_planner.systems.DEFAULT_MAX_STATES` states) and its
+                   PIP extracted at start-up; a malformed or non-CAT(0) system stops the
+                   node with ``error: parameter 'system_file': ...``
 ``initial_state``  the state until the arm reports (planner) / the start state (sim arm);
-                   a word, a label such as ``{1,4,7,9}`` or ``home`` (read-only)
+                   a word, a label such as ``{1,4,7,9}`` or ``home`` (read-only).  A
+                   system's state of digits must be quoted as a string
+                   (``initial_state:="'0011'"``), or it arrives as a number.
 """
 from __future__ import annotations
 
@@ -34,7 +43,9 @@ def _declare(node: Node, name: str, default: Any, descriptor: ParameterDescripto
 
 
 def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 9) -> tuple[Arm, str]:
-    """Declare ``arm``, ``links``, ``width`` and ``initial_state``; build the arm.
+    """Declare ``arm``, ``links``, ``width``, ``system_file`` and ``initial_state``;
+    build the arm (a :class:`~robot_pip_planner.systems.SystemArm`, with its PIP
+    built, if ``system_file`` is set).
 
     Returns the arm and the canonical initial state.  Raises :class:`ParameterError`
     with a message naming the offending parameter.
@@ -49,16 +60,23 @@ def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 
         type=ParameterType.PARAMETER_INTEGER, read_only=True,
         description="Height of the grid; 0: the arm's own (links for quadrant, 1 for strip)",
         integer_range=[IntegerRange(from_value=0, to_value=MAX_LINKS, step=1)]))
+    system_file = _declare(node, "system_file", "", ParameterDescriptor(
+        type=ParameterType.PARAMETER_STRING, read_only=True,
+        description="A reconfigurable system (YAML file or shipped name, e.g. hexagonal_robot) "
+                    "instead of arm/links/width; empty: the arm"))
     initial = _declare(node, "initial_state", "home", ParameterDescriptor(
         dynamic_typing=True, read_only=True,
         description="Initial state: a direction word (E/N/S per link), a label like "
                     "'{1,4,7,9}', or 'home'"))
-    if name not in ARM_NAMES:
+    if system_file.strip():
+        arm = _system_arm(system_file.strip())
+    elif name not in ARM_NAMES:
         raise ParameterError(f"parameter 'arm': unknown arm {name!r} (choose from: {', '.join(ARM_NAMES)})")
-    try:
-        arm = make_arm(name, links, width or None)
-    except PipPlannerError as exc:
-        raise ParameterError(f"parameters 'arm'/'links'/'width': {exc}") from None
+    else:
+        try:
+            arm = make_arm(name, links, width or None)
+        except PipPlannerError as exc:
+            raise ParameterError(f"parameters 'arm'/'links'/'width': {exc}") from None
     if isinstance(initial, int) and not isinstance(initial, bool):
         initial = str(initial)  # e.g. -p initial_state:=1479 arrives as an integer
     if not isinstance(initial, str):
@@ -68,6 +86,19 @@ def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 
     except PipPlannerError as exc:
         raise ParameterError(f"parameter 'initial_state': {exc}") from None
     return arm, word
+
+
+def _system_arm(path: str):
+    """The system of ``system_file`` with its PIP built (so that a non-CAT(0) system
+    fails here, at start-up)."""
+    from ..systems.adapter import load_system_arm
+
+    try:
+        arm = load_system_arm(path)
+        arm.pip  # noqa: B018 - explore, decide CAT(0), extract the PIP
+    except PipPlannerError as exc:
+        raise ParameterError(f"parameter 'system_file': {exc}") from None
+    return arm
 
 
 def declare_float(node: Node, name: str, default: float, description: str, *,

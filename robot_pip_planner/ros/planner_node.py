@@ -4,7 +4,9 @@ Node ``robot_pip_planner``.  Interfaces (all relative names):
 
 ``~/plan`` (PlanPath)        an optimal plan as steps and a JointTrajectory; bad requests
                              answer ``success: false`` with a message.
-``~/get_pip`` (GetPip)       the PIP rooted at a state, as parallel arrays.
+``~/get_pip`` (GetPip)       the PIP rooted at a state, as parallel arrays; a PIP of more
+                             than :data:`GET_PIP_LIMIT` elements (a long tunnel arm's
+                             coral PIP) answers ``success: false`` instead (plans still work).
 ``~/execute`` (ExecutePlan)  plans from the arm's reported state, sends one MoveCommand per
                              step on ``arm/move_command``, waits for the arm, publishes
                              feedback per step, honours cancel between steps, and replans
@@ -13,8 +15,19 @@ Node ``robot_pip_planner``.  Interfaces (all relative names):
 ``~/state`` (ArmState)       the planner's view of the arm's state (transient-local).
 
 It follows the arm on ``arm/state`` and ``arm/command_status``.  Parameters: ``arm``,
-``links``, ``width``, ``initial_state`` (see :mod:`robot_pip_planner.ros.params`),
-``move_duration`` (s per move), ``joint_prefix``, ``max_replans``, ``step_timeout``.
+``links``, ``width``, ``system_file``, ``initial_state`` (see
+:mod:`robot_pip_planner.ros.params`), ``move_duration`` (s per move), ``joint_prefix``,
+``max_replans``, ``step_timeout``.
+
+Trajectories: for ``moves``/``steps``/``time`` one point per state at ``k *
+move_duration``; for ``euclidean`` one point per breakpoint of the geodesic, partial
+moves interpolated, at times proportional to arc length with the whole path taking the
+plan's ``duration`` (see :func:`~robot_pip_planner.ros.conversions.plan_to_trajectory`).
+
+With ``system_file`` the node plans on a reconfigurable system: states are the
+system's words of labels, moves are encoded as described in
+:mod:`robot_pip_planner.ros.conversions`, and trajectories are empty (a system has no
+joints).
 
 The node runs on a single-threaded executor (services answer fastest there); a goal's
 execution is a coroutine that awaits the arm's answers, so services, cancel requests
@@ -41,16 +54,26 @@ from ..errors import InvalidInputError, PipPlannerError
 from ..pip import PIP
 from ..planner import METRICS, Plan, plan
 from ._main import run_node
-from .conversions import arm_state_msg, move_to_msg, plan_to_trajectory, steps_to_msgs
+from .conversions import arm_state_msg, has_geometry, move_to_msg, plan_to_trajectory, steps_to_msgs
 from .params import ParameterError, declare_arm, declare_float, declare_string
 from .qos import COMMAND_QOS, STATE_QOS
 
-__all__ = ["PlannerNode", "main", "DEFAULT_METRIC"]
+__all__ = ["PlannerNode", "main", "DEFAULT_METRIC", "GET_PIP_LIMIT"]
 
 DEFAULT_METRIC = "steps"
 
 #: Rerooted PIPs kept for ``~/get_pip``.
 PIP_CACHE_SIZE = 8
+
+#: Largest PIP ``~/get_pip`` lists (elements); a larger one answers ``success: false``.
+GET_PIP_LIMIT = 100_000
+
+
+def pip_size(arm) -> int:
+    """Number of elements of the arm's PIP (``arm.pip_size`` where the arm has it: a
+    lazy coral PIP can be too large for ``len``)."""
+    size = getattr(arm, "pip_size", None)
+    return int(size) if size is not None else len(arm.pip)
 
 
 class PlannerNode(Node):
@@ -103,8 +126,10 @@ class PlannerNode(Node):
             goal_callback=self._on_goal, cancel_callback=lambda _goal: CancelResponse.ACCEPT,
             callback_group=group)
         self._publish_state()
+        what = (f"{self.arm.name} arm, {self.arm.links} links" if has_geometry(self.arm)
+                else f"system {self.arm.name!r}, {self.arm.links} vertices")
         self.get_logger().info(
-            f"{self.arm.name} arm, {self.arm.links} links: PIP of {len(self.arm.pip)} elements; "
+            f"{what}: PIP of {pip_size(self.arm)} elements; "
             f"state {self._word} until the arm reports")
 
     # ------------------------------------------------------------------ parameters
@@ -230,8 +255,9 @@ class PlannerNode(Node):
         response.duration = float(p.duration)
         euclidean = getattr(p, "euclidean_length", None)
         response.euclidean_length = math.nan if euclidean is None else float(euclidean)
-        response.steps = steps_to_msgs(p.steps, p.states)
-        response.trajectory = plan_to_trajectory(p, self._joint_prefix)
+        response.steps = steps_to_msgs(p.steps, p.states, self.arm)
+        response.trajectory = plan_to_trajectory(p, self._joint_prefix,
+                                                 geometry=has_geometry(self.arm))
         return response
 
     def _rooted_pip(self, root: str) -> PIP:
@@ -248,6 +274,13 @@ class PlannerNode(Node):
         return pip
 
     def _on_get_pip(self, request: GetPip.Request, response: GetPip.Response) -> GetPip.Response:
+        size = pip_size(self.arm)
+        if size > GET_PIP_LIMIT:
+            response.success = False
+            response.message = (f"the PIP has {size} elements, too large to list (the limit is "
+                                 f"{GET_PIP_LIMIT}); ~/plan works on it")
+            response.current_state = self.current_state
+            return response
         try:
             root = self.arm.parse_state(request.root)
             pip = self._rooted_pip(root)
@@ -270,7 +303,7 @@ class PlannerNode(Node):
         response.root = root
         response.elements = [self.arm.element_name(i) for i in range(len(pip))]
         response.element_moves = [str(m) for m in moves]
-        response.element_move_details = [move_to_msg(m) for m in moves]
+        response.element_move_details = [move_to_msg(m, self.arm) for m in moves]
         response.cover_lower = [int(a) for a, _ in covers]
         response.cover_upper = [int(b) for _, b in covers]
         response.inconsistent_a = [int(a) for a, _ in pairs]
@@ -358,7 +391,8 @@ class PlannerNode(Node):
             return f"no arm subscribed to {self.resolve_topic_name('arm/move_command')}"
         self._sequence += 1
         seq = self._sequence
-        cmd = MoveCommand(sequence=seq, expected_state=before, moves=[move_to_msg(m) for m in step],
+        cmd = MoveCommand(sequence=seq, expected_state=before,
+                          moves=[move_to_msg(m, self.arm) for m in step],
                           duration=float(duration))
         cmd.header.stamp = self.get_clock().now().to_msg()
         self._command_pub.publish(cmd)

@@ -6,11 +6,19 @@ new, the arm is idle, ``expected_state`` is the arm's state, and the moves are l
 pairwise commuting there (checked with the core's :meth:`Arm.apply`); the arm then moves
 for ``duration * time_scale`` seconds and reports.  A rejected command leaves the state
 untouched.  Publishes ``arm/state`` (ArmState; reliable, transient-local, depth 1),
-``joint_states`` (interpolated while moving) and ``arm/markers``.
+``joint_states`` (interpolated while moving) and ``arm/markers`` (drawn with
+:mod:`robot_pip_planner.geometry`, on every state change).
 
-Parameters: ``arm``, ``links``, ``width``, ``initial_state`` (see
+Parameters: ``arm``, ``links``, ``width``, ``system_file``, ``initial_state`` (see
 :mod:`robot_pip_planner.ros.params`), ``time_scale`` (0: instantaneous),
 ``joint_prefix``, ``frame_id``, ``publish_rate`` (Hz of ``joint_states``).
+
+With ``system_file`` the node simulates a reconfigurable system: it checks commands
+with the system's :meth:`~robot_pip_planner.systems.SystemArm.apply` (moves decoded as
+in :mod:`robot_pip_planner.ros.conversions`), its states are the system's words of
+labels (``ArmState.arm`` is the system's name, ``links`` its number of vertices,
+``width`` 0, ``vertical`` empty), and as a system has no arm geometry it publishes no
+``joint_states`` and no ``arm/markers``.
 """
 from __future__ import annotations
 
@@ -31,7 +39,7 @@ from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveComman
 
 from ..errors import PipPlannerError
 from ._main import run_node
-from .conversions import arm_state_msg, joint_angles, joint_names, move_from_msg
+from .conversions import arm_state_msg, has_geometry, joint_angles, joint_names, move_from_msg
 from .markers import arm_markers
 from .params import declare_arm, declare_float, declare_string
 from .qos import COMMAND_QOS, STATE_QOS
@@ -57,6 +65,8 @@ class SimArmNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("sim_arm", **kwargs)
         self.arm, self._word = declare_arm(self)
+        #: Joints and a grid (an arm of direction words), or none (a system).
+        self._geometry = has_geometry(self.arm)
         self._time_scale = declare_float(
             self, "time_scale", 1.0, "Commands take duration * time_scale seconds (0: at once)",
             low=0.0, high=1000.0)
@@ -76,16 +86,23 @@ class SimArmNode(Node):
         group = ReentrantCallbackGroup()
         self._state_pub = self.create_publisher(ArmState, "arm/state", STATE_QOS)
         self._status_pub = self.create_publisher(CommandStatus, "arm/command_status", COMMAND_QOS)
-        self._joint_pub = self.create_publisher(JointState, "joint_states", 10)
-        self._marker_pub = self.create_publisher(MarkerArray, "arm/markers", STATE_QOS)
+        self._joint_pub = self._marker_pub = None
+        if self._geometry:
+            self._joint_pub = self.create_publisher(JointState, "joint_states", 10)
+            self._marker_pub = self.create_publisher(MarkerArray, "arm/markers", STATE_QOS)
         self.create_subscription(MoveCommand, "arm/move_command", self._on_command, COMMAND_QOS,
                                  callback_group=group)
-        self.create_timer(1.0 / rate, self._publish_joints, callback_group=group)
+        if self._geometry:
+            self.create_timer(1.0 / rate, self._publish_joints, callback_group=group)
         with self._lock:
             self._publish_state()
-        self.get_logger().info(
-            f"{self.arm.name} arm, {self.arm.links} links, in state {self._word} "
-            f"{set(self.arm.vertical(self._word)) or '{}'}")
+        if self._geometry:
+            self.get_logger().info(
+                f"{self.arm.name} arm, {self.arm.links} links, in state {self._word} "
+                f"{set(self.arm.vertical(self._word)) or '{}'}")
+        else:
+            self.get_logger().info(f"system {self.arm.name!r}, {self.arm.links} vertices, "
+                                   f"in state {self._word}")
 
     # ------------------------------------------------------------------ parameters
     def _on_set_parameters(self, params: Sequence) -> SetParametersResult:
@@ -135,7 +152,7 @@ class SimArmNode(Node):
         if not math.isfinite(msg.duration) or msg.duration < 0:
             return f"duration must be a non-negative number of seconds, got {msg.duration}", ""
         try:
-            return None, self.arm.apply(self._word, [move_from_msg(m) for m in msg.moves])
+            return None, self.arm.apply(self._word, [move_from_msg(m, self.arm) for m in msg.moves])
         except PipPlannerError as exc:
             return str(exc), ""
 
@@ -167,7 +184,9 @@ class SimArmNode(Node):
         msg.header.stamp = now
         msg.header.frame_id = self._frame_id
         self._state_pub.publish(msg)
-        self._marker_pub.publish(arm_markers(self._word, self.arm.width, frame_id=self._frame_id,
+        if not self._geometry:
+            return
+        self._marker_pub.publish(arm_markers(self._word, self.arm, frame_id=self._frame_id,
                                              stamp=now))
         self._publish_joints_locked()
 
