@@ -103,6 +103,9 @@ class PlannerNode(Node):
         self._word = initial
         self._arm_reported = False
         self._arm_last_command = 0
+        # Sequence numbers the arm reported as its last applied command (a replay or
+        # another client may have used any numbers, larger or smaller than ours).
+        self._applied: OrderedDict[int, None] = OrderedDict()
         self._statuses: OrderedDict[int, CommandStatus] = OrderedDict()
         self._sequence = time.time_ns() // 1000  # increasing across restarts
         self._busy = False
@@ -199,7 +202,10 @@ class PlannerNode(Node):
         changed = msg.word != self._word or not self._arm_reported
         self._word = msg.word
         self._arm_reported = True
-        self._arm_last_command = max(self._arm_last_command, int(msg.last_command))
+        self._arm_last_command = int(msg.last_command)
+        self._applied[int(msg.last_command)] = None
+        while len(self._applied) > 1000:
+            self._applied.popitem(last=False)
         if changed:
             self._publish_state()
         self._notify()
@@ -400,7 +406,7 @@ class PlannerNode(Node):
 
         def answered() -> bool:
             # Applied once the arm reports the command; rejected once its status says so.
-            if self._arm_last_command >= seq:
+            if seq in self._applied:
                 return True
             status = self._statuses.get(seq)
             return status is not None and not status.accepted
@@ -409,7 +415,7 @@ class PlannerNode(Node):
             if self._closing:
                 return "the planner is shutting down"
             return f"command {seq}: no answer from the arm within {timeout:g} s"
-        if self._arm_last_command < seq:
+        if seq not in self._applied:
             return f"command {seq} rejected by the arm: {self._statuses[seq].message}"
         if self._word != after:
             return f"command {seq}: the arm reports {self._word}, the plan expected {after}"

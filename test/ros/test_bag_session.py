@@ -255,11 +255,9 @@ def test_replay_is_safe(followed, demo_bag, tmp_path):
     pair.check_alive()
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "planner_node decides that the arm applied its command when the arm's last_command is "
-    ">= the command's sequence number; after it followed a replay of a bag recorded by a "
-    "planner started later, the arm's last_command is larger than this planner's numbers"))
 def test_planner_executes_after_following_a_replay(followed, ros):
+    """The replay used other sequence numbers than this planner's; it still recognises
+    its own commands when the arm applies them."""
     pair, _ = followed
     status, result = Execution(ros, pair, "home").result()
     assert result.success, result.message
