@@ -71,11 +71,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run_record(args: argparse.Namespace) -> int:
     if args.duration is not None and not args.duration > 0:
         raise InvalidInputError(f"--duration must be a positive number of seconds, got {args.duration}")
-    from ..rosbag.recorder import Recording
-
     stop = threading.Event()
     previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
+        from ..rosbag.recorder import Recording  # rclpy takes a while to import
+
         recording = Recording(args.output, topics=args.topics, namespace=args.namespace,
                               storage=args.storage)
         try:
