@@ -147,9 +147,9 @@ def test_bag_record_sqlite3_stops_cleanly_on_ctrl_c(node_processes, ros, tmp_pat
         status, result = Execution(ros, pair, GOAL_LABEL, timeout=5).result()
         assert result.success, result.message + pair.logs()
     except TimeoutError:
-        # rclpy's ActionClient files the pending goal only after sending it, so a quick
-        # answer handled by the executor's thread in between is dropped ("Ignoring
-        # unexpected goal response"); the planner executes the goal all the same.
+        # rclpy's ActionClient files a pending goal only after sending it, so an answer
+        # that the executor's thread takes in between is dropped ("Ignoring unexpected
+        # goal response"); the planner executes the goal all the same.
         pass
     assert not out.exists()  # the bag appears only once it is complete
     wait_until(lambda: pair.word() == GOAL, 15, what=f"the goal state\n{pair.logs()}")
@@ -259,9 +259,12 @@ def test_planner_executes_after_following_a_replay(followed, ros):
     """The replay used other sequence numbers than this planner's; it still recognises
     its own commands when the arm applies them."""
     pair, _ = followed
-    status, result = Execution(ros, pair, "home").result()
-    assert result.success, result.message
-    wait_until(lambda: pair.word() == HOME, 5, what="home")
+    try:
+        status, result = Execution(ros, pair, "home", timeout=5).result()
+        assert result.success, result.message
+    except TimeoutError:
+        pass  # the goal response dropped by rclpy (see the sqlite3 recording test)
+    wait_until(lambda: pair.word() == HOME, 15, what=f"home\n{pair.logs()}")
 
 
 def test_commands_only_bag_replays_into_a_started_arm(demo_bag, tmp_path):
