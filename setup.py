@@ -17,7 +17,7 @@ setup(
         ("share/" + package_name + "/launch", glob("launch/*.py")),
     ],
     install_requires=["setuptools", "numpy", "networkx", "scipy", "PyYAML"],
-    extras_require={"pictures": ["matplotlib", "Pillow"]},
+    extras_require={"pictures": ["matplotlib", "Pillow"], "bags": ["rosbags"]},
     zip_safe=True,
     maintainer="robot_pip_planner maintainers",
     maintainer_email="maintainers@robot-pip-planner.org",
