@@ -254,13 +254,13 @@ class Execution:
 
     def __init__(self, ros: RosClient, pair: Pair, goal: str, metric: str = "",
                  timeout: float = 15.0) -> None:
-        from rclpy.action import ActionClient
+        from robot_pip_planner.ros.action_client import SafeActionClient
         from robot_pip_planner_interfaces.action import ExecutePlan
 
         cache = ros.__dict__.setdefault("_action_clients", {})
         name = pair.planner_name("execute")
         if name not in cache:
-            cache[name] = ActionClient(ros.node, ExecutePlan, name)
+            cache[name] = SafeActionClient(ros.node, ExecutePlan, name)
         client = cache[name]
         assert client.wait_for_server(timeout_sec=timeout), pair.logs()
         self.feedback: list[Any] = []

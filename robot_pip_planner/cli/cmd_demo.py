@@ -196,18 +196,19 @@ class _DemoClient:
 
     def __init__(self, ns: str) -> None:
         import rclpy
-        from rclpy.action import ActionClient
         from rclpy.context import Context
         from rclpy.executors import MultiThreadedExecutor
 
         from robot_pip_planner_interfaces.action import ExecutePlan
         from robot_pip_planner_interfaces.srv import PlanPath
 
+        from ..ros.action_client import SafeActionClient
+
         self.context = Context()
         rclpy.init(args=[], context=self.context)
         self.node = rclpy.create_node("pip_demo", namespace=ns, context=self.context)
         self.plan_client = self.node.create_client(PlanPath, "robot_pip_planner/plan")
-        self.action = ActionClient(self.node, ExecutePlan, "robot_pip_planner/execute")
+        self.action = SafeActionClient(self.node, ExecutePlan, "robot_pip_planner/execute")
         self.executor = MultiThreadedExecutor(num_threads=2, context=self.context)
         self.executor.add_node(self.node)
         self.thread = threading.Thread(target=self._spin, daemon=True)

@@ -143,14 +143,8 @@ def test_bag_record_sqlite3_stops_cleanly_on_ctrl_c(node_processes, ros, tmp_pat
     wait_until(lambda: "every topic has a publisher" in rec.output() or not rec.alive(), 20,
                what=f"the recorder\n{rec.output()}")
     assert rec.alive(), rec.output()
-    try:
-        status, result = Execution(ros, pair, GOAL_LABEL, timeout=5).result()
-        assert result.success, result.message + pair.logs()
-    except TimeoutError:
-        # rclpy's ActionClient files a pending goal only after sending it, so an answer
-        # that the executor's thread takes in between is dropped ("Ignoring unexpected
-        # goal response"); the planner executes the goal all the same.
-        pass
+    status, result = Execution(ros, pair, GOAL_LABEL).result()
+    assert result.success, result.message + pair.logs()
     assert not out.exists()  # the bag appears only once it is complete
     wait_until(lambda: pair.word() == GOAL, 15, what=f"the goal state\n{pair.logs()}")
     rec.proc.send_signal(signal.SIGINT)
