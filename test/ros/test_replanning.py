@@ -14,7 +14,9 @@ def test_a_rejected_step_is_replanned(ros, node_processes):
     planner's second command as a duplicate, and the planner replans and arrives."""
     from robot_pip_planner_interfaces.msg import CommandStatus, MoveCommand
 
-    pair = start_pair(node_processes, ros, ns="/replan1", move_duration=0.1)
+    # The intruder's command must reach the arm before the planner's second one: the
+    # first step lasts 0.5 s, plenty for one message on a loaded machine.
+    pair = start_pair(node_processes, ros, ns="/replan1", move_duration=0.5)
     commands = ros.collect(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
     statuses = ros.collect(CommandStatus, pair.topic("arm/command_status"), COMMAND_QOS)
     intruder = ros.node.create_publisher(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
