@@ -43,6 +43,7 @@ from ..planner import Plan
 
 __all__ = [
     "DIRECTION_ANGLE",
+    "IN_PROGRESS",
     "direction_angles",
     "joint_angles",
     "point_joint_angles",
@@ -202,3 +203,8 @@ def arm_state_msg(arm: object, word: str, last_command: int = 0) -> ArmState:
     vertical = list(arm.vertical(word)) if has_geometry(arm) else []
     return ArmState(arm=arm.name, links=arm.links, width=arm.width or 0, word=word,
                     vertical=vertical, last_command=int(last_command))
+
+
+#: The end of a CommandStatus message rejecting a duplicate of the command the arm is
+#: carrying out: the original goes on (so its sender keeps waiting for it).
+IN_PROGRESS = "it is the command being carried out"

@@ -54,7 +54,7 @@ from ..errors import InvalidInputError, PipPlannerError
 from ..pip import PIP
 from ..planner import METRICS, Plan, plan
 from ._main import run_node
-from .conversions import arm_state_msg, has_geometry, move_to_msg, plan_to_trajectory, steps_to_msgs
+from .conversions import IN_PROGRESS, arm_state_msg, has_geometry, move_to_msg, plan_to_trajectory, steps_to_msgs
 from .params import ParameterError, declare_arm, declare_float, declare_string
 from .qos import COMMAND_QOS, STATE_QOS
 
@@ -103,6 +103,7 @@ class PlannerNode(Node):
         self._word = initial
         self._arm_reported = False
         self._arm_last_command = 0
+        self._arm_reports = 0  # ArmState messages received
         # Sequence numbers the arm reported as its last applied command (a replay or
         # another client may have used any numbers, larger or smaller than ours).
         self._applied: OrderedDict[int, None] = OrderedDict()
@@ -203,6 +204,7 @@ class PlannerNode(Node):
         self._word = msg.word
         self._arm_reported = True
         self._arm_last_command = int(msg.last_command)
+        self._arm_reports += 1
         self._applied[int(msg.last_command)] = None
         while len(self._applied) > 1000:
             self._applied.popitem(last=False)
@@ -211,7 +213,11 @@ class PlannerNode(Node):
         self._notify()
 
     def _on_status(self, msg: CommandStatus) -> None:
-        self._statuses[int(msg.sequence)] = msg
+        seq = int(msg.sequence)
+        known = self._statuses.get(seq)
+        if known is not None and known.accepted and not msg.accepted:
+            return  # the arm applied this number already: the rejection is of someone else's copy
+        self._statuses[seq] = msg
         while len(self._statuses) > 1000:
             self._statuses.popitem(last=False)
         self._notify()
@@ -415,8 +421,15 @@ class PlannerNode(Node):
             if self._closing:
                 return "the planner is shutting down"
             return f"command {seq}: no answer from the arm within {timeout:g} s"
+        why = self._statuses[seq].message if seq in self._statuses else ""
+        if seq not in self._applied and why.endswith(f"({IN_PROGRESS})"):
+            # someone else's copy of our number was rejected; our command goes on
+            await self._wait(lambda: seq in self._applied, timeout)
         if seq not in self._applied:
-            return f"command {seq} rejected by the arm: {self._statuses[seq].message}"
+            if why.startswith("busy"):  # let the arm finish what it is doing before replanning
+                reports = self._arm_reports
+                await self._wait(lambda: self._arm_reports > reports, timeout)
+            return f"command {seq} rejected by the arm: {why}"
         if self._word != after:
             return f"command {seq}: the arm reports {self._word}, the plan expected {after}"
         return None

@@ -39,7 +39,7 @@ from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveComman
 
 from ..errors import PipPlannerError
 from ._main import run_node
-from .conversions import arm_state_msg, has_geometry, joint_angles, joint_names, move_from_msg
+from .conversions import IN_PROGRESS, arm_state_msg, has_geometry, joint_angles, joint_names, move_from_msg
 from .markers import arm_markers
 from .params import declare_arm, declare_float, declare_string
 from .qos import COMMAND_QOS, STATE_QOS
@@ -123,7 +123,9 @@ class SimArmNode(Node):
         with self._lock:
             seq = int(msg.sequence)
             if seq in self._seen:
-                self._status(seq, False, f"duplicate sequence number {seq}: ignored")
+                running = self._motion is not None and self._motion.sequence == seq
+                self._status(seq, False, f"duplicate sequence number {seq}: ignored"
+                             + (f" ({IN_PROGRESS})" if running else ""))
                 return
             self._remember(seq)
             why, target = self._check(msg)

@@ -7,6 +7,7 @@ from ros_support import Execution, start_pair, wait_until
 
 ARM = make_arm("strip", links=9)
 GOAL = "{1,4,7,9}"
+PROBES = 50  # sequence numbers below this are the tests' probes
 
 
 def test_a_rejected_step_is_replanned(ros, node_processes):
@@ -20,10 +21,11 @@ def test_a_rejected_step_is_replanned(ros, node_processes):
     commands = ros.collect(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
     statuses = ros.collect(CommandStatus, pair.topic("arm/command_status"), COMMAND_QOS)
     intruder = ros.node.create_publisher(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
-    wait_until(lambda: intruder.get_subscription_count() >= 2, 10, what="discovery")
+    _arm_hears(intruder, statuses)
 
     run = Execution(ros, pair, GOAL)
-    first = wait_until(lambda: commands[:1], 10, what="the planner's first command")[0]
+    first = wait_until(lambda: [c for c in commands if c.sequence > PROBES][:1], 10,
+                       what="the planner's first command")[0]
     intruder.publish(MoveCommand(sequence=first.sequence + 1, expected_state="?"))
     status, result = run.result()
     assert result.success, pair.logs()
@@ -34,6 +36,45 @@ def test_a_rejected_step_is_replanned(ros, node_processes):
     assert "replanning" in pair.planner.output()
     # After the replan the feedback starts again at step 1 of the new plan.
     assert [f.step for f in run.feedback].count(1) == 2
+
+
+def _arm_hears(intruder, statuses) -> None:
+    """Wait until the arm answers the intruder (discovery is not symmetric)."""
+    from robot_pip_planner_interfaces.msg import MoveCommand
+
+    wait_until(lambda: intruder.get_subscription_count() >= 2, 10, what="discovery")
+    for probe in range(1, PROBES):  # tiny numbers: the planner's are microseconds since 1970
+        intruder.publish(MoveCommand(sequence=probe, expected_state="?"))
+        try:
+            wait_until(lambda: any(s.sequence == probe for s in statuses), 0.5, what="probe")
+            return
+        except AssertionError:
+            continue
+    raise AssertionError("the arm never answered the intruder")
+
+
+def test_someone_elses_duplicate_of_the_running_command_is_ignored(ros, node_processes):
+    """While the arm carries out the planner's command, another node sends the same
+    sequence number: the arm rejects that duplicate, and the planner (which saw its own
+    command accepted) is not misled by the rejection: no replan."""
+    from robot_pip_planner_interfaces.msg import CommandStatus, MoveCommand
+
+    pair = start_pair(node_processes, ros, ns="/replan3", move_duration=0.5)
+    commands = ros.collect(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
+    statuses = ros.collect(CommandStatus, pair.topic("arm/command_status"), COMMAND_QOS)
+    intruder = ros.node.create_publisher(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
+    _arm_hears(intruder, statuses)
+
+    run = Execution(ros, pair, GOAL)
+    first = wait_until(lambda: [c for c in commands if c.sequence > PROBES][:1], 10,
+                       what="the planner's first command")[0]
+    intruder.publish(MoveCommand(sequence=first.sequence, expected_state="?"))
+    status, result = run.result()
+    assert result.success, pair.logs()
+    assert result.final_state == ARM.parse_state(GOAL) and "replans" not in result.message, pair.logs()
+    dup = [s for s in statuses if s.sequence == first.sequence and not s.accepted]
+    assert dup and dup[-1].message == (f"duplicate sequence number {first.sequence}: ignored "
+                                       "(it is the command being carried out)")
 
 
 def test_an_arm_restarted_elsewhere_is_followed(ros, node_processes):
