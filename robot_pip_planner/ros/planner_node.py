@@ -407,6 +407,9 @@ class PlannerNode(Node):
                           moves=[move_to_msg(m, self.arm) for m in step],
                           duration=float(duration))
         cmd.header.stamp = self.get_clock().now().to_msg()
+        # What the arm said of this number before we used it was about someone else's command.
+        self._statuses.pop(seq, None)
+        self._applied.pop(seq, None)
         self._command_pub.publish(cmd)
         timeout = 2 * duration + self._step_timeout
 

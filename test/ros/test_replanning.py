@@ -15,21 +15,21 @@ def test_a_rejected_step_is_replanned(ros, node_processes):
     planner's second command as a duplicate, and the planner replans and arrives."""
     from robot_pip_planner_interfaces.msg import CommandStatus, MoveCommand
 
-    # The intruder's command must reach the arm before the planner's second one: the
-    # first step lasts 0.5 s, plenty for one message on a loaded machine.
-    pair = start_pair(node_processes, ros, ns="/replan1", move_duration=0.5)
+    # The intruder's command must reach the arm before the planner's second one: a
+    # short plan whose first step lasts 1.5 s, plenty for one message on a loaded machine.
+    pair = start_pair(node_processes, ros, ns="/replan1", move_duration=1.5)
     commands = ros.collect(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
     statuses = ros.collect(CommandStatus, pair.topic("arm/command_status"), COMMAND_QOS)
     intruder = ros.node.create_publisher(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
     _arm_hears(intruder, statuses)
 
-    run = Execution(ros, pair, GOAL)
+    run = Execution(ros, pair, "{8}")
     first = wait_until(lambda: [c for c in commands if c.sequence > PROBES][:1], 10,
                        what="the planner's first command")[0]
     intruder.publish(MoveCommand(sequence=first.sequence + 1, expected_state="?"))
     status, result = run.result()
     assert result.success, pair.logs()
-    assert result.final_state == ARM.parse_state(GOAL)
+    assert result.final_state == ARM.parse_state("{8}")
     assert "(1 replans)" in result.message
     rejected = [s for s in statuses if s.sequence == first.sequence + 1]
     assert [s.message for s in rejected][-1] == f"duplicate sequence number {first.sequence + 1}: ignored"
@@ -59,19 +59,20 @@ def test_someone_elses_duplicate_of_the_running_command_is_ignored(ros, node_pro
     command accepted) is not misled by the rejection: no replan."""
     from robot_pip_planner_interfaces.msg import CommandStatus, MoveCommand
 
-    pair = start_pair(node_processes, ros, ns="/replan3", move_duration=0.5)
+    # A short plan of long steps: the copy arrives while the first step is running.
+    pair = start_pair(node_processes, ros, ns="/replan3", move_duration=1.5)
     commands = ros.collect(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
     statuses = ros.collect(CommandStatus, pair.topic("arm/command_status"), COMMAND_QOS)
     intruder = ros.node.create_publisher(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
     _arm_hears(intruder, statuses)
 
-    run = Execution(ros, pair, GOAL)
+    run = Execution(ros, pair, "{8}")
     first = wait_until(lambda: [c for c in commands if c.sequence > PROBES][:1], 10,
                        what="the planner's first command")[0]
     intruder.publish(MoveCommand(sequence=first.sequence, expected_state="?"))
     status, result = run.result()
     assert result.success, pair.logs()
-    assert result.final_state == ARM.parse_state(GOAL) and "replans" not in result.message, pair.logs()
+    assert result.final_state == ARM.parse_state("{8}") and "replans" not in result.message, pair.logs()
     dup = [s for s in statuses if s.sequence == first.sequence and not s.accepted]
     assert dup and dup[-1].message == (f"duplicate sequence number {first.sequence}: ignored "
                                        "(it is the command being carried out)")
