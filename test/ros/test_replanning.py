@@ -13,19 +13,11 @@ PROBES = 50  # sequence numbers below this are the tests' probes
 def test_a_rejected_step_is_replanned(ros, node_processes):
     """Someone else takes the planner's next sequence number: the arm rejects the
     planner's second command as a duplicate, and the planner replans and arrives."""
-    from robot_pip_planner_interfaces.msg import CommandStatus, MoveCommand
+    from robot_pip_planner_interfaces.msg import MoveCommand
 
     # The intruder's command must reach the arm before the planner's second one: a
     # short plan whose first step lasts 1.5 s, plenty for one message on a loaded machine.
-    pair = start_pair(node_processes, ros, ns="/replan1", move_duration=1.5)
-    commands = ros.collect(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
-    statuses = ros.collect(CommandStatus, pair.topic("arm/command_status"), COMMAND_QOS)
-    intruder = ros.node.create_publisher(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
-    _arm_hears(intruder, statuses)
-
-    run = Execution(ros, pair, "{8}")
-    first = wait_until(lambda: [c for c in commands if c.sequence > PROBES][:1], 10,
-                       what="the planner's first command")[0]
+    pair, statuses, intruder, run, first = _intruded_run(ros, node_processes, "/replan1")
     intruder.publish(MoveCommand(sequence=first.sequence + 1, expected_state="?"))
     status, result = run.result()
     assert result.success, pair.logs()
@@ -36,6 +28,23 @@ def test_a_rejected_step_is_replanned(ros, node_processes):
     assert "replanning" in pair.planner.output()
     # After the replan the feedback starts again at step 1 of the new plan.
     assert [f.step for f in run.feedback].count(1) == 2
+
+
+def _intruded_run(ros, node_processes, ns: str):
+    """A pair whose steps last 1.5 s, an intruding publisher the arm is known to hear,
+    and a running goal ``{8}`` (two steps); returns (pair, statuses, intruder, run,
+    the planner's first command)."""
+    from robot_pip_planner_interfaces.msg import CommandStatus, MoveCommand
+
+    pair = start_pair(node_processes, ros, ns=ns, move_duration=1.5)
+    commands = ros.collect(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
+    statuses = ros.collect(CommandStatus, pair.topic("arm/command_status"), COMMAND_QOS)
+    intruder = ros.node.create_publisher(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
+    _arm_hears(intruder, statuses)
+    run = Execution(ros, pair, "{8}")
+    first = wait_until(lambda: [c for c in commands if c.sequence > PROBES][:1], 10,
+                       what="the planner's first command")[0]
+    return pair, statuses, intruder, run, first
 
 
 def _arm_hears(intruder, statuses) -> None:
@@ -57,18 +66,10 @@ def test_someone_elses_duplicate_of_the_running_command_is_ignored(ros, node_pro
     """While the arm carries out the planner's command, another node sends the same
     sequence number: the arm rejects that duplicate, and the planner (which saw its own
     command accepted) is not misled by the rejection: no replan."""
-    from robot_pip_planner_interfaces.msg import CommandStatus, MoveCommand
+    from robot_pip_planner_interfaces.msg import MoveCommand
 
     # A short plan of long steps: the copy arrives while the first step is running.
-    pair = start_pair(node_processes, ros, ns="/replan3", move_duration=1.5)
-    commands = ros.collect(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
-    statuses = ros.collect(CommandStatus, pair.topic("arm/command_status"), COMMAND_QOS)
-    intruder = ros.node.create_publisher(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
-    _arm_hears(intruder, statuses)
-
-    run = Execution(ros, pair, "{8}")
-    first = wait_until(lambda: [c for c in commands if c.sequence > PROBES][:1], 10,
-                       what="the planner's first command")[0]
+    pair, statuses, intruder, run, first = _intruded_run(ros, node_processes, "/replan3")
     intruder.publish(MoveCommand(sequence=first.sequence, expected_state="?"))
     status, result = run.result()
     assert result.success, pair.logs()
