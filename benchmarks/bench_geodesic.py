@@ -1,4 +1,4 @@
-"""Benchmark of the exact CAT(0) geodesic solver (robot_pip_planner.geodesic).
+"""Benchmark of the exact CAT(0) geodesic solver (robot_pip_planner.planning.geodesic).
 
 For |B| = 10, 50 and 200 it solves random posets of three kinds and the interval
 posets of real plans of both arms (random start and goal states), and prints per
@@ -21,9 +21,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from robot_pip_planner.arms import make_arm  # noqa: E402
-from robot_pip_planner.geodesic import geodesic, hasse_covers  # noqa: E402
-from robot_pip_planner.paths import interval  # noqa: E402
+from robot_pip_planner.models.arms import make_arm  # noqa: E402
+from robot_pip_planner.planning.geodesic import geodesic, hasse_covers  # noqa: E402
+from robot_pip_planner.poset.intervals import interval  # noqa: E402
 
 SIZES = (10, 50, 200)
 TARGET_SECONDS = {50: 1.0, 200: 10.0}

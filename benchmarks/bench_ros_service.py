@@ -25,8 +25,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from robot_pip_planner.arms import make_arm  # noqa: E402
-from robot_pip_planner.planner import plan  # noqa: E402
+from robot_pip_planner.models.arms import make_arm  # noqa: E402
+from robot_pip_planner.planning.planner import plan  # noqa: E402
 
 SIZES = (10, 50, 200)
 ARMS = ("quadrant", "strip")

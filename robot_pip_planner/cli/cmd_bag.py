@@ -74,7 +74,7 @@ def run_record(args: argparse.Namespace) -> int:
     stop = threading.Event()
     previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        from ..rosbag.recorder import Recording  # rclpy takes a while to import
+        from ..ros.bag_recorder import Recording  # rclpy takes a while to import
 
         recording = Recording(args.output, topics=args.topics, namespace=args.namespace,
                               storage=args.storage)
@@ -171,7 +171,7 @@ def run_info(args: argparse.Namespace) -> int:
 
 # ------------------------------------------------------------------------- replay
 def run_replay(args: argparse.Namespace) -> int:
-    from ..rosbag.replay import DEFAULT_ARM_WAIT, replay  # (the help of --arm-wait says 3)
+    from ..ros.bag_replay import DEFAULT_ARM_WAIT, replay  # (the help of --arm-wait says 3)
 
     result = replay(args.bag, rate=args.rate, check=args.check, namespace=args.namespace,
                     arm_wait=DEFAULT_ARM_WAIT if args.arm_wait is None else args.arm_wait,

@@ -17,9 +17,9 @@ import threading
 import time
 from pathlib import Path
 
-from ..arms import Arm
+from ..models.arms import Arm
 from ..errors import InvalidInputError
-from ..planner import METRICS
+from ..planning.planner import METRICS
 from .common import add_arm_arguments, arm_from_args
 
 __all__ = ["register", "run", "DEFAULT_GOAL"]
@@ -129,7 +129,7 @@ class _Demo:
     def run(self) -> int:
         a, arm = self.args, self.arm
         if a.record:  # subscribed before the nodes start: the bag sees the whole session
-            from ..rosbag.recorder import Recording
+            from ..ros.bag_recorder import Recording
 
             self.recording = Recording(a.record, namespace=self.ns)
         common = ["-p", f"arm:={arm.name}", "-p", f"links:={arm.links}"]
@@ -179,8 +179,8 @@ class _Demo:
               f"{response.num_moves} moves, {len(response.steps)} steps, {response.duration:g} s planned, "
               f"{wall:.2f} s taken ({result.message})")
         if a.picture:
-            from ..planner import plan
-            from ..render import render_plan  # matplotlib only here
+            from ..planning.planner import plan
+            from ..draw.render import render_plan  # matplotlib only here
 
             drawn = plan(arm, self.start, self.goal, a.metric, move_duration=a.move_duration)
             print(f"picture of the plan: {render_plan(drawn, a.picture)}")

@@ -14,7 +14,7 @@ import json
 from pathlib import Path
 
 from ..errors import InvalidInputError
-from ..geodesic import Geodesic, geodesic
+from ..planning.geodesic import Geodesic, geodesic
 from .common import print_json
 
 __all__ = ["register", "run", "load_poset", "geodesic_to_json", "format_geodesic"]

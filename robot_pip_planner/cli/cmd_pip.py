@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import argparse
 
-from ..arms import Arm
-from ..pip import PIP
+from ..models.arms import Arm
+from ..poset.pip import PIP
 from .common import add_arm_arguments, arm_from_args, print_json
 
 
@@ -40,7 +40,7 @@ def pip_description(arm: Arm, root: str | None) -> tuple[str, PIP, list[dict]]:
 def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
     if args.render or args.goal:
-        from ..render import cli_render_pip  # matplotlib only when a picture is asked for
+        from .render import cli_render_pip  # matplotlib only when a picture is asked for
 
         cli_render_pip(arm, args.root, args.goal, args.render)
     word, pip, elements = pip_description(arm, args.root)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..planner import METRICS, Plan, plan
+from ..planning.planner import METRICS, Plan, plan
 from .common import add_arm_arguments, arm_from_args, print_json
 
 
@@ -24,7 +24,7 @@ def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
     result = plan(arm, args.start, args.goal, args.metric, move_duration=args.move_duration)
     if args.render:
-        from ..render import cli_render_plan  # matplotlib only when a picture is asked for
+        from .render import cli_render_plan  # matplotlib only when a picture is asked for
 
         cli_render_plan(result, args.render)
     if args.json:

@@ -20,7 +20,7 @@ import json
 import sys
 
 from ..errors import InvalidInputError
-from ..moves import Move
+from ..models.base import Move
 from ..systems.shorten import shorten
 from .common import add_arm_arguments, arm_from_args, print_json
 
@@ -60,7 +60,7 @@ def _move(x: object, where: str):
         raise InvalidInputError(f"{where}: a move is {{\"links\": [...], \"from\": ..., \"to\": ...}} "
                                 f"or {{\"generator\": ..., \"from\": ..., \"to\": ...}}, got {x!r}")
     if "generator" in x:
-        from ..systems.adapter import SystemMove
+        from ..models.system import SystemMove
 
         return SystemMove.from_json(x)
     if "links" not in x:

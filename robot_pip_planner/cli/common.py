@@ -5,7 +5,7 @@ import argparse
 import json
 import sys
 
-from ..arms import ARMS, MAX_LINKS, Arm, make_arm
+from ..models.arms import ARMS, MAX_LINKS, Arm, make_arm
 
 __all__ = ["add_arm_arguments", "arm_from_args", "system_from_args", "print_json", "SYSTEM_ARMS"]
 
@@ -30,7 +30,7 @@ def arm_from_args(args: argparse.Namespace) -> Arm:
     """The arm the options name (errors are :class:`InvalidInputError`); a
     :class:`~robot_pip_planner.systems.SystemArm` for ``--system`` and the snake."""
     if getattr(args, "system", None) or getattr(args, "arm", None) in SYSTEM_ARMS:
-        from ..systems.adapter import SystemArm
+        from ..models.system import SystemArm
 
         kwargs = {"max_states": args.max_states} if getattr(args, "max_states", None) else {}
         return SystemArm(system_from_args(args), **kwargs)  # type: ignore[return-value]
@@ -40,7 +40,7 @@ def arm_from_args(args: argparse.Namespace) -> Arm:
 def system_from_args(args: argparse.Namespace):
     """The reconfigurable system the options name: ``--system FILE``, the snake, or an
     arm as a system (quadrant, strip, tunnel)."""
-    from ..systems.adapter import load_system_arm
+    from ..models.system import load_system_arm
     from ..systems.library import arm_system, snake
 
     if getattr(args, "system", None):

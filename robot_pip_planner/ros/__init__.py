@@ -8,6 +8,9 @@ Nothing in the core imports this package.  Modules:
 ``planner_node``  the planner node (``planner_node`` entry point).
 ``sim_arm_node``  the simulated arm (``sim_arm_node`` entry point).
 ``markers``       RViz markers of an arm and its grid.
+``runtime``       a node spun in a background thread (used by bag recording and replay).
+``bag_recorder``  ``bag record``: subscribe and write a bag.
+``bag_replay``    ``bag replay``: send a bag's commands into a live arm.
 
 Every topic, service and action is created with a relative name, so
 ``--ros-args -r __ns:=/robot1`` moves a planner and its arm under ``/robot1``.

@@ -4,7 +4,7 @@ Link directions map to absolute angles ``E = 0``, ``N = +pi/2``, ``S = -pi/2``; 
 ``i`` turns link ``i`` relative to link ``i - 1`` (the base faces east), so its angle is
 ``direction(link i) - direction(link i - 1)``.  Between states (a move partly done)
 the direction of a link is ``atan2`` of its vector in the plane, computed from
-:func:`robot_pip_planner.geometry.interpolated_points` (:func:`point_joint_angles`).
+:func:`robot_pip_planner.models.geometry.interpolated_points` (:func:`point_joint_angles`).
 
 Reconfigurable systems (a :class:`~robot_pip_planner.systems.SystemArm`, the
 planner's ``system_file``) have states that are words of labels, not directions, and
@@ -20,7 +20,7 @@ Examples
 [1.5707963267948966, -1.5707963267948966, -1.5707963267948966]
 >>> joint_names("joint", 3)
 ['joint1', 'joint2', 'joint3']
->>> from robot_pip_planner.moves import Move
+>>> from robot_pip_planner.models.base import Move
 >>> move_from_msg(move_to_msg(Move((3, 4), "NE", "EN")))
 Move(links=(3, 4), from_dirs='NE', to_dirs='EN')
 """
@@ -35,11 +35,11 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from robot_pip_planner_interfaces.msg import ArmState, Move as MoveMsg, Step
 
-from ..arms import Arm
+from ..models.arms import Arm
 from ..errors import IllegalMoveError, InvalidInputError
-from ..geometry import interpolated_points
-from ..moves import Move
-from ..planner import Plan
+from ..models.geometry import interpolated_points
+from ..models.base import Move
+from ..planning.planner import Plan
 
 __all__ = [
     "DIRECTION_ANGLE",
@@ -109,7 +109,7 @@ def _system_codec(arm) -> tuple[dict, dict]:
     system arm (built once per arm)."""
     codec = _CODECS.get(arm)
     if codec is None:
-        from ..systems.adapter import SystemMove
+        from ..models.system import SystemMove
 
         system = arm.system
         cells: dict[str, tuple[int, ...]] = {}
@@ -128,7 +128,7 @@ _CODECS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
 def move_to_msg(move, arm: object = None) -> MoveMsg:
-    """A core :class:`~robot_pip_planner.moves.Move` as a ``Move`` message; a system's
+    """A core :class:`~robot_pip_planner.models.base.Move` as a ``Move`` message; a system's
     move (``arm`` is then its :class:`~robot_pip_planner.systems.SystemArm`) as its
     generator's cells and local states (see the module docstring)."""
     if isinstance(move, Move):

@@ -1,6 +1,6 @@
 """RViz markers of an arm: its links as a line strip, its joints, and the grid it lives in.
 
-The geometry is :mod:`robot_pip_planner.geometry`'s (the pictures use the same code):
+The geometry is :mod:`robot_pip_planner.models.geometry`'s (the pictures use the same code):
 the base sits at the origin of ``frame_id``, the lower-left corner of the grid; a link
 facing E goes +x, N +y, S -y, one unit (``scale`` metres) each.  Partly done moves
 (``moves`` with their ``fraction``) draw the arm between two states.
@@ -19,7 +19,7 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ..geometry import arm_points, grid_extent, interpolated_points
+from ..models.geometry import arm_points, grid_extent, interpolated_points
 
 __all__ = ["link_points", "arm_markers"]
 
@@ -37,7 +37,7 @@ def arm_markers(word: str, width: int | object, *, frame_id: str, stamp: Time, n
     """The arm (line strip + joint spheres) and its grid.
 
     ``width`` is the grid's height (the grid is ``len(word) x width``) or an arm
-    (:func:`~robot_pip_planner.geometry.grid_extent` of it).  ``moves`` done to
+    (:func:`~robot_pip_planner.models.geometry.grid_extent` of it).  ``moves`` done to
     ``fraction`` (one number, or one per move) draw the arm in motion.
     """
     if isinstance(width, int):

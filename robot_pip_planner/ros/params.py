@@ -24,7 +24,7 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
 from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 
-from ..arms import ARM_NAMES, MAX_LINKS, Arm, make_arm
+from ..models.arms import ARM_NAMES, MAX_LINKS, Arm, make_arm
 from ..errors import InvalidInputError, PipPlannerError
 
 __all__ = ["ParameterError", "declare_arm", "declare_float", "declare_string"]
@@ -91,7 +91,7 @@ def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 
 def _system_arm(path: str):
     """The system of ``system_file`` with its PIP built (so that a non-CAT(0) system
     fails here, at start-up)."""
-    from ..systems.adapter import load_system_arm
+    from ..models.system import load_system_arm
 
     try:
         arm = load_system_arm(path)

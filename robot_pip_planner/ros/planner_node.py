@@ -51,8 +51,8 @@ from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveComman
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
 from ..errors import InvalidInputError, PipPlannerError
-from ..pip import PIP
-from ..planner import METRICS, Plan, plan
+from ..poset.pip import PIP
+from ..planning.planner import METRICS, Plan, plan
 from ._main import run_node
 from .conversions import IN_PROGRESS, arm_state_msg, has_geometry, move_to_msg, plan_to_trajectory, steps_to_msgs
 from .params import ParameterError, declare_arm, declare_float, declare_string

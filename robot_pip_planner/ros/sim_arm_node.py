@@ -7,7 +7,7 @@ pairwise commuting there (checked with the core's :meth:`Arm.apply`); the arm th
 for ``duration * time_scale`` seconds and reports.  A rejected command leaves the state
 untouched.  Publishes ``arm/state`` (ArmState; reliable, transient-local, depth 1),
 ``joint_states`` (interpolated while moving) and ``arm/markers`` (drawn with
-:mod:`robot_pip_planner.geometry`, on every state change).
+:mod:`robot_pip_planner.models.geometry`, on every state change).
 
 Parameters: ``arm``, ``links``, ``width``, ``system_file``, ``initial_state`` (see
 :mod:`robot_pip_planner.ros.params`), ``time_scale`` (0: instantaneous),

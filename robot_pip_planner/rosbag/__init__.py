@@ -7,10 +7,8 @@ and read with ``rosbags``, so ``ros2 bag`` and other rosbag2 tools read them too
 ``bagfile``    :class:`BagWriter` (atomic: a bag appears only when complete),
                :func:`bag_info`, :func:`read_bag`, :class:`BagError`
 ``session``    the commands, states and statuses of one namespace in a bag
-``recorder``   :class:`~robot_pip_planner.rosbag.recorder.Recording` (rclpy)
-``replay``     :func:`~robot_pip_planner.rosbag.replay.replay` into a live arm (rclpy)
-
-Only ``recorder`` and ``replay`` import rclpy; the names exported here do not.
+Recording and replaying need rclpy and live in :mod:`robot_pip_planner.ros.bag_recorder`
+and :mod:`robot_pip_planner.ros.bag_replay`; nothing here imports rclpy.
 """
 from __future__ import annotations
 

@@ -49,7 +49,7 @@ class TopicSpec(NamedTuple):
 #: last transient-local topic comes after its volatile ones (the planner's ``state`` after
 #: ``arm/move_command``, the arm's ``arm/markers`` after ``arm/command_status``): the
 #: recorder subscribes in this order and relies on it to know when it is connected (see
-#: :meth:`robot_pip_planner.rosbag.recorder.Recording.wait_for_publishers`).
+#: :meth:`robot_pip_planner.ros.bag_recorder.Recording.wait_for_publishers`).
 PACKAGE_TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec("arm/move_command", f"{INTERFACES}/msg/MoveCommand", False),
     TopicSpec("arm/state", f"{INTERFACES}/msg/ArmState", True),

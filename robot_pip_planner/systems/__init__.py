@@ -8,11 +8,10 @@ Modules, one topic each:
 ``cat0``      Gromov's test, the hyperplane/PIP test, PIP extraction
 ``shorten``   Abrams--Ghrist path shortening
 ``library``   the shipped systems
-``adapter``   planning on any CAT(0) system with the arm interface
 
+Planning on a CAT(0) system is :class:`robot_pip_planner.models.system.SystemArm`.
 Nothing here imports ROS.
 """
-from .adapter import SystemArm, SystemMove, load_system_arm
 from .cat0 import (
     Decision,
     ExplicitCubeComplex,
@@ -40,11 +39,33 @@ from .model import Generator, ReconfigurableSystem, SystemDefinitionError
 from .shorten import ShortenResult, shorten
 from .yaml_io import load_system
 
-__all__ = sorted([
-    "ArmSystem", "DEFAULT_MAX_STATES", "Decision", "ExplicitCubeComplex", "ExtractedPIP", "Generator",
-    "NotCAT0Error", "ReconfigurableSystem", "SYSTEMS", "ShortenResult", "StateComplex", "StateLimitError",
-    "SystemArm", "SystemDefinitionError", "SystemMove", "Witness", "arm_system", "decide", "explore",
-    "extract_pip", "gromov_decision", "hexagonal_robot", "hopping_particles", "hyperplane_decision",
-    "link_flag_witness", "load_system", "load_system_arm", "make_system", "repellent_particles", "shorten",
+__all__ = [
+    "ArmSystem",
+    "DEFAULT_MAX_STATES",
+    "Decision",
+    "ExplicitCubeComplex",
+    "ExtractedPIP",
+    "Generator",
+    "NotCAT0Error",
+    "ReconfigurableSystem",
+    "SYSTEMS",
+    "ShortenResult",
+    "StateComplex",
+    "StateLimitError",
+    "SystemDefinitionError",
+    "Witness",
+    "arm_system",
+    "decide",
+    "explore",
+    "extract_pip",
+    "gromov_decision",
+    "hexagonal_robot",
+    "hopping_particles",
+    "hyperplane_decision",
+    "link_flag_witness",
+    "load_system",
+    "make_system",
+    "repellent_particles",
+    "shorten",
     "snake",
-])
+]

@@ -51,7 +51,7 @@ from math import comb
 import numpy as np
 
 from ..errors import NoPlanError
-from ..pip import PIP
+from ..poset.pip import PIP
 from .complex import StateComplex
 
 #: Rows of the state-by-hyperplane matrix processed at once (bounds temporary memory).

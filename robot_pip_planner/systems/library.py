@@ -34,7 +34,7 @@ from collections.abc import Callable
 from functools import cached_property
 
 from ..errors import InvalidInputError, InvalidStateError
-from ..moves import Move
+from ..models.base import Move
 from .model import Generator, ReconfigurableSystem, State
 from .yaml_io import example_path, load_system
 

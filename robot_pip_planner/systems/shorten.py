@@ -23,8 +23,8 @@ simultaneous moves and raising on an illegal one) and ``advance``; moves need
 
 Examples
 --------
->>> from robot_pip_planner.arms import make_arm
->>> from robot_pip_planner.moves import Move
+>>> from robot_pip_planner.models.arms import make_arm
+>>> from robot_pip_planner.models.base import Move
 >>> arm = make_arm("quadrant", 3)
 >>> walk = [[Move((3,), "E", "N")], [Move((2, 3), "EN", "NE")], [Move((1, 2), "EN", "NE")],
 ...         [Move((3,), "E", "N")], [Move((3,), "N", "E")], [Move((3,), "E", "N")]]

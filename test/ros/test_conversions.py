@@ -5,10 +5,10 @@ import math
 
 import pytest
 
-from robot_pip_planner.arms import make_arm
+from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.errors import InvalidInputError
-from robot_pip_planner.moves import Move
-from robot_pip_planner.planner import plan
+from robot_pip_planner.models.base import Move
+from robot_pip_planner.planning.planner import plan
 from robot_pip_planner.ros.conversions import (arm_state_msg, duration_msg, joint_angles,
                                                move_from_msg, move_to_msg, plan_to_trajectory,
                                                steps_to_msgs)
@@ -91,7 +91,7 @@ def test_markers_draw_the_arm_inside_its_grid():
 
 
 def test_point_joint_angles_agree_with_the_direction_words():
-    from robot_pip_planner.geometry import arm_points
+    from robot_pip_planner.models.geometry import arm_points
     from robot_pip_planner.ros.conversions import point_joint_angles
 
     for word in ("EEE", "NES", "ESEN", "NEESEENES"):
@@ -118,7 +118,7 @@ def test_euclidean_trajectory_interpolates_partial_moves():
 
 
 def test_a_system_has_no_trajectory_and_its_moves_round_trip():
-    from robot_pip_planner.systems import load_system_arm
+    from robot_pip_planner.models.system import load_system_arm
 
     arm = load_system_arm("hexagonal_robot")
     p = plan(arm, "home", "000000110000011100000000", "euclidean")
@@ -139,7 +139,7 @@ def test_a_system_has_no_trajectory_and_its_moves_round_trip():
 def test_markers_use_the_shared_geometry():
     from builtin_interfaces.msg import Time
 
-    from robot_pip_planner.geometry import arm_points, grid_extent, interpolated_points
+    from robot_pip_planner.models.geometry import arm_points, grid_extent, interpolated_points
 
     arm = make_arm("quadrant", 4)
     word = "ENEN"

@@ -4,8 +4,8 @@ from __future__ import annotations
 import re
 import subprocess
 
-from robot_pip_planner.arms import make_arm
-from robot_pip_planner.planner import plan
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.planning.planner import plan
 from ros_support import BIN_DIR
 
 

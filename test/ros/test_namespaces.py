@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import pytest
 
-from robot_pip_planner.arms import make_arm
-from robot_pip_planner.planner import plan
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.planning.planner import plan
 from ros_support import Execution, plan_request, start_pair, wait_ready, wait_until
 
 STRIP = make_arm("strip", links=9)

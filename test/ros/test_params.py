@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from robot_pip_planner.arms import ARM_NAMES
+from robot_pip_planner.models.arms import ARM_NAMES
 from ros_support import BIN_DIR, Execution, plan_request, start_pair, wait_until
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -6,9 +6,9 @@ import math
 import pytest
 
 from ros_support import wait_until
-from robot_pip_planner.arms import make_arm
-from robot_pip_planner.planner import METRICS, plan
-from robot_pip_planner.geometry import interpolated_points
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.planning.planner import METRICS, plan
+from robot_pip_planner.models.geometry import interpolated_points
 from robot_pip_planner.ros.conversions import joint_angles, point_joint_angles
 
 from ros_support import Execution, plan_request
@@ -120,7 +120,7 @@ def test_get_pip_returns_the_core_pip_with_the_current_ideal(ros, strip_pair):
 
 
 def test_get_pip_rerooted_at_a_state(ros, strip_pair):
-    from robot_pip_planner.ideals import is_consistent_ideal
+    from robot_pip_planner.poset.ideals import is_consistent_ideal
     from robot_pip_planner_interfaces.srv import GetPip
 
     response = ros.call(GetPip, strip_pair.planner_name("get_pip"), GetPip.Request(root=PAPER_STATE))

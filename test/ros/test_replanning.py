@@ -1,7 +1,7 @@
 """The planner replans from the arm's actual state when a step goes wrong."""
 from __future__ import annotations
 
-from robot_pip_planner.arms import make_arm
+from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.ros.qos import COMMAND_QOS
 from ros_support import Execution, start_pair, wait_until
 

@@ -5,8 +5,8 @@ import itertools
 
 import pytest
 
-from robot_pip_planner.arms import make_arm
-from robot_pip_planner.moves import Move
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.models.base import Move
 from robot_pip_planner.ros.conversions import joint_angles
 from ros_support import wait_until
 

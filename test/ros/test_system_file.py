@@ -5,8 +5,8 @@ import subprocess
 
 import pytest
 
-from robot_pip_planner.planner import plan
-from robot_pip_planner.systems import load_system_arm
+from robot_pip_planner.planning.planner import plan
+from robot_pip_planner.models.system import load_system_arm
 from ros_support import BIN_DIR, Execution, plan_request, start_pair, wait_until
 
 SYSTEM = load_system_arm("hexagonal_robot")

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import pytest
 
-from robot_pip_planner.arms import make_arm
-from robot_pip_planner.planner import plan
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.planning.planner import plan
 from robot_pip_planner.ros.planner_node import GET_PIP_LIMIT
 from ros_support import plan_request, start_pair
 

@@ -4,10 +4,10 @@ from __future__ import annotations
 import networkx as nx
 import pytest
 
-from robot_pip_planner.arms import make_arm
-from robot_pip_planner.ideals import maximal_elements
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.poset.ideals import maximal_elements
 from robot_pip_planner.systems import arm_system, explore, extract_pip, hopping_particles, repellent_particles
-from robot_pip_planner.tunnel import CoralPIP, TunnelArm
+from robot_pip_planner.models.tunnel import CoralPIP, TunnelArm
 
 
 def _graph(pip) -> nx.DiGraph:

@@ -6,11 +6,12 @@ import random
 
 import pytest
 
-from robot_pip_planner.arms import make_arm
+from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.errors import IllegalMoveError
-from robot_pip_planner.moves import Move
-from robot_pip_planner.planner import plan
-from robot_pip_planner.systems import SystemArm, hexagonal_robot, repellent_particles, shorten
+from robot_pip_planner.models.base import Move
+from robot_pip_planner.planning.planner import plan
+from robot_pip_planner.models.system import SystemArm
+from robot_pip_planner.systems import hexagonal_robot, repellent_particles, shorten
 from robot_pip_planner.systems.shorten import complex_loop_rewrites_to_nothing
 
 

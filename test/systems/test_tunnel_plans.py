@@ -9,8 +9,8 @@ from functools import lru_cache
 
 import pytest
 
-from robot_pip_planner.planner import plan
-from robot_pip_planner.tunnel import TunnelArm
+from robot_pip_planner.planning.planner import plan
+from robot_pip_planner.models.tunnel import TunnelArm
 
 STEP = {"E": (1, 0), "N": (0, 1), "S": (0, -1)}
 

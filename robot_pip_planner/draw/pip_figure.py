@@ -1,0 +1,224 @@
+"""The Hasse diagram of a PIP (solid covers, dotted minimal inconsistent pairs),
+rerooted, with the ideal B of a goal layered by the steps of the normal cube path.
+
+Examples
+--------
+>>> from robot_pip_planner.models.arms import make_arm
+>>> len(pip_figure(make_arm("strip", 4), "{2}", "home").axes) >= 1
+True
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib.collections import LineCollection
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+
+from ..errors import InvalidInputError
+from ..models.arms import Arm
+from ..poset.ideals import longest_chain_layers
+from ..poset.intervals import interval, normal_cube_path
+from .style import (
+    DO_COLOR,
+    INCONSISTENT_COLOR,
+    MAX_PIP_ELEMENTS,
+    UNDO_COLOR,
+    ellipsize,
+    int_locator,
+    legend_columns,
+    new_figure,
+    state_label,
+)
+
+
+# ----------------------------------------------------------------- PIPs
+def _pip_positions(arm: Arm, pip, rank: dict[int, int]) -> dict[int, tuple[float, float]]:
+    """``(x, y)``: ``y`` the rank; ``x`` the slot the element's move brings its particle
+    to (arms with particle labels ``(k, t)``) or a barycentre ordering of each rank."""
+    n = len(pip)
+    pos: dict[int, tuple[float, float]] = {}
+    if _particle_labels(pip):
+        for i, (k, t) in enumerate(pip.label(i) for i in range(n)):
+            pos[i] = (float(arm.links + 1 - t), float(rank[i]))
+    else:
+        layers: dict[int, list[int]] = {}
+        for i in range(n):
+            layers.setdefault(rank[i], []).append(i)
+        for r in sorted(layers):
+            elems = layers[r]
+            if r:
+                def bary(i: int) -> float:
+                    low = [pos[j][0] for j in pip.lower_covers(i).tolist() if j in pos]
+                    return sum(low) / len(low) if low else 0.0
+                elems.sort(key=bary)
+            width = len(elems)
+            for j, i in enumerate(elems):
+                pos[i] = (j - (width - 1) / 2, float(r))
+    # spread elements that landed on the same point
+    spots: dict[tuple[float, float], list[int]] = {}
+    for i, xy in pos.items():
+        spots.setdefault(xy, []).append(i)
+    for (x, y), same in spots.items():
+        if len(same) > 1:
+            for j, i in enumerate(sorted(same)):
+                pos[i] = (x + 0.5 * (j - (len(same) - 1) / 2), y)
+    return pos
+
+
+def _particle_labels(pip) -> bool:
+    """Whether every element is labelled ``(k, t)``: particle ``k``'s ``t``-th move."""
+    return all(isinstance(lab, tuple) and len(lab) == 2 and all(isinstance(v, (int, np.integer)) for v in lab)
+               for lab in (pip.label(i) for i in range(len(pip))))
+
+
+def _node_text(arm: Arm, pip, i: int) -> str:
+    try:
+        text = arm.element_name(i)
+    except Exception:  # an arm without particle names
+        text = str(pip.label(i))
+    return ellipsize(text.strip("()"), 7)
+
+
+def _ranks(pip) -> dict[int, int]:
+    layers = longest_chain_layers(range(len(pip)), lambda x: pip.lower_covers(x).tolist())
+    return {x: r for r, layer in enumerate(layers) for x in layer}
+
+
+def _curve(a, b, bend: float = 0.18, samples: int = 16) -> np.ndarray:
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    d = b - a
+    ctrl = (a + b) / 2 + bend * np.array([-d[1], d[0]])
+    t = np.linspace(0, 1, samples)[:, None]
+    return (1 - t) ** 2 * a + 2 * (1 - t) * t * ctrl + t ** 2 * b
+
+
+def pip_figure(arm: Arm, root: str | None = None, goal: str | None = None) -> Figure:
+    """The Hasse diagram of the PIP of ``arm`` rooted at ``root`` (default: home), as
+    one axes.  With ``goal`` the ideal ``B`` of the goal is highlighted (green: moves
+    to do, purple: moves of the root undone) and the bands mark the steps of the
+    normal cube path."""
+    if len(arm.pip) > MAX_PIP_ELEMENTS:
+        raise InvalidInputError(f"the PIP has {len(arm.pip)} elements; the diagram draws at most {MAX_PIP_ELEMENTS}")
+    a = arm.parse_state(root) if root is not None else arm.home
+    ia = arm.ideal(a)
+    pip = arm.pip.reroot(ia) if ia else arm.pip
+    rank = _ranks(pip)
+    B: set[int] = set()
+    steps: list[list[int]] = []
+    b = None
+    if goal is not None:
+        b = arm.parse_state(goal)
+        iv = interval(arm.pip, ia, arm.ideal(b))
+        B = set(iv.elements)
+        steps = normal_cube_path(iv)
+        for s, layer in enumerate(steps):  # B is an ideal of P_a: its ranks are the steps
+            for x in layer:
+                assert rank[x] == s, (x, rank[x], s)
+    pos = _pip_positions(arm, pip, rank)
+    n = len(pip)
+    xs = [xy[0] for xy in pos.values()] or [0.0]
+    ys = [xy[1] for xy in pos.values()] or [0.0]
+    xlo, xhi, ylo, yhi = min(xs) - 0.8, max(xs) + 0.8, min(ys) - 0.8, max(ys) + 0.8
+    show_labels = n <= 400
+    ux = 0.62 if show_labels else max(0.05, min(0.4, 14.0 / (xhi - xlo)))
+    uy = 0.5 if show_labels else max(0.05, min(0.35, 12.0 / (yhi - ylo)))
+    scale = min(1.0, 15.5 / ((xhi - xlo) * ux), 14.0 / ((yhi - ylo) * uy))
+    ux, uy = ux * scale, uy * scale
+    show_labels = show_labels and ux >= 0.38
+    axis_w, axis_h = (xhi - xlo) * ux, (yhi - ylo) * uy
+    left, bottom = 0.75, 0.55
+    right = 0.25 if goal is None else 0.7
+    top = 1.15 if b is None else 1.35
+    width, height = max(axis_w + left + right, 7.5), axis_h + top + bottom
+    fig = new_figure(width, height)
+    left = max(left, (width - axis_w - right + left) / 2)
+    ax = fig.add_axes((left / width, bottom / height, axis_w / width, axis_h / height))
+    ax.set_xlim(xlo, xhi)
+    ax.set_ylim(ylo, yhi)
+    for s in ax.spines.values():
+        s.set_visible(False)
+    ax.tick_params(labelsize=7, length=2)
+    # title
+    rooted = "home (all links E)" if not ia else ellipsize(state_label(a), 50)
+    title = f"PIP of the {arm.name} arm, {arm.links} links, rooted at {rooted}"
+    sub = (f"{n} elements, {len(pip.covers())} covers, {len(pip.minimal_inconsistent_pairs())} "
+           "minimal inconsistent pairs")
+    if b is not None:
+        sub += (f"\nB = the ideal of the goal {ellipsize(state_label(b), 40)}: {len(B)} moves in {len(steps)} "
+                f"step{'s' if len(steps) != 1 else ''} of the normal cube path")
+    fig.text(0.2 / width, 1 - 0.12 / height, title, ha="left", va="top", fontsize=11, weight="bold")
+    fig.text(0.2 / width, 1 - 0.4 / height, sub, ha="left", va="top", fontsize=8.5, linespacing=1.4)
+    # step bands
+    for s in range(len(steps)):
+        ax.axhspan(s - 0.5, s + 0.5, color="#ebfbee" if s % 2 == 0 else "#d3f9d8", zorder=0, lw=0)
+        ax.text(xhi + 0.05, s, f"step {s + 1}", fontsize=7, color=DO_COLOR, va="center", ha="left", zorder=1,
+                clip_on=False)
+    # covers
+    cov = pip.covers()
+    in_b = [(b is None or (u in B and v in B)) for u, v in cov]
+    segs = [(pos[u], pos[v]) for u, v in cov]
+    lw = 1.1 if show_labels else 0.5
+    ax.add_collection(LineCollection([s for s, hit in zip(segs, in_b) if not hit], colors="#adb5bd",
+                                     linewidths=lw, zorder=1, gid="covers-outside-B"))
+    ax.add_collection(LineCollection([s for s, hit in zip(segs, in_b) if hit], colors="#343a40",
+                                     linewidths=lw * (1.4 if b is not None else 1.0), zorder=1.5, gid="covers"))
+    # minimal inconsistent pairs
+    pairs = pip.minimal_inconsistent_pairs()
+    curves = [_curve(pos[u], pos[v]) for u, v in pairs]
+    ax.add_collection(LineCollection(curves, colors=INCONSISTENT_COLOR, linewidths=lw * 1.2,
+                                     linestyles=(0, (1, 1.6)), zorder=1.2, gid="inconsistent"))
+    # nodes
+    undo = set(ia)
+    face = []
+    edge = []
+    for i in range(n):
+        if b is not None:
+            face.append((UNDO_COLOR if i in undo else DO_COLOR) if i in B else "white")
+            edge.append("#343a40" if i in B else UNDO_COLOR if i in undo else "#adb5bd")
+        else:
+            face.append("#f3d9fa" if i in undo else "white")
+            edge.append(UNDO_COLOR if i in undo else "#343a40")
+    pts = np.array([pos[i] for i in range(n)]).reshape(n, 2)
+    size = (0.42 * min(ux, uy * 1.2) * 72) ** 2 if show_labels else max(2.0, (0.5 * min(ux, uy) * 72) ** 2)
+    ax.scatter(pts[:, 0], pts[:, 1], s=size, c=face, edgecolors=edge, linewidths=0.9 if show_labels else 0.3,
+               zorder=3, gid="elements")
+    if show_labels:
+        fs = max(5.0, min(7.0, ux * 11))
+        for i in range(n):
+            color = "white" if (b is not None and i in B) else "#212529"
+            ax.text(pts[i, 0], pts[i, 1], _node_text(arm, pip, i), fontsize=fs, ha="center",
+                    va="center", color=color, zorder=4)
+    particles = _particle_labels(pip)
+    ax.set_xlabel("slot the move brings its particle to (labels k,t: particle k's t-th move)" if particles
+                  else "elements of each rank, ordered by their lower covers", fontsize=8)
+    ax.set_ylabel("rank in the PIP" + (" = step of the normal cube path inside B" if b is not None else ""),
+                  fontsize=8)
+    if particles:
+        step = 1 if arm.links <= 20 else 5 * math.ceil(arm.links / 100)
+        ax.set_xticks([1] + list(range(step, arm.links + 1, step)) if step > 1 else list(range(1, arm.links + 1)))
+    else:
+        ax.set_xticks([])
+    ax.yaxis.set_major_locator(int_locator())
+    # legend
+    handles = [Line2D([], [], color="#343a40", lw=1.2, label="cover (lower < upper)")]
+    if pairs:
+        handles.append(Line2D([], [], color=INCONSISTENT_COLOR, lw=1.4, ls=(0, (1, 1.6)),
+                              label="minimal inconsistent pair"))
+    if b is not None:
+        handles += [Patch(fc=DO_COLOR, ec="#343a40", label="in B: move to do"),
+                    Patch(fc=UNDO_COLOR, ec="#343a40", label="in B: root's move undone"),
+                    Patch(fc="white", ec="#adb5bd", label="not in B")]
+        if undo - B:
+            handles.append(Patch(fc="white", ec=UNDO_COLOR, label="root's move, kept"))
+    elif ia:
+        handles += [Patch(fc="#f3d9fa", ec=UNDO_COLOR, label="move of the root's ideal (undone going up)")]
+    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.2 / width, 1 - (top - 0.45) / height),
+               ncol=legend_columns(handles, width - 0.4, 7.5), frameon=False, fontsize=7.5, borderaxespad=0,
+               borderpad=0, columnspacing=1.2)
+    return fig
+
+
+

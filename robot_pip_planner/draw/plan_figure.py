@@ -1,0 +1,178 @@
+"""The picture of a plan: one panel per state, or the compact view of long plans.
+
+Examples
+--------
+>>> from robot_pip_planner.models.arms import make_arm
+>>> from robot_pip_planner.planning.planner import plan
+>>> p = plan(make_arm("strip", 5), "home", "{1,4}")
+>>> len(plan_figure(p).axes) == p.num_steps + 1
+True
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Rectangle
+
+from ..models.geometry import arm_points, grid_extent
+from ..planning.planner import Plan
+from .artist import StateArtist, panel_frame, plan_header
+from .style import (
+    ARM_COLOR,
+    BORDER_COLOR,
+    FIG_MAX_HEIGHT,
+    FIG_MAX_WIDTH,
+    MAX_PANEL_LINKS,
+    MAX_PANELS,
+    MOVE_COLOR,
+    PARTICLE_COLORS,
+    ellipsize,
+    int_locator,
+    is_tall,
+    legend_columns,
+    new_figure,
+    state_label,
+)
+
+
+# -------------------------------------------------------------- plans
+def plan_figure(p: Plan, *, compact: bool | None = None) -> Figure:
+    """The picture of a plan: one panel (axes) per state, or the compact view (3 axes)
+    when the plan has more than :data:`MAX_PANELS` states or the arm more than
+    :data:`MAX_PANEL_LINKS` links (``compact`` forces either)."""
+    if compact is None:
+        compact = len(p.states) > MAX_PANELS or p.links > MAX_PANEL_LINKS
+    return _compact_figure(p) if compact else _panels_figure(p)
+
+
+
+
+def _panel_width(p: Plan, extent) -> tuple[float, float]:
+    """Preferred and smallest panel width (inches)."""
+    if is_tall(extent):
+        return min(4.2, max(2.4, 0.28 * p.links + 1.2)), 2.4
+    return min(7.6, max(3.0, 0.32 * p.links + 1.0)), 3.0
+
+
+def _panels_figure(p: Plan) -> Figure:
+    extent = grid_extent(p.arm, p.links, p.width)
+    fr = panel_frame(extent)
+    panel_w, smallest = _panel_width(p, extent)
+    title_h, gap_w, gap_h = 0.28, 0.22, 0.12
+    margin, header_h, legend_h = 0.25, 0.62, 0.3
+    count = len(p.states)
+    while True:  # shrink the panels (down to ``smallest``) until the figure is at most 20 in high
+        unit = panel_w / (fr.xmax - fr.xmin)
+        panel_h = unit * (fr.ymax - fr.ymin)
+        cols = max(1, min(count, int((FIG_MAX_WIDTH - 2 * margin + gap_w) // (panel_w + gap_w))))
+        rows = math.ceil(count / cols)
+        cols = math.ceil(count / rows)
+        height = header_h + legend_h + rows * (panel_h + title_h) + (rows - 1) * gap_h + margin
+        if height <= FIG_MAX_HEIGHT or panel_w <= smallest:
+            break
+        panel_w = max(smallest, panel_w * 0.94)
+    width = 2 * margin + cols * panel_w + (cols - 1) * gap_w
+    width = max(width, 6.0)
+    fig = new_figure(width, height)
+    left0 = (width - (cols * panel_w + (cols - 1) * gap_w)) / 2
+    line1, line2 = plan_header(p)
+    fig.text(margin / width, 1 - 0.12 / height, line1, ha="left", va="top", fontsize=11, weight="bold")
+    fig.text(margin / width, 1 - 0.38 / height, line2, ha="left", va="top", fontsize=9.5)
+    _plan_legend(fig, margin / width, 1 - (header_h + 0.08) / height, p)
+    label_chars = max(8, int(panel_w * 72 / 5.2) - 6)
+    for k, word in enumerate(p.states):
+        r, c = divmod(k, cols)
+        left = left0 + c * (panel_w + gap_w)
+        top = header_h + legend_h + r * (panel_h + title_h + gap_h) + title_h
+        ax = fig.add_axes((left / width, 1 - (top + panel_h) / height, panel_w / width, panel_h / height))
+        art = StateArtist(ax, extent, p.links)
+        step = p.steps[k] if k < len(p.steps) else ()
+        art.draw(word, step)
+        if k == 0:
+            what = "start"
+        elif k == len(p.states) - 1:
+            what = "goal"
+        else:
+            what = f"after step {k}"
+        nxt = f"   \u2192 {len(step)} move{'s' if len(step) != 1 else ''}" if step else ""
+        ax.set_title(f"{k}: {what}  " + ellipsize(state_label(word), label_chars - len(what) - len(nxt)) + nxt,
+                     fontsize=8, loc="left", pad=3)
+    return fig
+
+
+def _plan_legend(fig: Figure, x: float, y: float, p: Plan) -> None:
+    handles = [
+        Line2D([], [], color=ARM_COLOR, lw=4, label="arm (black square: base)"),
+        Line2D([], [], color=MOVE_COLOR, lw=4, label="moves in the next step"),
+        Line2D([], [], color=MOVE_COLOR, lw=1.2, ls=(0, (2, 1.5)), label="where they go"),
+        Line2D([], [], ls="none", marker="o", ms=7, mfc=PARTICLE_COLORS["N"], mec="white",
+               label="particle: link up (N)" if p.arm != "quadrant" else "particle: vertical link"),
+    ]
+    if p.arm != "quadrant":
+        handles.append(Line2D([], [], ls="none", marker="o", ms=7, mfc=PARTICLE_COLORS["S"], mec="white",
+                              label="particle: link down (S)"))
+    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(x, y),
+               ncol=legend_columns(handles, fig.get_figwidth() - 0.5, 8), frameon=False,
+               fontsize=8, handlelength=2.0, columnspacing=1.4, borderaxespad=0, borderpad=0)
+
+
+def _compact_figure(p: Plan) -> Figure:
+    extent = grid_extent(p.arm, p.links, p.width)
+    x0, x1, y0, y1 = extent
+    square = is_tall(extent)
+    width = 14.0
+    arm_h = 5.0 if square else 2.9  # side by side (square grids) or one above the other
+    board_h = 5.5
+    height = 0.95 + arm_h + 0.55 + board_h + 0.5
+    fig = new_figure(width, height)
+    line1, line2 = plan_header(p)
+    fig.text(0.25 / width, 1 - 0.12 / height, line1 + "   (compact view)", ha="left", va="top", fontsize=11,
+             weight="bold")
+    fig.text(0.25 / width, 1 - 0.4 / height, line2, ha="left", va="top", fontsize=9.5)
+    top = 0.95
+    for j, (word, name) in enumerate([(p.start, "start"), (p.goal, "goal")]):
+        if square:
+            box = (0.4 + j * 6.9, top + arm_h, 6.4, arm_h - 0.3)
+        else:
+            box = (0.7, top + (j + 1) * arm_h / 2, width - 1.0, arm_h / 2 - 0.5)
+        ax = fig.add_axes((box[0] / width, 1 - box[1] / height, box[2] / width, box[3] / height))
+        ax.set_xlim(x0 - 0.02 * (x1 - x0), x1 + 0.02 * (x1 - x0))
+        ax.set_ylim(y0 - 0.05 * (y1 - y0) - 0.1, y1 + 0.05 * (y1 - y0) + 0.1)
+        if square:
+            ax.set_aspect("equal", adjustable="box")
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec=BORDER_COLOR, lw=1))
+        pts = np.asarray(arm_points(word), dtype=float)
+        ax.plot(pts[:, 0], pts[:, 1], color=ARM_COLOR, lw=2 if p.links <= 200 else 1.2, solid_joinstyle="round")
+        ax.plot([0], [0], marker="s", color="black", ms=5)
+        ax.set_title(f"{name}: " + ellipsize(state_label(word), 120), fontsize=8.5, loc="left")
+        ax.tick_params(labelsize=7)
+        ax.xaxis.set_major_locator(int_locator())
+        ax.yaxis.set_major_locator(int_locator())
+        for s in ax.spines.values():
+            s.set_visible(False)
+    ax = fig.add_axes((0.7 / width, 0.5 / height, (width - 1.0) / width, (board_h - 0.45) / height))
+    states = p.states
+    stride = max(1, math.ceil(len(states) / 1500))
+    rows = list(range(0, len(states), stride))
+    if rows[-1] != len(states) - 1:
+        rows.append(len(states) - 1)
+    code = {"E": 0, "N": 1, "S": 2}
+    img = np.array([[code[d] for d in states[r]] for r in rows], dtype=np.int8)
+    from matplotlib.colors import ListedColormap
+
+    cmap = ListedColormap(["#f1f3f5", PARTICLE_COLORS["N"], PARTICLE_COLORS["S"]])
+    ax.imshow(img, cmap=cmap, vmin=0, vmax=2, aspect="auto", interpolation="nearest",
+              extent=(0.5, p.links + 0.5, len(states) - 0.5, -0.5))
+    ax.set_xlabel("slot (= link from the base)", fontsize=8.5)
+    ax.set_ylabel("state (0 = start, k = after step k)", fontsize=8.5)
+    ax.tick_params(labelsize=7)
+    ax.xaxis.set_major_locator(int_locator())
+    ax.yaxis.set_major_locator(int_locator())
+    extra = "" if stride == 1 else f", every {stride}th state"
+    colours = "blue: link up, red: link down" if p.arm != "quadrant" else "blue: vertical link"
+    ax.set_title(f"particles on the board over the plan (a row per state; {colours}{extra})",
+                 fontsize=8.5, loc="left")
+    return fig

@@ -1,0 +1,247 @@
+"""Plane geometry of an arm: joint coordinates, the grid, partial moves, particles.
+
+Pure functions of direction words (no plotting library): the pictures
+(:mod:`robot_pip_planner.draw.render`) and the RViz markers of the simulated arm use the
+same code.  The base sits at ``(0, 0)``, the lower-left corner of the grid; a link
+facing ``E`` goes one unit in ``+x``, ``N`` in ``+y``, ``S`` in ``-y``.
+
+Partial moves (the ``time`` metric lets every move of a step run at once, and a
+point inside a cube of the state complex is a set of partially done moves):
+
+* a *corner switch* of links ``i, i+1`` keeps joints ``i-1`` and ``i+1`` fixed and
+  carries the middle joint across the unit square they span, from one corner to the
+  opposite one.  It is the plane shadow of the rigid flip of the two links about the
+  square's diagonal: at ``fraction`` ``f`` the joint sits at
+  ``centre + cos(pi f) (start - centre)`` (both links keep length 1 in space);
+* an *end flip* turns the last link about the previous joint by ``90 f`` degrees,
+  the short way.
+
+The particle view (sections ``sec:Qparticles`` and ``sec:Sparticles`` of the paper):
+vertical link ``a`` is a particle in slot ``a`` of a board of ``n`` slots.
+
+Examples
+--------
+The paper's states ``3568`` of ``QR_9`` and ``1479`` of ``SR_9``:
+
+>>> arm_points("EENENNENE")
+[(0, 0), (1, 0), (2, 0), (2, 1), (3, 1), (3, 2), (3, 3), (4, 3), (4, 4), (5, 4)]
+>>> particle_slots("NEESEENES")
+(1, 4, 7, 9)
+>>> grid_extent("strip", 9)
+(0, 9, 0, 1)
+
+Half-way through flipping the end of ``EE`` up:
+
+>>> [(round(x, 3), round(y, 3)) for x, y in interpolated_points("EE", [Move((2,), "E", "N")], 0.5)]
+[(0.0, 0.0), (1.0, 0.0), (1.707, 0.707)]
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from typing import NamedTuple, Protocol
+
+import numpy as np
+
+
+__all__ = [
+    "STEP",
+    "arm_points",
+    "grid_extent",
+    "interpolated_points",
+    "link_vectors",
+    "moving_links",
+    "particle_slots",
+    "particle_positions",
+    "Particle",
+]
+
+#: Unit vector of each direction.
+STEP: dict[str, tuple[int, int]] = {"E": (1, 0), "N": (0, 1), "S": (0, -1)}
+
+#: Grid height of the arms whose height is fixed by their kind (``None``: ``links``).
+_OWN_WIDTH: dict[str, int | None] = {"quadrant": None, "strip": 1}
+
+
+class _MoveLike(Protocol):
+    links: tuple[int, ...]
+    from_dirs: str
+    to_dirs: str
+
+
+def _step(d: str) -> tuple[int, int]:
+    try:
+        return STEP[d]
+    except KeyError:
+        raise ValueError(f"{d!r} is not a direction (E, N or S)") from None
+
+
+def arm_points(word: str) -> list[tuple[int, int]]:
+    """The base, every joint and the tip of the arm ``word``: ``len(word) + 1`` points.
+
+    >>> arm_points("NES")
+    [(0, 0), (0, 1), (1, 1), (1, 0)]
+    """
+    x = y = 0
+    pts = [(0, 0)]
+    for d in word:
+        dx, dy = _step(d)
+        x, y = x + dx, y + dy
+        pts.append((x, y))
+    return pts
+
+
+def grid_extent(arm: str | object, links: int | None = None, width: int | None = None) -> tuple[int, int, int, int]:
+    """``(xmin, xmax, ymin, ymax)`` of the grid the arm lives in.
+
+    ``arm`` is an arm's name (``quadrant``: ``n x n``; ``strip``: ``1 x n``; any
+    other, e.g. ``tunnel``, needs ``width``: ``width x n``) or an object with
+    ``links`` and ``width`` (an :class:`~robot_pip_planner.models.arms.Arm` or a
+    :class:`~robot_pip_planner.planning.planner.Plan`).
+
+    >>> grid_extent("quadrant", 9), grid_extent("tunnel", 6, 2)
+    ((0, 9, 0, 9), (0, 6, 0, 2))
+    """
+    if not isinstance(arm, str):
+        links = getattr(arm, "links") if links is None else links
+        width = getattr(arm, "width") if width is None else width
+        arm = str(getattr(arm, "name", None) or getattr(arm, "arm", ""))
+    if links is None or links < 1:
+        raise ValueError(f"links must be a positive integer, got {links!r}")
+    if width is None:
+        if arm not in _OWN_WIDTH:
+            raise ValueError(f"the {arm} arm needs a width (the height of its grid)")
+        own = _OWN_WIDTH[arm]
+        width = links if own is None else own
+    if width < 1:
+        raise ValueError(f"width must be a positive integer, got {width!r}")
+    return (0, int(links), 0, int(width))
+
+
+def _fractions(moves: Sequence[_MoveLike], fraction) -> list[float]:
+    """One fraction per move: ``fraction`` itself, or its entries (one per move)."""
+    if isinstance(fraction, (int, float, np.floating, np.integer)):
+        if not 0.0 <= fraction <= 1.0:
+            raise ValueError(f"fraction must be between 0 and 1, got {fraction!r}")
+        out = [float(fraction)] * len(moves)
+    else:
+        out = [float(f) for f in fraction]
+        if len(out) != len(moves):
+            raise ValueError(f"{len(out)} fractions for {len(moves)} moves")
+    for f in out:
+        if not 0.0 <= f <= 1.0:
+            raise ValueError(f"fraction must be between 0 and 1, got {f!r}")
+    return out
+
+
+def link_vectors(word: str, moves: Iterable[_MoveLike] = (), fraction: float | Sequence[float] = 0.0) -> np.ndarray:
+    """The ``len(word) x 2`` array of link vectors with ``moves`` done to ``fraction``
+    (one number for all, or one per move: a point of the geodesic runs its moves at
+    different paces).
+
+    The moves are legal in ``word``, on disjoint links, and span a cube (a step of a
+    plan, or the moves in progress at a point of the state complex).
+    Raises :class:`ValueError` if a move does not fit ``word``.
+    """
+    moves = list(moves)
+    fracs = _fractions(moves, fraction)
+    n = len(word)
+    vec = np.array([_step(d) for d in word], dtype=float).reshape(n, 2)
+    for m, f in zip(moves, fracs):
+        have = "".join(word[i - 1] for i in m.links if 1 <= i <= n)
+        if have != m.from_dirs or len(m.to_dirs) != len(m.links):
+            raise ValueError(f"move {m} does not fit the state {word!r}")
+        if len(m.links) == 2:
+            i = m.links[0] - 1
+            a = np.array(_step(m.from_dirs[0]), dtype=float)
+            b = np.array(_step(m.from_dirs[1]), dtype=float)
+            centre = (a + b) / 2
+            mid = centre + math.cos(math.pi * f) * (a - centre)
+            vec[i] = mid
+            vec[i + 1] = a + b - mid
+        elif len(m.links) == 1:
+            i = m.links[0] - 1
+            a = _step(m.from_dirs)
+            b = _step(m.to_dirs)
+            cross = a[0] * b[1] - a[1] * b[0]  # +1: counter-clockwise
+            if cross == 0:
+                raise ValueError(f"move {m} is not a quarter turn")
+            t = cross * f * math.pi / 2
+            c, s = math.cos(t), math.sin(t)
+            vec[i] = (c * a[0] - s * a[1], s * a[0] + c * a[1])
+        else:
+            raise ValueError(f"move {m} must change one or two links")
+    return vec
+
+
+def interpolated_points(word: str, moves: Iterable[_MoveLike] = (),
+                        fraction: float | Sequence[float] = 0.0) -> list[tuple[float, float]]:
+    """Joint coordinates of ``word`` with the simultaneous ``moves`` done to ``fraction``
+    (``0``: ``word`` itself; ``1``: the state after the step; or one fraction per move).
+
+    >>> interpolated_points("NE", [Move((1, 2), "NE", "EN")], 1.0)
+    [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0)]
+    """
+    vec = link_vectors(word, moves, fraction)
+    pts = np.vstack([np.zeros((1, 2)), np.cumsum(vec, axis=0)])
+    pts = np.round(pts, 12) + 0.0  # no -0.0, no 0.9999999999
+    return [(float(x), float(y)) for x, y in pts]
+
+
+def moving_links(moves: Iterable[_MoveLike]) -> set[int]:
+    """The links (1-based) that ``moves`` change.
+
+    >>> sorted(moving_links([Move((3, 4), "NE", "EN"), Move((9,), "E", "N")]))
+    [3, 4, 9]
+    """
+    return {i for m in moves for i in m.links}
+
+
+def particle_slots(word: str) -> tuple[int, ...]:
+    """The paper's label of ``word``: the slots (1-based) holding a particle, i.e.
+    the vertical links."""
+    return tuple(i for i, d in enumerate(word, 1) if d != "E")
+
+
+class Particle(NamedTuple):
+    """A particle on the board: its (possibly fractional) slot and its link's direction."""
+
+    slot: float
+    direction: str
+
+
+def particle_positions(word: str, moves: Sequence[_MoveLike] = (),
+                       fraction: float | Sequence[float] = 0.0) -> list[Particle]:
+    """The particles of ``word`` with the ``moves`` done to ``fraction`` (one number,
+    or one per move).
+
+    A corner switch hops a particle one slot (left for ``EV -> VE``); an end flip
+    lets a particle enter at slot ``n`` from slot ``n + 1`` (off the board) or leave
+    that way.
+
+    >>> particle_positions("EEN", [Move((2, 3), "EN", "NE")], 0.25)
+    [Particle(slot=2.75, direction='N')]
+    >>> particle_positions("EE", [Move((2,), "E", "S")], 0.5)
+    [Particle(slot=2.5, direction='S')]
+    """
+    moves = list(moves)
+    fracs = _fractions(moves, fraction)
+    n = len(word)
+    moved: dict[int, Particle] = {}  # keyed by the particle's slot in ``word`` (n + 1: entering)
+    for m, f in zip(moves, fracs):
+        if len(m.links) == 2:
+            i = m.links[0]
+            if m.from_dirs[0] == "E":  # E V -> V E: particle at i + 1 hops to i
+                moved[i + 1] = Particle(i + 1 - f, m.from_dirs[1])
+            else:  # V E -> E V: particle at i hops to i + 1
+                moved[i] = Particle(i + f, m.from_dirs[0])
+        elif len(m.links) == 1:
+            if m.from_dirs == "E":
+                moved[n + 1] = Particle(n + 1 - f, m.to_dirs)
+            else:
+                moved[n] = Particle(n + f, m.from_dirs)
+    out = [moved.get(a, Particle(float(a), word[a - 1])) for a in particle_slots(word)]
+    if n + 1 in moved:
+        out.append(moved[n + 1])
+    return out
+

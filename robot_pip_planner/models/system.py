@@ -1,0 +1,206 @@
+"""Planning on any CAT(0) reconfigurable system: an adapter with the arm interface.
+
+:class:`SystemArm` wraps a :class:`~robot_pip_planner.systems.model.ReconfigurableSystem`:
+it builds the explicit state complex, extracts the PIP rooted at the home state
+(:func:`~robot_pip_planner.systems.cat0.extract_pip`) and offers what
+:func:`robot_pip_planner.planning.planner.plan` and the CLI use (``parse_state``, ``ideal``,
+``state``, ``describe_element``, ``advance``, ``pip``, ``moves_at``, ``apply``, ``home``,
+``name``, ``links``, ``width``).  A move is a :class:`SystemMove`: a generator and the
+local states it switches between.  :func:`load_system_arm` reads a YAML file.
+
+Examples
+--------
+>>> from robot_pip_planner.planning.planner import plan
+>>> from robot_pip_planner.systems.library import repellent_particles
+>>> arm = SystemArm(repellent_particles(5))
+>>> p = plan(arm, "home", "10101")
+>>> p.num_moves, p.num_steps, str(p.steps[0][0])
+(9, 7, 'enter 5: 00->01')
+>>> SystemArm(repellent_particles(5)).parse_state("11000")
+Traceback (most recent call last):
+...
+robot_pip_planner.errors.InvalidStateError: state 11000 is not reachable from the home state of 'repellent particles on 5 slots'
+"""
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable, Sequence
+from functools import cached_property
+from typing import NamedTuple
+
+import numpy as np
+
+from ..errors import IllegalMoveError, InvalidInputError
+from ..systems.cat0 import ExtractedPIP, extract_pip
+from ..systems.complex import DEFAULT_MAX_STATES, StateComplex, explore
+from ..systems.model import Generator, ReconfigurableSystem
+from ..systems.yaml_io import example_path, load_system
+
+__all__ = ["SystemMove", "SystemArm", "load_system_arm"]
+
+
+class SystemMove(NamedTuple):
+    """A generator applied where the support shows ``from_state``, leaving ``to_state``
+    (local states written like states: a word, or labels joined by commas)."""
+
+    generator: str
+    from_state: str
+    to_state: str
+
+    def inverse(self) -> "SystemMove":
+        return SystemMove(self.generator, self.to_state, self.from_state)
+
+    def to_json(self) -> dict:
+        return {"generator": self.generator, "from": self.from_state, "to": self.to_state}
+
+    @classmethod
+    def from_json(cls, data: dict) -> "SystemMove":
+        return cls(str(data["generator"]), str(data["from"]), str(data["to"]))
+
+    def __str__(self) -> str:
+        return f"{self.generator}: {self.from_state}->{self.to_state}"
+
+
+class SystemArm:
+    """A reconfigurable system seen as an arm by the planner (see the module docstring)."""
+
+    def __init__(self, system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATES) -> None:
+        self.system = system
+        self.max_states = max_states
+        self.name = system.name
+        self.links = len(system.vertices)
+        self.width = None
+
+    def __repr__(self) -> str:
+        return f"SystemArm({self.system.name!r})"
+
+    # ---------------------------------------------------------- complex
+    @cached_property
+    def complex(self) -> StateComplex:
+        """The explicit state complex (built on first use)."""
+        return explore(self.system, max_states=self.max_states)
+
+    @cached_property
+    def extracted(self) -> ExtractedPIP:
+        """The PIP and its embedding; :class:`~robot_pip_planner.systems.cat0.NotCAT0Error` if not CAT(0)."""
+        return extract_pip(self.complex)
+
+    @property
+    def pip(self):
+        return self.extracted.pip
+
+    @cached_property
+    def _by_ideal(self) -> dict[bytes, int]:
+        packed = np.packbits(self.extracted.phi, axis=1)
+        return {row.tobytes(): i for i, row in enumerate(packed)}
+
+    # ------------------------------------------------------------ states
+    @property
+    def home(self) -> str:
+        return self.system.format_state(self.system.home)
+
+    def parse_state(self, text: str) -> str:
+        """A state in the system's notation (a word, comma-separated labels, ``home`` or a
+        ``{default, where}`` mapping), checked to be reachable; returned as text."""
+        state = self.system.parse_state(text)
+        self.complex.index(state)
+        return self.system.format_state(state)
+
+    def _index(self, word: str) -> int:
+        return self.complex.index(self.system.parse_state(word))
+
+    def is_legal(self, word: str) -> bool:
+        try:
+            self._index(word)
+        except InvalidInputError:
+            return False
+        return True
+
+    def check_word(self, word: str) -> None:
+        self._index(word)
+
+    def ideal(self, word: str) -> frozenset[int]:
+        """The consistent order ideal of a state."""
+        return self.extracted.ideal(self._index(word))
+
+    def state(self, ideal: Iterable[int]) -> str:
+        """The state of a consistent order ideal."""
+        row = np.zeros(len(self.pip), dtype=bool)
+        idx = list(ideal)
+        if idx:
+            row[np.array(idx, dtype=np.int64)] = True
+        i = self._by_ideal.get(np.packbits(row).tobytes())
+        if i is None:
+            raise InvalidInputError("the set is not a consistent order ideal of the PIP")
+        return self.complex.format(i)
+
+    # ------------------------------------------------------------- moves
+    def _local(self, g: Generator, side: int) -> str:
+        labels = g.local1 if side else g.local0
+        if self.system.single_character_labels:
+            return "".join(str(a) for a in labels)
+        return ",".join(str(a) for a in labels)
+
+    def describe_element(self, i: int) -> SystemMove:
+        """The move that adds element ``i``: its hyperplane's generator, crossed away from home."""
+        e = self.extracted
+        g = self.system.generators[int(e.generator[i])]
+        s = int(e.side[i])
+        return SystemMove(g.name, self._local(g, s), self._local(g, 1 - s))
+
+    def element_name(self, i: int) -> str:
+        name, k = self.pip.label(i)
+        return name if sum(1 for lab in self.pip.labels if lab[0] == name) == 1 else f"{name}#{k}"
+
+    def moves_at(self, word: str) -> list[SystemMove]:
+        """Every generator admissible at ``word``, as a move."""
+        state = self.system.parse_state(word)
+        out = []
+        for g in self.system.generators:
+            s = self.system.side(state, g)
+            if s is not None:
+                out.append(SystemMove(g.name, self._local(g, s), self._local(g, 1 - s)))
+        return out
+
+    def _gen(self, m: SystemMove) -> Generator:
+        if not isinstance(m, SystemMove):
+            raise IllegalMoveError(f"{m!r} is not a move of system {self.system.name!r}")
+        try:
+            return self.system.generator(m.generator)
+        except InvalidInputError as exc:
+            raise IllegalMoveError(str(exc)) from None
+
+    def advance(self, word: str, moves: Iterable[SystemMove]) -> str:
+        """Apply moves known to be legal together."""
+        state = self.system.parse_state(word)
+        for m in moves:
+            state = self.system.act(state, self._gen(m))
+        return self.system.format_state(state)
+
+    def apply(self, word: str, moves: Sequence[SystemMove]) -> str:
+        """Apply simultaneous moves, checking each is admissible as written and that they
+        pairwise commute (so they span a cube); :class:`IllegalMoveError` otherwise."""
+        state = self.system.parse_state(word)
+        gens = []
+        for m in moves:
+            g = self._gen(m)
+            s = self.system.side(state, g)
+            if s is None or self._local(g, s) != m.from_state or self._local(g, 1 - s) != m.to_state:
+                raise IllegalMoveError(f"move '{m}' is not admissible at state {word}")
+            gens.append(g)
+        for i, g in enumerate(gens):
+            for h in gens[i + 1:]:
+                if not self.system.commute(g, h):
+                    raise IllegalMoveError(f"generators {g.name!r} and {h.name!r} do not commute")
+        for g in gens:
+            state = self.system.act(state, g)
+        return self.system.format_state(state)
+
+
+def load_system_arm(path: str | os.PathLike, *, max_states: int = DEFAULT_MAX_STATES) -> SystemArm:
+    """A :class:`SystemArm` for the system in a YAML file (or a shipped example's name,
+    e.g. ``"hexagonal_robot"``).  The complex and the PIP are built on first use."""
+    p = os.fspath(path)
+    if not os.path.exists(p) and example_path(p).exists():
+        p = os.fspath(example_path(p))
+    return SystemArm(load_system(p), max_states=max_states)

@@ -1,0 +1,154 @@
+"""Order ideals of a PIP: tests, generation, extremal elements, depth.
+
+An *order ideal* ``I`` of ``P`` is a down-closed subset; it is *consistent* if it
+contains no inconsistent pair (Definition ``def:cubePIP``).  Consistent order
+ideals are the vertices of the cube complex ``X(P)``.  Subsets are passed as any
+iterable of element indices; results are frozensets or lists of indices.
+
+Examples
+--------
+>>> from robot_pip_planner.poset.pip import PIP
+>>> P = PIP(4, [(0, 1), (0, 2), (1, 3)], [(2, 3)])
+>>> sorted(ideal_generated_by(P, [3]))
+[0, 1, 3]
+>>> is_consistent_ideal(P, {0, 1, 2}), is_consistent_ideal(P, {0, 1, 2, 3})
+(True, False)
+>>> maximal_elements(P, {0, 1, 2}), depth(P, {0, 1, 3})
+([1, 2], 3)
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+
+from ..errors import InvalidInputError
+from .pip import PIP
+
+__all__ = [
+    "is_order_ideal",
+    "is_consistent_ideal",
+    "check_consistent_ideal",
+    "ideal_generated_by",
+    "maximal_elements",
+    "minimal_elements",
+    "depth",
+    "layers",
+    "longest_chain_layers",
+]
+
+
+def _as_set(pip: PIP, subset: Iterable[int]) -> frozenset[int]:
+    s = frozenset(int(x) for x in subset)
+    bad = [x for x in s if not 0 <= x < len(pip)]
+    if bad:
+        raise InvalidInputError(f"element {bad[0]} is not an element of the PIP (0..{len(pip) - 1})")
+    return s
+
+
+def _ideal_violation(pip: PIP, s: frozenset[int]) -> str | None:
+    for x in s:
+        for y in pip.lower_covers(x).tolist():
+            if y not in s:
+                return f"not an order ideal: it contains {pip.label(x)!r} but not {pip.label(y)!r} below it"
+    for x in s:
+        for y in pip.inconsistent_partners(x).tolist():
+            if y in s:
+                return f"not consistent: it contains the inconsistent pair {pip.label(x)!r}, {pip.label(y)!r}"
+    return None
+
+
+def is_order_ideal(pip: PIP, subset: Iterable[int]) -> bool:
+    """Whether ``subset`` is down-closed."""
+    s = _as_set(pip, subset)
+    return all(int(y) in s for x in s for y in pip.lower_covers(x))
+
+
+def is_consistent_ideal(pip: PIP, subset: Iterable[int]) -> bool:
+    """Whether ``subset`` is a consistent order ideal (a vertex of ``X(P)``).
+
+    An order ideal holding an inconsistent pair holds a minimal one, so checking
+    the minimal pairs suffices.
+    """
+    return _ideal_violation(pip, _as_set(pip, subset)) is None
+
+
+def check_consistent_ideal(pip: PIP, subset: Iterable[int]) -> frozenset[int]:
+    """Return ``subset`` as a frozenset, or raise :class:`InvalidInputError` saying why
+    it is not a consistent order ideal."""
+    s = _as_set(pip, subset)
+    why = _ideal_violation(pip, s)
+    if why:
+        raise InvalidInputError(f"the set is {why}")
+    return s
+
+
+def ideal_generated_by(pip: PIP, subset: Iterable[int]) -> frozenset[int]:
+    """The smallest order ideal containing ``subset`` (its down-closure)."""
+    seen = set(_as_set(pip, subset))
+    stack = list(seen)
+    while stack:
+        for y in pip.lower_covers(stack.pop()).tolist():
+            if y not in seen:
+                seen.add(y)
+                stack.append(y)
+    return frozenset(seen)
+
+
+def maximal_elements(pip: PIP, ideal: Iterable[int]) -> list[int]:
+    """Maximal elements of an order ideal (those with no upper cover inside it)."""
+    s = _as_set(pip, ideal)
+    return sorted(x for x in s if not any(int(y) in s for y in pip.upper_covers(x)))
+
+
+def minimal_elements(pip: PIP, subset: Iterable[int]) -> list[int]:
+    """Minimal elements of a convex subset (those with no lower cover inside it)."""
+    s = _as_set(pip, subset)
+    return sorted(x for x in s if not any(int(y) in s for y in pip.lower_covers(x)))
+
+
+def layers(pip: PIP, subset: Iterable[int]) -> list[list[int]]:
+    """Split a convex subset by the length of the longest chain ending at each element:
+    layer ``k`` holds the elements whose longest chain inside the subset from a minimal
+    element has ``k + 1`` elements.  Every layer is an antichain.  For an ideal ``B``
+    these layers are the steps of the normal cube path (Definition ``def:normal``)."""
+    s = _as_set(pip, subset)
+    return longest_chain_layers(s, lambda x: [y for y in pip.lower_covers(x).tolist() if y in s])
+
+
+def longest_chain_layers(elements: Iterable[int], lower: Callable[[int], list[int]]) -> list[list[int]]:
+    """Kahn's algorithm in rounds on a finite poset given by ``lower(x)``, the lower
+    covers of ``x`` (all of them inside ``elements``).  Round ``k`` holds the elements
+    whose lower covers all appeared in earlier rounds, so it is exactly the set of
+    elements whose longest chain from a minimal element has ``k + 1`` elements.
+
+    >>> longest_chain_layers([1, 2, 3], lambda x: {1: [], 2: [1], 3: []}[x])
+    [[1, 3], [2]]
+    """
+    elems = list(elements)
+    indeg: dict[int, int] = {}
+    upper: dict[int, list[int]] = {}
+    for x in elems:
+        low = lower(x)
+        indeg[x] = len(low)
+        for y in low:
+            upper.setdefault(y, []).append(x)
+    frontier = [x for x in elems if indeg[x] == 0]
+    out: list[list[int]] = []
+    done = 0
+    while frontier:
+        out.append(sorted(frontier))
+        done += len(frontier)
+        nxt = []
+        for y in frontier:
+            for x in upper.get(y, ()):
+                indeg[x] -= 1
+                if indeg[x] == 0:
+                    nxt.append(x)
+        frontier = nxt
+    if done != len(elems):
+        raise InvalidInputError("the order relation has a cycle")
+    return out
+
+
+def depth(pip: PIP, subset: Iterable[int]) -> int:
+    """Size of a longest chain in a convex subset: the paper's ``d(B)``."""
+    return len(layers(pip, subset))

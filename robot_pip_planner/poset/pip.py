@@ -1,0 +1,392 @@
+"""Posets with inconsistent pairs (PIPs), held as a Hasse diagram plus the
+minimal inconsistent pairs.
+
+A PIP (section ``sec:combo`` of the paper) is a poset ``P`` with a set of
+*inconsistent pairs* such that (1) an inconsistent pair has no common upper bound
+and (2) inconsistency is inherited upward.  By Theorem ``th:poset`` (Ardila, Owen,
+Sullivant) rooted CAT(0) cube complexes are exactly the complexes ``X(P)`` of PIPs.
+
+Only the *cover relations* and the *minimal* inconsistent pairs are stored (as
+compressed adjacency arrays), never the whole order or all inconsistent pairs:
+both can be quadratically larger.  Elements are the integers ``0 .. len(P)-1``;
+each has a hashable *label* for people (``pip.label(i)``).
+
+Examples
+--------
+Four elements: ``a < b``, ``a < c``, ``d`` alone; ``b`` and ``c`` are inconsistent,
+and so (inherited upward) is nothing else.
+
+>>> P = PIP.from_relations("abcd", [("a", "b"), ("a", "c")], [("b", "c")])
+>>> len(P), P.covers(), P.minimal_inconsistent_pairs_labels()
+(4, [(0, 1), (0, 2)], [('b', 'c')])
+>>> P.is_inconsistent(P.index("b"), P.index("c")), P.is_inconsistent(P.index("b"), P.index("d"))
+(True, False)
+"""
+from __future__ import annotations
+
+from collections.abc import Hashable, Iterable, Sequence
+
+import numpy as np
+
+from ..errors import PIPAxiomError
+
+__all__ = ["PIP"]
+
+#: Above this many elements, validation skips the quadratic-memory checks
+#: (redundant covers, common upper bounds, minimality of inconsistent pairs).
+FULL_VALIDATION_LIMIT = 20000
+
+
+def _csr(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Compressed adjacency: ``dst[ptr[v]:ptr[v+1]]`` are the targets of ``v``."""
+    order = np.argsort(src, kind="stable")
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(src, minlength=n), out=ptr[1:])
+    return ptr, dst[order].astype(np.int64)
+
+
+class PIP:
+    """A finite poset with inconsistent pairs.
+
+    Parameters
+    ----------
+    num_elements : int
+        The elements are ``0 .. num_elements - 1``.
+    covers : array-like of (lower, upper)
+        The cover relations (Hasse diagram edges).
+    inconsistent : array-like of (p, q)
+        The *minimal* inconsistent pairs.
+    labels : sequence, optional
+        A hashable label per element (default: the integers themselves).
+    validate : bool
+        Check the PIP axioms (acyclic, covers irredundant, no common upper bound
+        of an inconsistent pair, listed pairs minimal).  Inconsistency is generated
+        upward from the listed pairs, so axiom 2 holds by construction; use
+        :meth:`from_relations` to check a full, upward-closed list.
+
+    Examples
+    --------
+    >>> P = PIP(3, [(0, 1), (0, 2)], [(1, 2)], labels="abc")
+    >>> P.label(1), P.upper_covers(0).tolist(), P.inconsistent_partners(2).tolist()
+    ('b', [1, 2], [1])
+    >>> PIP(2, [(0, 1)], [(0, 1)])
+    Traceback (most recent call last):
+    ...
+    robot_pip_planner.errors.PIPAxiomError: elements 0 and 1 are inconsistent but have the common upper bound 1
+    """
+
+    def __init__(
+        self,
+        num_elements: int,
+        covers: Iterable[tuple[int, int]] | np.ndarray = (),
+        inconsistent: Iterable[tuple[int, int]] | np.ndarray = (),
+        *,
+        labels: Sequence[Hashable] | None = None,
+        validate: bool = True,
+    ) -> None:
+        n = int(num_elements)
+        if n < 0:
+            raise PIPAxiomError(f"a PIP needs a non-negative number of elements, got {n}")
+        cov = np.asarray(list(covers) if not isinstance(covers, np.ndarray) else covers, dtype=np.int64)
+        inc = np.asarray(
+            list(inconsistent) if not isinstance(inconsistent, np.ndarray) else inconsistent,
+            dtype=np.int64,
+        )
+        cov = cov.reshape(-1, 2)
+        inc = np.sort(inc.reshape(-1, 2), axis=1)
+        for name, arr in (("cover", cov), ("inconsistent pair", inc)):
+            bad = (arr < 0) | (arr >= n)
+            if bad.any():
+                row = arr[np.nonzero(bad.any(axis=1))[0][0]].tolist()
+                raise PIPAxiomError(f"{name} {tuple(row)} names an element outside 0..{n - 1}")
+        if labels is not None and len(labels) != n:
+            raise PIPAxiomError(f"{len(labels)} labels given for {n} elements")
+        self._n = n
+        self._cov = cov
+        self._inc = inc
+        self._labels = labels
+        self._index: dict[Hashable, int] | None = None
+        self._down_ptr, self._down = _csr(n, cov[:, 1], cov[:, 0])
+        self._up_ptr, self._up = _csr(n, cov[:, 0], cov[:, 1])
+        both = np.concatenate([inc, inc[:, ::-1]])
+        self._incp_ptr, self._incp = _csr(n, both[:, 0], both[:, 1])
+        self._topo: np.ndarray | None = None
+        if validate:
+            self._validate()
+
+    # ------------------------------------------------------------------ basics
+    def __len__(self) -> int:
+        return self._n
+
+    def __repr__(self) -> str:
+        return f"PIP({self._n} elements, {len(self._cov)} covers, {len(self._inc)} minimal inconsistent pairs)"
+
+    def label(self, i: int) -> Hashable:
+        """The label of element ``i``."""
+        return i if self._labels is None else self._labels[i]
+
+    @property
+    def labels(self) -> Sequence[Hashable]:
+        """All labels, in element order."""
+        return range(self._n) if self._labels is None else self._labels
+
+    def index(self, label: Hashable) -> int:
+        """The element with this label (a :class:`KeyError` if there is none)."""
+        if self._index is None:
+            self._index = {lab: i for i, lab in enumerate(self.labels)}
+        return self._index[label]
+
+    def lower_covers(self, i: int) -> np.ndarray:
+        """Elements covered by ``i``."""
+        return self._down[self._down_ptr[i] : self._down_ptr[i + 1]]
+
+    def upper_covers(self, i: int) -> np.ndarray:
+        """Elements covering ``i``."""
+        return self._up[self._up_ptr[i] : self._up_ptr[i + 1]]
+
+    def inconsistent_partners(self, i: int) -> np.ndarray:
+        """Elements forming a *minimal* inconsistent pair with ``i``."""
+        return self._incp[self._incp_ptr[i] : self._incp_ptr[i + 1]]
+
+    def covers(self) -> list[tuple[int, int]]:
+        """All cover relations ``(lower, upper)``."""
+        return [tuple(r) for r in self._cov.tolist()]
+
+    def cover_array(self) -> np.ndarray:
+        """The cover relations as an ``(m, 2)`` integer array (a copy)."""
+        return self._cov.copy()
+
+    def minimal_inconsistent_pairs(self) -> list[tuple[int, int]]:
+        """The minimal inconsistent pairs ``(p, q)`` with ``p < q`` as integers."""
+        return [tuple(r) for r in self._inc.tolist()]
+
+    def inconsistent_array(self) -> np.ndarray:
+        """The minimal inconsistent pairs as an ``(m, 2)`` integer array (a copy)."""
+        return self._inc.copy()
+
+    def minimal_inconsistent_pairs_labels(self) -> list[tuple[Hashable, Hashable]]:
+        """The minimal inconsistent pairs as pairs of labels."""
+        return [(self.label(p), self.label(q)) for p, q in self.minimal_inconsistent_pairs()]
+
+    @property
+    def has_inconsistent_pairs(self) -> bool:
+        """Whether any pair is inconsistent (then ``X(P)`` is not a distributive lattice)."""
+        return len(self._inc) > 0
+
+    def minimal_elements(self) -> list[int]:
+        """Elements with no lower cover."""
+        return np.nonzero(np.diff(self._down_ptr) == 0)[0].tolist()
+
+    def topological_order(self) -> np.ndarray:
+        """A linear extension of ``P`` (every element after its lower covers)."""
+        if self._topo is None:
+            order = self._kahn()
+            if len(order) < self._n:
+                raise PIPAxiomError(self._cycle_message(order))
+            self._topo = order
+        return self._topo
+
+    # ----------------------------------------------------------- order queries
+    def down_set(self, i: int) -> set[int]:
+        """All elements ``<= i``."""
+        return self._closure([i], self._down, self._down_ptr)
+
+    def up_set(self, i: int) -> set[int]:
+        """All elements ``>= i``."""
+        return self._closure([i], self._up, self._up_ptr)
+
+    def leq(self, a: int, b: int) -> bool:
+        """Whether ``a <= b``."""
+        return b in self.up_set(a) if a != b else True
+
+    def is_inconsistent(self, p: int, q: int) -> bool:
+        """Whether ``p`` and ``q`` are inconsistent (some minimal pair lies below them)."""
+        if not len(self._inc):
+            return False
+        dq = self.down_set(q)
+        return any(
+            int(b) in dq for a in self.down_set(p) for b in self.inconsistent_partners(a)
+        )
+
+    @staticmethod
+    def _closure(start: Iterable[int], adj: np.ndarray, ptr: np.ndarray) -> set[int]:
+        seen = set(int(s) for s in start)
+        stack = list(seen)
+        while stack:
+            v = stack.pop()
+            for w in adj[ptr[v] : ptr[v + 1]].tolist():
+                if w not in seen:
+                    seen.add(w)
+                    stack.append(w)
+        return seen
+
+    # -------------------------------------------------------------- conversion
+    def to_networkx(self):
+        """The Hasse diagram as a :class:`networkx.DiGraph` (edges lower -> upper)
+        with node attribute ``label`` and graph attribute ``inconsistent``."""
+        import networkx as nx
+
+        g = nx.DiGraph(inconsistent=self.minimal_inconsistent_pairs())
+        g.add_nodes_from((i, {"label": self.label(i)}) for i in range(self._n))
+        g.add_edges_from(self.covers())
+        return g
+
+    def reroot(self, ideal: Iterable[int]) -> "PIP":
+        """The PIP of the same complex rooted at the vertex of ``ideal``
+        (Corollary ``cor:reroot``); see :func:`robot_pip_planner.poset.reroot.reroot`."""
+        from .reroot import reroot
+
+        return reroot(self, ideal)
+
+    @classmethod
+    def from_relations(
+        cls,
+        elements: Sequence[Hashable],
+        relations: Iterable[tuple[Hashable, Hashable]],
+        inconsistent: Iterable[tuple[Hashable, Hashable]] = (),
+    ) -> "PIP":
+        """Build a PIP from any generating set of order relations ``a < b`` and from
+        *all* inconsistent pairs, checking both PIP axioms.
+
+        The order is reduced to its Hasse diagram and the inconsistent pairs to the
+        minimal ones.  Raises :class:`~robot_pip_planner.errors.PIPAxiomError` naming
+        the offending elements (unknown element, cycle, inconsistency not inherited
+        upward, common upper bound).
+
+        >>> PIP.from_relations("abc", [("a", "b"), ("a", "c")], [("b", "c")]).minimal_inconsistent_pairs_labels()
+        [('b', 'c')]
+        >>> PIP.from_relations("abc", [("a", "b")], [("a", "c")])
+        Traceback (most recent call last):
+        ...
+        robot_pip_planner.errors.PIPAxiomError: inconsistency is not inherited upward: a and c are inconsistent but b > a and c are not
+        """
+        import networkx as nx
+
+        labels = list(elements)
+        index = {lab: i for i, lab in enumerate(labels)}
+        if len(index) != len(labels):
+            raise PIPAxiomError("element labels must be distinct")
+
+        def idx(x: Hashable) -> int:
+            try:
+                return index[x]
+            except KeyError:
+                raise PIPAxiomError(f"unknown element {x!r}") from None
+
+        g = nx.DiGraph()
+        g.add_nodes_from(range(len(labels)))
+        g.add_edges_from((idx(a), idx(b)) for a, b in relations)
+        if not nx.is_directed_acyclic_graph(g):
+            cyc = [labels[u] for u, _ in nx.find_cycle(g)]
+            raise PIPAxiomError(f"the order has a cycle through {cyc}")
+        hasse = nx.transitive_reduction(g)
+        pairs = {frozenset((idx(a), idx(b))) for a, b in inconsistent}
+        for pr in pairs:
+            if len(pr) == 1:
+                (x,) = pr
+                raise PIPAxiomError(f"element {labels[x]!r} cannot be inconsistent with itself")
+        for pr in sorted(pairs, key=sorted):
+            p, q = sorted(pr)
+            for x, y in ((p, q), (q, p)):
+                for up in hasse.successors(x):
+                    if frozenset((up, y)) not in pairs:
+                        raise PIPAxiomError(
+                            "inconsistency is not inherited upward: "
+                            f"{labels[p]} and {labels[q]} are inconsistent but {labels[up]} > {labels[x]}"
+                            f" and {labels[y]} are not"
+                        )
+        minimal = [
+            tuple(sorted(pr))
+            for pr in pairs
+            if not any(
+                frozenset((lo, y)) in pairs
+                for x, y in (tuple(pr), tuple(pr)[::-1])
+                for lo in hasse.predecessors(x)
+            )
+        ]
+        return cls(len(labels), sorted(hasse.edges()), sorted(minimal), labels=labels)
+
+    # -------------------------------------------------------------- validation
+    def _kahn(self) -> np.ndarray:
+        """Topological order of the elements reachable without cycles (numpy Kahn)."""
+        indeg = np.diff(self._down_ptr).copy()
+        frontier = np.nonzero(indeg == 0)[0]
+        out = []
+        while len(frontier):
+            out.append(frontier)
+            starts, ends = self._up_ptr[frontier], self._up_ptr[frontier + 1]
+            if (ends - starts).sum() == 0:
+                break
+            succ = np.concatenate([self._up[s:e] for s, e in zip(starts.tolist(), ends.tolist())])
+            np.subtract.at(indeg, succ, 1)
+            cand = np.unique(succ)
+            frontier = cand[indeg[cand] == 0]
+        return np.concatenate(out) if out else np.zeros(0, dtype=np.int64)
+
+    def _cycle_message(self, order: np.ndarray) -> str:
+        import networkx as nx
+
+        rest = set(range(self._n)) - set(order.tolist())
+        g = nx.DiGraph((a, b) for a, b in self.covers() if a in rest and b in rest)
+        cyc = [self.label(u) for u, _ in nx.find_cycle(g)]
+        return f"the covers contain a cycle through elements {cyc}"
+
+    def _validate(self) -> None:
+        cov = self._cov
+        if len(cov) and (cov[:, 0] == cov[:, 1]).any():
+            i = int(cov[cov[:, 0] == cov[:, 1]][0, 0])
+            raise PIPAxiomError(f"element {self.label(i)!r} cannot cover itself")
+        if len(np.unique(cov, axis=0)) != len(cov):
+            raise PIPAxiomError("a cover relation is listed twice")
+        if len(self._inc) and (self._inc[:, 0] == self._inc[:, 1]).any():
+            i = int(self._inc[self._inc[:, 0] == self._inc[:, 1]][0, 0])
+            raise PIPAxiomError(f"element {self.label(i)!r} cannot be inconsistent with itself")
+        if len(np.unique(self._inc, axis=0)) != len(self._inc):
+            raise PIPAxiomError("an inconsistent pair is listed twice")
+        order = self.topological_order()
+        if self._n > FULL_VALIDATION_LIMIT:
+            return
+        # up-closures as Python-int bitsets, in reverse topological order
+        up = [0] * self._n
+        for v in order[::-1].tolist():
+            acc = 1 << v
+            for w in self.upper_covers(v).tolist():
+                acc |= up[w]
+            up[v] = acc
+        for v in range(self._n):
+            ups = self.upper_covers(v).tolist()
+            if len(ups) > 1:
+                for u in ups:
+                    if any((up[c] >> u) & 1 for c in ups if c != u):
+                        raise PIPAxiomError(
+                            f"cover ({self.label(v)!r}, {self.label(u)!r}) is redundant: "
+                            f"{self.label(u)!r} is above another upper cover of {self.label(v)!r}"
+                        )
+        if not len(self._inc):
+            return
+        down = [0] * self._n
+        for v in order.tolist():
+            acc = 1 << v
+            for w in self.lower_covers(v).tolist():
+                acc |= down[w]
+            down[v] = acc
+        for p, q in self.minimal_inconsistent_pairs():
+            common = up[p] & up[q]
+            if common:
+                r = (common & -common).bit_length() - 1
+                raise PIPAxiomError(
+                    f"elements {self.label(p)!r} and {self.label(q)!r} are inconsistent "
+                    f"but have the common upper bound {self.label(r)!r}"
+                )
+        for p, q in self.minimal_inconsistent_pairs():
+            for x, y in ((p, q), (q, p)):
+                bits = down[x]
+                while bits:
+                    a = (bits & -bits).bit_length() - 1
+                    bits &= bits - 1
+                    for b in self.inconsistent_partners(a).tolist():
+                        if (down[y] >> b) & 1 and {a, b} != {p, q}:
+                            raise PIPAxiomError(
+                                f"inconsistent pair ({self.label(p)!r}, {self.label(q)!r}) is not minimal: "
+                                f"it lies above the inconsistent pair ({self.label(a)!r}, {self.label(b)!r})"
+                            )
