@@ -43,6 +43,8 @@ from typing import NamedTuple, Protocol
 
 import numpy as np
 
+from .base import Move  # noqa: F401  (the doctests use it)
+
 
 __all__ = [
     "STEP",
