@@ -40,7 +40,6 @@ from __future__ import annotations
 import itertools
 import random
 from bisect import bisect_right
-import re
 from collections.abc import Iterable, Sequence
 from functools import cached_property
 
@@ -49,6 +48,7 @@ import numpy as np
 from ..errors import IllegalMoveError, InvalidInputError, InvalidStateError
 from ..poset.ideals import check_consistent_ideal
 from .base import Move
+from .labels import excerpt, read_state
 from ..poset.pip import PIP
 
 __all__ = ["Arm", "QuadrantArm", "StripArm", "ARMS", "ARM_NAMES", "make_arm", "MAX_LINKS", "ALIASES"]
@@ -59,7 +59,6 @@ MAX_LINKS = 2000
 #: Letters accepted in direction words, and what they mean.
 ALIASES = {"e": "E", "r": "E", "n": "N", "u": "N", "s": "S", "d": "S"}
 
-_LABEL = re.compile(r"^\{?\s*(\d+(\s*,\s*\d+)*)?\s*,?\s*\}?$")
 _HEIGHT = {"E": 0, "N": 1, "S": -1}
 _FOLD = {"N", "S"}
 
@@ -111,25 +110,20 @@ class Arm:
 
         Accepted: a direction word of length ``links`` over ``E N S`` (any case;
         ``r u d`` are aliases); the paper's label, the set of vertical link positions
-        (1-based) written ``{1,4,7,9}`` or ``1,4,7,9``; ``home`` or the empty string
-        for the horizontal arm.  Raises :class:`InvalidStateError` saying what is wrong.
+        (1-based, increasing) written ``{1,4,7,9}`` or ``1,4,7,9``; ``home`` or the empty
+        string for the horizontal arm — the grammar of :mod:`.labels`.  Raises
+        :class:`InvalidStateError` saying what is wrong.
         """
-        if not isinstance(text, str):
-            raise InvalidStateError(f"a state must be a string, got {type(text).__name__}")
-        s = text.strip()
-        if s.lower() in ("", "home", "{}"):
-            return self.home
-        m = _LABEL.match(s)
-        if m:
-            nums = [int(x) for x in re.findall(r"\d+", s)]
-            return self.from_vertical(nums)
+        got = read_state(text, self.links)
+        if isinstance(got, tuple):
+            return self.from_vertical(got) if got else self.home
         word = []
-        for i, ch in enumerate(s, 1):
+        for i, ch in enumerate(got, 1):
             d = ALIASES.get(ch.lower())
             if d is None or d not in self.alphabet:
                 allowed = ", ".join(self.alphabet)
                 raise InvalidStateError(
-                    f"state {text!r}: {ch!r} at link {i} is not a direction of the {self.name} arm "
+                    f"state {excerpt(text)}: {ch!r} at link {i} is not a direction of the {self.name} arm "
                     f"(allowed: {allowed}, or their aliases {self._alias_hint()}; or a label like {{1,4}}, or 'home')"
                 )
             word.append(d)
@@ -144,7 +138,7 @@ class Arm:
         """Raise :class:`InvalidStateError` unless ``word`` is a legal state."""
         why = self.illegality(word)
         if why:
-            raise InvalidStateError(f"state {word!r}: {why}")
+            raise InvalidStateError(f"state {excerpt(word)}: {why}")
 
     def is_legal(self, word: str) -> bool:
         """Whether ``word`` is a state of this arm."""

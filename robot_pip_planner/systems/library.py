@@ -35,6 +35,7 @@ from functools import cached_property
 
 from ..errors import InvalidInputError, InvalidStateError
 from ..models.base import Move
+from ..models.labels import excerpt
 from .model import Generator, ReconfigurableSystem, State
 from .yaml_io import example_path, load_system
 
@@ -94,6 +95,7 @@ class ArmSystem(ReconfigurableSystem):
         return "".join(str(a)[0] for a in state)
 
     def parse_state(self, text: str) -> State:
+        self.check_state_text(text)
         s = text.strip().upper()
         if s in ("", "HOME"):
             return self.home
@@ -102,16 +104,16 @@ class ArmSystem(ReconfigurableSystem):
     def state_of_word(self, word: str) -> State:
         """The labels of a direction word (with end heights where they are part of the label)."""
         if len(word) != len(self.vertices):
-            raise InvalidStateError(f"state {word!r} has {len(word)} links; this arm has {len(self.vertices)}")
+            raise InvalidStateError(f"state {excerpt(word)} has {len(word)} links; this arm has {len(self.vertices)}")
         if not self.with_heights:
-            return self.state_from(list(word), what=f"state {word!r}")
+            return self.state_from(list(word), what=f"state {excerpt(word)}")
         h, out = 0, []
         for d in word:
             if d not in _HEIGHT:
-                raise InvalidStateError(f"state {word!r}: {d!r} is not a direction")
+                raise InvalidStateError(f"state {excerpt(word)}: {d!r} is not a direction")
             h += _HEIGHT[d]
             out.append(f"{d}{h}")
-        return self.state_from(out, what=f"state {word!r}")
+        return self.state_from(out, what=f"state {excerpt(word)}")
 
     @cached_property
     def with_heights(self) -> bool:

@@ -44,6 +44,7 @@ from functools import cached_property
 import numpy as np
 
 from ..errors import InvalidInputError, InvalidStateError
+from ..models.labels import check_state_length, excerpt
 
 __all__ = ["Generator", "ReconfigurableSystem", "SystemDefinitionError", "State"]
 
@@ -319,8 +320,7 @@ class ReconfigurableSystem:
     def parse_state(self, text: str) -> State:
         """Read a state written by :meth:`format_state`, ``home``, or a mapping in the
         YAML home-state form ``{default: 0, where: {1: [[0, 0], [1, 0]]}}``."""
-        if not isinstance(text, str):
-            raise InvalidStateError(f"a state must be a string, got {type(text).__name__}")
+        self.check_state_text(text)
         s = text.strip()
         if s.lower() in ("", "home"):
             return self.home
@@ -328,17 +328,26 @@ class ReconfigurableSystem:
         if s.startswith("{"):
             from .yaml_io import state_from_spec  # local import: YAML is optional here
 
-            return state_from_spec(self, s, what=f"state {text!r}")
+            return state_from_spec(self, s, what=f"state {excerpt(text)}")
         parts = list(s) if self.single_character_labels and "," not in s else [p.strip() for p in s.split(",")]
         out = []
         for i, p in enumerate(parts):
             if p not in by_str:
                 raise InvalidStateError(
-                    f"state {text!r}: {p!r} at vertex {i + 1} is not a label of system {self.name!r} "
+                    f"state {excerpt(text)}: {excerpt(p)} at vertex {i + 1} is not a label of system {self.name!r} "
                     f"(labels: {', '.join(map(str, self.labels))})"
                 )
             out.append(by_str[p])
-        return self.state_from(out, what=f"state {text!r}")
+        return self.state_from(out, what=f"state {excerpt(text)}")
+
+    def check_state_text(self, text: object) -> None:
+        """Raise :class:`InvalidStateError` unless ``text`` is a string short enough to
+        read: :func:`~robot_pip_planner.models.labels.max_state_chars` per vertex, counting
+        the longest label and vertex name (the mapping form names vertices)."""
+        if not isinstance(text, str):
+            raise InvalidStateError(f"a state must be a string, got {type(text).__name__}")
+        unit = max(len(str(a)) for a in self.labels) + max(len(str(v)) for v in self.vertices)
+        check_state_length(text, len(self.vertices), unit_chars=unit, noun="vertices")
 
     # ------------------------------------------------------------ compiled
     @cached_property
