@@ -102,7 +102,7 @@ def main() -> None:
         for n in ([10, 100] if args.quick else [10, 16, 100, 300]):
             arm = make_arm("tunnel", n, w)
             t0 = time.perf_counter()
-            size = arm.pip_size
+            size = arm.pip.size
             build = time.perf_counter() - t0
             pairs = [(arm.random_state(rng), arm.random_state(rng)) for _ in range(21)]
             pip_ms = median_ms(lambda a, b: plan(arm, a, b, "steps"), pairs)

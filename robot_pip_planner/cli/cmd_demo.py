@@ -17,7 +17,7 @@ import threading
 import time
 from pathlib import Path
 
-from ..models.arms import Arm
+from ..models.base import AnyModel
 from ..errors import InvalidInputError
 from ..planning.planner import METRICS
 from .common import add_arm_arguments, arm_from_args
@@ -84,12 +84,12 @@ def _interrupt(_signum, _frame) -> None:
     raise KeyboardInterrupt
 
 
-def _label(arm: Arm, word: str) -> str:
-    return "{" + ",".join(map(str, arm.vertical(word))) + "}"
+def _label(arm: AnyModel, word: str) -> str:
+    return arm.describe_state(word)
 
 
 class _Demo:
-    def __init__(self, arm: Arm, start: str, goal: str, args: argparse.Namespace, ns: str,
+    def __init__(self, arm: AnyModel, start: str, goal: str, args: argparse.Namespace, ns: str,
                  logs: Path) -> None:
         self.arm, self.start, self.goal, self.args, self.ns, self.logs = arm, start, goal, args, ns, logs
         self.procs: list[tuple[str, subprocess.Popen, Path]] = []

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..models.arms import Arm
+from ..models.base import AnyModel, rooted_pip
 from ..poset.pip import PIP
 from .common import add_arm_arguments, arm_from_args, print_json
 
@@ -23,11 +23,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def pip_description(arm: Arm, root: str | None) -> tuple[str, PIP, list[dict]]:
+def pip_description(arm: AnyModel, root: str | None) -> tuple[str, PIP, list[dict]]:
     """The root's word, the (rerooted) PIP and each element's id, name and move."""
     word = arm.parse_state(root) if root is not None else arm.home
     ideal = arm.ideal(word)
-    pip = arm.pip.reroot(ideal) if ideal else arm.pip
+    pip = rooted_pip(arm, word)
     elements = []
     for i in range(len(pip)):
         move = arm.describe_element(i)

@@ -5,7 +5,8 @@ import argparse
 import json
 import sys
 
-from ..models.arms import ARMS, MAX_LINKS, Arm, make_arm
+from ..models.arms import ARMS, MAX_LINKS, make_arm
+from ..models.base import AnyModel
 
 __all__ = ["add_arm_arguments", "arm_from_args", "system_from_args", "print_json", "SYSTEM_ARMS"]
 
@@ -26,14 +27,14 @@ def add_arm_arguments(parser: argparse.ArgumentParser) -> None:
                              "instead of --arm")
 
 
-def arm_from_args(args: argparse.Namespace) -> Arm:
+def arm_from_args(args: argparse.Namespace) -> AnyModel:
     """The arm the options name (errors are :class:`InvalidInputError`); a
     :class:`~robot_pip_planner.systems.SystemArm` for ``--system`` and the snake."""
     if getattr(args, "system", None) or getattr(args, "arm", None) in SYSTEM_ARMS:
         from ..models.system import SystemArm
 
         kwargs = {"max_states": args.max_states} if getattr(args, "max_states", None) else {}
-        return SystemArm(system_from_args(args), **kwargs)  # type: ignore[return-value]
+        return SystemArm(system_from_args(args), **kwargs)
     return make_arm(args.arm, args.links, args.width)
 
 

@@ -5,7 +5,7 @@ import sys
 
 from ..draw.render import render_pip, render_plan
 from ..errors import InvalidInputError
-from ..models.arms import Arm
+from ..models.base import AnyModel
 from ..planning.planner import Plan
 
 
@@ -22,7 +22,7 @@ def cli_render_plan(plan: Plan, path: str) -> None:
     print(f"wrote {out}", file=sys.stderr)
 
 
-def cli_render_pip(arm: Arm, root: str | None, goal: str | None, path: str | None) -> None:
+def cli_render_pip(arm: AnyModel, root: str | None, goal: str | None, path: str | None) -> None:
     """``pip --render FILE [--goal G]``: draw and say where."""
     if path is None:
         raise InvalidInputError("--goal only changes the picture: give --render FILE with it")

@@ -18,7 +18,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from ..errors import InvalidInputError
-from ..models.arms import Arm
+from ..models.base import AnyModel, rooted_pip
 from ..poset.ideals import longest_chain_layers
 from ..poset.intervals import interval, normal_cube_path
 from .style import (
@@ -35,7 +35,7 @@ from .style import (
 
 
 # ----------------------------------------------------------------- PIPs
-def _pip_positions(arm: Arm, pip, rank: dict[int, int]) -> dict[int, tuple[float, float]]:
+def _pip_positions(arm: AnyModel, pip, rank: dict[int, int]) -> dict[int, tuple[float, float]]:
     """``(x, y)``: ``y`` the rank; ``x`` the slot the element's move brings its particle
     to (arms with particle labels ``(k, t)``) or a barycentre ordering of each rank."""
     n = len(pip)
@@ -51,7 +51,7 @@ def _pip_positions(arm: Arm, pip, rank: dict[int, int]) -> dict[int, tuple[float
             elems = layers[r]
             if r:
                 def bary(i: int) -> float:
-                    low = [pos[j][0] for j in pip.lower_covers(i).tolist() if j in pos]
+                    low = [pos[j][0] for j in pip.lower_covers(i) if j in pos]
                     return sum(low) / len(low) if low else 0.0
                 elems.sort(key=bary)
             width = len(elems)
@@ -74,7 +74,7 @@ def _particle_labels(pip) -> bool:
                for lab in (pip.label(i) for i in range(len(pip))))
 
 
-def _node_text(arm: Arm, pip, i: int) -> str:
+def _node_text(arm: AnyModel, pip, i: int) -> str:
     try:
         text = arm.element_name(i)
     except Exception:  # an arm without particle names
@@ -83,7 +83,7 @@ def _node_text(arm: Arm, pip, i: int) -> str:
 
 
 def _ranks(pip) -> dict[int, int]:
-    layers = longest_chain_layers(range(len(pip)), lambda x: pip.lower_covers(x).tolist())
+    layers = longest_chain_layers(range(len(pip)), lambda x: pip.lower_covers(x))
     return {x: r for r, layer in enumerate(layers) for x in layer}
 
 
@@ -95,16 +95,16 @@ def _curve(a, b, bend: float = 0.18, samples: int = 16) -> np.ndarray:
     return (1 - t) ** 2 * a + 2 * (1 - t) * t * ctrl + t ** 2 * b
 
 
-def pip_figure(arm: Arm, root: str | None = None, goal: str | None = None) -> Figure:
+def pip_figure(arm: AnyModel, root: str | None = None, goal: str | None = None) -> Figure:
     """The Hasse diagram of the PIP of ``arm`` rooted at ``root`` (default: home), as
     one axes.  With ``goal`` the ideal ``B`` of the goal is highlighted (green: moves
     to do, purple: moves of the root undone) and the bands mark the steps of the
     normal cube path."""
-    if len(arm.pip) > MAX_PIP_ELEMENTS:
-        raise InvalidInputError(f"the PIP has {len(arm.pip)} elements; the diagram draws at most {MAX_PIP_ELEMENTS}")
+    if arm.pip.size > MAX_PIP_ELEMENTS:
+        raise InvalidInputError(f"the PIP has {arm.pip.size} elements; the diagram draws at most {MAX_PIP_ELEMENTS}")
     a = arm.parse_state(root) if root is not None else arm.home
     ia = arm.ideal(a)
-    pip = arm.pip.reroot(ia) if ia else arm.pip
+    pip = rooted_pip(arm, a)
     rank = _ranks(pip)
     B: set[int] = set()
     steps: list[list[int]] = []

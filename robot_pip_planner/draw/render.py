@@ -37,7 +37,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import InvalidInputError
-from ..models.arms import Arm
+from ..models.base import AnyModel
 from ..planning.planner import Plan
 from .animation import GifFrame, gif_frames, write_gif
 from .pip_figure import pip_figure
@@ -71,7 +71,7 @@ def render_plan(plan: Plan, path: str | Path, *, dpi: float | None = None, fps: 
     return save_figure(plan_figure(plan, compact=compact), path, dpi=100 if dpi is None else dpi)
 
 
-def render_pip(arm: Arm, path: str | Path, *, root: str | None = None, goal: str | None = None,
+def render_pip(arm: AnyModel, path: str | Path, *, root: str | None = None, goal: str | None = None,
                dpi: float = 100) -> Path:
     """Draw the Hasse diagram of ``arm``'s PIP (see :func:`pip_figure`) into ``path``."""
     check_suffix(path, FIGURE_FORMATS)

@@ -1,11 +1,13 @@
 """What the planner plans on: the robots of the paper and any CAT(0) system.
 
-``base``      the :class:`Move` type shared by every model
-``arms``      the quadrant and strip arms (QR_n, SR_n) and their closed-form PIPs
+``base``      the declared interface: the :class:`Model` and PIP-view protocols, the
+              :class:`Move` of an arm, label formatting and vertical positions
+``grid``      what every arm of unit links in a grid shares (:class:`~.grid.Arm`)
+``arms``      the quadrant and strip arms (QR_n, SR_n) and the registry of arms
 ``tunnel``    the arm in a tunnel of width w and its lazy coral PIP
 ``geometry``  plane geometry of an arm: joints, grid, partial moves, particles
 ``system``    planning on any CAT(0) reconfigurable system
 """
-from .base import Move
+from .base import AnyModel, Model, ModelMove, Move, PIPView
 
-__all__ = ["Move"]
+__all__ = ["AnyModel", "Model", "ModelMove", "Move", "PIPView"]

@@ -1,8 +1,24 @@
-"""Physical moves of an arm: a corner switch or an end flip.
+"""The declared interface of what the planner plans on, and the physical moves of an arm.
 
-A :class:`Move` names the links it changes (1-based, consecutive) and their
-directions before and after, e.g. the corner switch ``NE -> EN`` of links 3, 4 or
-the end flip ``E -> N`` of link 9.
+:class:`Model` is the one interface that the planner
+(:func:`~robot_pip_planner.planning.planner.plan`), both ROS nodes, the message
+conversions, the command line and the pictures use: a model has states (words, one
+letter per link of an arm or vertex of a system), moves between them, the PIP of its
+state complex rooted at :attr:`Model.home` (a :class:`~robot_pip_planner.poset.pip.PIPView`:
+an ordinary :class:`~robot_pip_planner.poset.pip.PIP` or the lazy coral PIP of the
+tunnel arm), the bijection between states and consistent order ideals (Theorem
+``th:poset``), and a plane geometry or none.  The arms
+(:mod:`~robot_pip_planner.models.arms`, :mod:`~robot_pip_planner.models.tunnel`) and
+the systems (:mod:`~robot_pip_planner.models.system`) implement it; the registry of
+arms is :data:`robot_pip_planner.models.arms.ARMS`.
+
+A :class:`Move` of an arm names the links it changes (1-based, consecutive) and their
+directions before and after, e.g. the corner switch ``NE -> EN`` of links 3, 4 or the
+end flip ``E -> N`` of link 9.  A system's move is a
+:class:`~robot_pip_planner.models.system.SystemMove`; both are :class:`ModelMove`.
+
+The paper's *label* of an arm's state is the set of its vertical links
+(:func:`vertical_positions`), written ``{1,4,7,9}`` (:func:`format_label`).
 
 Examples
 --------
@@ -13,33 +29,186 @@ Move(links=(3, 4), from_dirs='EN', to_dirs='NE')
 {'links': [3, 4], 'from': 'NE', 'to': 'EN'}
 >>> str(m)
 'links 3,4 NE->EN'
+>>> vertical_positions("NEESEENES"), format_label(vertical_positions("NEESEENES"))
+((1, 4, 7, 9), '{1,4,7,9}')
 """
 from __future__ import annotations
 
-from typing import NamedTuple
+from collections.abc import Iterable, Sequence
+from typing import Any, NamedTuple, Protocol, TypeVar
 
-__all__ = ["Move"]
+from ..poset.pip import PIP, PIPView
+from ..poset.reroot import reroot
+from .geometry import ArmGeometry
+
+__all__ = ["Move", "ModelMove", "Model", "AnyModel", "PIPView", "vertical_positions", "format_label", "rooted_pip"]
 
 
 class Move(NamedTuple):
-    """One move: the links it changes and their directions before and after."""
+    """One move of an arm: the links it changes and their directions before and after."""
 
     links: tuple[int, ...]
     from_dirs: str
     to_dirs: str
 
-    def inverse(self) -> "Move":
+    def inverse(self) -> Move:
         """The move that undoes this one."""
         return Move(self.links, self.to_dirs, self.from_dirs)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         """The move as ``{"links": [...], "from": ..., "to": ...}``."""
         return {"links": list(self.links), "from": self.from_dirs, "to": self.to_dirs}
 
     @classmethod
-    def from_json(cls, data: dict) -> "Move":
+    def from_json(cls, data: dict[str, Any]) -> Move:
         """Inverse of :meth:`to_json`."""
         return cls(tuple(int(i) for i in data["links"]), str(data["from"]), str(data["to"]))
 
     def __str__(self) -> str:
         return f"links {','.join(map(str, self.links))} {self.from_dirs}->{self.to_dirs}"
+
+
+def vertical_positions(word: str) -> tuple[int, ...]:
+    """The paper's label of a direction word: the 1-based positions of its vertical links
+    (for the particle views, the slots holding a particle).
+
+    >>> vertical_positions("EENEN")
+    (3, 5)
+    """
+    return tuple(i for i, d in enumerate(word, 1) if d != "E")
+
+
+def format_label(positions: Iterable[int]) -> str:
+    """A label as the paper writes it: ``{1,4,7,9}`` (``{}`` for none).
+
+    >>> format_label([2, 5]), format_label(())
+    ('{2,5}', '{}')
+    """
+    return "{" + ",".join(map(str, positions)) + "}"
+
+
+_M = TypeVar("_M", bound="ModelMove")
+
+
+class ModelMove(Protocol):
+    """What every model's move offers: its inverse, a JSON form and a one-line text."""
+
+    def inverse(self: _M) -> _M:
+        """The move that undoes this one."""
+        ...
+
+    def to_json(self) -> dict[str, Any]:
+        """The move as a JSON object (the CLI's ``steps`` entries)."""
+        ...
+
+
+M = TypeVar("M", bound=ModelMove)
+
+
+class Model(Protocol[M]):
+    """A reconfigurable robot the planner plans on (see the module docstring).
+
+    States are words of :attr:`size` letters; ``M`` is the model's move type.  The laws
+    (checked for every model by ``test/models/test_model_contract.py``):
+    ``state(ideal(w)) == w``; every move of :meth:`moves_at` applied and then its inverse
+    gives the state back; :meth:`describe_element` ``(i)`` applied to a state whose ideal
+    lacks ``i`` (and holds its lower covers) gives the state whose ideal adds ``i``.
+    """
+
+    @property
+    def name(self) -> str:
+        """The model's name (``strip``, ``tunnel``, a system's name)."""
+        ...
+
+    @property
+    def size(self) -> int:
+        """Letters of a state word: the links of an arm, the vertices of a system."""
+        ...
+
+    @property
+    def width(self) -> int | None:
+        """The height of the grid an arm lives in; ``None`` for a model without a grid."""
+        ...
+
+    @property
+    def home(self) -> str:
+        """The root state of :attr:`pip` (the horizontal arm, a system's home)."""
+        ...
+
+    @property
+    def pip(self) -> PIPView:
+        """The PIP of the state complex rooted at :attr:`home`."""
+        ...
+
+    @property
+    def geometry(self) -> ArmGeometry | None:
+        """The arm's plane geometry (joints, grid), or ``None`` for a model without one."""
+        ...
+
+    def parse_state(self, text: str) -> str:
+        """A state in any accepted notation, as its word; :class:`InvalidStateError` if none."""
+        ...
+
+    def is_legal(self, word: str) -> bool:
+        """Whether ``word`` is a state."""
+        ...
+
+    def describe_state(self, word: str) -> str:
+        """The state for people, next to its word: an arm's label ``{1,4,7,9}``, a
+        system's word itself."""
+        ...
+
+    def ideal(self, word: str) -> frozenset[int]:
+        """The consistent order ideal of :attr:`pip` of state ``word``."""
+        ...
+
+    def state(self, ideal: Iterable[int]) -> str:
+        """The state of a consistent order ideal (inverse of :meth:`ideal`)."""
+        ...
+
+    def moves_at(self, word: str) -> list[M]:
+        """Every single legal move in state ``word``."""
+        ...
+
+    def apply(self, word: str, moves: Sequence[M]) -> str:
+        """Apply simultaneous moves, checked (:class:`IllegalMoveError` says why not)."""
+        ...
+
+    def advance(self, word: str, moves: Iterable[M]) -> str:
+        """Apply moves known to be legal together, unchecked (what a plan does)."""
+        ...
+
+    def describe_element(self, i: int) -> M:
+        """The move that adds PIP element ``i`` to an ideal."""
+        ...
+
+    def element_name(self, i: int) -> str:
+        """A short name of PIP element ``i`` for people."""
+        ...
+
+    def encode_move(self, move: M) -> Move:
+        """The move as links (1-based positions of the letters it changes) and the
+        letters there before and after: how a move travels in a ROS message."""
+        ...
+
+    def decode_move(self, move: Move) -> M:
+        """Inverse of :meth:`encode_move` (:class:`IllegalMoveError` if no move matches)."""
+        ...
+
+
+#: A model with any move type (what consumers take).
+AnyModel = Model[Any]
+
+
+def rooted_pip(model: AnyModel, word: str) -> PIP:
+    """The whole PIP of ``model`` rooted at the state ``word`` (Corollary ``cor:reroot``):
+    :attr:`Model.pip` materialized (an :class:`InvalidInputError` if it is too large)
+    and rerooted unless ``word`` is :attr:`Model.home`.
+
+    >>> from robot_pip_planner.models.arms import make_arm
+    >>> rooted_pip(make_arm("strip", 4), "ENEE").covers()
+    [(1, 0), (2, 1), (4, 5), (3, 5)]
+    """
+    ideal = model.ideal(word)
+    whole = model.pip.materialize()
+    return reroot(whole, ideal) if ideal else whole

@@ -32,6 +32,7 @@ The paper's states ``3568`` of ``QR_9`` and ``1479`` of ``SR_9``:
 
 Half-way through flipping the end of ``EE`` up:
 
+>>> from robot_pip_planner.models.base import Move
 >>> [(round(x, 3), round(y, 3)) for x, y in interpolated_points("EE", [Move((2,), "E", "N")], 0.5)]
 [(0.0, 0.0), (1.0, 0.0), (1.707, 0.707)]
 """
@@ -39,14 +40,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from typing import NamedTuple, Protocol
 
 import numpy as np
 
-from .base import Move  # noqa: F401  (the doctests use it)
-
-
 __all__ = [
+    "ArmGeometry",
     "STEP",
     "arm_points",
     "grid_extent",
@@ -69,6 +69,29 @@ class _MoveLike(Protocol):
     links: tuple[int, ...]
     from_dirs: str
     to_dirs: str
+
+
+@dataclass(frozen=True)
+class ArmGeometry:
+    """The plane geometry of an arm of ``links`` unit links in a grid ``width`` high
+    (what :attr:`~robot_pip_planner.models.base.Model.geometry` is for an arm).
+
+    >>> g = ArmGeometry(links=3, width=1)
+    >>> g.extent, g.points("NES")
+    ((0, 3, 0, 1), [(0, 0), (0, 1), (1, 1), (1, 0)])
+    """
+
+    links: int
+    width: int
+
+    @property
+    def extent(self) -> tuple[int, int, int, int]:
+        """``(xmin, xmax, ymin, ymax)`` of the grid."""
+        return (0, self.links, 0, self.width)
+
+    def points(self, word: str) -> list[tuple[int, int]]:
+        """The base, every joint and the tip of the state ``word``."""
+        return arm_points(word)
 
 
 def _step(d: str) -> tuple[int, int]:
@@ -181,6 +204,7 @@ def interpolated_points(word: str, moves: Iterable[_MoveLike] = (),
     """Joint coordinates of ``word`` with the simultaneous ``moves`` done to ``fraction``
     (``0``: ``word`` itself; ``1``: the state after the step; or one fraction per move).
 
+    >>> from robot_pip_planner.models.base import Move
     >>> interpolated_points("NE", [Move((1, 2), "NE", "EN")], 1.0)
     [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0)]
     """
@@ -193,6 +217,7 @@ def interpolated_points(word: str, moves: Iterable[_MoveLike] = (),
 def moving_links(moves: Iterable[_MoveLike]) -> set[int]:
     """The links (1-based) that ``moves`` change.
 
+    >>> from robot_pip_planner.models.base import Move
     >>> sorted(moving_links([Move((3, 4), "NE", "EN"), Move((9,), "E", "N")]))
     [3, 4, 9]
     """
@@ -221,6 +246,7 @@ def particle_positions(word: str, moves: Sequence[_MoveLike] = (),
     lets a particle enter at slot ``n`` from slot ``n + 1`` (off the board) or leave
     that way.
 
+    >>> from robot_pip_planner.models.base import Move
     >>> particle_positions("EEN", [Move((2, 3), "EN", "NE")], 0.25)
     [Particle(slot=2.75, direction='N')]
     >>> particle_positions("EE", [Move((2,), "E", "S")], 0.5)

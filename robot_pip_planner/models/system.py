@@ -32,6 +32,8 @@ import numpy as np
 
 from ..errors import IllegalMoveError, InvalidInputError
 from ..systems.cat0 import ExtractedPIP, extract_pip
+from .base import Move
+from .geometry import ArmGeometry
 from ..systems.complex import DEFAULT_MAX_STATES, StateComplex, explore
 from ..systems.model import Generator, ReconfigurableSystem
 from ..systems.yaml_io import example_path, load_system
@@ -68,8 +70,13 @@ class SystemArm:
         self.system = system
         self.max_states = max_states
         self.name = system.name
-        self.links = len(system.vertices)
-        self.width = None
+        #: Letters of a state word: the system's vertices.
+        self.size = len(system.vertices)
+        self.links = self.size
+        #: A system has no grid.
+        self.width: int | None = None
+        #: ... and no plane geometry.
+        self.geometry: ArmGeometry | None = None
 
     def __repr__(self) -> str:
         return f"SystemArm({self.system.name!r})"
@@ -98,6 +105,10 @@ class SystemArm:
     @property
     def home(self) -> str:
         return self.system.format_state(self.system.home)
+
+    def describe_state(self, word: str) -> str:
+        """A system's state is shown as its word."""
+        return word
 
     def parse_state(self, text: str) -> str:
         """A state in the system's notation (a word, comma-separated labels, ``home`` or a
@@ -161,6 +172,36 @@ class SystemArm:
             if s is not None:
                 out.append(SystemMove(g.name, self._local(g, s), self._local(g, 1 - s)))
         return out
+
+    @cached_property
+    def _codec(self) -> tuple[dict[str, tuple[int, ...]], dict[Move, SystemMove]]:
+        """``generator name -> cell indices`` and ``encoded move -> move``."""
+        system = self.system
+        cells: dict[str, tuple[int, ...]] = {}
+        moves: dict[Move, SystemMove] = {}
+        for g in system.generators:
+            idx = tuple(system.vertex_index(v) + 1 for v in g.cells)
+            cells[g.name] = idx
+            for side in (0, 1):
+                m = SystemMove(g.name, self._local(g, side), self._local(g, 1 - side))
+                moves.setdefault(Move(idx, m.from_state, m.to_state), m)
+        return cells, moves
+
+    def encode_move(self, move: SystemMove) -> Move:
+        """The move as its generator's cells (1-based, in vertex order) and the local
+        states there before and after."""
+        cells, _ = self._codec
+        return Move(cells[move.generator], move.from_state, move.to_state)
+
+    def decode_move(self, move: Move) -> SystemMove:
+        """The system's move that :meth:`encode_move` gives ``move``."""
+        _, moves = self._codec
+        found = moves.get(Move(tuple(move.links), move.from_dirs, move.to_dirs))
+        if found is None:
+            raise IllegalMoveError(
+                f"no generator of system {self.name!r} has cells {list(move.links)} with local states "
+                f"{move.from_dirs!r} and {move.to_dirs!r}")
+        return found
 
     def _gen(self, m: SystemMove) -> Generator:
         if not isinstance(m, SystemMove):

@@ -58,7 +58,7 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 
-from .arms import Arm, alternating_word
+from .grid import Arm, alternating_word
 from ..errors import InvalidInputError, InvalidStateError, PipPlannerError
 from .base import Move
 from ..poset.pip import PIP
@@ -75,19 +75,11 @@ DEFAULT_WIDTH = 2
 MAX_WIDTH = 64
 
 
-class _Ids(list):
-    """A list of element ids with numpy's ``tolist`` (what the planner calls)."""
-
-    def tolist(self) -> list:
-        return list(self)
-
-
 class CoralPIP:
     """The coral PIP of the arm with ``links`` links in a tunnel of width ``width``, lazily.
 
-    It offers the read-only part of :class:`~robot_pip_planner.poset.pip.PIP` the planner uses
-    (``lower_covers``, ``upper_covers``, ``inconsistent_partners``, ``label``, ``index``,
-    ``len``); :meth:`materialize` builds the whole PIP when it is small enough.
+    It is a :class:`~robot_pip_planner.poset.pip.PIPView` (covers and partners element by
+    element); :meth:`materialize` builds the whole PIP when it is small enough.
     """
 
     def __init__(self, links: int, width: int) -> None:
@@ -207,18 +199,18 @@ class CoralPIP:
         return _LazyLabels(self)
 
     # --------------------------------------------------------- relations
-    def lower_covers(self, i: int) -> _Ids:
+    def lower_covers(self, i: int) -> list[int]:
         word, f = self.label(i)
-        out = _Ids()
+        out: list[int] = []
         if f < self.fmax(word):
             out.append(self.rank(word, f + 1))
         if word:
             out.append(self.rank(word[:-1], f))
         return out
 
-    def upper_covers(self, i: int) -> _Ids:
+    def upper_covers(self, i: int) -> list[int]:
         word, f = self.label(i)
-        out = _Ids()
+        out: list[int] = []
         if f > 0:
             out.append(self.rank(word, f - 1))
         up, row, cost, _ = self.node(word)
@@ -227,9 +219,9 @@ class CoralPIP:
                 out.append(self.rank(word + letter, f))
         return out
 
-    def inconsistent_partners(self, i: int) -> _Ids:
+    def inconsistent_partners(self, i: int) -> list[int]:
         word, f = self.label(i)
-        out = _Ids()
+        out: list[int] = []
         if not word or f != self.fmax(word):
             return out
         parent = word[:-1]
@@ -242,19 +234,6 @@ class CoralPIP:
     @property
     def has_inconsistent_pairs(self) -> bool:
         return self.w >= 2 and self.n >= 3
-
-    # whole-PIP operations need the materialized PIP (a clear error when it is too big)
-    def covers(self) -> list[tuple[int, int]]:
-        return self.materialize().covers()
-
-    def minimal_inconsistent_pairs(self) -> list[tuple[int, int]]:
-        return self.materialize().minimal_inconsistent_pairs()
-
-    def reroot(self, ideal: Iterable[int]) -> PIP:
-        return self.materialize().reroot(ideal)
-
-    def to_networkx(self):
-        return self.materialize().to_networkx()
 
     # ------------------------------------------------------- materialize
     def materialize(self, *, limit: int = MATERIALIZE_LIMIT) -> PIP:
@@ -328,11 +307,6 @@ class TunnelArm(Arm):
             return self.coral.materialize()
         return self.coral
 
-    @property
-    def pip_size(self) -> int:
-        """Exact number of elements of the PIP."""
-        return self.coral.size
-
     def _word_from_vertical(self, pos: list[int]) -> str:
         if self.width == 1:  # the strip: vertical links alternate N, S, N, ...
             return alternating_word(self.links, pos)
@@ -366,11 +340,8 @@ class TunnelArm(Arm):
         coral = self.coral
         out: list[int] = []
         for S, f in self._generators(word):
-            off = coral.rank(S, coral.fmax(S))
-            for j in range(coral.fmax(S) - f + 1):
-                out.append(off + j)
-            for j in range(coral.fmax(S) - f + 1):
-                coral._label_cache[off + j] = (S, coral.fmax(S) - j)
+            fm = coral.fmax(S)
+            out.extend(coral.rank(S, g) for g in range(fm, f - 1, -1))
         return frozenset(out)
 
     def state(self, ideal: Iterable[int]) -> str:
@@ -415,11 +386,3 @@ class TunnelArm(Arm):
         S, f = self.coral.label(i)
         return f"({S or '-'},{f})"
 
-
-def _register() -> None:
-    from . import arms
-
-    arms.ARMS.setdefault("tunnel", TunnelArm)
-
-
-_register()

@@ -27,10 +27,9 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from ..models.arms import Arm
 from ..errors import InvalidInputError
 from .euclidean import EuclideanPath, euclidean_path
-from ..models.base import Move
+from ..models.base import AnyModel, Move
 from ..poset.intervals import Interval, count_linear_extensions, interval, normal_cube_path
 
 __all__ = ["Plan", "ScheduledMove", "plan", "plan_interval", "METRICS"]
@@ -102,7 +101,7 @@ class Plan:
         } | ({} if self.euclidean is None else {"schedule": self.euclidean.schedule_json()})
 
 
-def plan_interval(arm: Arm, start: str, goal: str) -> tuple[str, str, Interval]:
+def plan_interval(arm: AnyModel, start: str, goal: str) -> tuple[str, str, Interval]:
     """Parse ``start`` and ``goal`` and return their words and the poset ``B``."""
     a = arm.parse_state(start)
     b = arm.parse_state(goal)
@@ -118,7 +117,7 @@ def _check_options(metric: str, move_duration: float) -> None:
         raise InvalidInputError(f"move duration must be a positive number of seconds, got {move_duration!r}")
 
 
-def plan(arm: Arm, start: str, goal: str, metric: str = "steps", *, move_duration: float = 1.0) -> Plan:
+def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_duration: float = 1.0) -> Plan:
     """Plan an optimal motion of ``arm`` from ``start`` to ``goal`` for ``metric``.
 
     ``start`` and ``goal`` may be in any notation :meth:`Arm.parse_state` accepts.

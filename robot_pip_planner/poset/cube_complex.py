@@ -99,9 +99,9 @@ def _bits(b: int) -> frozenset[int]:
 
 def _masks(pip: PIP) -> tuple[list[int], list[int], list[int]]:
     n = len(pip)
-    lower = [sum(1 << y for y in pip.lower_covers(x).tolist()) for x in range(n)]
-    upper = [sum(1 << y for y in pip.upper_covers(x).tolist()) for x in range(n)]
-    partner = [sum(1 << y for y in pip.inconsistent_partners(x).tolist()) for x in range(n)]
+    lower = [sum(1 << y for y in pip.lower_covers(x)) for x in range(n)]
+    upper = [sum(1 << y for y in pip.upper_covers(x)) for x in range(n)]
+    partner = [sum(1 << y for y in pip.inconsistent_partners(x)) for x in range(n)]
     return lower, upper, partner
 
 

@@ -46,11 +46,11 @@ def _as_set(pip: PIP, subset: Iterable[int]) -> frozenset[int]:
 
 def _ideal_violation(pip: PIP, s: frozenset[int]) -> str | None:
     for x in s:
-        for y in pip.lower_covers(x).tolist():
+        for y in pip.lower_covers(x):
             if y not in s:
                 return f"not an order ideal: it contains {pip.label(x)!r} but not {pip.label(y)!r} below it"
     for x in s:
-        for y in pip.inconsistent_partners(x).tolist():
+        for y in pip.inconsistent_partners(x):
             if y in s:
                 return f"not consistent: it contains the inconsistent pair {pip.label(x)!r}, {pip.label(y)!r}"
     return None
@@ -59,7 +59,7 @@ def _ideal_violation(pip: PIP, s: frozenset[int]) -> str | None:
 def is_order_ideal(pip: PIP, subset: Iterable[int]) -> bool:
     """Whether ``subset`` is down-closed."""
     s = _as_set(pip, subset)
-    return all(int(y) in s for x in s for y in pip.lower_covers(x))
+    return all(y in s for x in s for y in pip.lower_covers(x))
 
 
 def is_consistent_ideal(pip: PIP, subset: Iterable[int]) -> bool:
@@ -86,7 +86,7 @@ def ideal_generated_by(pip: PIP, subset: Iterable[int]) -> frozenset[int]:
     seen = set(_as_set(pip, subset))
     stack = list(seen)
     while stack:
-        for y in pip.lower_covers(stack.pop()).tolist():
+        for y in pip.lower_covers(stack.pop()):
             if y not in seen:
                 seen.add(y)
                 stack.append(y)
@@ -96,13 +96,13 @@ def ideal_generated_by(pip: PIP, subset: Iterable[int]) -> frozenset[int]:
 def maximal_elements(pip: PIP, ideal: Iterable[int]) -> list[int]:
     """Maximal elements of an order ideal (those with no upper cover inside it)."""
     s = _as_set(pip, ideal)
-    return sorted(x for x in s if not any(int(y) in s for y in pip.upper_covers(x)))
+    return sorted(x for x in s if not any(y in s for y in pip.upper_covers(x)))
 
 
 def minimal_elements(pip: PIP, subset: Iterable[int]) -> list[int]:
     """Minimal elements of a convex subset (those with no lower cover inside it)."""
     s = _as_set(pip, subset)
-    return sorted(x for x in s if not any(int(y) in s for y in pip.lower_covers(x)))
+    return sorted(x for x in s if not any(y in s for y in pip.lower_covers(x)))
 
 
 def layers(pip: PIP, subset: Iterable[int]) -> list[list[int]]:
@@ -111,7 +111,7 @@ def layers(pip: PIP, subset: Iterable[int]) -> list[list[int]]:
     element has ``k + 1`` elements.  Every layer is an antichain.  For an ideal ``B``
     these layers are the steps of the normal cube path (Definition ``def:normal``)."""
     s = _as_set(pip, subset)
-    return longest_chain_layers(s, lambda x: [y for y in pip.lower_covers(x).tolist() if y in s])
+    return longest_chain_layers(s, lambda x: [y for y in pip.lower_covers(x) if y in s])
 
 
 def longest_chain_layers(elements: Iterable[int], lower: Callable[[int], list[int]]) -> list[list[int]]:

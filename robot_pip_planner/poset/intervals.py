@@ -86,10 +86,10 @@ def interval(pip: PIP, start_ideal: Iterable[int], goal_ideal: Iterable[int]) ->
     do = b - a
     lower: dict[int, list[int]] = {}
     for x in undo:  # reversed order inside I_a: upper covers in I_a become lower covers
-        lower[x] = [y for y in pip.upper_covers(x).tolist() if y in a]
+        lower[x] = [y for y in pip.upper_covers(x) if y in a]
     for x in do:
-        low = [y for y in pip.lower_covers(x).tolist() if y not in a]
-        low.extend(y for y in pip.inconsistent_partners(x).tolist() if y in a)
+        low = [y for y in pip.lower_covers(x) if y not in a]
+        low.extend(y for y in pip.inconsistent_partners(x) if y in a)
         lower[x] = low
     return Interval(tuple(sorted(lower)), undo, lower)
 

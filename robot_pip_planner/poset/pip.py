@@ -25,16 +25,57 @@ and so (inherited upward) is nothing else.
 from __future__ import annotations
 
 from collections.abc import Hashable, Iterable, Sequence
+from typing import Protocol
 
 import numpy as np
 
 from ..errors import PIPAxiomError
 
-__all__ = ["PIP"]
+__all__ = ["PIP", "PIPView"]
 
 #: Above this many elements, validation skips the quadratic-memory checks
 #: (redundant covers, common upper bounds, minimality of inconsistent pairs).
 FULL_VALIDATION_LIMIT = 20000
+
+
+class PIPView(Protocol):
+    """What a model's PIP offers element by element: both :class:`PIP` and the lazy
+    :class:`~robot_pip_planner.models.tunnel.CoralPIP` (too large to hold) satisfy it.
+    Whole-PIP work (covers, rerooting, drawing) goes through :meth:`materialize`."""
+
+    @property
+    def size(self) -> int:
+        """The exact number of elements (may exceed any machine integer)."""
+        ...
+
+    @property
+    def has_inconsistent_pairs(self) -> bool:
+        """Whether any pair is inconsistent."""
+        ...
+
+    def label(self, i: int) -> Hashable:
+        """The label of element ``i``."""
+        ...
+
+    def index(self, label: Hashable) -> int:
+        """The element with this label."""
+        ...
+
+    def lower_covers(self, i: int) -> list[int]:
+        """Elements covered by ``i``."""
+        ...
+
+    def upper_covers(self, i: int) -> list[int]:
+        """Elements covering ``i``."""
+        ...
+
+    def inconsistent_partners(self, i: int) -> list[int]:
+        """Elements forming a minimal inconsistent pair with ``i``."""
+        ...
+
+    def materialize(self) -> PIP:
+        """The whole PIP, same element ids (an :class:`InvalidInputError` if too large)."""
+        ...
 
 
 def _csr(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -67,7 +108,7 @@ class PIP:
     Examples
     --------
     >>> P = PIP(3, [(0, 1), (0, 2)], [(1, 2)], labels="abc")
-    >>> P.label(1), P.upper_covers(0).tolist(), P.inconsistent_partners(2).tolist()
+    >>> P.label(1), P.upper_covers(0), P.inconsistent_partners(2)
     ('b', [1, 2], [1])
     >>> PIP(2, [(0, 1)], [(0, 1)])
     Traceback (most recent call last):
@@ -118,6 +159,15 @@ class PIP:
     def __len__(self) -> int:
         return self._n
 
+    @property
+    def size(self) -> int:
+        """The number of elements (``len``)."""
+        return self._n
+
+    def materialize(self) -> PIP:
+        """This PIP itself (see :class:`PIPView`)."""
+        return self
+
     def __repr__(self) -> str:
         return f"PIP({self._n} elements, {len(self._cov)} covers, {len(self._inc)} minimal inconsistent pairs)"
 
@@ -136,17 +186,17 @@ class PIP:
             self._index = {lab: i for i, lab in enumerate(self.labels)}
         return self._index[label]
 
-    def lower_covers(self, i: int) -> np.ndarray:
+    def lower_covers(self, i: int) -> list[int]:
         """Elements covered by ``i``."""
-        return self._down[self._down_ptr[i] : self._down_ptr[i + 1]]
+        return self._down[self._down_ptr[i] : self._down_ptr[i + 1]].tolist()
 
-    def upper_covers(self, i: int) -> np.ndarray:
+    def upper_covers(self, i: int) -> list[int]:
         """Elements covering ``i``."""
-        return self._up[self._up_ptr[i] : self._up_ptr[i + 1]]
+        return self._up[self._up_ptr[i] : self._up_ptr[i + 1]].tolist()
 
-    def inconsistent_partners(self, i: int) -> np.ndarray:
+    def inconsistent_partners(self, i: int) -> list[int]:
         """Elements forming a *minimal* inconsistent pair with ``i``."""
-        return self._incp[self._incp_ptr[i] : self._incp_ptr[i + 1]]
+        return self._incp[self._incp_ptr[i] : self._incp_ptr[i + 1]].tolist()
 
     def covers(self) -> list[tuple[int, int]]:
         """All cover relations ``(lower, upper)``."""
@@ -230,13 +280,6 @@ class PIP:
         g.add_nodes_from((i, {"label": self.label(i)}) for i in range(self._n))
         g.add_edges_from(self.covers())
         return g
-
-    def reroot(self, ideal: Iterable[int]) -> "PIP":
-        """The PIP of the same complex rooted at the vertex of ``ideal``
-        (Corollary ``cor:reroot``); see :func:`robot_pip_planner.poset.reroot.reroot`."""
-        from .reroot import reroot
-
-        return reroot(self, ideal)
 
     @classmethod
     def from_relations(
@@ -350,11 +393,11 @@ class PIP:
         up = [0] * self._n
         for v in order[::-1].tolist():
             acc = 1 << v
-            for w in self.upper_covers(v).tolist():
+            for w in self.upper_covers(v):
                 acc |= up[w]
             up[v] = acc
         for v in range(self._n):
-            ups = self.upper_covers(v).tolist()
+            ups = self.upper_covers(v)
             if len(ups) > 1:
                 for u in ups:
                     if any((up[c] >> u) & 1 for c in ups if c != u):
@@ -367,7 +410,7 @@ class PIP:
         down = [0] * self._n
         for v in order.tolist():
             acc = 1 << v
-            for w in self.lower_covers(v).tolist():
+            for w in self.lower_covers(v):
                 acc |= down[w]
             down[v] = acc
         for p, q in self.minimal_inconsistent_pairs():
@@ -384,7 +427,7 @@ class PIP:
                 while bits:
                     a = (bits & -bits).bit_length() - 1
                     bits &= bits - 1
-                    for b in self.inconsistent_partners(a).tolist():
+                    for b in self.inconsistent_partners(a):
                         if (down[y] >> b) & 1 and {a, b} != {p, q}:
                             raise PIPAxiomError(
                                 f"inconsistent pair ({self.label(p)!r}, {self.label(q)!r}) is not minimal: "

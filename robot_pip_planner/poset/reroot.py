@@ -55,7 +55,7 @@ def reroot(pip: PIP, ideal: Iterable[int], *, validate: bool = False) -> PIP:
     )
     a_i, b_i = in_i[inc[:, 0]], in_i[inc[:, 1]]
     new_inc = np.concatenate([inc[~a_i & ~b_i], cov[cross]])
-    return PIP(len(pip), new_covers, new_inc, labels=pip._labels, validate=validate)
+    return PIP(len(pip), new_covers, new_inc, labels=pip.labels, validate=validate)
 
 
 def _orient(inc: np.ndarray, in_i: np.ndarray) -> np.ndarray:

@@ -27,18 +27,17 @@ Move(links=(3, 4), from_dirs='NE', to_dirs='EN')
 from __future__ import annotations
 
 import math
-import weakref
 from collections.abc import Iterable, Sequence
+from typing import Any
 
 from builtin_interfaces.msg import Duration
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from robot_pip_planner_interfaces.msg import ArmState, Move as MoveMsg, Step
 
-from ..models.arms import Arm
-from ..errors import IllegalMoveError, InvalidInputError
+from ..errors import InvalidInputError
+from ..models.base import Model, Move, vertical_positions
 from ..models.geometry import interpolated_points
-from ..models.base import Move
 from ..planning.planner import Plan
 
 __all__ = [
@@ -47,7 +46,6 @@ __all__ = [
     "direction_angles",
     "joint_angles",
     "point_joint_angles",
-    "has_geometry",
     "joint_names",
     "duration_msg",
     "move_to_msg",
@@ -55,6 +53,7 @@ __all__ = [
     "steps_to_msgs",
     "plan_to_trajectory",
     "arm_state_msg",
+    "NO_WIDTH",
 ]
 
 #: Absolute angle (radians) of a link facing each direction.
@@ -87,12 +86,6 @@ def point_joint_angles(points: Sequence[tuple[float, float]]) -> list[float]:
     return [a - b for a, b in zip(absolute, [0.0] + absolute[:-1])]
 
 
-def has_geometry(arm: object) -> bool:
-    """Whether ``arm`` is an arm of direction words (joints, a grid), not a general
-    reconfigurable system."""
-    return isinstance(arm, Arm)
-
-
 def joint_names(prefix: str, links: int) -> list[str]:
     """``<prefix>1 .. <prefix><links>``."""
     return [f"{prefix}{i}" for i in range(1, links + 1)]
@@ -104,60 +97,23 @@ def duration_msg(seconds: float) -> Duration:
     return Duration(sec=total // 1_000_000_000, nanosec=total % 1_000_000_000)
 
 
-def _system_codec(arm) -> tuple[dict, dict]:
-    """``generator name -> cell indices`` and ``(cell indices, from, to) -> move`` of a
-    system arm (built once per arm)."""
-    codec = _CODECS.get(arm)
-    if codec is None:
-        from ..models.system import SystemMove
-
-        system = arm.system
-        cells: dict[str, tuple[int, ...]] = {}
-        moves: dict[tuple, object] = {}
-        for g in system.generators:
-            idx = tuple(system.vertex_index(v) + 1 for v in g.cells)
-            cells[g.name] = idx
-            for side in (0, 1):
-                m = SystemMove(g.name, arm._local(g, side), arm._local(g, 1 - side))
-                moves.setdefault((idx, m.from_state, m.to_state), m)
-        codec = _CODECS[arm] = (cells, moves)
-    return codec
+def move_to_msg(move: Any, model: Model[Any] | None = None) -> MoveMsg:
+    """A model's move as a ``Move`` message (:meth:`Model.encode_move
+    <robot_pip_planner.models.base.Model.encode_move>`; without ``model``, an arm's
+    :class:`~robot_pip_planner.models.base.Move`)."""
+    m = move if model is None else model.encode_move(move)
+    return MoveMsg(links=[int(i) for i in m.links], from_directions=m.from_dirs, to_directions=m.to_dirs)
 
 
-_CODECS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+def move_from_msg(msg: MoveMsg, model: Model[Any] | None = None) -> Any:
+    """A ``Move`` message as the model's move (validity is the model's business;
+    :class:`IllegalMoveError` if no move of a system matches)."""
+    m = Move(tuple(int(i) for i in msg.links), str(msg.from_directions), str(msg.to_directions))
+    return m if model is None else model.decode_move(m)
 
 
-def move_to_msg(move, arm: object = None) -> MoveMsg:
-    """A core :class:`~robot_pip_planner.models.base.Move` as a ``Move`` message; a system's
-    move (``arm`` is then its :class:`~robot_pip_planner.systems.SystemArm`) as its
-    generator's cells and local states (see the module docstring)."""
-    if isinstance(move, Move):
-        return MoveMsg(links=[int(i) for i in move.links], from_directions=move.from_dirs,
-                       to_directions=move.to_dirs)
-    if arm is None or has_geometry(arm):
-        raise InvalidInputError(f"{move!r} is not a move of an arm; a system's move needs its system")
-    cells, _ = _system_codec(arm)
-    return MoveMsg(links=list(cells[move.generator]), from_directions=move.from_state,
-                   to_directions=move.to_state)
-
-
-def move_from_msg(msg: MoveMsg, arm: object = None):
-    """A ``Move`` message as a core move (validity is the arm's business); for a
-    system arm, the system's move it stands for (:class:`IllegalMoveError` if none)."""
-    links = tuple(int(i) for i in msg.links)
-    if arm is None or has_geometry(arm):
-        return Move(links, str(msg.from_directions), str(msg.to_directions))
-    _, moves = _system_codec(arm)
-    move = moves.get((links, str(msg.from_directions), str(msg.to_directions)))
-    if move is None:
-        raise IllegalMoveError(
-            f"no generator of system {arm.name!r} has cells {list(links)} with local states "
-            f"{msg.from_directions!r} and {msg.to_directions!r}")
-    return move
-
-
-def steps_to_msgs(steps: Iterable[Sequence[Move]], states: Sequence[str],
-                  arm: object = None) -> list[Step]:
+def steps_to_msgs(steps: Iterable[Sequence[Any]], states: Sequence[str],
+                  arm: Model[Any] | None = None) -> list[Step]:
     """``Step`` messages of a plan: step ``k`` carries the state after it, ``states[k + 1]``
     (``arm``: needed for a system's moves)."""
     return [Step(moves=[move_to_msg(m, arm) for m in step], state=states[k + 1])
@@ -198,10 +154,19 @@ def plan_to_trajectory(plan: Plan, joint_prefix: str, *, geometry: bool = True) 
     return traj
 
 
-def arm_state_msg(arm: object, word: str, last_command: int = 0) -> ArmState:
-    """An ``ArmState`` for ``word`` (the header is left for the caller to stamp)."""
-    vertical = list(arm.vertical(word)) if has_geometry(arm) else []
-    return ArmState(arm=arm.name, links=arm.links, width=arm.width or 0, word=word,
+#: ``ArmState.width`` of a model without a grid (a system).
+NO_WIDTH = 0
+
+
+def arm_state_msg(model: Model[Any], word: str, last_command: int = 0) -> ArmState:
+    """An ``ArmState`` for ``word`` (the header is left for the caller to stamp); a model
+    without geometry has width :data:`NO_WIDTH` and no vertical links."""
+    geometry = model.geometry
+    if geometry is None:
+        width, vertical = NO_WIDTH, []
+    else:
+        width, vertical = geometry.width, list(vertical_positions(word))
+    return ArmState(arm=model.name, links=model.size, width=width, word=word,
                     vertical=vertical, last_command=int(last_command))
 
 

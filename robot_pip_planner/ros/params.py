@@ -24,7 +24,8 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
 from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 
-from ..models.arms import ARM_NAMES, MAX_LINKS, Arm, make_arm
+from ..models.arms import ARM_NAMES, MAX_LINKS, make_arm
+from ..models.base import AnyModel
 from ..errors import InvalidInputError, PipPlannerError
 
 __all__ = ["ParameterError", "declare_arm", "declare_float", "declare_string"]
@@ -42,7 +43,7 @@ def _declare(node: Node, name: str, default: Any, descriptor: ParameterDescripto
     return node.get_parameter(name).value
 
 
-def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 9) -> tuple[Arm, str]:
+def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 9) -> tuple[AnyModel, str]:
     """Declare ``arm``, ``links``, ``width``, ``system_file`` and ``initial_state``;
     build the arm (a :class:`~robot_pip_planner.systems.SystemArm`, with its PIP
     built, if ``system_file`` is set).

@@ -51,10 +51,11 @@ from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveComman
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
 from ..errors import InvalidInputError, PipPlannerError
+from ..models.base import rooted_pip
 from ..poset.pip import PIP
 from ..planning.planner import METRICS, Plan, plan
 from ._main import run_node
-from .conversions import IN_PROGRESS, arm_state_msg, has_geometry, move_to_msg, plan_to_trajectory, steps_to_msgs
+from .conversions import IN_PROGRESS, arm_state_msg, move_to_msg, plan_to_trajectory, steps_to_msgs
 from .params import ParameterError, declare_arm, declare_float, declare_string
 from .qos import COMMAND_QOS, STATE_QOS
 
@@ -67,13 +68,6 @@ PIP_CACHE_SIZE = 8
 
 #: Largest PIP ``~/get_pip`` lists (elements); a larger one answers ``success: false``.
 GET_PIP_LIMIT = 100_000
-
-
-def pip_size(arm) -> int:
-    """Number of elements of the arm's PIP (``arm.pip_size`` where the arm has it: a
-    lazy coral PIP can be too large for ``len``)."""
-    size = getattr(arm, "pip_size", None)
-    return int(size) if size is not None else len(arm.pip)
 
 
 class PlannerNode(Node):
@@ -130,10 +124,10 @@ class PlannerNode(Node):
             goal_callback=self._on_goal, cancel_callback=lambda _goal: CancelResponse.ACCEPT,
             callback_group=group)
         self._publish_state()
-        what = (f"{self.arm.name} arm, {self.arm.links} links" if has_geometry(self.arm)
+        what = (f"{self.arm.name} arm, {self.arm.links} links" if self.arm.geometry is not None
                 else f"system {self.arm.name!r}, {self.arm.links} vertices")
         self.get_logger().info(
-            f"{what}: PIP of {pip_size(self.arm)} elements; "
+            f"{what}: PIP of {self.arm.pip.size} elements; "
             f"state {self._word} until the arm reports")
 
     # ------------------------------------------------------------------ parameters
@@ -269,15 +263,13 @@ class PlannerNode(Node):
         response.euclidean_length = math.nan if euclidean is None else float(euclidean)
         response.steps = steps_to_msgs(p.steps, p.states, self.arm)
         response.trajectory = plan_to_trajectory(p, self._joint_prefix,
-                                                 geometry=has_geometry(self.arm))
+                                                 geometry=self.arm.geometry is not None)
         return response
 
     def _rooted_pip(self, root: str) -> PIP:
-        if root == self.arm.home:
-            return self.arm.pip
         pip = self._pips.get(root)
         if pip is None:
-            pip = self.arm.pip.reroot(self.arm.ideal(root))
+            pip = rooted_pip(self.arm, root)
             self._pips[root] = pip
             while len(self._pips) > PIP_CACHE_SIZE:
                 self._pips.popitem(last=False)
@@ -286,7 +278,7 @@ class PlannerNode(Node):
         return pip
 
     def _on_get_pip(self, request: GetPip.Request, response: GetPip.Response) -> GetPip.Response:
-        size = pip_size(self.arm)
+        size = self.arm.pip.size
         if size > GET_PIP_LIMIT:
             response.success = False
             response.message = (f"the PIP has {size} elements, too large to list (the limit is "

@@ -39,7 +39,7 @@ from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveComman
 
 from ..errors import PipPlannerError
 from ._main import run_node
-from .conversions import IN_PROGRESS, arm_state_msg, has_geometry, joint_angles, joint_names, move_from_msg
+from .conversions import IN_PROGRESS, arm_state_msg, joint_angles, joint_names, move_from_msg
 from .markers import arm_markers
 from .params import declare_arm, declare_float, declare_string
 from .qos import COMMAND_QOS, STATE_QOS
@@ -66,7 +66,7 @@ class SimArmNode(Node):
         super().__init__("sim_arm", **kwargs)
         self.arm, self._word = declare_arm(self)
         #: Joints and a grid (an arm of direction words), or none (a system).
-        self._geometry = has_geometry(self.arm)
+        self._geometry = self.arm.geometry is not None
         self._time_scale = declare_float(
             self, "time_scale", 1.0, "Commands take duration * time_scale seconds (0: at once)",
             low=0.0, high=1000.0)
@@ -99,7 +99,7 @@ class SimArmNode(Node):
         if self._geometry:
             self.get_logger().info(
                 f"{self.arm.name} arm, {self.arm.links} links, in state {self._word} "
-                f"{set(self.arm.vertical(self._word)) or '{}'}")
+                f"{self.arm.describe_state(self._word)}")
         else:
             self.get_logger().info(f"system {self.arm.name!r}, {self.arm.links} vertices, "
                                    f"in state {self._word}")

@@ -19,6 +19,7 @@ from robot_pip_planner.models.arms import make_arm  # noqa: E402
 from robot_pip_planner.cli import main  # noqa: E402
 from robot_pip_planner.models.geometry import interpolated_points, moving_links  # noqa: E402
 from robot_pip_planner.poset.intervals import interval, normal_cube_path  # noqa: E402
+from robot_pip_planner.poset.reroot import reroot  # noqa: E402
 from robot_pip_planner.planning.planner import plan  # noqa: E402
 
 DPI = 40  # small images keep the tests fast
@@ -154,7 +155,7 @@ def test_rerooted_pip_highlights_B_by_steps(tmp_path):
     root, goal = "{2,5,8}", "{1,4,7,9}"
     fig = render.pip_figure(arm, root, goal)
     ax = fig.axes[0]
-    rerooted = arm.pip.reroot(arm.ideal(arm.parse_state(root)))
+    rerooted = reroot(arm.pip, arm.ideal(arm.parse_state(root)))
     (pairs,) = by_gid(ax, "inconsistent")
     assert len(pairs.get_segments()) == len(rerooted.minimal_inconsistent_pairs()) > 0
     iv = interval(arm.pip, arm.ideal(arm.parse_state(root)), arm.ideal(arm.parse_state(goal)))

@@ -9,6 +9,7 @@ from ros_support import wait_until
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.planning.planner import METRICS, plan
 from robot_pip_planner.models.geometry import interpolated_points
+from robot_pip_planner.poset.reroot import reroot
 from robot_pip_planner.ros.conversions import joint_angles, point_joint_angles
 
 from ros_support import Execution, plan_request
@@ -126,7 +127,7 @@ def test_get_pip_rerooted_at_a_state(ros, strip_pair):
     response = ros.call(GetPip, strip_pair.planner_name("get_pip"), GetPip.Request(root=PAPER_STATE))
     assert response.success, response.message
     root = ARM.parse_state(PAPER_STATE)
-    rerooted = ARM.pip.reroot(ARM.ideal(root))
+    rerooted = reroot(ARM.pip, ARM.ideal(root))
     assert response.root == root
     assert list(zip(response.cover_lower, response.cover_upper)) == [tuple(c) for c in rerooted.covers()]
     pairs = list(zip(response.inconsistent_a, response.inconsistent_b))

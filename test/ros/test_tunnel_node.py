@@ -23,8 +23,8 @@ def tunnel_pair(module_processes, ros):
 def test_a_tunnel_arm_with_a_huge_pip_plans_and_refuses_to_list_it(ros, tunnel_pair):
     from robot_pip_planner_interfaces.srv import GetPip
 
-    assert ARM.pip_size > GET_PIP_LIMIT
-    assert f"PIP of {ARM.pip_size} elements" in tunnel_pair.planner.output()
+    assert ARM.pip.size > GET_PIP_LIMIT
+    assert f"PIP of {ARM.pip.size} elements" in tunnel_pair.planner.output()
     assert tunnel_pair.states[-1].width == 2
     for metric in ("steps", "euclidean"):
         response = plan_request(ros, tunnel_pair, GOAL, start="home", metric=metric)
@@ -33,7 +33,7 @@ def test_a_tunnel_arm_with_a_huge_pip_plans_and_refuses_to_list_it(ros, tunnel_p
         assert (response.num_moves, response.num_steps) == (expected.num_moves, expected.num_steps)
     pip = ros.call(GetPip, tunnel_pair.planner_name("get_pip"), GetPip.Request())
     assert not pip.success and list(pip.elements) == []
-    assert f"{ARM.pip_size} elements, too large to list" in pip.message
+    assert f"{ARM.pip.size} elements, too large to list" in pip.message
     assert str(GET_PIP_LIMIT) in pip.message
     assert plan_request(ros, tunnel_pair, "home", start=GOAL).success
     tunnel_pair.check_alive()

@@ -48,7 +48,7 @@ def test_coral_pip_is_the_extracted_pip(w, nmax):
         E = extract_pip(X)
         arm = TunnelArm(n, w)
         P = arm.pip
-        assert len(P) == len(E.pip) == arm.pip_size
+        assert len(P) == len(E.pip) == arm.pip.size
         to_coral = {}
         for x in range(len(E.pip)):
             top = maximal_elements(P, arm.ideal(X.format(int(E.gate[x]))))
@@ -99,7 +99,7 @@ def test_lazy_coral_pip_agrees_with_materialized():
     assert lazy.size == len(full)
     for i in range(len(full)):
         assert lazy.label(i) == full.label(i)
-        assert sorted(lazy.lower_covers(i).tolist()) == sorted(full.lower_covers(i).tolist())
-        assert sorted(lazy.upper_covers(i).tolist()) == sorted(full.upper_covers(i).tolist())
-        assert sorted(lazy.inconsistent_partners(i).tolist()) == sorted(full.inconsistent_partners(i).tolist())
+        assert sorted(lazy.lower_covers(i)) == sorted(full.lower_covers(i))
+        assert sorted(lazy.upper_covers(i)) == sorted(full.upper_covers(i))
+        assert sorted(lazy.inconsistent_partners(i)) == sorted(full.inconsistent_partners(i))
         assert lazy.index(lazy.label(i)) == i

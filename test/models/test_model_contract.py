@@ -1,0 +1,229 @@
+"""The laws of the Model and PIPView protocols, checked on every model.
+
+One suite (as geomstats checks every manifold with the same property tests) runs over
+every registered arm (small PIPs), the arm in a tunnel with a lazy coral PIP, and a
+reconfigurable system read from YAML.  Each law is stated by the protocol's docstrings
+in :mod:`robot_pip_planner.models.base` and :mod:`robot_pip_planner.poset.pip`.
+"""
+from __future__ import annotations
+
+import inspect
+import itertools
+import random
+from collections.abc import Callable
+
+import pytest
+
+from robot_pip_planner.errors import IllegalMoveError, InvalidInputError
+from robot_pip_planner.models.arms import ARM_NAMES, ARMS, make_arm
+from robot_pip_planner.models.base import AnyModel, Model, rooted_pip
+from robot_pip_planner.models.system import load_system_arm
+from robot_pip_planner.models.tunnel import MATERIALIZE_LIMIT
+from robot_pip_planner.planning.planner import METRICS, plan
+from robot_pip_planner.poset.ideals import is_consistent_ideal
+from robot_pip_planner.poset.pip import PIPView
+
+#: How many states of each model the laws are checked at.
+SAMPLE_STATES = 40
+
+
+def _factories() -> list[tuple[str, Callable[[], AnyModel]]]:
+    out: list[tuple[str, Callable[[], AnyModel]]] = [
+        (name, lambda name=name: make_arm(name, 5, 2 if name == "tunnel" else None)) for name in ARM_NAMES
+    ]
+    out.append(("tunnel-lazy", lambda: make_arm("tunnel", 40, 3)))
+    out.append(("system-yaml", lambda: load_system_arm("hexagonal_robot")))
+    return out
+
+
+FACTORIES = _factories()
+_BUILT: dict[str, AnyModel] = {}
+
+
+@pytest.fixture(params=[name for name, _ in FACTORIES])
+def model(request: pytest.FixtureRequest) -> AnyModel:
+    if request.param not in _BUILT:
+        _BUILT[request.param] = dict(FACTORIES)[request.param]()
+    return _BUILT[request.param]
+
+
+def sample_states(model: AnyModel) -> list[str]:
+    """Home, its neighbourhood breadth first, and the ends of random walks."""
+    seen = [model.home]
+    frontier = [model.home]
+    while frontier and len(seen) < SAMPLE_STATES // 2:
+        nxt = []
+        for w in frontier:
+            for m in model.moves_at(w):
+                v = model.advance(w, [m])
+                if v not in seen:
+                    seen.append(v)
+                    nxt.append(v)
+        frontier = nxt
+    rng = random.Random(11)
+    for _ in range(SAMPLE_STATES // 2):
+        w = model.home
+        for _ in range(rng.randrange(1, 4 * model.size)):
+            w = model.advance(w, [rng.choice(model.moves_at(w))])
+        if w not in seen:
+            seen.append(w)
+    return seen
+
+
+def test_every_registered_arm_is_covered():
+    assert set(ARM_NAMES) == set(ARMS) <= {name for name, _ in FACTORIES}
+    assert make_arm("tunnel", 40, 3).pip.size > MATERIALIZE_LIMIT  # the lazy case is lazy
+
+
+def test_members_of_the_protocols_exist(model):
+    members = [n for n in dir(Model) if not n.startswith("_")]
+    assert {"name", "size", "width", "home", "pip", "geometry", "ideal", "state", "apply"} <= set(members)
+    for name in members:
+        inspect.getattr_static(model, name)  # AttributeError if missing (without building it)
+    for name in [n for n in dir(PIPView) if not n.startswith("_")]:
+        inspect.getattr_static(model.pip, name)
+
+
+def test_states_parse_as_themselves_and_round_trip_through_ideals(model):
+    assert model.parse_state("home") == model.home
+    assert model.ideal(model.home) == frozenset()
+    for w in sample_states(model):
+        assert len(w) == model.size
+        assert model.is_legal(w)
+        assert model.parse_state(w) == w
+        assert isinstance(model.describe_state(w), str)
+        ideal = model.ideal(w)
+        assert model.state(ideal) == w
+
+
+def test_every_move_applied_then_undone(model):
+    for w in sample_states(model):
+        moves = model.moves_at(w)
+        assert moves, "a connected complex with more than one state has a move everywhere"
+        for m in moves:
+            v = model.apply(w, [m])
+            assert v != w and model.is_legal(v)
+            assert model.advance(w, [m]) == v
+            assert m.inverse() in model.moves_at(v)
+            assert model.apply(v, [m.inverse()]) == w
+            assert model.decode_move(model.encode_move(m)) == m
+            assert isinstance(m.to_json(), dict) and str(m)
+
+
+def test_a_move_that_does_not_fit_is_refused(model):
+    w = model.home
+    m = model.moves_at(w)[0]
+    with pytest.raises(IllegalMoveError):
+        model.apply(w, [m.inverse()])  # the inverse of a move from w belongs to the state after it
+
+
+def _addable(model: AnyModel, ideal: frozenset[int], i: int) -> bool:
+    pip = model.pip
+    return (i not in ideal and all(j in ideal for j in pip.lower_covers(i))
+            and not any(j in ideal for j in pip.inconsistent_partners(i)))
+
+
+def _removable(model: AnyModel, ideal: frozenset[int], i: int) -> bool:
+    return i in ideal and not any(j in ideal for j in model.pip.upper_covers(i))
+
+
+def _candidates(model: AnyModel, ideal: frozenset[int]) -> set[int]:
+    """Elements that can enter or leave ``ideal``: its members, their upper covers, and
+    the minimal elements of the PIP."""
+    pip = model.pip
+    out = set(ideal)
+    for i in ideal:
+        out.update(pip.upper_covers(i))
+    out.update(pip.index(lab) for lab in _minimal_labels(model))
+    return out
+
+
+def _minimal_labels(model: AnyModel) -> list:
+    """Labels of the minimal elements: the elements whose moves start at home."""
+    home_ideal = model.ideal(model.home)
+    out = []
+    for m in model.moves_at(model.home):
+        v = model.advance(model.home, [m])
+        (i,) = model.ideal(v) - home_ideal
+        out.append(model.pip.label(i))
+    return out
+
+
+def test_describe_element_is_the_move_that_adds_it(model):
+    for w in sample_states(model):
+        ideal = model.ideal(w)
+        addable = removable = 0
+        for i in _candidates(model, ideal):
+            if _addable(model, ideal, i):
+                m = model.describe_element(i)
+                assert model.apply(w, [m]) == model.state(ideal | {i})
+                addable += 1
+            elif _removable(model, ideal, i):
+                m = model.describe_element(i).inverse()
+                assert model.apply(w, [m]) == model.state(ideal - {i})
+                removable += 1
+        assert addable + removable == len(model.moves_at(w))  # the vertex's degree in X(P)
+
+
+def test_pip_view_is_consistent(model):
+    pip = model.pip
+    elements = set()
+    for w in sample_states(model):
+        elements |= _candidates(model, model.ideal(w))
+    for i in sorted(elements):
+        assert pip.index(pip.label(i)) == i
+        for j in pip.lower_covers(i):
+            assert i in pip.upper_covers(j)
+        for j in pip.upper_covers(i):
+            assert i in pip.lower_covers(j)
+        for j in pip.inconsistent_partners(i):
+            assert i in pip.inconsistent_partners(j)
+        assert isinstance(model.element_name(i), str)
+    if any(pip.inconsistent_partners(i) for i in elements):
+        assert pip.has_inconsistent_pairs
+
+
+def test_materialized_pip_agrees_with_the_view(model):
+    pip = model.pip
+    if pip.size > MATERIALIZE_LIMIT:
+        with pytest.raises(InvalidInputError, match="elements, more than"):
+            pip.materialize()
+        return
+    whole = pip.materialize()
+    assert len(whole) == pip.size
+    for i in range(pip.size):
+        assert whole.label(i) == pip.label(i)
+        assert sorted(whole.lower_covers(i)) == sorted(pip.lower_covers(i))
+        assert sorted(whole.inconsistent_partners(i)) == sorted(pip.inconsistent_partners(i))
+    for w in sample_states(model)[:5]:
+        assert len(rooted_pip(model, w)) == pip.size
+    for w in sample_states(model):
+        assert is_consistent_ideal(whole, model.ideal(w))
+
+
+@pytest.mark.parametrize("metric", METRICS)
+def test_plans_replay(model, metric):
+    states = sample_states(model)
+    for a, b in itertools.islice(zip(states, reversed(states)), 4):
+        p = plan(model, a, b, metric)
+        assert (p.start, p.goal) == (a, b)
+        assert p.num_moves == len(model.ideal(a) ^ model.ideal(b))
+        w = a
+        for step, after in zip(p.steps, p.states[1:]):
+            w = model.apply(w, list(step))
+            assert w == after
+        assert w == b
+        assert (p.arm, p.links, p.width) == (model.name, model.size, model.width)
+
+
+def test_geometry_is_the_grid_or_none(model):
+    g = model.geometry
+    if g is None:
+        assert model.width is None
+        return
+    assert (g.links, g.width) == (model.size, model.width)
+    assert g.extent == (0, model.size, 0, model.width)
+    for w in sample_states(model):
+        pts = g.points(w)
+        assert len(pts) == model.size + 1
+        assert all(0 <= y <= model.width for _, y in pts)
