@@ -48,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
         print_json(
             {
                 "arm": arm.name,
-                "links": arm.links,
+                "links": arm.size,
                 "width": arm.width,
                 "root": word,
                 "elements": elements,
@@ -57,9 +57,9 @@ def run(args: argparse.Namespace) -> int:
             }
         )
     elif args.dot:
-        print(to_dot(pip, elements, title=f"{arm.name} n={arm.links} rooted at {word}"))
+        print(to_dot(pip, elements, title=f"{arm.name} n={arm.size} rooted at {word}"))
     else:
-        print(f"PIP of the {arm.name} arm with {arm.links} links, rooted at {word}: "
+        print(f"PIP of the {arm.name} arm with {arm.size} links, rooted at {word}: "
               f"{len(pip)} elements, {len(pip.covers())} covers, "
               f"{len(pip.minimal_inconsistent_pairs())} minimal inconsistent pairs")
         for e in elements:

@@ -38,7 +38,7 @@ def format_plan(p: Plan) -> str:
     """The plan as text for people."""
     count = "unknown (too many to count)" if p.optimal_move_sequences is None else str(p.optimal_move_sequences)
     lines = [
-        f"{p.arm} arm, {p.links} links" + ("" if p.width is None else f" (width {p.width})") + f", metric {p.metric}",
+        f"{p.arm} arm, {p.links} links" + ("" if p.geometry is None else f" (width {p.geometry.width})") + f", metric {p.metric}",
         f"start {p.start}  ->  goal {p.goal}",
         f"{p.num_moves} moves, {p.num_steps} steps of simultaneous moves, {p.duration:g} s; "
         f"optimal move sequences: {count}",

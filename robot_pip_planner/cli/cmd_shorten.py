@@ -86,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
     start = args.start if args.start is not None else (file_start or "home")
     res = shorten(arm, start, steps)
     if args.json:
-        print_json({"arm": arm.name, "links": arm.links, "width": arm.width, **res.to_json()})
+        print_json({"arm": arm.name, "links": arm.size, "width": arm.width, **res.to_json()})
     else:
         print(f"{arm.name}: {res.input_moves} moves in {res.input_steps} steps -> "
               f"{res.num_moves} moves in {res.num_steps} steps")

@@ -78,7 +78,7 @@ def gif_frames(p: Plan, *, fps: float = 10.0, max_frames: int = MAX_GIF_FRAMES,
 
 
 def _geodesic(p: Plan) -> bool:
-    e = getattr(p, "euclidean", None)
+    e = p.euclidean
     return e is not None and len(e.times) >= 2
 
 
@@ -134,7 +134,7 @@ def write_gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_fr
     from PIL import Image
 
     frames = gif_frames(p, fps=fps, max_frames=max_frames)
-    extent = grid_extent(p.arm, p.links, p.width)
+    extent = grid_extent(p)
     fr = panel_frame(extent)
     square = is_tall(extent)
     panel_w = min(8.0, max(4.5, 0.4 * p.links + 1.5)) if square else min(12.0, max(5.5, 0.45 * p.links + 1.0))

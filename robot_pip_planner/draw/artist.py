@@ -175,12 +175,12 @@ def particle_hop(m: Move, n: int) -> tuple[int, int]:
 
 
 def plan_header(p: Plan) -> tuple[str, str]:
-    x0, x1, y0, y1 = grid_extent(p.arm, p.links, p.width)
+    x0, x1, y0, y1 = grid_extent(p)
     line1 = (f"{p.arm} arm, {p.links} links in a {y1 - y0} \u00d7 {x1 - x0} grid   \u2014   "
              f"metric: {p.metric}")
     line2 = (f"{ellipsize(state_label(p.start), 60)}  \u2192  {ellipsize(state_label(p.goal), 60)}:   "
              f"{p.num_moves} moves in {p.num_steps} steps, {p.duration:g} s")
-    length = getattr(p, "euclidean_length", None)
+    length = p.euclidean_length
     if length is not None:
         line2 += f";   geodesic length {length:.4g} (shown: the states of the normal cube path)"
     return line1, line2

@@ -21,6 +21,7 @@ from ..errors import InvalidInputError
 from ..models.base import AnyModel, rooted_pip
 from ..poset.ideals import longest_chain_layers
 from ..poset.intervals import interval, normal_cube_path
+from ..poset.pip import PIP
 from .style import (
     DO_COLOR,
     INCONSISTENT_COLOR,
@@ -35,14 +36,16 @@ from .style import (
 
 
 # ----------------------------------------------------------------- PIPs
-def _pip_positions(arm: AnyModel, pip, rank: dict[int, int]) -> dict[int, tuple[float, float]]:
+def _pip_positions(arm: AnyModel, pip: PIP, rank: dict[int, int]) -> dict[int, tuple[float, float]]:
     """``(x, y)``: ``y`` the rank; ``x`` the slot the element's move brings its particle
-    to (arms with particle labels ``(k, t)``) or a barycentre ordering of each rank."""
+    to (:meth:`~robot_pip_planner.models.base.Model.element_slot`) or a barycentre
+    ordering of each rank."""
     n = len(pip)
     pos: dict[int, tuple[float, float]] = {}
-    if _particle_labels(pip):
-        for i, (k, t) in enumerate(pip.label(i) for i in range(n)):
-            pos[i] = (float(arm.links + 1 - t), float(rank[i]))
+    slots = _slots(arm, n)
+    if slots is not None:
+        for i, slot in enumerate(slots):
+            pos[i] = (float(slot), float(rank[i]))
     else:
         layers: dict[int, list[int]] = {}
         for i in range(n):
@@ -68,18 +71,14 @@ def _pip_positions(arm: AnyModel, pip, rank: dict[int, int]) -> dict[int, tuple[
     return pos
 
 
-def _particle_labels(pip) -> bool:
-    """Whether every element is labelled ``(k, t)``: particle ``k``'s ``t``-th move."""
-    return all(isinstance(lab, tuple) and len(lab) == 2 and all(isinstance(v, (int, np.integer)) for v in lab)
-               for lab in (pip.label(i) for i in range(len(pip))))
+def _slots(arm: AnyModel, n: int) -> list[int] | None:
+    """The slot of every element, or ``None`` if the model's elements are not particle moves."""
+    slots = [arm.element_slot(i) for i in range(n)]
+    return None if any(s is None for s in slots) else [s for s in slots if s is not None]
 
 
-def _node_text(arm: AnyModel, pip, i: int) -> str:
-    try:
-        text = arm.element_name(i)
-    except Exception:  # an arm without particle names
-        text = str(pip.label(i))
-    return ellipsize(text.strip("()"), 7)
+def _node_text(arm: AnyModel, i: int) -> str:
+    return ellipsize(arm.element_name(i).strip("()"), 7)
 
 
 def _ranks(pip) -> dict[int, int]:
@@ -143,7 +142,7 @@ def pip_figure(arm: AnyModel, root: str | None = None, goal: str | None = None) 
     ax.tick_params(labelsize=7, length=2)
     # title
     rooted = "home (all links E)" if not ia else ellipsize(state_label(a), 50)
-    title = f"PIP of the {arm.name} arm, {arm.links} links, rooted at {rooted}"
+    title = f"PIP of the {arm.name} arm, {arm.size} links, rooted at {rooted}"
     sub = (f"{n} elements, {len(pip.covers())} covers, {len(pip.minimal_inconsistent_pairs())} "
            "minimal inconsistent pairs")
     if b is not None:
@@ -189,16 +188,16 @@ def pip_figure(arm: AnyModel, root: str | None = None, goal: str | None = None) 
         fs = max(5.0, min(7.0, ux * 11))
         for i in range(n):
             color = "white" if (b is not None and i in B) else "#212529"
-            ax.text(pts[i, 0], pts[i, 1], _node_text(arm, pip, i), fontsize=fs, ha="center",
+            ax.text(pts[i, 0], pts[i, 1], _node_text(arm, i), fontsize=fs, ha="center",
                     va="center", color=color, zorder=4)
-    particles = _particle_labels(pip)
+    particles = _slots(arm, n) is not None
     ax.set_xlabel("slot the move brings its particle to (labels k,t: particle k's t-th move)" if particles
                   else "elements of each rank, ordered by their lower covers", fontsize=8)
     ax.set_ylabel("rank in the PIP" + (" = step of the normal cube path inside B" if b is not None else ""),
                   fontsize=8)
     if particles:
-        step = 1 if arm.links <= 20 else 5 * math.ceil(arm.links / 100)
-        ax.set_xticks([1] + list(range(step, arm.links + 1, step)) if step > 1 else list(range(1, arm.links + 1)))
+        step = 1 if arm.size <= 20 else 5 * math.ceil(arm.size / 100)
+        ax.set_xticks([1] + list(range(step, arm.size + 1, step)) if step > 1 else list(range(1, arm.size + 1)))
     else:
         ax.set_xticks([])
     ax.yaxis.set_major_locator(int_locator())

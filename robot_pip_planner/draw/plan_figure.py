@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Rectangle
 
+from ..errors import InvalidInputError
 from ..models.geometry import arm_points, grid_extent
 from ..planning.planner import Plan
 from .artist import StateArtist, panel_frame, plan_header
@@ -42,7 +43,10 @@ from .style import (
 def plan_figure(p: Plan, *, compact: bool | None = None) -> Figure:
     """The picture of a plan: one panel (axes) per state, or the compact view (3 axes)
     when the plan has more than :data:`MAX_PANELS` states or the arm more than
-    :data:`MAX_PANEL_LINKS` links (``compact`` forces either)."""
+    :data:`MAX_PANEL_LINKS` links (``compact`` forces either).  A plan of a model
+    without geometry (a system) is an :class:`InvalidInputError`."""
+    if p.geometry is None:
+        raise InvalidInputError(f"cannot draw a plan of {p.arm!r}: it has no arm geometry to draw")
     if compact is None:
         compact = len(p.states) > MAX_PANELS or p.links > MAX_PANEL_LINKS
     return _compact_figure(p) if compact else _panels_figure(p)
@@ -58,7 +62,7 @@ def _panel_width(p: Plan, extent) -> tuple[float, float]:
 
 
 def _panels_figure(p: Plan) -> Figure:
-    extent = grid_extent(p.arm, p.links, p.width)
+    extent = grid_extent(p)
     fr = panel_frame(extent)
     panel_w, smallest = _panel_width(p, extent)
     title_h, gap_w, gap_h = 0.28, 0.22, 0.12
@@ -120,7 +124,7 @@ def _plan_legend(fig: Figure, x: float, y: float, p: Plan) -> None:
 
 
 def _compact_figure(p: Plan) -> Figure:
-    extent = grid_extent(p.arm, p.links, p.width)
+    extent = grid_extent(p)
     x0, x1, y0, y1 = extent
     square = is_tall(extent)
     width = 14.0

@@ -186,6 +186,12 @@ class Model(Protocol[M]):
         """A short name of PIP element ``i`` for people."""
         ...
 
+    def element_slot(self, i: int) -> int | None:
+        """In the particle views (sections ``sec:Qparticles``, ``sec:Sparticles``): the
+        slot to which PIP element ``i``'s move brings its particle; ``None`` for a model
+        whose elements are not particle moves."""
+        ...
+
     def encode_move(self, move: M) -> Move:
         """The move as links (1-based positions of the letters it changes) and the
         letters there before and after: how a move travels in a ROS message."""

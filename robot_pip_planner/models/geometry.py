@@ -27,7 +27,7 @@ The paper's states ``3568`` of ``QR_9`` and ``1479`` of ``SR_9``:
 [(0, 0), (1, 0), (2, 0), (2, 1), (3, 1), (3, 2), (3, 3), (4, 3), (4, 4), (5, 4)]
 >>> particle_slots("NEESEENES")
 (1, 4, 7, 9)
->>> grid_extent("strip", 9)
+>>> grid_extent(9, 1)
 (0, 9, 0, 1)
 
 Half-way through flipping the end of ``EE`` up:
@@ -61,10 +61,6 @@ __all__ = [
 #: Unit vector of each direction.
 STEP: dict[str, tuple[int, int]] = {"E": (1, 0), "N": (0, 1), "S": (0, -1)}
 
-#: Grid height of the arms whose height is fixed by their kind (``None``: ``links``).
-_OWN_WIDTH: dict[str, int | None] = {"quadrant": None, "strip": 1}
-
-
 class _MoveLike(Protocol):
     links: tuple[int, ...]
     from_dirs: str
@@ -83,6 +79,11 @@ class ArmGeometry:
 
     links: int
     width: int
+
+    def __post_init__(self) -> None:
+        for what, v in (("links", self.links), ("width", self.width)):
+            if v < 1:
+                raise ValueError(f"{what} must be a positive integer, got {v!r}")
 
     @property
     def extent(self) -> tuple[int, int, int, int]:
@@ -116,31 +117,29 @@ def arm_points(word: str) -> list[tuple[int, int]]:
     return pts
 
 
-def grid_extent(arm: str | object, links: int | None = None, width: int | None = None) -> tuple[int, int, int, int]:
-    """``(xmin, xmax, ymin, ymax)`` of the grid the arm lives in.
+class HasGeometry(Protocol):
+    """Something that may have an arm's geometry: a model or a plan."""
 
-    ``arm`` is an arm's name (``quadrant``: ``n x n``; ``strip``: ``1 x n``; any
-    other, e.g. ``tunnel``, needs ``width``: ``width x n``) or an object with
-    ``links`` and ``width`` (an :class:`~robot_pip_planner.models.arms.Arm` or a
-    :class:`~robot_pip_planner.planning.planner.Plan`).
+    @property
+    def geometry(self) -> ArmGeometry | None: ...
 
-    >>> grid_extent("quadrant", 9), grid_extent("tunnel", 6, 2)
-    ((0, 9, 0, 9), (0, 6, 0, 2))
+
+def grid_extent(arm: HasGeometry | int, width: int | None = None) -> tuple[int, int, int, int]:
+    """``(xmin, xmax, ymin, ymax)`` of the grid: of a model's or a plan's
+    :class:`ArmGeometry`, or of ``arm`` links in a grid ``width`` high.
+    Raises :class:`ValueError` for a model without geometry or a grid of no size.
+
+    >>> grid_extent(6, 2)
+    (0, 6, 0, 2)
     """
-    if not isinstance(arm, str):
-        links = getattr(arm, "links") if links is None else links
-        width = getattr(arm, "width") if width is None else width
-        arm = str(getattr(arm, "name", None) or getattr(arm, "arm", ""))
-    if links is None or links < 1:
-        raise ValueError(f"links must be a positive integer, got {links!r}")
-    if width is None:
-        if arm not in _OWN_WIDTH:
-            raise ValueError(f"the {arm} arm needs a width (the height of its grid)")
-        own = _OWN_WIDTH[arm]
-        width = links if own is None else own
-    if width < 1:
-        raise ValueError(f"width must be a positive integer, got {width!r}")
-    return (0, int(links), 0, int(width))
+    if isinstance(arm, int):
+        if width is None:
+            raise ValueError("a grid needs a width (its height)")
+        return ArmGeometry(arm, width).extent
+    geometry = arm.geometry
+    if geometry is None:
+        raise ValueError(f"{arm!r} has no grid")
+    return geometry.extent
 
 
 def _fractions(moves: Sequence[_MoveLike], fraction) -> list[float]:

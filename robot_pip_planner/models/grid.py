@@ -352,6 +352,11 @@ class Arm:
         """An arm's move travels as it is (:meth:`apply` checks it)."""
         return Move(tuple(move.links), move.from_dirs, move.to_dirs)
 
+    def element_slot(self, i: int) -> int | None:
+        """Particle ``k``'s ``t``-th move brings it to slot ``n + 1 - t``."""
+        _, t = self.pip.label(i)
+        return self.links + 1 - t
+
     def element_name(self, i: int) -> str:
         """A short name for PIP element ``i``: particle ``k``'s ``t``-th move."""
         k, t = self.pip.label(i)

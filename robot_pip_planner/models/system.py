@@ -5,7 +5,8 @@ it builds the explicit state complex, extracts the PIP rooted at the home state
 (:func:`~robot_pip_planner.systems.cat0.extract_pip`) and offers what
 :func:`robot_pip_planner.planning.planner.plan` and the CLI use (``parse_state``, ``ideal``,
 ``state``, ``describe_element``, ``advance``, ``pip``, ``moves_at``, ``apply``, ``home``,
-``name``, ``links``, ``width``).  A move is a :class:`SystemMove`: a generator and the
+``name``, ``size``, ``width``, ``geometry``: the
+:class:`~robot_pip_planner.models.base.Model` protocol).  A move is a :class:`SystemMove`: a generator and the
 local states it switches between.  :func:`load_system_arm` reads a YAML file.
 
 Examples
@@ -72,7 +73,6 @@ class SystemArm:
         self.name = system.name
         #: Letters of a state word: the system's vertices.
         self.size = len(system.vertices)
-        self.links = self.size
         #: A system has no grid.
         self.width: int | None = None
         #: ... and no plane geometry.
@@ -158,6 +158,10 @@ class SystemArm:
         g = self.system.generators[int(e.generator[i])]
         s = int(e.side[i])
         return SystemMove(g.name, self._local(g, s), self._local(g, 1 - s))
+
+    def element_slot(self, i: int) -> int | None:
+        """A system's elements are not particle moves."""
+        return None
 
     def element_name(self, i: int) -> str:
         name, k = self.pip.label(i)

@@ -382,6 +382,10 @@ class TunnelArm(Arm):
         p = f + S.count("E") + len(S) + 1
         return Move((p, p + 1), "E" + d, d + "E")
 
+    def element_slot(self, i: int) -> int | None:
+        """The coral PIP's elements are not particle moves."""
+        return None
+
     def element_name(self, i: int) -> str:
         S, f = self.coral.label(i)
         return f"({S or '-'},{f})"

@@ -30,6 +30,7 @@ from typing import NamedTuple
 from ..errors import InvalidInputError
 from .euclidean import EuclideanPath, euclidean_path
 from ..models.base import AnyModel, Move
+from ..models.geometry import ArmGeometry
 from ..poset.intervals import Interval, count_linear_extensions, interval, normal_cube_path
 
 __all__ = ["Plan", "ScheduledMove", "plan", "plan_interval", "METRICS"]
@@ -52,7 +53,6 @@ class Plan:
 
     arm: str
     links: int
-    width: int
     metric: str
     start: str
     goal: str
@@ -65,6 +65,13 @@ class Plan:
     euclidean_length: float | None = None
     #: The geodesic (metric ``euclidean`` only).
     euclidean: EuclideanPath | None = None
+    #: The arm's grid (``None`` for a model without one).
+    geometry: ArmGeometry | None = None
+
+    @property
+    def width(self) -> int | None:
+        """The height of the arm's grid (``None`` without a grid)."""
+        return None if self.geometry is None else self.geometry.width
 
     @property
     def duration(self) -> float:
@@ -143,8 +150,7 @@ def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_du
     euclid = euclidean_path(a, iv, move_of, arm.advance, normal) if metric == "euclidean" else None
     return Plan(
         arm=arm.name,
-        links=arm.links,
-        width=arm.width,
+        links=arm.size,
         metric=metric,
         start=a,
         goal=b,
@@ -156,4 +162,5 @@ def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_du
         optimal_move_sequences=count,
         euclidean_length=None if euclid is None else euclid.length,
         euclidean=euclid,
+        geometry=arm.geometry,
     )

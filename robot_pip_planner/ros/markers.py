@@ -19,7 +19,7 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ..models.geometry import arm_points, grid_extent, interpolated_points
+from ..models.geometry import HasGeometry, arm_points, grid_extent, interpolated_points
 
 __all__ = ["link_points", "arm_markers"]
 
@@ -31,7 +31,7 @@ def _point(x: float, y: float, scale: float) -> Point:
     return Point(x=float(x) * scale, y=float(y) * scale, z=0.0)
 
 
-def arm_markers(word: str, width: int | object, *, frame_id: str, stamp: Time, ns: str = "arm",
+def arm_markers(word: str, width: int | HasGeometry, *, frame_id: str, stamp: Time, ns: str = "arm",
                 scale: float = 0.1, moves: Sequence = (),
                 fraction: float | Sequence[float] = 0.0) -> MarkerArray:
     """The arm (line strip + joint spheres) and its grid.
@@ -40,10 +40,7 @@ def arm_markers(word: str, width: int | object, *, frame_id: str, stamp: Time, n
     (:func:`~robot_pip_planner.models.geometry.grid_extent` of it).  ``moves`` done to
     ``fraction`` (one number, or one per move) draw the arm in motion.
     """
-    if isinstance(width, int):
-        xmin, xmax, ymin, ymax = grid_extent("arm", len(word), width)
-    else:
-        xmin, xmax, ymin, ymax = grid_extent(width)
+    xmin, xmax, ymin, ymax = grid_extent(len(word), width) if isinstance(width, int) else grid_extent(width)
     pts = interpolated_points(word, moves, fraction) if moves else arm_points(word)
     arm = Marker(ns=ns, id=0, type=Marker.LINE_STRIP, action=Marker.ADD)
     arm.points = [_point(x, y, scale) for x, y in pts]

@@ -124,8 +124,8 @@ class PlannerNode(Node):
             goal_callback=self._on_goal, cancel_callback=lambda _goal: CancelResponse.ACCEPT,
             callback_group=group)
         self._publish_state()
-        what = (f"{self.arm.name} arm, {self.arm.links} links" if self.arm.geometry is not None
-                else f"system {self.arm.name!r}, {self.arm.links} vertices")
+        what = (f"{self.arm.name} arm, {self.arm.size} links" if self.arm.geometry is not None
+                else f"system {self.arm.name!r}, {self.arm.size} vertices")
         self.get_logger().info(
             f"{what}: PIP of {self.arm.pip.size} elements; "
             f"state {self._word} until the arm reports")
@@ -188,10 +188,10 @@ class PlannerNode(Node):
 
     # -------------------------------------------------------------- arm tracking
     def _on_arm_state(self, msg: ArmState) -> None:
-        if msg.arm != self.arm.name or msg.links != self.arm.links or not self.arm.is_legal(msg.word):
+        if msg.arm != self.arm.name or msg.links != self.arm.size or not self.arm.is_legal(msg.word):
             self.get_logger().error(
                 f"ignoring state {msg.word!r} of a {msg.arm} arm with {msg.links} links: "
-                f"this planner is for a {self.arm.name} arm with {self.arm.links} links",
+                f"this planner is for a {self.arm.name} arm with {self.arm.size} links",
                 throttle_duration_sec=5.0)
             return
         changed = msg.word != self._word or not self._arm_reported
@@ -259,7 +259,7 @@ class PlannerNode(Node):
         response.num_moves = p.num_moves
         response.num_steps = p.num_steps
         response.duration = float(p.duration)
-        euclidean = getattr(p, "euclidean_length", None)
+        euclidean = p.euclidean_length
         response.euclidean_length = math.nan if euclidean is None else float(euclidean)
         response.steps = steps_to_msgs(p.steps, p.states, self.arm)
         response.trajectory = plan_to_trajectory(p, self._joint_prefix,

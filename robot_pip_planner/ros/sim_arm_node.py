@@ -81,7 +81,7 @@ class SimArmNode(Node):
         self._seen: set[int] = set()
         self._seen_order: deque[int] = deque()
         self._motion: _Motion | None = None
-        self._names = joint_names(self._joint_prefix, self.arm.links)
+        self._names = joint_names(self._joint_prefix, self.arm.size)
 
         group = ReentrantCallbackGroup()
         self._state_pub = self.create_publisher(ArmState, "arm/state", STATE_QOS)
@@ -98,10 +98,10 @@ class SimArmNode(Node):
             self._publish_state()
         if self._geometry:
             self.get_logger().info(
-                f"{self.arm.name} arm, {self.arm.links} links, in state {self._word} "
+                f"{self.arm.name} arm, {self.arm.size} links, in state {self._word} "
                 f"{self.arm.describe_state(self._word)}")
         else:
-            self.get_logger().info(f"system {self.arm.name!r}, {self.arm.links} vertices, "
+            self.get_logger().info(f"system {self.arm.name!r}, {self.arm.size} vertices, "
                                    f"in state {self._word}")
 
     # ------------------------------------------------------------------ parameters
@@ -115,7 +115,7 @@ class SimArmNode(Node):
                 if not p.value:
                     return SetParametersResult(successful=False, reason="joint_prefix must not be empty")
                 self._joint_prefix = str(p.value)
-                self._names = joint_names(self._joint_prefix, self.arm.links)
+                self._names = joint_names(self._joint_prefix, self.arm.size)
         return SetParametersResult(successful=True)
 
     # -------------------------------------------------------------------- commands

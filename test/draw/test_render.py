@@ -17,7 +17,7 @@ from PIL import Image  # noqa: E402
 from robot_pip_planner.draw import animation, pip_figure as pip_drawing, render  # noqa: E402
 from robot_pip_planner.models.arms import make_arm  # noqa: E402
 from robot_pip_planner.cli import main  # noqa: E402
-from robot_pip_planner.models.geometry import interpolated_points, moving_links  # noqa: E402
+from robot_pip_planner.models.geometry import ArmGeometry, interpolated_points, moving_links  # noqa: E402
 from robot_pip_planner.poset.intervals import interval, normal_cube_path  # noqa: E402
 from robot_pip_planner.poset.reroot import reroot  # noqa: E402
 from robot_pip_planner.planning.planner import plan  # noqa: E402
@@ -72,7 +72,7 @@ def test_quadrant_and_rerooted_plan(tmp_path):
 
 
 def test_tunnel_plans_draw_in_their_grid(strip_plan):
-    p = dataclasses.replace(strip_plan, arm="tunnel", width=3)
+    p = dataclasses.replace(strip_plan, arm="tunnel", geometry=ArmGeometry(strip_plan.links, 3))
     fig = render.plan_figure(p)
     assert len(fig.axes) == len(p.states)
     assert fig.axes[0].get_ylim()[1] > 3  # the grid is 3 high
@@ -178,7 +178,7 @@ def test_generic_pips_are_laid_out_by_rank():
 
     P = PIP.from_relations("abcde", [("a", "c"), ("b", "c"), ("c", "d")], [("d", "e")])
     rank = pip_drawing._ranks(P)
-    pos = pip_drawing._pip_positions(make_arm("strip", 3), P, rank)
+    pos = pip_drawing._pip_positions(make_arm("tunnel", 3, 2), P, rank)  # elements not particle moves
     assert [pos[P.index(x)][1] for x in "abcde"] == [0, 0, 1, 2, 0]
     assert len(set(pos.values())) == 5  # no two elements on one spot
 

@@ -7,6 +7,8 @@ import math
 
 import pytest
 
+from robot_pip_planner.models.system import load_system_arm
+
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.geometry import (
     arm_points,
@@ -58,16 +60,16 @@ def test_particle_slots_are_the_labels():
 
 
 def test_grid_extent():
-    assert grid_extent("quadrant", 9) == (0, 9, 0, 9)
-    assert grid_extent("strip", 9) == (0, 9, 0, 1)
-    assert grid_extent("tunnel", 7, 3) == (0, 7, 0, 3)
-    assert grid_extent(make_arm("quadrant", 4)) == (0, 4, 0, 4)
-    assert grid_extent(make_arm("strip", 5)) == (0, 5, 0, 1)
+    assert grid_extent(make_arm("quadrant", 9)) == (0, 9, 0, 9)
+    assert grid_extent(make_arm("strip", 9)) == (0, 9, 0, 1)
+    assert grid_extent(make_arm("tunnel", 7, 3)) == grid_extent(7, 3) == (0, 7, 0, 3)
     assert grid_extent(plan(make_arm("strip", 5), "home", "{1,4}")) == (0, 5, 0, 1)
     with pytest.raises(ValueError, match="needs a width"):
-        grid_extent("tunnel", 7)
+        grid_extent(7)
     with pytest.raises(ValueError, match="links"):
-        grid_extent("strip", 0)
+        grid_extent(0, 1)
+    with pytest.raises(ValueError, match="has no grid"):
+        grid_extent(load_system_arm("hexagonal_robot"))
 
 
 @pytest.mark.parametrize("name,n", [("quadrant", 4), ("strip", 6)])
