@@ -20,6 +20,7 @@ __all__ = [
     "IllegalMoveError",
     "PIPAxiomError",
     "NoPlanError",
+    "SystemDefinitionError",
 ]
 
 
@@ -45,3 +46,7 @@ class PIPAxiomError(InvalidInputError):
 
 class NoPlanError(PipPlannerError):
     """The request is well formed but no plan can be produced."""
+
+
+class SystemDefinitionError(InvalidInputError):
+    """A reconfigurable system or one of its generators is ill-formed."""

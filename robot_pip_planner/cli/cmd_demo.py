@@ -13,7 +13,6 @@ import signal
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from pathlib import Path
 
@@ -105,9 +104,11 @@ class _Demo:
         self.procs.append((module, proc, log))
 
     def _check_alive(self) -> None:
+        from ..ros.demo_client import DemoFailed
+
         for module, proc, log in self.procs:
             if proc.poll() is not None:
-                raise _Failed(f"{module} exited with status {proc.returncode}:\n{log.read_text()}")
+                raise DemoFailed(f"{module} exited with status {proc.returncode}:\n{log.read_text()}")
 
     def close(self) -> None:
         if self.recording is not None:
@@ -127,6 +128,8 @@ class _Demo:
 
     # ---------------------------------------------------------------------- run
     def run(self) -> int:
+        from ..ros.demo_client import DemoClient, DemoFailed  # ROS only when the demo runs
+
         a, arm = self.args, self.arm
         if a.record:  # subscribed before the nodes start: the bag sees the whole session
             from ..ros.bag_recorder import Recording
@@ -143,17 +146,17 @@ class _Demo:
               f"{self.ns}/robot_pip_planner")
         deadline = time.monotonic() + a.timeout
         try:
-            self.client = _DemoClient(self.ns)
+            self.client = DemoClient(self.ns)
             response = self.client.plan(self.goal, a.metric, deadline, self._check_alive)
             if not response.success:
-                raise _Failed(f"the planner refused: {response.message}")
+                raise DemoFailed(f"the planner refused: {response.message}")
             print(f"plan ({response.metric}): {response.start} {_label(arm, response.start)} -> "
                   f"{response.goal} {_label(arm, response.goal)}: {response.num_moves} moves in "
                   f"{len(response.steps)} steps, {response.duration:g} s")
             planned = [step for step in response.steps]
             if self.recording is not None and not self.recording.wait_for_publishers(
                     max(0.0, deadline - time.monotonic())):
-                raise _Failed(f"the recorder did not connect to every topic: {self.recording.matched()}")
+                raise DemoFailed(f"the recorder did not connect to every topic: {self.recording.matched()}")
             t0 = time.monotonic()
 
             def on_feedback(fb) -> None:
@@ -169,7 +172,7 @@ class _Demo:
 
             result = self.client.execute(self.goal, a.metric, on_feedback, deadline, self._check_alive)
             wall = time.monotonic() - t0
-        except _Failed as exc:
+        except DemoFailed as exc:
             print(f"error: {exc}", file=sys.stderr)
             return EXIT_FAILED
         if not result.success:
@@ -185,89 +188,3 @@ class _Demo:
             drawn = plan(arm, self.start, self.goal, a.metric, move_duration=a.move_duration)
             print(f"picture of the plan: {render_plan(drawn, a.picture)}")
         return 0
-
-
-class _Failed(Exception):
-    pass
-
-
-class _DemoClient:
-    """An rclpy node of the demo, spun in a background thread."""
-
-    def __init__(self, ns: str) -> None:
-        import rclpy
-        from rclpy.context import Context
-        from rclpy.executors import MultiThreadedExecutor
-
-        from robot_pip_planner_interfaces.action import ExecutePlan
-        from robot_pip_planner_interfaces.srv import PlanPath
-
-        from ..ros.action_client import SafeActionClient
-
-        self.context = Context()
-        rclpy.init(args=[], context=self.context)
-        self.node = rclpy.create_node("pip_demo", namespace=ns, context=self.context)
-        self.plan_client = self.node.create_client(PlanPath, "robot_pip_planner/plan")
-        self.action = SafeActionClient(self.node, ExecutePlan, "robot_pip_planner/execute")
-        self.executor = MultiThreadedExecutor(num_threads=2, context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self._spin, daemon=True)
-        self.thread.start()
-
-    def _spin(self) -> None:
-        try:
-            self.executor.spin()
-        except Exception:  # noqa: BLE001 - shutdown races end the thread
-            pass
-
-    def close(self) -> None:
-        self.executor.shutdown(timeout_sec=2.0)
-        self.thread.join(timeout=2.0)
-        self.node.destroy_node()
-        self.context.try_shutdown()
-
-    @staticmethod
-    def _wait(future, seconds: float, what: str, check) -> object:
-        done = threading.Event()
-        future.add_done_callback(lambda _f: done.set())
-        end = time.monotonic() + seconds
-        while not done.wait(0.1):
-            check()
-            if time.monotonic() > end:
-                raise TimeoutError(what)
-        return future.result()
-
-    def plan(self, goal: str, metric: str, deadline: float, check):
-        from robot_pip_planner_interfaces.srv import PlanPath
-
-        while not self.plan_client.wait_for_service(timeout_sec=0.2):
-            check()
-            if time.monotonic() > deadline:
-                raise _Failed("the planner's plan service did not appear")
-        # A server we can see may not see us yet, and then its answer is lost: retry.
-        while True:
-            try:
-                return self._wait(self.plan_client.call_async(PlanPath.Request(goal=goal, metric=metric)),
-                                  2.0, "plan", check)
-            except TimeoutError:
-                if time.monotonic() > deadline:
-                    raise _Failed("no answer from the planner's plan service") from None
-
-    def execute(self, goal: str, metric: str, on_feedback, deadline: float, check):
-        from robot_pip_planner_interfaces.action import ExecutePlan
-
-        while not self.action.wait_for_server(timeout_sec=0.2):
-            check()
-            if time.monotonic() > deadline:
-                raise _Failed("the planner's execute action did not appear")
-        try:
-            handle = self._wait(
-                self.action.send_goal_async(ExecutePlan.Goal(goal=goal, metric=metric),
-                                            feedback_callback=lambda m: on_feedback(m.feedback)),
-                max(1.0, deadline - time.monotonic()), "goal", check)
-            if not handle.accepted:
-                raise _Failed("the planner rejected the goal")
-            return self._wait(handle.get_result_async(), max(1.0, deadline - time.monotonic()),
-                              "result", check).result
-        except TimeoutError as exc:
-            raise _Failed(f"timed out waiting for the {exc}") from None

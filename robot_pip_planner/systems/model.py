@@ -43,17 +43,14 @@ from functools import cached_property
 
 import numpy as np
 
-from ..errors import InvalidInputError, InvalidStateError
+from ..errors import InvalidInputError, InvalidStateError, SystemDefinitionError
 from ..models.labels import check_state_length, excerpt
+from .spec import state_values_from_text
 
 __all__ = ["Generator", "ReconfigurableSystem", "SystemDefinitionError", "State"]
 
 #: A state: one label per vertex, in the system's vertex order.
 State = tuple
-
-
-class SystemDefinitionError(InvalidInputError):
-    """A reconfigurable system or one of its generators is ill-formed."""
 
 
 def _show(x: Hashable) -> str:
@@ -72,7 +69,7 @@ class Generator:
     >>> Generator("g", cells=("a", "b"), local0=(1, 0), local1=(1, 0))
     Traceback (most recent call last):
     ...
-    robot_pip_planner.systems.model.SystemDefinitionError: generator 'g': its two local states are equal, so it moves nothing
+    robot_pip_planner.errors.SystemDefinitionError: generator 'g': its two local states are equal, so it moves nothing
     """
 
     name: str
@@ -326,9 +323,9 @@ class ReconfigurableSystem:
             return self.home
         by_str = {str(a): a for a in self.labels}
         if s.startswith("{"):
-            from .yaml_io import state_from_spec  # local import: YAML is optional here
-
-            return state_from_spec(self, s, what=f"state {excerpt(text)}")
+            what = f"state {excerpt(text)}"
+            vals = state_values_from_text(s, list(self.vertices), {str(a): a for a in self.labels}, what)
+            return self.state_from(vals, what=what)
         parts = list(s) if self.single_character_labels and "," not in s else [p.strip() for p in s.split(",")]
         out = []
         for i, p in enumerate(parts):

@@ -54,7 +54,7 @@ Examples
 >>> load_system("name: x\\nlabels: [0, 1]\\nvertices: [a]\\nhome: [0]\\ngenerators: []")
 Traceback (most recent call last):
 ...
-robot_pip_planner.systems.model.SystemDefinitionError: system 'x': it has no generators
+robot_pip_planner.errors.SystemDefinitionError: system 'x': it has no generators
 """
 from __future__ import annotations
 
@@ -63,10 +63,11 @@ from collections.abc import Hashable
 from pathlib import Path
 from typing import Any
 
-from ..errors import InvalidStateError
-from .model import Generator, ReconfigurableSystem, SystemDefinitionError
+from ..errors import SystemDefinitionError
+from .model import Generator, ReconfigurableSystem
+from .spec import labels_list, state_values, vertex
 
-__all__ = ["load_system", "parse_system", "state_from_spec", "DATA_DIR", "example_path"]
+__all__ = ["load_system", "parse_system", "DATA_DIR", "example_path"]
 
 #: Directory of the shipped YAML systems.
 DATA_DIR = Path(__file__).with_name("data")
@@ -111,16 +112,6 @@ def _err(where: str, msg: str) -> SystemDefinitionError:
     return SystemDefinitionError(f"{where}: {msg}")
 
 
-def _vertex(x: Any, where: str) -> Hashable:
-    if isinstance(x, list):
-        if not x or not all(isinstance(c, int) and not isinstance(c, bool) for c in x):
-            raise _err(where, f"a point vertex must be a non-empty list of integers, got {x!r}")
-        return tuple(x)
-    if isinstance(x, (str, int)) and not isinstance(x, bool):
-        return x
-    raise _err(where, f"a vertex must be a name, a number or a list of integers, got {x!r}")
-
-
 def _vertices(spec: Any, where: str) -> list[Hashable]:
     if isinstance(spec, dict):
         if set(spec) != {"grid"}:
@@ -133,7 +124,7 @@ def _vertices(spec: Any, where: str) -> list[Hashable]:
         return _order_grid(box)
     if not isinstance(spec, list) or not spec:
         raise _err(where, "'vertices' must be a non-empty list or {grid: [[x0, x1], ...]}")
-    return [_vertex(v, f"{where}: vertices[{i}]") for i, v in enumerate(spec)]
+    return [vertex(v, f"{where}: vertices[{i}]") for i, v in enumerate(spec)]
 
 
 def _order_grid(box: list[list[int]]) -> list[tuple[int, ...]]:
@@ -142,72 +133,6 @@ def _order_grid(box: list[list[int]]) -> list[tuple[int, ...]]:
     for lo, hi in box:
         pts = [p + (c,) for c in range(lo, hi + 1) for p in pts]
     return pts
-
-
-def _labels_list(x: Any, n: int, labels: dict[str, Hashable], where: str) -> list[Hashable]:
-    if isinstance(x, list):
-        if len(x) != n:
-            raise _err(where, f"{len(x)} labels given for {n} vertices")
-        vals: list[Any] = x
-    elif isinstance(x, str) and len(x) == n and all(ch in labels for ch in x):
-        vals = list(x)
-    elif n == 1 and isinstance(x, (str, int)) and str(x) in labels:
-        vals = [x]
-    elif isinstance(x, str):
-        raise _err(where, f"the word {x!r} does not give one label for each of the {n} vertices")
-    else:
-        raise _err(where, f"expected a list of {n} labels, got {x!r}")
-    out = []
-    for v in vals:
-        key = str(v)
-        if key not in labels:
-            raise _err(where, f"{v!r} is not one of the labels {list(labels.values())}")
-        out.append(labels[key])
-    return out
-
-
-def state_from_spec(system: ReconfigurableSystem, spec: Any, *, what: str = "state") -> tuple:
-    """A state from the YAML forms: labels in vertex order, a word, or ``{default, where}``
-    (``spec`` may be YAML text)."""
-    import yaml
-
-    if isinstance(spec, str) and spec.strip().startswith("{"):
-        try:
-            spec = yaml.safe_load(spec)
-        except yaml.YAMLError as exc:
-            raise InvalidStateError(f"{what}: not a valid mapping: {str(exc).splitlines()[0]}") from None
-    labels = {str(a): a for a in system.labels}
-    try:
-        vals = _state_values(spec, list(system.vertices), labels, what)
-    except SystemDefinitionError as exc:
-        raise InvalidStateError(str(exc)) from None
-    return system.state_from(vals, what=what)
-
-
-def _state_values(spec: Any, vertices: list[Hashable], labels: dict[str, Hashable], where: str) -> list[Hashable]:
-    if isinstance(spec, dict):
-        extra = set(map(str, spec)) - {"default", "where"}
-        if extra or "default" not in spec:
-            raise _err(where, "a state mapping needs 'default' and optionally 'where' (label -> list of vertices)")
-        default = spec["default"]
-        if str(default) not in labels:
-            raise _err(where, f"default label {default!r} is not one of {list(labels.values())}")
-        vals = {v: labels[str(default)] for v in vertices}
-        where_spec = spec.get("where") or {}
-        if not isinstance(where_spec, dict):
-            raise _err(where, "'where' must map labels to lists of vertices")
-        for lab, vs in where_spec.items():
-            if str(lab) not in labels:
-                raise _err(where, f"{lab!r} is not one of the labels {list(labels.values())}")
-            if not isinstance(vs, list):
-                raise _err(where, f"'where: {lab}' must be a list of vertices")
-            for x in vs:
-                v = _vertex(x, where)
-                if v not in vals:
-                    raise _err(where, f"{x!r} is not a vertex")
-                vals[v] = labels[str(lab)]
-        return [vals[v] for v in vertices]
-    return _labels_list(spec, len(vertices), labels, where)
 
 
 def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
@@ -252,10 +177,10 @@ def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
                 raise _err(gw, f"missing key '{key}'")
         if not isinstance(gs["cells"], list) or not gs["cells"]:
             raise _err(gw, "'cells' must be a non-empty list of vertices")
-        cells = [_vertex(c, gw) for c in gs["cells"]]
-        l0 = _labels_list(gs["from"], len(cells), labels, f"{gw}: 'from'")
-        l1 = _labels_list(gs["to"], len(cells), labels, f"{gw}: 'to'")
-        trace = [_vertex(c, gw) for c in gs["trace"]] if "trace" in gs else None
+        cells = [vertex(c, gw) for c in gs["cells"]]
+        l0 = labels_list(gs["from"], len(cells), labels, f"{gw}: 'from'")
+        l1 = labels_list(gs["to"], len(cells), labels, f"{gw}: 'to'")
+        trace = [vertex(c, gw) for c in gs["trace"]] if "trace" in gs else None
         guard = []
         for j, gd in enumerate(gs.get("guard") or []):
             if not isinstance(gd, dict) or set(gd) != {"at", "allowed"} or not isinstance(gd["allowed"], list):
@@ -265,7 +190,7 @@ def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
                 if str(a) not in labels:
                     raise _err(gw, f"guard[{j}]: {a!r} is not one of the labels {list(labels.values())}")
                 allowed.append(labels[str(a)])
-            guard.append((_vertex(gd["at"], gw), allowed))
+            guard.append((vertex(gd["at"], gw), allowed))
         if points:
             dim = len(vertices[0])
             for c in cells + [v for v, _ in guard] + (trace or []):
@@ -274,7 +199,7 @@ def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
             if "at" in gs:
                 if not isinstance(gs["at"], list) or not gs["at"]:
                     raise _err(gw, "'at' must be a non-empty list of offsets")
-                offsets = [_vertex(o, gw) for o in gs["at"]]
+                offsets = [vertex(o, gw) for o in gs["at"]]
             else:
                 offsets = _translations(cells + [v for v, _ in guard], vertices)
             for off in offsets:
@@ -293,7 +218,7 @@ def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
             if "at" in gs:
                 raise _err(gw, "'at' (placement offsets) needs integer-point vertices")
             generators.append(_make(gw, str(gs["name"]), cells, l0, l1, trace, guard))
-    home = _state_values(data["home"], vertices, labels, f"{where}: home")
+    home = state_values(data["home"], vertices, labels, f"{where}: home")
     try:
         return ReconfigurableSystem(name.strip(), vertices, list(labels.values()), generators, home,
                                     description=str(data.get("description") or ""))

@@ -1,0 +1,102 @@
+"""The demo's client node: asks the planner for a plan and executes it, spun in a
+background thread (what ``robot-pip-planner demo`` drives).
+
+Examples
+--------
+>>> issubclass(DemoFailed, PipPlannerError)
+True
+"""
+from __future__ import annotations
+
+import threading
+import time
+
+from ..errors import PipPlannerError
+
+__all__ = ["DemoClient", "DemoFailed"]
+
+
+class DemoFailed(PipPlannerError):
+    """The demo cannot go on: a node died, refused, or did not answer in time."""
+
+
+class DemoClient:
+    """An rclpy node of the demo, spun in a background thread."""
+
+    def __init__(self, ns: str) -> None:
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.executors import MultiThreadedExecutor
+
+        from robot_pip_planner_interfaces.action import ExecutePlan
+        from robot_pip_planner_interfaces.srv import PlanPath
+
+        from ..ros.action_client import SafeActionClient
+
+        self.context = Context()
+        rclpy.init(args=[], context=self.context)
+        self.node = rclpy.create_node("pip_demo", namespace=ns, context=self.context)
+        self.plan_client = self.node.create_client(PlanPath, "robot_pip_planner/plan")
+        self.action = SafeActionClient(self.node, ExecutePlan, "robot_pip_planner/execute")
+        self.executor = MultiThreadedExecutor(num_threads=2, context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _spin(self) -> None:
+        try:
+            self.executor.spin()
+        except Exception:  # noqa: BLE001 - shutdown races end the thread
+            pass
+
+    def close(self) -> None:
+        self.executor.shutdown(timeout_sec=2.0)
+        self.thread.join(timeout=2.0)
+        self.node.destroy_node()
+        self.context.try_shutdown()
+
+    @staticmethod
+    def _wait(future, seconds: float, what: str, check) -> object:
+        done = threading.Event()
+        future.add_done_callback(lambda _f: done.set())
+        end = time.monotonic() + seconds
+        while not done.wait(0.1):
+            check()
+            if time.monotonic() > end:
+                raise TimeoutError(what)
+        return future.result()
+
+    def plan(self, goal: str, metric: str, deadline: float, check):
+        from robot_pip_planner_interfaces.srv import PlanPath
+
+        while not self.plan_client.wait_for_service(timeout_sec=0.2):
+            check()
+            if time.monotonic() > deadline:
+                raise DemoFailed("the planner's plan service did not appear")
+        # A server we can see may not see us yet, and then its answer is lost: retry.
+        while True:
+            try:
+                return self._wait(self.plan_client.call_async(PlanPath.Request(goal=goal, metric=metric)),
+                                  2.0, "plan", check)
+            except TimeoutError:
+                if time.monotonic() > deadline:
+                    raise DemoFailed("no answer from the planner's plan service") from None
+
+    def execute(self, goal: str, metric: str, on_feedback, deadline: float, check):
+        from robot_pip_planner_interfaces.action import ExecutePlan
+
+        while not self.action.wait_for_server(timeout_sec=0.2):
+            check()
+            if time.monotonic() > deadline:
+                raise DemoFailed("the planner's execute action did not appear")
+        try:
+            handle = self._wait(
+                self.action.send_goal_async(ExecutePlan.Goal(goal=goal, metric=metric),
+                                            feedback_callback=lambda m: on_feedback(m.feedback)),
+                max(1.0, deadline - time.monotonic()), "goal", check)
+            if not handle.accepted:
+                raise DemoFailed("the planner rejected the goal")
+            return self._wait(handle.get_result_async(), max(1.0, deadline - time.monotonic()),
+                              "result", check).result
+        except TimeoutError as exc:
+            raise DemoFailed(f"timed out waiting for the {exc}") from None

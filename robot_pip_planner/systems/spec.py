@@ -1,0 +1,99 @@
+"""The YAML forms of a system's vertices, label lists and states, shared by the file
+reader (:mod:`.yaml_io`) and the system's own state parser (:mod:`.model`).
+
+A state is written as labels in vertex order (a list, or a word when every label is one
+character) or as a mapping ``{default: L, where: {L2: [v, ...]}}``.
+
+Examples
+--------
+>>> state_values({"default": 0, "where": {1: ["b"]}}, ["a", "b"], {"0": 0, "1": 1}, "home")
+[0, 1]
+>>> labels_list("01", 2, {"0": 0, "1": 1}, "from")
+[0, 1]
+"""
+from __future__ import annotations
+
+from collections.abc import Hashable
+from typing import Any
+
+from ..errors import InvalidStateError, SystemDefinitionError
+
+__all__ = ["vertex", "labels_list", "state_values", "state_values_from_text"]
+
+
+def _err(where: str, msg: str) -> SystemDefinitionError:
+    return SystemDefinitionError(f"{where}: {msg}")
+
+
+def vertex(x: Any, where: str) -> Hashable:
+    if isinstance(x, list):
+        if not x or not all(isinstance(c, int) and not isinstance(c, bool) for c in x):
+            raise _err(where, f"a point vertex must be a non-empty list of integers, got {x!r}")
+        return tuple(x)
+    if isinstance(x, (str, int)) and not isinstance(x, bool):
+        return x
+    raise _err(where, f"a vertex must be a name, a number or a list of integers, got {x!r}")
+
+
+def labels_list(x: Any, n: int, labels: dict[str, Hashable], where: str) -> list[Hashable]:
+    if isinstance(x, list):
+        if len(x) != n:
+            raise _err(where, f"{len(x)} labels given for {n} vertices")
+        vals: list[Any] = x
+    elif isinstance(x, str) and len(x) == n and all(ch in labels for ch in x):
+        vals = list(x)
+    elif n == 1 and isinstance(x, (str, int)) and str(x) in labels:
+        vals = [x]
+    elif isinstance(x, str):
+        raise _err(where, f"the word {x!r} does not give one label for each of the {n} vertices")
+    else:
+        raise _err(where, f"expected a list of {n} labels, got {x!r}")
+    out = []
+    for v in vals:
+        key = str(v)
+        if key not in labels:
+            raise _err(where, f"{v!r} is not one of the labels {list(labels.values())}")
+        out.append(labels[key])
+    return out
+
+
+def state_values_from_text(text: str, vertices: list[Hashable], labels: dict[str, Hashable],
+                           what: str = "state") -> list[Hashable]:
+    """The labels, in vertex order, of a state written as YAML text (a mapping or a list);
+    :class:`InvalidStateError` saying what is wrong."""
+    import yaml
+
+    try:
+        spec = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise InvalidStateError(f"{what}: not a valid mapping: {str(exc).splitlines()[0]}") from None
+    try:
+        return state_values(spec, vertices, labels, what)
+    except SystemDefinitionError as exc:
+        raise InvalidStateError(str(exc)) from None
+
+
+def state_values(spec: Any, vertices: list[Hashable], labels: dict[str, Hashable], where: str) -> list[Hashable]:
+    if isinstance(spec, dict):
+        extra = set(map(str, spec)) - {"default", "where"}
+        if extra or "default" not in spec:
+            raise _err(where, "a state mapping needs 'default' and optionally 'where' (label -> list of vertices)")
+        default = spec["default"]
+        if str(default) not in labels:
+            raise _err(where, f"default label {default!r} is not one of {list(labels.values())}")
+        vals = {v: labels[str(default)] for v in vertices}
+        where_spec = spec.get("where") or {}
+        if not isinstance(where_spec, dict):
+            raise _err(where, "'where' must map labels to lists of vertices")
+        for lab, vs in where_spec.items():
+            if str(lab) not in labels:
+                raise _err(where, f"{lab!r} is not one of the labels {list(labels.values())}")
+            if not isinstance(vs, list):
+                raise _err(where, f"'where: {lab}' must be a list of vertices")
+            for x in vs:
+                v = vertex(x, where)
+                if v not in vals:
+                    raise _err(where, f"{x!r} is not a vertex")
+                vals[v] = labels[str(lab)]
+        return [vals[v] for v in vertices]
+    return labels_list(spec, len(vertices), labels, where)
