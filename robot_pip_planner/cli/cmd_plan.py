@@ -2,9 +2,12 @@
 from __future__ import annotations
 
 import argparse
+import itertools
+import sys
+from collections.abc import Iterable, Iterator
 
 from ..planning.planner import METRICS, Plan, plan
-from .common import add_arm_arguments, arm_from_args, print_json
+from .common import add_arm_arguments, arm_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -15,6 +18,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--metric", default="steps", help=f"what to minimise: {' | '.join(METRICS)} (default: steps)")
     p.add_argument("--move-duration", type=float, default=1.0, help="seconds per move (default: 1.0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--no-states", dest="states", action="store_false",
+                   help="leave the states out (JSON: no 'states' key; text: moves only)")
     p.add_argument("--render", metavar="FILE", default=None,
                    help="also draw the plan: a picture (.png, .svg, .pdf) or an animation (.gif)")
     p.set_defaults(func=run)
@@ -27,27 +32,42 @@ def run(args: argparse.Namespace) -> int:
         from .render import cli_render_plan  # matplotlib only when a picture is asked for
 
         cli_render_plan(result, args.render)
-    if args.json:
-        print_json(result.to_json())
-    else:
-        print(format_plan(result))
+    pieces = result.iter_json(states=args.states) if args.json else plan_lines(result, states=args.states)
+    write_pieces(pieces, "\n" if args.json else None)
     return 0
+
+
+def write_pieces(pieces: Iterable[str], end: str | None) -> None:
+    """Write text pieces to stdout as they come (``end`` after the last; ``None``:
+    each piece is a line)."""
+    out = sys.stdout
+    if end is None:
+        for line in pieces:
+            out.write(line + "\n")
+    else:
+        for piece in pieces:
+            out.write(piece)
+        out.write(end)
+    out.flush()
 
 
 def format_plan(p: Plan) -> str:
     """The plan as text for people."""
+    return "\n".join(plan_lines(p))
+
+
+def plan_lines(p: Plan, *, states: bool = True) -> Iterator[str]:
+    """The lines of :func:`format_plan`, one by one (``states=False``: no state words)."""
     count = "unknown (too many to count)" if p.optimal_move_sequences is None else str(p.optimal_move_sequences)
-    lines = [
-        f"{p.arm} arm, {p.links} links" + ("" if p.geometry is None else f" (width {p.geometry.width})") + f", metric {p.metric}",
-        f"start {p.start}  ->  goal {p.goal}",
-        f"{p.num_moves} moves, {p.num_steps} steps of simultaneous moves, {p.duration:g} s; "
-        f"optimal move sequences: {count}",
-        f"  0  {p.states[0]}",
-    ]
-    width = len(str(len(p.steps)))
-    for k, (step, state) in enumerate(zip(p.steps, p.states[1:]), 1):
+    yield f"{p.arm} arm, {p.links} links" + ("" if p.geometry is None else f" (width {p.geometry.width})") + f", metric {p.metric}"
+    yield f"start {p.start}  ->  goal {p.goal}"
+    yield (f"{p.num_moves} moves, {p.num_steps} steps of simultaneous moves, {p.duration:g} s; "
+           f"optimal move sequences: {count}")
+    words = iter(p.states) if states else itertools.repeat("")
+    yield f"  0  {next(words)}".rstrip()
+    width = max(len(str(len(p.steps))), 3)
+    for k, (step, state) in enumerate(zip(p.steps, words), 1):
         moves = "; ".join(str(m) for m in step)
-        lines.append(f"{k:>{max(width, 3)}}  {state}  {moves}")
+        yield f"{k:>{width}}  {state}  {moves}" if states else f"{k:>{width}}  {moves}"
     if p.euclidean is not None:
-        lines.extend(p.euclidean.summary_lines())
-    return "\n".join(lines)
+        yield from p.euclidean.summary_lines()

@@ -102,6 +102,9 @@ class StripArm(Arm):
     def vertical_direction(self, k: int) -> str:
         return "N" if k % 2 else "S"
 
+    def _vertical_codes(self, k: np.ndarray) -> np.ndarray:
+        return np.where(k % 2 == 1, ord("N"), ord("S")).astype(np.uint8)
+
     def random_state(self, rng: random.Random) -> str:
         """A random spread-out label: each free slot is vertical with probability 0.3."""
         pos, i = [], 1

@@ -29,6 +29,7 @@ from ..poset.pip import PIP
 from .base import Move, format_label, vertical_positions
 from .geometry import ArmGeometry
 from .labels import excerpt, read_state
+from .move_arrays import MoveArrays
 
 __all__ = ["Arm", "ALIASES", "alternating_word"]
 
@@ -322,6 +323,31 @@ class Arm:
                 range(int(off[k]), int(off[k]) + n + 1 - a) for k, a in enumerate(self.vertical(word))
             )
         )
+
+    def ideal_array(self, word: str) -> np.ndarray:
+        """:meth:`ideal` as a sorted integer array (built without Python sets)."""
+        self.check_word(word)
+        pos = np.array(self.vertical(word), dtype=np.int64)
+        counts = self.links + 1 - pos
+        before = np.cumsum(counts) - counts
+        return np.arange(int(counts.sum()), dtype=np.int64) + np.repeat(self._off()[: len(pos)] - before, counts)
+
+    def move_arrays(self, iv) -> MoveArrays:
+        """The moves of the elements of the interval ``iv`` (adding each, as
+        :meth:`describe_element`), as arrays in ``iv``'s order."""
+        off = self._off()
+        k = np.searchsorted(off, iv.ids, side="right")
+        t = iv.ids - off[k - 1] + 1
+        v = self._vertical_codes(k)
+        flip = t == 1
+        e = np.full(len(t), ord("E"), dtype=np.uint8)
+        zero = np.zeros(len(t), dtype=np.uint8)
+        return MoveArrays(np.where(flip, self.links, self.links + 1 - t), np.where(flip, 1, 2).astype(np.int8),
+                          np.stack([e, np.where(flip, zero, v)], axis=1), np.stack([v, np.where(flip, zero, e)], axis=1))
+
+    def _vertical_codes(self, k: np.ndarray) -> np.ndarray:
+        """ASCII codes of the directions of the vertical links number ``k`` (as :meth:`vertical_direction`)."""
+        return np.full(len(k), ord("N"), dtype=np.uint8)
 
     def state(self, ideal: Iterable[int]) -> str:
         """The state of a consistent order ideal (inverse of :meth:`ideal`)."""

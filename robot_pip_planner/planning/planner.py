@@ -23,15 +23,20 @@ Examples
 """
 from __future__ import annotations
 
+import json
 import math
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
+import numpy as np
+
 from ..errors import InvalidInputError
+from .course import ArmCourse, ListCourse, StatesView, StepsView
 from .euclidean import EuclideanPath, euclidean_path
 from ..models.base import AnyModel, Move
 from ..models.geometry import ArmGeometry
-from ..poset.intervals import Interval, count_linear_extensions, interval, normal_cube_path
+from ..poset.intervals import Interval, count_linear_extensions, cube_path_arrays, interval, normal_cube_path
 
 __all__ = ["Plan", "ScheduledMove", "plan", "plan_interval", "METRICS"]
 
@@ -49,7 +54,12 @@ class ScheduledMove(NamedTuple):
 
 @dataclass(frozen=True)
 class Plan:
-    """An optimal plan from ``start`` to ``goal`` (direction words) for one metric."""
+    """An optimal plan from ``start`` to ``goal`` (direction words) for one metric.
+
+    :attr:`steps` and :attr:`states` are read-only sequences computed on demand from
+    the plan's arrays (:mod:`robot_pip_planner.planning.course`): indexing, slicing,
+    ``len`` and iteration never build the whole list; :meth:`state` computes one state.
+    """
 
     arm: str
     links: int
@@ -59,19 +69,32 @@ class Plan:
     move_duration: float
     num_moves: int
     num_steps: int
-    steps: tuple[tuple[Move, ...], ...]
-    states: tuple[str, ...]
     optimal_move_sequences: int | None
     euclidean_length: float | None = None
     #: The geodesic (metric ``euclidean`` only).
     euclidean: EuclideanPath | None = None
     #: The arm's grid (``None`` for a model without one).
     geometry: ArmGeometry | None = None
+    course: ArmCourse | ListCourse | None = field(default=None, repr=False)
 
     @property
     def width(self) -> int | None:
         """The height of the arm's grid (``None`` without a grid)."""
         return None if self.geometry is None else self.geometry.width
+
+    @property
+    def steps(self) -> StepsView:
+        """The steps, each a tuple of simultaneous moves."""
+        return StepsView(self.course)
+
+    @property
+    def states(self) -> StatesView:
+        """The start, then the state after each step."""
+        return StatesView(self.course)
+
+    def state(self, k: int) -> str:
+        """The state after ``k`` steps (``k = -1``: the goal)."""
+        return self.states[k]
 
     @property
     def duration(self) -> float:
@@ -91,28 +114,53 @@ class Plan:
 
     def to_json(self) -> dict:
         """The plan as the CLI's JSON object."""
-        return {
-            "arm": self.arm,
-            "links": self.links,
-            "width": self.width,
-            "metric": self.metric,
-            "start": self.start,
-            "goal": self.goal,
-            "num_moves": self.num_moves,
-            "num_steps": self.num_steps,
-            "duration": self.duration,
-            "euclidean_length": self.euclidean_length,
-            "optimal_move_sequences": self.optimal_move_sequences,
-            "steps": [[m.to_json() for m in step] for step in self.steps],
-            "states": list(self.states),
-        } | ({} if self.euclidean is None else {"schedule": self.euclidean.schedule_json()})
+        return json.loads("".join(self.iter_json()))
+
+    def iter_json(self, *, states: bool = True) -> Iterator[str]:
+        """The JSON text of :meth:`to_json`, piece by piece (``states=False``: without
+        the key ``states``); pieces join to the bytes ``json.dumps`` writes."""
+        head = {k: getattr(self, k) for k in _HEAD_KEYS}
+        yield json.dumps(head, allow_nan=False)[:-1] + ', "steps": ['
+        yield from _joined(self.course.iter_step_json())
+        yield "]"
+        if states:
+            yield ', "states": ['
+            yield from _joined(json.dumps(w) for w in self.course.iter_states())
+            yield "]"
+        if self.euclidean is not None:
+            yield ', "schedule": ' + json.dumps(self.euclidean.schedule_json(), allow_nan=False)
+        yield "}"
+
+
+#: The keys of :meth:`Plan.to_json` before ``steps``, in order.
+_HEAD_KEYS = ("arm", "links", "width", "metric", "start", "goal", "num_moves", "num_steps", "duration",
+              "euclidean_length", "optimal_move_sequences")
+
+#: Pieces of JSON text gathered before :meth:`Plan.iter_json` hands them out.
+_CHUNK = 4096
+
+
+def _joined(items: Iterator[str]) -> Iterator[str]:
+    """``", ".join(items)`` in chunks of :data:`_CHUNK` items."""
+    buf: list[str] = []
+    sep = ""
+    for item in items:
+        buf.append(item)
+        if len(buf) == _CHUNK:
+            yield sep + ", ".join(buf)
+            buf, sep = [], ", "
+    if buf:
+        yield sep + ", ".join(buf)
 
 
 def plan_interval(arm: AnyModel, start: str, goal: str) -> tuple[str, str, Interval]:
     """Parse ``start`` and ``goal`` and return their words and the poset ``B``."""
     a = arm.parse_state(start)
     b = arm.parse_state(goal)
-    return a, b, interval(arm.pip, arm.ideal(a), arm.ideal(b))
+    if hasattr(arm, "interval_between"):  # the tunnel arm: B straight from the words
+        return a, b, arm.interval_between(a, b)
+    ideal = getattr(arm, "ideal_array", arm.ideal)
+    return a, b, interval(arm.pip, ideal(a), ideal(b))
 
 
 def _check_options(metric: str, move_duration: float) -> None:
@@ -133,21 +181,18 @@ def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_du
     """
     _check_options(metric, move_duration)
     a, b, iv = plan_interval(arm, start, goal)
-    normal = normal_cube_path(iv)
-    layers = [[x] for step in normal for x in step] if metric == "moves" else normal
-
-    def move_of(x: int) -> Move:
-        m = arm.describe_element(x)
-        return m.inverse() if x in iv.undo else m
-
-    steps = tuple(tuple(move_of(x) for x in layer) for layer in layers)
-    states = [a]
-    for step in steps:
-        states.append(arm.advance(states[-1], step))
-    if states[-1] != b:  # pragma: no cover - would be a bug in the PIP
-        raise AssertionError(f"plan ends in {states[-1]!r}, not the goal {b!r}")
+    order, bounds = cube_path_arrays(iv)
+    num_steps = len(bounds) - 1
+    if metric == "moves":
+        bounds = np.arange(len(order) + 1, dtype=np.int64)
+    course = _course(arm, a, iv, order, bounds)
+    if course.state(course.num_steps) != b:  # pragma: no cover - would be a bug in the PIP
+        raise AssertionError(f"plan ends in {course.state(course.num_steps)!r}, not the goal {b!r}")
     count = count_linear_extensions(iv)  # None when too many to count quickly
-    euclid = euclidean_path(a, iv, move_of, arm.advance, normal) if metric == "euclidean" else None
+    euclid = None
+    if metric == "euclidean":
+        normal = normal_cube_path(iv)
+        euclid = euclidean_path(a, iv, _move_of(arm, iv), arm.advance, normal)
     return Plan(
         arm=arm.name,
         links=arm.size,
@@ -156,11 +201,31 @@ def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_du
         goal=b,
         move_duration=float(move_duration),
         num_moves=len(iv),
-        num_steps=len(normal),
-        steps=steps,
-        states=tuple(states),
+        num_steps=num_steps,
         optimal_move_sequences=count,
         euclidean_length=None if euclid is None else euclid.length,
         euclidean=euclid,
         geometry=arm.geometry,
+        course=course,
     )
+
+
+def _move_of(arm: AnyModel, iv: Interval) -> Callable[[int], Move]:
+    """The move of element ``x`` of ``B`` from the start's side (undone if in ``I_a``)."""
+    undo = iv.undo
+
+    def move_of(x: int) -> Move:
+        m = arm.describe_element(x)
+        return m.inverse() if x in undo else m
+
+    return move_of
+
+
+def _course(arm: AnyModel, start: str, iv: Interval, order: np.ndarray, bounds: np.ndarray) -> ArmCourse | ListCourse:
+    """The plan's moves in ``order`` cut at ``bounds``: arrays for an arm, objects otherwise."""
+    if hasattr(arm, "move_arrays") and (iv.ids is not None or iv.data is not None):
+        moves = arm.move_arrays(iv).take(order).inverted(iv.undo_mask[order])
+        return ArmCourse(start, moves, bounds)
+    move_of = _move_of(arm, iv)
+    el = iv.elements
+    return ListCourse(start, [move_of(el[p]) for p in order.tolist()], bounds, arm.advance)

@@ -23,16 +23,20 @@ A chain ``0 < 1`` and a lone element ``2``; from the empty ideal to everything:
 """
 from __future__ import annotations
 
-from collections.abc import Iterable
-from dataclasses import dataclass, field
+from collections.abc import Iterable, Sequence
+from functools import cached_property
 from math import factorial
 
+import numpy as np
+
+from .csr import from_pairs, gather, kahn_layers
 from .ideals import longest_chain_layers
 from .pip import PIP
 
 __all__ = [
     "Interval",
     "interval",
+    "cube_path_arrays",
     "normal_cube_path",
     "linear_extension",
     "count_linear_extensions",
@@ -48,62 +52,154 @@ COUNT_MAX_ELEMENTS = 300
 COUNT_WORK_LIMIT = 3_000
 
 
-@dataclass(frozen=True)
 class Interval:
-    """The ideal ``B`` of ``b`` in ``P_a`` as a poset of its own.
+    """The ideal ``B`` of ``b`` in ``P_a`` as a poset of its own, held as arrays.
 
-    ``elements`` are indices of the PIP ``P_u``; an element in ``undo`` is a move of
-    ``I_a`` performed backwards.  ``lower[x]`` lists the lower covers of ``x`` in
-    ``P_a`` (all inside ``B``).
+    Positions ``0 .. len-1`` are the elements of ``B`` in increasing PIP index;
+    ``undo_mask[p]`` tells whether position ``p`` is a move of ``I_a`` performed
+    backwards; the lower covers of position ``p`` in ``P_a`` (all inside ``B``) are
+    ``low[low_ptr[p]:low_ptr[p+1]]``.  The PIP indices are ``ids`` (an integer array)
+    or, for PIPs whose indices exceed a machine integer (the lazy coral PIP), runs
+    ``segments`` of consecutive indices ``(first, count)``.  ``data`` is what the
+    builder knows of each position (the coral PIP's words), for the arm's moves.
+
+    :attr:`elements`, :attr:`undo` and :attr:`lower` give the same as Python values.
     """
 
-    elements: tuple[int, ...]
-    undo: frozenset[int]
-    lower: dict[int, list[int]] = field(repr=False)
+    def __init__(self, undo_mask: np.ndarray, low_ptr: np.ndarray, low: np.ndarray, *,
+                 ids: np.ndarray | None = None, segments: Sequence[tuple[int, int]] | None = None,
+                 data: object = None) -> None:
+        self.undo_mask = np.asarray(undo_mask, dtype=bool)
+        self.low_ptr = low_ptr
+        self.low = low
+        self.ids = ids
+        self.segments = segments
+        self.data = data
 
     def __len__(self) -> int:
-        return len(self.elements)
+        return len(self.undo_mask)
+
+    def __repr__(self) -> str:
+        return f"Interval({len(self)} elements, {int(self.undo_mask.sum())} undone)"
+
+    @cached_property
+    def elements(self) -> tuple[int, ...]:
+        """PIP indices of the elements, increasing."""
+        if self.ids is not None:
+            return tuple(self.ids.tolist())
+        return tuple(first + j for first, count in self.segments for j in range(count))
+
+    @cached_property
+    def undo(self) -> frozenset[int]:
+        """The elements of ``I_a`` performed backwards."""
+        el = self.elements
+        return frozenset(el[p] for p in np.flatnonzero(self.undo_mask).tolist())
+
+    @cached_property
+    def lower(self) -> dict[int, list[int]]:
+        """``lower[x]``: the lower covers of element ``x`` in ``P_a``."""
+        el, ptr, low = self.elements, self.low_ptr.tolist(), self.low.tolist()
+        return {x: [el[q] for q in low[ptr[p]:ptr[p + 1]]] for p, x in enumerate(el)}
 
     def covers(self) -> list[tuple[int, int]]:
         """Cover relations ``(lower, upper)`` of ``B``, as PIP indices."""
-        return [(y, x) for x in self.elements for y in self.lower[x]]
+        el = self.elements
+        return [(el[y], el[x]) for y, x in self.positional_covers()]
 
     def positional_covers(self) -> list[tuple[int, int]]:
         """Cover relations as positions into :attr:`elements`."""
-        pos = {x: i for i, x in enumerate(self.elements)}
-        return [(pos[y], pos[x]) for y, x in self.covers()]
+        owners = np.repeat(np.arange(len(self)), np.diff(self.low_ptr))
+        return list(zip(self.low.tolist(), owners.tolist()))
 
 
 def interval(pip: PIP, start_ideal: Iterable[int], goal_ideal: Iterable[int]) -> Interval:
     """The poset ``B`` for going from the vertex of ``start_ideal`` to that of ``goal_ideal``.
 
-    Both ideals must be consistent order ideals of ``pip`` (not re-checked here).
-    Cost: linear in ``|I_a - I_b| + |I_b - I_a|`` times the degree.
+    Both ideals must be consistent order ideals of ``pip`` (not re-checked here); they
+    may be sets or integer arrays.  On a :class:`~robot_pip_planner.poset.pip.PIP` the
+    work is a few array operations over ``|I_a| + |I_b|``; on any other PIP-like object
+    (the lazy coral PIP) it asks for the covers of each element of the symmetric
+    difference.
     """
+    if isinstance(pip, PIP):
+        return _interval_arrays(pip, _as_array(start_ideal), _as_array(goal_ideal))
+    return _interval_generic(pip, start_ideal, goal_ideal)
+
+
+def _as_array(ideal: Iterable[int]) -> np.ndarray:
+    if isinstance(ideal, np.ndarray):
+        return ideal.astype(np.int64, copy=False)
+    return np.fromiter(ideal, dtype=np.int64)
+
+
+def _interval_arrays(pip: PIP, a: np.ndarray, b: np.ndarray) -> Interval:
+    n = len(pip)
+    in_a = np.zeros(n, dtype=bool)
+    in_a[a] = True
+    in_b = np.zeros(n, dtype=bool)
+    in_b[b] = True
+    ids = np.sort(np.concatenate([a[~in_b[a]], b[~in_a[b]]]))
+    undo = in_a[ids]
+    upos, dpos = np.flatnonzero(undo), np.flatnonzero(~undo)
+    owners, targets = [], []
+    # reversed order inside I_a: upper covers in I_a become lower covers; then, for a
+    # move to do, its lower covers outside I_a and its inconsistent partners inside I_a
+    for pos, ptr, adj, keep_in_a in ((upos, pip._up_ptr, pip._up, True),
+                                     (dpos, pip._down_ptr, pip._down, False),
+                                     (dpos, pip._incp_ptr, pip._incp, True)):
+        which, tgt = gather(ptr, adj, ids[pos])
+        keep = in_a[tgt] == keep_in_a
+        owners.append(pos[which[keep]])
+        targets.append(tgt[keep])
+    low_ptr, low_ids = from_pairs(len(ids), np.concatenate(owners), np.concatenate(targets))
+    return Interval(undo, low_ptr, np.searchsorted(ids, low_ids), ids=ids)
+
+
+def _interval_generic(pip, start_ideal: Iterable[int], goal_ideal: Iterable[int]) -> Interval:
     a = start_ideal if isinstance(start_ideal, (set, frozenset)) else frozenset(start_ideal)
     b = goal_ideal if isinstance(goal_ideal, (set, frozenset)) else frozenset(goal_ideal)
-    undo = frozenset(a - b)
-    do = b - a
     lower: dict[int, list[int]] = {}
-    for x in undo:  # reversed order inside I_a: upper covers in I_a become lower covers
+    for x in a - b:  # reversed order inside I_a: upper covers in I_a become lower covers
         lower[x] = [y for y in pip.upper_covers(x) if y in a]
-    for x in do:
+    for x in b - a:
         low = [y for y in pip.lower_covers(x) if y not in a]
         low.extend(y for y in pip.inconsistent_partners(x) if y in a)
         lower[x] = low
-    return Interval(tuple(sorted(lower)), undo, lower)
+    el = sorted(lower)
+    pos = {x: p for p, x in enumerate(el)}
+    owners = np.array([p for p, x in enumerate(el) for _ in lower[x]], dtype=np.int64)
+    targets = np.array([pos[y] for x in el for y in lower[x]], dtype=np.int64)
+    low_ptr, low = from_pairs(len(el), owners, targets)
+    undo = np.array([x in a for x in el], dtype=bool)
+    try:
+        ids = np.array(el, dtype=np.int64)
+    except OverflowError:
+        return Interval(undo, low_ptr, low, segments=[(x, 1) for x in el])
+    return Interval(undo, low_ptr, low, ids=ids)
+
+
+def cube_path_arrays(iv: Interval) -> tuple[np.ndarray, np.ndarray]:
+    """The normal cube path as arrays ``(order, bounds)``: step ``k`` performs the
+    positions ``order[bounds[k]:bounds[k+1]]`` of ``B`` (increasing); ``order`` is
+    also a linear extension of ``B``."""
+    return kahn_layers(iv.low_ptr, iv.low)
 
 
 def normal_cube_path(iv: Interval) -> list[list[int]]:
     """The normal cube path ``M_1, M_2 - M_1, ...``: each step adds every minimal
     element not yet added.  It has ``d(B)`` steps, the fewest possible."""
-    return longest_chain_layers(iv.elements, iv.lower.__getitem__)
+    order, bounds = cube_path_arrays(iv)
+    el = iv.elements
+    flat = [el[p] for p in order.tolist()]
+    b = bounds.tolist()
+    return [flat[i:j] for i, j in zip(b, b[1:])]
 
 
 def linear_extension(iv: Interval) -> list[int]:
     """A linear extension of ``B`` (a fewest-moves sequence): the normal cube path's
     steps one move at a time."""
-    return [x for step in normal_cube_path(iv) for x in step]
+    el = iv.elements
+    return [el[p] for p in cube_path_arrays(iv)[0].tolist()]
 
 
 def count_linear_extensions(iv: Interval, *, work_limit: int = COUNT_WORK_LIMIT) -> int | None:

@@ -1,0 +1,218 @@
+"""The moves of a plan held as arrays, and lazy views of its steps and states.
+
+A plan performs the elements of ``B`` in the order of a linear extension, cut into
+steps at ``bounds``: step ``k`` is moves ``bounds[k] .. bounds[k+1]-1``.  An arm's
+course (:class:`ArmCourse`) keeps the moves as :class:`~robot_pip_planner.models.base.MoveArrays`
+and the letters they write, so a state is computed when asked for — one by
+:meth:`ArmCourse.state` in ``O(n log |B|)``, all of them in order by
+:meth:`ArmCourse.iter_states` at the cost of writing them — and a :class:`Move`
+exists only while someone holds it.  Other systems (a :class:`~robot_pip_planner.models.system.SystemArm`,
+whose states are small explicit complexes) use :class:`ListCourse`.
+
+Examples
+--------
+>>> from robot_pip_planner.models.base import Move
+>>> from robot_pip_planner.models.move_arrays import MoveArrays
+>>> import numpy as np
+>>> moves = MoveArrays.of([Move((3,), "E", "N"), Move((2, 3), "EN", "NE")])
+>>> c = ArmCourse("EEE", moves, np.array([0, 1, 2]))
+>>> c.state(2), list(c.iter_states()), c.step(1)
+('ENE', ['EEE', 'EEN', 'ENE'], (Move(links=(2, 3), from_dirs='EN', to_dirs='NE'),))
+>>> v = StatesView(c)
+>>> len(v), v[-1], v[:2]
+(3, 'ENE', ['EEE', 'EEN'])
+"""
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator, Sequence
+
+import numpy as np
+
+from ..models.move_arrays import MoveArrays
+
+__all__ = ["ArmCourse", "ListCourse", "StepsView", "StatesView"]
+
+#: Up to this many moves ahead a state is reached by applying moves to the last one
+#: computed; farther, by the index of last writes.
+SEQUENTIAL_MOVES = 4096
+
+
+class ArmCourse:
+    """An arm's plan: start word, moves in order (as arrays), step bounds."""
+
+    def __init__(self, start: str, moves: MoveArrays, bounds: np.ndarray) -> None:
+        self.start = start
+        self.moves = moves
+        self.bounds = np.asarray(bounds, dtype=np.int64)
+        self._start = np.frombuffer(start.encode("ascii"), dtype=np.uint8).copy()
+        nl = moves.nl.astype(np.int64)
+        self._wbound = np.concatenate([[0], np.cumsum(nl)])
+        total = int(self._wbound[-1])
+        self._wpos = np.empty(total, dtype=np.int64)
+        self._wlet = np.empty(total, dtype=np.uint8)
+        first = self._wbound[:-1]
+        self._wpos[first] = moves.link - 1
+        self._wlet[first] = moves.to[:, 0]
+        two = nl == 2
+        self._wpos[first[two] + 1] = moves.link[two]
+        self._wlet[first[two] + 1] = moves.to[two, 1]
+        self._index: np.ndarray | None = None
+        self._cursor: tuple[int, bytearray] = (0, bytearray(self._start.tobytes()))
+
+    @property
+    def num_steps(self) -> int:
+        return len(self.bounds) - 1
+
+    def step(self, k: int) -> tuple:
+        """The moves of step ``k`` (0-based)."""
+        return tuple(self.moves.move(j) for j in range(int(self.bounds[k]), int(self.bounds[k + 1])))
+
+    def iter_steps(self) -> Iterator[tuple]:
+        return (self.step(k) for k in range(self.num_steps))
+
+    def state(self, k: int) -> str:
+        """The state after ``k`` steps."""
+        done, word = self._cursor
+        target = int(self._wbound[self.bounds[k]])
+        if done <= target <= done + SEQUENTIAL_MOVES:
+            word = bytearray(word)
+            for j in range(done, target):
+                word[self._wpos[j]] = self._wlet[j]
+        else:
+            word = self._state_by_index(target)
+        self._cursor = (target, word)
+        return word.decode("ascii")
+
+    def _state_by_index(self, target: int) -> bytearray:
+        """The word after the first ``target`` writes: for each link its last write before."""
+        total = len(self._wpos)
+        if self._index is None:
+            self._index = np.sort(self._wpos * (total + 1) + np.arange(total))
+        n = len(self._start)
+        keys = np.arange(n, dtype=np.int64) * (total + 1)
+        at = np.searchsorted(self._index, keys + target) - 1
+        word = self._start.copy()
+        hit = at >= 0
+        hit[hit] = self._index[at[hit]] >= keys[hit]
+        word[hit] = self._wlet[self._index[at[hit]] - keys[hit]]
+        return bytearray(word.tobytes())
+
+    def iter_states(self) -> Iterator[str]:
+        """Every state, in order (each word built once)."""
+        word = bytearray(self._start.tobytes())
+        yield word.decode("ascii")
+        wb = self._wbound[self.bounds].tolist()
+        pos, let = self._wpos.tolist(), self._wlet.tolist()
+        for k in range(self.num_steps):
+            for j in range(wb[k], wb[k + 1]):
+                word[pos[j]] = let[j]
+            yield word.decode("ascii")
+
+    def iter_step_json(self) -> Iterator[str]:
+        """Each step as the JSON text of its list of moves."""
+        m = self.moves
+        key = (m.link * 2 + m.nl - 1) * 2**32 + (m.frm[:, 0].astype(np.int64) << 24) + \
+            (m.frm[:, 1].astype(np.int64) << 16) + (m.to[:, 0].astype(np.int64) << 8) + m.to[:, 1]
+        uniq, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+        frag = [json.dumps(m.move(int(j)).to_json()) for j in first.tolist()]
+        texts = [frag[i] for i in inverse.ravel().tolist()]
+        b = self.bounds.tolist()
+        for k in range(self.num_steps):
+            yield "[" + ", ".join(texts[b[k]:b[k + 1]]) + "]"
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, ArmCourse) and self.start == other.start and all(
+            np.array_equal(x, y) for x, y in zip((*self.moves, self.bounds), (*other.moves, other.bounds)))
+
+
+class ListCourse:
+    """A plan of any system: its moves as objects, states by the system's ``advance``."""
+
+    def __init__(self, start: str, moves: Sequence, bounds: np.ndarray, advance) -> None:
+        b = np.asarray(bounds, dtype=np.int64).tolist()
+        self.start = start
+        self._steps = [tuple(moves[i:j]) for i, j in zip(b, b[1:])]
+        self._advance = advance
+        self._states: list[str] | None = None
+
+    @property
+    def num_steps(self) -> int:
+        return len(self._steps)
+
+    def step(self, k: int) -> tuple:
+        return self._steps[k]
+
+    def iter_steps(self) -> Iterator[tuple]:
+        return iter(self._steps)
+
+    def _all_states(self) -> list[str]:
+        if self._states is None:
+            states = [self.start]
+            for step in self._steps:
+                states.append(self._advance(states[-1], step))
+            self._states = states
+        return self._states
+
+    def state(self, k: int) -> str:
+        return self._all_states()[k]
+
+    def iter_states(self) -> Iterator[str]:
+        return iter(self._all_states())
+
+    def iter_step_json(self) -> Iterator[str]:
+        return (json.dumps([m.to_json() for m in step]) for step in self._steps)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, ListCourse) and self.start == other.start and self._steps == other._steps
+
+
+class _View(Sequence):
+    """A read-only sequence computed item by item from a course."""
+
+    def __init__(self, course) -> None:
+        self._course = course
+
+    def _item(self, k: int):
+        raise NotImplementedError
+
+    def __getitem__(self, k):  # type: ignore[override]
+        if isinstance(k, slice):
+            return [self[j] for j in range(*k.indices(len(self)))]
+        if not -len(self) <= k < len(self):
+            raise IndexError(k)
+        return self._item(k % len(self))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Sequence) or isinstance(other, str) or len(other) != len(self):
+            return NotImplemented if not isinstance(other, Sequence) else False
+        return all(x == y for x, y in zip(self, other))
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({len(self)} items)"
+
+
+class StepsView(_View):
+    """The steps of a plan, each a tuple of simultaneous moves, built when read."""
+
+    def __len__(self) -> int:
+        return self._course.num_steps
+
+    def _item(self, k: int) -> tuple:
+        return self._course.step(k)
+
+    def __iter__(self):
+        return self._course.iter_steps()
+
+
+class StatesView(_View):
+    """The states of a plan (the start, then one after each step), computed when read."""
+
+    def __len__(self) -> int:
+        return self._course.num_steps + 1
+
+    def _item(self, k: int) -> str:
+        return self._course.state(k)
+
+    def __iter__(self):
+        return self._course.iter_states()
