@@ -19,8 +19,8 @@ Examples
 >>> c.state(2), list(c.iter_states()), c.step(1)
 ('ENE', ['EEE', 'EEN', 'ENE'], (Move(links=(2, 3), from_dirs='EN', to_dirs='NE'),))
 >>> v = StatesView(c)
->>> len(v), v[-1], v[:2]
-(3, 'ENE', ['EEE', 'EEN'])
+>>> len(v), v[-1], v[:2], ("x",) + v
+(3, 'ENE', ('EEE', 'EEN'), ('x', 'EEE', 'EEN', 'ENE'))
 """
 from __future__ import annotations
 
@@ -178,7 +178,7 @@ class _View(Sequence):
 
     def __getitem__(self, k):  # type: ignore[override]
         if isinstance(k, slice):
-            return [self[j] for j in range(*k.indices(len(self)))]
+            return tuple(self[j] for j in range(*k.indices(len(self))))
         if not -len(self) <= k < len(self):
             raise IndexError(k)
         return self._item(k % len(self))
@@ -187,6 +187,15 @@ class _View(Sequence):
         if not isinstance(other, Sequence) or isinstance(other, str) or len(other) != len(self):
             return NotImplemented if not isinstance(other, Sequence) else False
         return all(x == y for x, y in zip(self, other))
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __add__(self, other: Sequence) -> tuple:
+        """Concatenation gives a tuple, as the tuples the plan held before."""
+        return tuple(self) + tuple(other)
+
+    def __radd__(self, other: Sequence) -> tuple:
+        return tuple(other) + tuple(self)
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({len(self)} items)"

@@ -46,7 +46,7 @@ def test_views_index_slice_and_iterate_like_lists(name, n, w):
             rng.shuffle(order)
             for k in order:  # any order: some by the write index, some by moving on
                 assert p.state(k) == p.states[k] == states[k]
-            assert p.states[1:4] == states[1:4] and p.steps[::2] == list(p.steps)[::2]
+            assert p.states[1:4] == tuple(states[1:4]) and p.steps[::2] == tuple(p.steps)[::2]
             assert tuple(p.steps) == p.steps and p.states == tuple(states)
             with pytest.raises(IndexError):
                 p.states[len(states)]
