@@ -124,9 +124,7 @@ def _plan_legend(fig: Figure, x: float, y: float, p: Plan) -> None:
 
 
 def _compact_figure(p: Plan) -> Figure:
-    extent = grid_extent(p)
-    x0, x1, y0, y1 = extent
-    square = is_tall(extent)
+    square = is_tall(grid_extent(p))
     width = 14.0
     arm_h = 5.0 if square else 2.9  # side by side (square grids) or one above the other
     board_h = 5.5
@@ -136,27 +134,42 @@ def _compact_figure(p: Plan) -> Figure:
     fig.text(0.25 / width, 1 - 0.12 / height, line1 + "   (compact view)", ha="left", va="top", fontsize=11,
              weight="bold")
     fig.text(0.25 / width, 1 - 0.4 / height, line2, ha="left", va="top", fontsize=9.5)
-    top = 0.95
     for j, (word, name) in enumerate([(p.start, "start"), (p.goal, "goal")]):
-        if square:
-            box = (0.4 + j * 6.9, top + arm_h, 6.4, arm_h - 0.3)
-        else:
-            box = (0.7, top + (j + 1) * arm_h / 2, width - 1.0, arm_h / 2 - 0.5)
-        ax = fig.add_axes((box[0] / width, 1 - box[1] / height, box[2] / width, box[3] / height))
-        ax.set_xlim(x0 - 0.02 * (x1 - x0), x1 + 0.02 * (x1 - x0))
-        ax.set_ylim(y0 - 0.05 * (y1 - y0) - 0.1, y1 + 0.05 * (y1 - y0) + 0.1)
-        if square:
-            ax.set_aspect("equal", adjustable="box")
-        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec=BORDER_COLOR, lw=1))
-        pts = np.asarray(arm_points(word), dtype=float)
-        ax.plot(pts[:, 0], pts[:, 1], color=ARM_COLOR, lw=2 if p.links <= 200 else 1.2, solid_joinstyle="round")
-        ax.plot([0], [0], marker="s", color="black", ms=5)
-        ax.set_title(f"{name}: " + ellipsize(state_label(word), 120), fontsize=8.5, loc="left")
-        ax.tick_params(labelsize=7)
-        ax.xaxis.set_major_locator(int_locator())
-        ax.yaxis.set_major_locator(int_locator())
-        for s in ax.spines.values():
-            s.set_visible(False)
+        _compact_arm(fig, p, j, word, name, arm_h)
+    _compact_board(fig, p, board_h)
+    return fig
+
+
+def _compact_arm(fig: Figure, p: Plan, j: int, word: str, name: str, arm_h: float) -> None:
+    """The start (``j = 0``) or goal arm of the compact view, in its grid."""
+    width, height = fig.get_figwidth(), fig.get_figheight()
+    x0, x1, y0, y1 = extent = grid_extent(p)
+    square = is_tall(extent)
+    top = 0.95
+    if square:
+        box = (0.4 + j * 6.9, top + arm_h, 6.4, arm_h - 0.3)
+    else:
+        box = (0.7, top + (j + 1) * arm_h / 2, width - 1.0, arm_h / 2 - 0.5)
+    ax = fig.add_axes((box[0] / width, 1 - box[1] / height, box[2] / width, box[3] / height))
+    ax.set_xlim(x0 - 0.02 * (x1 - x0), x1 + 0.02 * (x1 - x0))
+    ax.set_ylim(y0 - 0.05 * (y1 - y0) - 0.1, y1 + 0.05 * (y1 - y0) + 0.1)
+    if square:
+        ax.set_aspect("equal", adjustable="box")
+    ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec=BORDER_COLOR, lw=1))
+    pts = np.asarray(arm_points(word), dtype=float)
+    ax.plot(pts[:, 0], pts[:, 1], color=ARM_COLOR, lw=2 if p.links <= 200 else 1.2, solid_joinstyle="round")
+    ax.plot([0], [0], marker="s", color="black", ms=5)
+    ax.set_title(f"{name}: " + ellipsize(state_label(word), 120), fontsize=8.5, loc="left")
+    ax.tick_params(labelsize=7)
+    ax.xaxis.set_major_locator(int_locator())
+    ax.yaxis.set_major_locator(int_locator())
+    for s in ax.spines.values():
+        s.set_visible(False)
+
+
+def _compact_board(fig: Figure, p: Plan, board_h: float) -> None:
+    """The particles over the plan: one row of the board per state (at most 1500 rows)."""
+    width, height = fig.get_figwidth(), fig.get_figheight()
     ax = fig.add_axes((0.7 / width, 0.5 / height, (width - 1.0) / width, (board_h - 0.45) / height))
     states = p.states
     stride = max(1, math.ceil(len(states) / 1500))
@@ -179,4 +192,3 @@ def _compact_figure(p: Plan) -> Figure:
     colours = "blue: link up, red: link down" if p.arm != "quadrant" else "blue: vertical link"
     ax.set_title(f"particles on the board over the plan (a row per state; {colours}{extra})",
                  fontsize=8.5, loc="left")
-    return fig

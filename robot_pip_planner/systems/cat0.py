@@ -46,16 +46,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from math import comb
 
 import numpy as np
 
 from ..errors import NoPlanError
-from ..poset.pip import PIP
 from .complex import StateComplex
-
-#: Rows of the state-by-hyperplane matrix processed at once (bounds temporary memory).
-_CHUNK = 8192
+from .hyperplanes import ExtractedPIP, Witness, cycle_message, fundamental_cycle, hyperplane_pip, hyperplanes
 
 __all__ = [
     "Witness",
@@ -70,19 +66,6 @@ __all__ = [
     "link_flag_witness",
     "hyperplanes",
 ]
-
-
-@dataclass(frozen=True)
-class Witness:
-    """Why a complex is not CAT(0): ``kind`` and a sentence; ``states`` (indices) and
-    ``cycle`` (state strings) when the reason is a cycle."""
-
-    kind: str
-    message: str
-    states: tuple[int, ...] = ()
-
-    def __str__(self) -> str:
-        return self.message
 
 
 @dataclass(frozen=True)
@@ -164,13 +147,6 @@ def gromov_decision(cx: StateComplex) -> Decision:
     return Decision("gromov", w is None, w)
 
 
-def _cycle_message(cx: StateComplex, cycle: list[int], why: str) -> str:
-    shown = [cx.format(i) for i in cycle]
-    if len(shown) > 12:
-        shown = shown[:6] + ["..."] + shown[-6:]
-    return f"the cycle of {len(cycle) - 1} edges {' -> '.join(shown)} {why}"
-
-
 def _simple_connectivity_witness(cx: StateComplex) -> Witness | None:
     from .shorten import complex_loop_rewrites_to_nothing
 
@@ -181,8 +157,8 @@ def _simple_connectivity_witness(cx: StateComplex) -> Witness | None:
     if len(same):
         k = int(same[0])
         u, v = int(src[k]), int(nbr[k])
-        cycle = _fundamental_cycle(cx, u, v)
-        return Witness("odd cycle", _cycle_message(cx, cycle, "has odd length, so no squares fill it"),
+        cycle = fundamental_cycle(cx, u, v)
+        return Witness("odd cycle", cycle_message(cx, cycle, "has odd length, so no squares fill it"),
                        tuple(cycle))
     com = cx.commute
     # entries from v down to u (depth[u] = depth[v] - 1) that are not the tree edge
@@ -205,109 +181,15 @@ def _simple_connectivity_witness(cx: StateComplex) -> Witness | None:
         vv, uu = int(v[k]), int(u[k])
         gens = cx.generators_from_home(vv) + [int(h[k])] + cx.generators_from_home(uu)[::-1]
         if not complex_loop_rewrites_to_nothing(cx, gens):
-            cycle = _fundamental_cycle(cx, vv, uu)
-            return Witness("unfilled cycle", _cycle_message(cx, cycle, "is not filled by squares (not null-homotopic)"),
+            cycle = fundamental_cycle(cx, vv, uu)
+            return Witness("unfilled cycle", cycle_message(cx, cycle, "is not filled by squares (not null-homotopic)"),
                            tuple(cycle))
     return None
 
 
-def _fundamental_cycle(cx: StateComplex, u: int, v: int) -> list[int]:
-    """home -> u, the edge u - v, v -> home, as states (closed)."""
-    return cx.path_from_home(u) + cx.path_from_home(v)[::-1]
-
-
-# ----------------------------------------------------------- hyperplanes
-def hyperplanes(cx: StateComplex) -> tuple[np.ndarray, int]:
-    """The hyperplane of every directed edge entry (parallel to ``cx.nbr``) and their number.
-
-    Classes are numbered in order of their first edge from the BFS tree."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    src = cx.edge_sources()
-    nbr = cx.nbr
-    E2 = len(nbr)
-    if not E2:
-        return np.zeros(0, dtype=np.int64), 0
-    # undirected edge id: the entry with the smaller source; the twin entry maps to it
-    G = cx.num_generators
-    twin = np.searchsorted(cx._edge_keys, nbr * G + cx.gen)
-    eid = np.minimum(np.arange(E2), twin)
-    pa, pb = _square_pairs(cx, src)
-    # opposite edges: (v, g) ~ (h[v], g) and (v, h) ~ (g[v], h)
-    hv = nbr[pb]
-    gv = nbr[pa]
-    ga, gb = cx.gen[pa], cx.gen[pb]
-    opp_a = np.searchsorted(cx._edge_keys, hv * G + ga)
-    opp_b = np.searchsorted(cx._edge_keys, gv * G + gb)
-    rows = np.concatenate([eid[pa], eid[pb], eid])
-    cols = np.concatenate([eid[opp_a], eid[opp_b], eid[twin]])
-    graph = coo_matrix((np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(E2, E2))
-    _, comp = connected_components(graph, directed=False)
-    comp = comp[eid]
-    # renumber: classes in order of their first tree edge, i.e. by BFS order of the far end
-    first: dict[int, int] = {}
-    tree_entries = np.nonzero((cx.parent[nbr] == src) & (cx.parent_gen[nbr] == cx.gen))[0]
-    tree_entries = tree_entries[np.argsort(nbr[tree_entries], kind="stable")]
-    for k in tree_entries.tolist():
-        c = int(comp[k])
-        if c not in first:
-            first[c] = len(first)
-    for c in np.unique(comp).tolist():
-        if c not in first:
-            first[c] = len(first)
-    lut = np.zeros(int(comp.max()) + 1, dtype=np.int64)
-    for c, i in first.items():
-        lut[c] = i
-    return lut[comp], len(first)
-
-
-def _square_pairs(cx: StateComplex, src: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Pairs of edge entries at one state (both generators in local state ``u0``) spanning
-    a square: each square once, at its low corner."""
-    up = np.nonzero(cx.side == 0)[0]
-    s = src[up]
-    g = cx.gen[up]
-    com = cx.commute
-    pa, pb = [], []
-    for off in range(1, cx.num_generators):
-        if off >= len(up):
-            break
-        same = s[off:] == s[:-off]
-        if not same.any():
-            break
-        i = np.nonzero(same)[0]
-        ok = com[g[i], g[i + off]]
-        pa.append(up[i[ok]])
-        pb.append(up[i[ok] + off])
-    if not pa:
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    return np.concatenate(pa), np.concatenate(pb)
-
-
-@dataclass(frozen=True)
-class ExtractedPIP:
-    """The PIP of a CAT(0) state complex rooted at home, and how it sits in the complex.
-
-    ``phi`` is the ``(N, h)`` boolean matrix of hyperplanes separating each state from
-    home (row ``i`` is the consistent ideal of state ``i``); element ``x`` is crossed by
-    generator ``generator[x]`` going from local state ``side[x]`` to the other.
-    """
-
-    pip: PIP
-    phi: np.ndarray
-    generator: np.ndarray
-    side: np.ndarray
-    gate: np.ndarray
-
-    def ideal(self, i: int) -> frozenset[int]:
-        """The consistent order ideal of state ``i``."""
-        return frozenset(np.nonzero(self.phi[i])[0].tolist())
-
-
 def hyperplane_decision(cx: StateComplex) -> Decision:
     """CAT(0) by building the PIP of the hyperplanes and checking ``X(P)`` is the complex."""
-    res = _hyperplane_pip(cx)
+    res = hyperplane_pip(cx)
     if isinstance(res, Witness):
         return Decision("hyperplanes", False, res)
     return Decision("hyperplanes", True, None)
@@ -316,122 +198,10 @@ def hyperplane_decision(cx: StateComplex) -> Decision:
 def extract_pip(cx: StateComplex) -> ExtractedPIP:
     """The PIP of the complex rooted at the home state; :class:`NotCAT0Error` with the
     witness if the complex is not CAT(0)."""
-    res = _hyperplane_pip(cx)
+    res = hyperplane_pip(cx)
     if isinstance(res, Witness):
         raise NotCAT0Error(f"the state complex of {cx.system.name!r} is not CAT(0), so it has no PIP: {res}", res)
     return res
-
-
-def _hyperplane_pip(cx: StateComplex) -> ExtractedPIP | Witness:
-    N = cx.num_states
-    hyp, h = hyperplanes(cx)
-    src = cx.edge_sources()
-    nbr = cx.nbr
-    # phi along the BFS tree, layer by layer
-    phi = np.zeros((N, h), dtype=bool)
-    tree = np.nonzero((cx.parent[nbr] == src) & (cx.parent_gen[nbr] == cx.gen))[0]
-    tree_h = np.zeros(N, dtype=np.int64)
-    tree_h[nbr[tree]] = hyp[tree]
-    order = np.argsort(cx.depth, kind="stable")
-    bounds = np.searchsorted(cx.depth[order], np.arange(int(cx.depth.max()) + 2))
-    for d in range(1, len(bounds) - 1):
-        lay = order[bounds[d]:bounds[d + 1]]
-        phi[lay] = phi[cx.parent[lay]]
-        phi[lay, tree_h[lay]] ^= True
-    # 1. across every edge phi changes by exactly the edge's hyperplane (in chunks)
-    bad = np.zeros(0, dtype=np.int64)
-    for lo in range(0, len(src), _CHUNK):
-        sl = slice(lo, lo + _CHUNK)
-        diff = phi[src[sl]] ^ phi[nbr[sl]]
-        own = diff[np.arange(len(diff)), hyp[sl]]
-        b = np.nonzero(~own | (diff.sum(axis=1) != 1))[0]
-        if len(b):
-            bad = b + lo
-            break
-    if len(bad):
-        k = int(bad[0])
-        u, v = int(src[k]), int(nbr[k])
-        cycle = _fundamental_cycle(cx, u, v)
-        g = cx.system.generators[int(cx.gen[k])].name
-        return Witness("hyperplane does not separate",
-                       f"the hyperplane of the edge {cx.format(u)} - {cx.format(v)} (generator {g!r}) does not "
-                       "separate the complex: " + _cycle_message(cx, cycle, "crosses it an odd number of times"),
-                       tuple(cycle))
-    # 2. phi injective
-    packed = np.packbits(phi, axis=1)
-    _, first, counts = np.unique(packed, axis=0, return_index=True, return_counts=True)
-    if (counts > 1).any():
-        row = packed[first[np.nonzero(counts > 1)[0][0]]]
-        same = np.nonzero((packed == row).all(axis=1))[0][:2]
-        a, b = (int(x) for x in same)
-        return Witness("two states, one ideal",
-                       f"states {cx.format(a)} and {cx.format(b)} are separated from home by the same hyperplanes",
-                       (a, b))
-    # 3. the PIP: order by inclusion of halfspaces, inconsistency by disjointness
-    co = np.zeros((h, h), dtype=np.float64)  # co[x, y] = number of states beyond both
-    for lo in range(0, N, _CHUNK):
-        pf = phi[lo:lo + _CHUNK].astype(np.float32)
-        co += pf.T @ pf
-    size = np.diag(co)
-    leq = co == size[None, :]  # leq[x, y]: every state beyond y is beyond x
-    np.fill_diagonal(leq, True)
-    sym = leq & leq.T
-    np.fill_diagonal(sym, False)
-    if sym.any():
-        x, y = (int(t) for t in np.argwhere(sym)[0])
-        return Witness("equal halfspaces",
-                       f"hyperplanes {x} and {y} have the same states beyond them")
-    inc = co == 0
-    strict = leq.copy()
-    np.fill_diagonal(strict, False)
-    sf = strict.astype(np.float32)
-    covers = strict & ~((sf @ sf) > 0)
-    incf = inc.astype(np.float32)
-    minimal = inc & ~((sf.T @ incf) > 0) & ~((incf @ sf) > 0)
-    cov = np.argwhere(covers)
-    mi = np.argwhere(np.triu(minimal, 1))
-    gen_of = np.zeros(h, dtype=np.int64)
-    side_of = np.zeros(h, dtype=np.int8)
-    gate = np.zeros(h, dtype=np.int64)
-    # the gate of x: the state beyond x closest to home (its ideal is the down-set of x)
-    for k in tree[np.argsort(cx.depth[nbr[tree]], kind="stable")[::-1]].tolist():
-        x = int(hyp[k])
-        gate[x] = int(nbr[k])
-        gen_of[x] = int(cx.gen[k])
-        side_of[x] = int(cx.side[k])
-    names = cx.system.generators
-    labels = []
-    seen: dict[str, int] = {}
-    for x in range(h):
-        nm = names[int(gen_of[x])].name
-        seen[nm] = seen.get(nm, 0) + 1
-        labels.append((nm, seen[nm]))
-    pip = PIP(h, cov, mi, labels=labels, validate=h <= 3000)
-    # 4. onto: every consistent ideal one element larger than phi(v) is phi of an up-neighbour
-    # 5. cubes: the f-vector of X(P) (maximal elements of each ideal) against the complex
-    cf = covers.astype(np.float32)  # cf[y, x]: y is covered by x
-    n_low = cf.sum(axis=0)
-    sizes = phi.sum(axis=1)
-    up_edges = np.bincount(src[sizes[nbr] > sizes[src]], minlength=N)
-    maxc = np.zeros(N, dtype=np.int64)
-    for lo in range(0, N, _CHUNK):
-        rows = phi[lo:lo + _CHUNK]
-        rf = rows.astype(np.float32)
-        addable = (~rows) & ((rf @ cf) == n_low[None, :]) & ~((rf @ incf) > 0)
-        miss = np.nonzero(addable.sum(axis=1) != up_edges[lo:lo + _CHUNK])[0]
-        if len(miss):
-            v = lo + int(miss[0])
-            return Witness("X(P) is larger",
-                           f"at state {cx.format(v)} the PIP allows {int(addable[miss[0]].sum())} moves away from "
-                           f"home but the complex has {int(up_edges[v])}")
-        maxc[lo:lo + _CHUNK] = (rows & ~((rf @ cf.T) > 0)).sum(axis=1)
-    top = int(maxc.max(initial=0))
-    fx = tuple(int(sum(comb(int(m), k) * int(c) for m, c in zip(*np.unique(maxc, return_counts=True))))
-               for k in range(top + 1))
-    if fx != cx.f_vector:
-        return Witness("f-vectors differ",
-                       f"X(P) has f-vector {list(fx)} but the complex has {list(cx.f_vector)}")
-    return ExtractedPIP(pip=pip, phi=phi, generator=gen_of, side=side_of, gate=gate)
 
 
 def decide(cx: StateComplex) -> tuple[Decision, Decision]:
