@@ -54,6 +54,9 @@ __all__ = [
     "plan_to_trajectory",
     "arm_state_msg",
     "NO_WIDTH",
+    "response_bytes",
+    "response_too_large",
+    "DEFAULT_MAX_RESPONSE_MB",
 ]
 
 #: Absolute angle (radians) of a link facing each direction.
@@ -156,6 +159,54 @@ def plan_to_trajectory(plan: Plan, joint_prefix: str, *, geometry: bool = True) 
 
 #: ``ArmState.width`` of a model without a grid (a system).
 NO_WIDTH = 0
+
+
+#: Default of the planner's ``max_response_mb`` parameter: the largest PlanPath response
+#: (steps and trajectory, serialized) it sends, in MB (10^6 bytes).
+DEFAULT_MAX_RESPONSE_MB = 64.0
+
+
+def _cdr_string(length: int) -> int:
+    """Bytes of a serialized string of ``length`` characters, padded to 4."""
+    return (4 + length + 1 + 3) // 4 * 4
+
+
+def response_bytes(plan: Plan, joint_prefix: str, arm: object = None) -> int:
+    """The size (bytes) of the serialized PlanPath response for ``plan``, from its
+    counts alone (no message is built): an upper bound, exceeding the true size by at
+    most the alignment padding and the length of the message text.  ``arm``: the system
+    of a plan without geometry (its moves' cells).
+
+    >>> from robot_pip_planner.models.arms import make_arm
+    >>> from robot_pip_planner.planning.planner import plan
+    >>> response_bytes(plan(make_arm("strip", links=9), "home", "{1,4,7,9}"), "joint")
+    2436
+    """
+    word = _cdr_string(len(plan.start))
+    fixed = 4 + 3 * word + 256  # success, message, metric, start, goal, counts, lengths
+    n_steps = len(plan.steps)
+    steps = 4 + n_steps * (4 + word)
+    if plan.geometry is None:
+        moves = [arm.encode_move(m) for step in plan.steps for m in step]
+        return fixed + steps + sum(4 + 4 * len(m.links) + _cdr_string(len(m.from_dirs)) + _cdr_string(len(m.to_dirs))
+                                   for m in moves)
+    course = plan.course
+    links = int(course.moves.nl.sum()) if hasattr(course, "moves") else 2 * plan.num_moves
+    steps += plan.num_moves * 20 + 4 * links  # per move: links, from and to (<= 2 letters each)
+    points = len(plan.euclidean.times) if plan.euclidean is not None else n_steps + 1
+    names = 4 + sum(_cdr_string(len(joint_prefix) + len(str(i))) for i in range(1, plan.links + 1))
+    return fixed + steps + 16 + names + 4 + points * (8 * plan.links + 44)
+
+
+def response_too_large(plan: Plan, joint_prefix: str, max_mb: float, arm: object = None) -> str | None:
+    """Why the PlanPath response for ``plan`` is not sent (more than ``max_mb`` MB),
+    or ``None`` if it fits."""
+    size = response_bytes(plan, joint_prefix, arm)
+    if size <= max_mb * 1e6:
+        return None
+    return (f"the plan's response would be {size / 1e6:.1f} MB ({plan.num_moves} moves in "
+            f"{len(plan.steps)} steps), more than max_response_mb = {max_mb:g}: ask for the steps "
+            "metric, or plan with the command line (robot-pip-planner plan --json --no-states)")
 
 
 def arm_state_msg(model: Model[Any], word: str, last_command: int = 0) -> ArmState:

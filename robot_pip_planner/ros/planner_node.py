@@ -17,7 +17,9 @@ Node ``robot_pip_planner``.  Interfaces (all relative names):
 It follows the arm on ``arm/state`` and ``arm/command_status``.  Parameters: ``arm``,
 ``links``, ``width``, ``system_file``, ``initial_state`` (see
 :mod:`robot_pip_planner.ros.params`), ``move_duration`` (s per move), ``joint_prefix``,
-``max_replans``, ``step_timeout``.
+``max_replans``, ``step_timeout``, ``max_response_mb`` (a plan whose PlanPath response
+would be larger, estimated by :func:`~robot_pip_planner.ros.conversions.response_bytes`, is
+answered ``success: false``, also by ``~/execute``).
 
 Trajectories: for ``moves``/``steps``/``time`` one point per state at ``k *
 move_duration``; for ``euclidean`` one point per breakpoint of the geodesic, partial
@@ -55,7 +57,8 @@ from ..models.base import rooted_pip
 from ..poset.pip import PIP
 from ..planning.planner import METRICS, Plan, plan
 from ._main import run_node
-from .conversions import IN_PROGRESS, arm_state_msg, move_to_msg, plan_to_trajectory, steps_to_msgs
+from .conversions import (DEFAULT_MAX_RESPONSE_MB, IN_PROGRESS, arm_state_msg, move_to_msg, plan_to_trajectory,
+                          response_too_large, steps_to_msgs)
 from .params import ParameterError, declare_arm, declare_float, declare_string
 from .qos import COMMAND_QOS, STATE_QOS
 
@@ -91,6 +94,9 @@ class PlannerNode(Node):
             description="Replans allowed per goal after a rejected or unexpected step",
             integer_range=[IntegerRange(from_value=0, to_value=1000, step=1)]))
         self._max_replans = int(self.get_parameter("max_replans").value)
+        declare_float(self, "max_response_mb", DEFAULT_MAX_RESPONSE_MB,
+                      "Largest plan answered (MB of its PlanPath response); larger ones: success false",
+                      low=0.001, high=1e6)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.arm.pip  # noqa: B018 - build the PIP once, before serving
 
@@ -236,11 +242,18 @@ class PlannerNode(Node):
     def _plan(self, start: str, goal: str, metric: str) -> Plan:
         return plan(self.arm, start, goal, metric, move_duration=self._move_duration)
 
+    def _check_size(self, p: Plan) -> None:
+        """Refuse a plan whose response would exceed ``max_response_mb``."""
+        why = response_too_large(p, self._joint_prefix, self.get_parameter("max_response_mb").value, self.arm)
+        if why:
+            raise InvalidInputError(why)
+
     def _on_plan(self, request: PlanPath.Request, response: PlanPath.Response) -> PlanPath.Response:
         try:
             metric = self._metric(request.metric)
             start = request.start if request.start.strip() else self.current_state
             p = self._plan(start, request.goal, metric)
+            self._check_size(p)
         except PipPlannerError as exc:
             response.success = False
             response.message = str(exc)
@@ -364,7 +377,11 @@ class PlannerNode(Node):
             if current == goal:
                 return finish(True, f"reached {goal} in {done} steps"
                                     + (f" ({replans} replans)" if replans else ""))
-            p = self._plan(current, goal, metric)
+            try:
+                p = self._plan(current, goal, metric)
+                self._check_size(p)
+            except PipPlannerError as exc:
+                return finish(False, str(exc), "abort")
             failure = None
             for k, step in enumerate(p.steps):
                 if goal_handle.is_cancel_requested:
