@@ -48,6 +48,7 @@ import numpy as np
 __all__ = [
     "ArmGeometry",
     "STEP",
+    "HEIGHT",
     "arm_points",
     "grid_extent",
     "interpolated_points",
@@ -60,6 +61,9 @@ __all__ = [
 
 #: Unit vector of each direction.
 STEP: dict[str, tuple[int, int]] = {"E": (1, 0), "N": (0, 1), "S": (0, -1)}
+
+#: How much a link facing each direction raises the arm.
+HEIGHT: dict[str, int] = {d: dy for d, (_, dy) in STEP.items()}
 
 class _MoveLike(Protocol):
     links: tuple[int, ...]

@@ -27,7 +27,7 @@ from ..errors import IllegalMoveError, InvalidInputError, InvalidStateError
 from ..poset.ideals import check_consistent_ideal
 from ..poset.pip import PIP
 from .base import Move, format_label, vertical_positions
-from .geometry import ArmGeometry
+from .geometry import HEIGHT, ArmGeometry
 from .labels import excerpt, read_state
 from .move_arrays import MoveArrays
 
@@ -36,7 +36,6 @@ __all__ = ["Arm", "ALIASES", "alternating_word"]
 #: Letters accepted in direction words, and what they mean.
 ALIASES = {"e": "E", "r": "E", "n": "N", "u": "N", "s": "S", "d": "S"}
 
-_HEIGHT = {"E": 0, "N": 1, "S": -1}
 _FOLD = {"N", "S"}
 
 
@@ -153,7 +152,7 @@ class Arm:
         for i, d in enumerate(word, 1):
             if d not in self.alphabet:
                 return f"{d!r} at link {i} is not one of {', '.join(self.alphabet)}"
-            h += _HEIGHT[d]
+            h += HEIGHT[d]
             if h < 0:
                 return f"link {i} goes below the floor of the grid"
             if h > self.width:
@@ -197,11 +196,11 @@ class Arm:
             options = [
                 d
                 for d in self.alphabet
-                if 0 <= h + _HEIGHT[d] <= self.width and {prev, d} != _FOLD
+                if 0 <= h + HEIGHT[d] <= self.width and {prev, d} != _FOLD
             ]
             d = rng.choice(options)
             word.append(d)
-            h += _HEIGHT[d]
+            h += HEIGHT[d]
         return "".join(word)
 
     # ------------------------------------------------------------- moves
@@ -214,7 +213,7 @@ class Arm:
         n, top = self.links, self.width
         h = [0]
         for d in word:
-            h.append(h[-1] + _HEIGHT[d])
+            h.append(h[-1] + HEIGHT[d])
 
         def fits(i: int, d: str) -> bool:
             """Whether link ``i`` (0-based) may face ``d`` next to its unchanged neighbours."""
@@ -223,12 +222,12 @@ class Arm:
         out = []
         for i in range(n - 1):
             a, b = word[i], word[i + 1]
-            if a != b and "E" in (a, b) and 0 <= h[i] + _HEIGHT[b] <= top:
+            if a != b and "E" in (a, b) and 0 <= h[i] + HEIGHT[b] <= top:
                 if (i == 0 or {word[i - 1], b} != _FOLD) and (i + 2 >= n or {word[i + 2], a} != _FOLD):
                     out.append(Move((i + 1, i + 2), a + b, b + a))
         last = word[-1]
         for d in (("N", "S") if last == "E" else ("E",)):
-            if d in self.alphabet and 0 <= h[n - 1] + _HEIGHT[d] <= top and fits(n - 1, d):
+            if d in self.alphabet and 0 <= h[n - 1] + HEIGHT[d] <= top and fits(n - 1, d):
                 out.append(Move((n,), last, d))
         return out
 

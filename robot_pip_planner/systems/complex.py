@@ -289,47 +289,20 @@ def explore(system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATE
     total = 1
     d = 0
     while len(frontier):
-        rows, srcs, gens, sides = [], [], [], []
-        for g in range(G):
-            cols = comp.cells[g]
-            sub = frontier[:, cols]
-            ok = np.ones(len(frontier), dtype=bool)
-            for j, v in enumerate(comp.guard_cells[g].tolist()):
-                ok &= comp.guard_ok[g][j][frontier[:, v]]
-            for s, here, there in ((0, comp.loc0[g], comp.loc1[g]), (1, comp.loc1[g], comp.loc0[g])):
-                hit = np.nonzero(ok & (sub == here).all(axis=1))[0]
-                if len(hit):
-                    new = frontier[hit]
-                    new[:, cols] = there
-                    rows.append(new)
-                    srcs.append(hit + first)
-                    gens.append(np.full(len(hit), g, dtype=np.int32))
-                    sides.append(np.full(len(hit), s, dtype=np.int8))
-        if not rows:
+        step = _successors(comp, frontier, first, G)
+        if step is None:
             break
-        cand = np.concatenate(rows)
-        src = np.concatenate(srcs)
-        keys = packer.keys(cand)
-        dst = np.empty(len(cand), dtype=np.int64)
-        fresh = []
-        get = index.get
-        for k, key in enumerate(keys):
-            i = get(key)
-            if i is None:
-                i = total
-                index[key] = i
-                total += 1
-                fresh.append(k)
-            dst[k] = i
+        cand, src, step_gen, step_side = step
+        dst, fresh, total = _number(packer.keys(cand), index, total)
         if total > max_states:
             raise StateLimitError(
                 f"the state complex of {system.name!r} has more than {max_states} vertices (states); "
                 "raise the limit (--max-states) or choose a smaller system"
             )
         e_src.append(src)
-        e_gen.append(np.concatenate(gens))
+        e_gen.append(step_gen)
         e_dst.append(dst)
-        e_side.append(np.concatenate(sides))
+        e_side.append(step_side)
         fr = np.array(fresh, dtype=np.int64)
         frontier = cand[fr]
         first = total - len(fr)
@@ -338,6 +311,55 @@ def explore(system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATE
         depth_l.append(np.full(len(fr), d, dtype=np.int32))
         parent_l.append(src[fr])
         pgen_l.append(e_gen[-1][fr])
+    return _assemble(system, packer, index, total, layers, depth_l, parent_l, pgen_l,
+                     (e_src, e_gen, e_dst, e_side))
+
+
+def _successors(comp, frontier: np.ndarray, first: int, G: int):
+    """Every state one generator away from the frontier (states ``first, first + 1, ...``):
+    the candidate rows and, per row, its source, generator and side; ``None`` if none."""
+    rows, srcs, gens, sides = [], [], [], []
+    for g in range(G):
+        cols = comp.cells[g]
+        sub = frontier[:, cols]
+        ok = np.ones(len(frontier), dtype=bool)
+        for j, v in enumerate(comp.guard_cells[g].tolist()):
+            ok &= comp.guard_ok[g][j][frontier[:, v]]
+        for s, here, there in ((0, comp.loc0[g], comp.loc1[g]), (1, comp.loc1[g], comp.loc0[g])):
+            hit = np.nonzero(ok & (sub == here).all(axis=1))[0]
+            if len(hit):
+                new = frontier[hit]
+                new[:, cols] = there
+                rows.append(new)
+                srcs.append(hit + first)
+                gens.append(np.full(len(hit), g, dtype=np.int32))
+                sides.append(np.full(len(hit), s, dtype=np.int8))
+    if not rows:
+        return None
+    return np.concatenate(rows), np.concatenate(srcs), np.concatenate(gens), np.concatenate(sides)
+
+
+def _number(keys: list, index: dict, total: int) -> tuple[np.ndarray, list[int], int]:
+    """The index of every candidate state (new ones numbered from ``total``), the
+    positions of the new ones, and the new total."""
+    dst = np.empty(len(keys), dtype=np.int64)
+    fresh = []
+    get = index.get
+    for k, key in enumerate(keys):
+        i = get(key)
+        if i is None:
+            i = total
+            index[key] = i
+            total += 1
+            fresh.append(k)
+        dst[k] = i
+    return dst, fresh, total
+
+
+def _assemble(system: ReconfigurableSystem, packer, index: dict, total: int, layers, depth_l, parent_l,
+              pgen_l, edges) -> StateComplex:
+    """The complex from the BFS layers and the edges found (sorted by source, generator)."""
+    e_src, e_gen, e_dst, e_side = edges
     labels = np.concatenate(layers)
     src = np.concatenate(e_src) if e_src else np.zeros(0, dtype=np.int64)
     gen = np.concatenate(e_gen) if e_gen else np.zeros(0, dtype=np.int32)

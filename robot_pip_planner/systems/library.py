@@ -35,6 +35,7 @@ from functools import cached_property
 
 from ..errors import InvalidInputError, InvalidStateError
 from ..models.base import Move
+from ..models.geometry import HEIGHT
 from ..models.labels import excerpt
 from .model import Generator, ReconfigurableSystem, State
 from .yaml_io import example_path, load_system
@@ -50,7 +51,6 @@ __all__ = [
     "make_system",
 ]
 
-_HEIGHT = {"E": 0, "N": 1, "S": -1}
 
 
 def hopping_particles(n: int) -> ReconfigurableSystem:
@@ -109,9 +109,9 @@ class ArmSystem(ReconfigurableSystem):
             return self.state_from(list(word), what=f"state {excerpt(word)}")
         h, out = 0, []
         for d in word:
-            if d not in _HEIGHT:
+            if d not in HEIGHT:
                 raise InvalidStateError(f"state {excerpt(word)}: {d!r} is not a direction")
-            h += _HEIGHT[d]
+            h += HEIGHT[d]
             out.append(f"{d}{h}")
         return self.state_from(out, what=f"state {excerpt(word)}")
 
@@ -139,25 +139,45 @@ def arm_system(name: str, links: int, width: int | None = None) -> ArmSystem:
         alphabet, w = "ENS", width
     else:
         raise InvalidInputError(f"no arm system {name!r} (choose from: quadrant, strip, tunnel)")
-    heights = "S" in alphabet or w < links
+    b = _ArmSystemBuilder(links, w, alphabet)
+    b.corner_generators()
+    b.end_generators()
     n = links
+    title = {"quadrant": f"quadrant arm QR_{n}", "strip": f"strip arm SR_{n}",
+             "tunnel": f"tunnel arm, {n} links, width {w}"}[name]
+    sys_ = ArmSystem(title, list(range(1, n + 1)), b.labels(), b.gens, [b.lab("E", 0)] * n,
+                     description=f"the {name} arm as a reconfigurable system on its links")
+    sys_.arm_name = name
+    sys_.width = w
+    sys_.moves = b.moves
+    return sys_
 
-    def lab(d: str, h: int) -> str | None:
+
+class _ArmSystemBuilder:
+    """The labels and generators of an arm of ``n`` links in a grid ``w`` high: a link's
+    label is its direction and, when heights matter, the height where it ends."""
+
+    def __init__(self, n: int, w: int, alphabet: str) -> None:
+        self.n, self.w, self.alphabet = n, w, alphabet
+        self.heights = "S" in alphabet or w < n
+        self.gens: list[Generator] = []
+        self.moves: dict[str, tuple[tuple[int, ...], str, str]] = {}
+
+    def lab(self, d: str, h: int) -> str | None:
         """Label of a link pointing ``d`` and ending at height ``h`` (None if impossible)."""
-        if not heights:
+        if not self.heights:
             return d
-        start = h - _HEIGHT[d]
-        if not (0 <= h <= w and 0 <= start <= w):
+        start = h - HEIGHT[d]
+        if not (0 <= h <= self.w and 0 <= start <= self.w):
             return None
         return f"{d}{h}"
 
-    labels = [d for d in alphabet] if not heights else [
-        f"{d}{h}" for h in range(w + 1) for d in alphabet if lab(d, h) is not None
-    ]
-    gens: list[Generator] = []
-    moves: dict[str, tuple[tuple[int, ...], str, str]] = {}
+    def labels(self) -> list[str]:
+        if not self.heights:
+            return list(self.alphabet)
+        return [f"{d}{h}" for h in range(self.w + 1) for d in self.alphabet if self.lab(d, h) is not None]
 
-    def add(gname: str, links_: tuple[int, ...], d0: str, d1: str, cells: dict, guard: dict) -> None:
+    def add(self, gname: str, links_: tuple[int, ...], d0: str, d1: str, cells: dict, guard: dict) -> None:
         fixed = {}
         real_guard = {}
         for v, allowed in guard.items():
@@ -171,43 +191,40 @@ def arm_system(name: str, links: int, width: int | None = None) -> ArmSystem:
         order = sorted(set(cells) | set(fixed))
         l0 = tuple(cells[c][0] if c in cells else fixed[c] for c in order)
         l1 = tuple(cells[c][1] if c in cells else fixed[c] for c in order)
-        gens.append(Generator(gname, tuple(order), l0, l1, trace=tuple(sorted(cells)),
-                              guard=tuple(sorted(real_guard.items()))))
-        moves[gname] = (links_, d0, d1)
+        self.gens.append(Generator(gname, tuple(order), l0, l1, trace=tuple(sorted(cells)),
+                                   guard=tuple(sorted(real_guard.items()))))
+        self.moves[gname] = (links_, d0, d1)
 
-    for i in range(1, n):
-        for a in range(0, min(w, i - 1) + 1) if heights else [None]:
-            # NE <-> EN on links i, i+1 (link i starts at height a)
-            if heights:
+    def corner_generators(self) -> None:
+        """``NE <-> EN`` (and ``SE <-> ES``) on links ``i, i+1``, link ``i`` starting at height ``a``."""
+        n, w, lab = self.n, self.w, self.lab
+        for i in range(1, n):
+            if not self.heights:
+                self.add(f"NE-EN {i},{i + 1}", (i, i + 1), "NE", "EN", {i: ("N", "E"), i + 1: ("E", "N")}, {})
+                continue
+            for a in range(0, min(w, i - 1) + 1):
                 if a + 1 <= w:
-                    add(f"NE-EN {i},{i + 1} h{a}", (i, i + 1), "NE", "EN",
-                        {i: (lab("N", a + 1), lab("E", a)), i + 1: (lab("E", a + 1), lab("N", a + 1))},
-                        _guards(n, i, [lab("E", a), lab("N", a)], [lab("E", a + 1), lab("N", a + 2)]))
+                    self.add(f"NE-EN {i},{i + 1} h{a}", (i, i + 1), "NE", "EN",
+                             {i: (lab("N", a + 1), lab("E", a)), i + 1: (lab("E", a + 1), lab("N", a + 1))},
+                             _guards(n, i, [lab("E", a), lab("N", a)], [lab("E", a + 1), lab("N", a + 2)]))
                 if a >= 1:
-                    add(f"SE-ES {i},{i + 1} h{a}", (i, i + 1), "SE", "ES",
-                        {i: (lab("S", a - 1), lab("E", a)), i + 1: (lab("E", a - 1), lab("S", a - 1))},
-                        _guards(n, i, [lab("E", a), lab("S", a)], [lab("E", a - 1), lab("S", a - 2)]))
-            else:
-                add(f"NE-EN {i},{i + 1}", (i, i + 1), "NE", "EN", {i: ("N", "E"), i + 1: ("E", "N")}, {})
-    for a in range(0, min(w, n - 1) + 1) if heights else [None]:
-        prev = {n - 1: [lab("E", a), lab("N", a)]} if n > 1 else {}
-        if heights:
+                    self.add(f"SE-ES {i},{i + 1} h{a}", (i, i + 1), "SE", "ES",
+                             {i: (lab("S", a - 1), lab("E", a)), i + 1: (lab("E", a - 1), lab("S", a - 1))},
+                             _guards(n, i, [lab("E", a), lab("S", a)], [lab("E", a - 1), lab("S", a - 2)]))
+
+    def end_generators(self) -> None:
+        """``E <-> N`` (and ``E <-> S``) on the end link ``n``, starting at height ``a``."""
+        n, w, lab = self.n, self.w, self.lab
+        if not self.heights:
+            self.add(f"E-N {n}", (n,), "E", "N", {n: ("E", "N")}, {})
+            return
+        for a in range(0, min(w, n - 1) + 1):
+            prev = {n - 1: [lab("E", a), lab("N", a)]} if n > 1 else {}
             if a + 1 <= w:
-                add(f"E-N {n} h{a}", (n,), "E", "N", {n: (lab("E", a), lab("N", a + 1))}, prev)
-            if a >= 1 and "S" in alphabet:
+                self.add(f"E-N {n} h{a}", (n,), "E", "N", {n: (lab("E", a), lab("N", a + 1))}, prev)
+            if a >= 1 and "S" in self.alphabet:
                 prev_s = {n - 1: [lab("E", a), lab("S", a)]} if n > 1 else {}
-                add(f"E-S {n} h{a}", (n,), "E", "S", {n: (lab("E", a), lab("S", a - 1))}, prev_s)
-        else:
-            add(f"E-N {n}", (n,), "E", "N", {n: ("E", "N")}, {})
-    home = [lab("E", 0)] * n
-    title = {"quadrant": f"quadrant arm QR_{n}", "strip": f"strip arm SR_{n}",
-             "tunnel": f"tunnel arm, {n} links, width {w}"}[name]
-    sys_ = ArmSystem(title, list(range(1, n + 1)), labels, gens, home,
-                     description=f"the {name} arm as a reconfigurable system on its links")
-    sys_.arm_name = name
-    sys_.width = w
-    sys_.moves = moves
-    return sys_
+                self.add(f"E-S {n} h{a}", (n,), "E", "S", {n: (lab("E", a), lab("S", a - 1))}, prev_s)
 
 
 def _guards(n: int, i: int, before: list, after: list) -> dict:

@@ -137,6 +137,30 @@ def _order_grid(box: list[list[int]]) -> list[tuple[int, ...]]:
 
 def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
     """A system from already-parsed YAML data (see the module docstring for the format)."""
+    _check_keys(data, where)
+    name = data["name"]
+    if not isinstance(name, str) or not name.strip():
+        raise _err(where, "'name' must be a non-empty string")
+    labels = _labels(data["labels"], where)
+    vertices = _vertices(data["vertices"], where)
+    points = all(isinstance(v, tuple) for v in vertices)
+    if points and len({len(v) for v in vertices}) != 1:
+        raise _err(where, "all point vertices must have the same dimension")
+    gens_spec = data["generators"]
+    if not isinstance(gens_spec, list):
+        raise _err(where, "'generators' must be a list")
+    generators: list[Generator] = []
+    for i, gs in enumerate(gens_spec):
+        generators.extend(_generators(gs, f"{where}: generators[{i}]", labels, vertices, points))
+    home = state_values(data["home"], vertices, labels, f"{where}: home")
+    try:
+        return ReconfigurableSystem(name.strip(), vertices, list(labels.values()), generators, home,
+                                    description=str(data.get("description") or ""))
+    except SystemDefinitionError as exc:
+        raise SystemDefinitionError(str(exc) if where.startswith("<") else f"{where}: {exc}") from None
+
+
+def _check_keys(data: Any, where: str) -> None:
     if not isinstance(data, dict):
         raise _err(where, f"a system file must be a YAML mapping with keys {sorted(_KEYS)}, got {type(data).__name__}")
     unknown = set(map(str, data)) - _KEYS
@@ -145,85 +169,87 @@ def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
     for key in ("name", "labels", "vertices", "home", "generators"):
         if key not in data:
             raise _err(where, f"missing key '{key}'")
-    name = data["name"]
-    if not isinstance(name, str) or not name.strip():
-        raise _err(where, "'name' must be a non-empty string")
-    raw_labels = data["labels"]
+
+
+def _labels(raw_labels: Any, where: str) -> dict[str, Hashable]:
+    """The labels by their text."""
     if not isinstance(raw_labels, list) or not all(isinstance(a, (str, int)) and not isinstance(a, bool) for a in raw_labels):
         raise _err(where, "'labels' must be a list of strings or integers")
     labels = {str(a): a for a in raw_labels}
     if len(labels) != len(raw_labels):
         raise _err(where, "'labels' lists a label twice")
-    vertices = _vertices(data["vertices"], where)
-    points = all(isinstance(v, tuple) for v in vertices)
-    if points and len({len(v) for v in vertices}) != 1:
-        raise _err(where, "all point vertices must have the same dimension")
+    return labels
+
+
+def _generators(gs: Any, gw: str, labels: dict[str, Hashable], vertices: list[Hashable],
+                points: bool) -> list[Generator]:
+    """The generators of one entry of ``generators`` (one per placement on point vertices)."""
+    if not isinstance(gs, dict):
+        raise _err(gw, "a generator must be a mapping with keys name, cells, from, to")
+    if isinstance(gs.get("name"), str):
+        gw += f" ({gs['name']!r})"
+    bad = set(map(str, gs)) - _GEN_KEYS
+    if bad:
+        raise _err(gw, f"unknown key(s) {sorted(bad)}; a generator has {sorted(_GEN_KEYS)}")
+    for key in ("name", "cells", "from", "to"):
+        if key not in gs:
+            raise _err(gw, f"missing key '{key}'")
+    if not isinstance(gs["cells"], list) or not gs["cells"]:
+        raise _err(gw, "'cells' must be a non-empty list of vertices")
+    cells = [vertex(c, gw) for c in gs["cells"]]
+    l0 = labels_list(gs["from"], len(cells), labels, f"{gw}: 'from'")
+    l1 = labels_list(gs["to"], len(cells), labels, f"{gw}: 'to'")
+    trace = [vertex(c, gw) for c in gs["trace"]] if "trace" in gs else None
+    guard = _guard(gs, gw, labels)
+    if not points:
+        if "at" in gs:
+            raise _err(gw, "'at' (placement offsets) needs integer-point vertices")
+        return [_make(gw, str(gs["name"]), cells, l0, l1, trace, guard)]
+    first = vertices[0]
+    dim = len(first) if isinstance(first, tuple) else 0
+    for c in cells + [v for v, _ in guard] + (trace or []):
+        if not isinstance(c, tuple) or len(c) != dim:
+            raise _err(gw, f"on {dim}-dimensional point vertices the cells are offsets [dx, ...] of length {dim}, got {c!r}")
+    return _placed(gs, gw, cells, l0, l1, trace, guard, vertices)
+
+
+def _guard(gs: dict, gw: str, labels: dict[str, Hashable]) -> list[tuple[Hashable, list[Hashable]]]:
+    guard = []
+    for j, gd in enumerate(gs.get("guard") or []):
+        if not isinstance(gd, dict) or set(gd) != {"at", "allowed"} or not isinstance(gd["allowed"], list):
+            raise _err(gw, f"guard[{j}] must be {{at: vertex, allowed: [labels]}}")
+        allowed = []
+        for a in gd["allowed"]:
+            if str(a) not in labels:
+                raise _err(gw, f"guard[{j}]: {a!r} is not one of the labels {list(labels.values())}")
+            allowed.append(labels[str(a)])
+        guard.append((vertex(gd["at"], gw), allowed))
+    return guard
+
+
+def _placed(gs: dict, gw: str, cells: list, l0: list, l1: list, trace: list | None,
+            guard: list, vertices: list[Hashable]) -> list[Generator]:
+    """A generator on point vertices, at every offset of ``at`` (or wherever it fits)."""
     vset = set(vertices)
-    gens_spec = data["generators"]
-    if not isinstance(gens_spec, list):
-        raise _err(where, "'generators' must be a list")
-    generators: list[Generator] = []
-    for i, gs in enumerate(gens_spec):
-        gw = f"{where}: generators[{i}]"
-        if not isinstance(gs, dict):
-            raise _err(gw, "a generator must be a mapping with keys name, cells, from, to")
-        if isinstance(gs.get("name"), str):
-            gw += f" ({gs['name']!r})"
-        bad = set(map(str, gs)) - _GEN_KEYS
-        if bad:
-            raise _err(gw, f"unknown key(s) {sorted(bad)}; a generator has {sorted(_GEN_KEYS)}")
-        for key in ("name", "cells", "from", "to"):
-            if key not in gs:
-                raise _err(gw, f"missing key '{key}'")
-        if not isinstance(gs["cells"], list) or not gs["cells"]:
-            raise _err(gw, "'cells' must be a non-empty list of vertices")
-        cells = [vertex(c, gw) for c in gs["cells"]]
-        l0 = labels_list(gs["from"], len(cells), labels, f"{gw}: 'from'")
-        l1 = labels_list(gs["to"], len(cells), labels, f"{gw}: 'to'")
-        trace = [vertex(c, gw) for c in gs["trace"]] if "trace" in gs else None
-        guard = []
-        for j, gd in enumerate(gs.get("guard") or []):
-            if not isinstance(gd, dict) or set(gd) != {"at", "allowed"} or not isinstance(gd["allowed"], list):
-                raise _err(gw, f"guard[{j}] must be {{at: vertex, allowed: [labels]}}")
-            allowed = []
-            for a in gd["allowed"]:
-                if str(a) not in labels:
-                    raise _err(gw, f"guard[{j}]: {a!r} is not one of the labels {list(labels.values())}")
-                allowed.append(labels[str(a)])
-            guard.append((vertex(gd["at"], gw), allowed))
-        if points:
-            dim = len(vertices[0])
-            for c in cells + [v for v, _ in guard] + (trace or []):
-                if not isinstance(c, tuple) or len(c) != dim:
-                    raise _err(gw, f"on {dim}-dimensional point vertices the cells are offsets [dx, ...] of length {dim}, got {c!r}")
+    if "at" in gs:
+        if not isinstance(gs["at"], list) or not gs["at"]:
+            raise _err(gw, "'at' must be a non-empty list of offsets")
+        offsets = [vertex(o, gw) for o in gs["at"]]
+    else:
+        offsets = _translations(cells + [v for v, _ in guard], vertices)
+    out = []
+    for off in offsets:
+        def mv(c: tuple, off: tuple = off) -> tuple:
+            return tuple(a + b for a, b in zip(c, off))
+        placed = [mv(c) for c in cells] + [mv(v) for v, _ in guard]
+        outside = [p for p in placed if p not in vset]
+        if outside:
             if "at" in gs:
-                if not isinstance(gs["at"], list) or not gs["at"]:
-                    raise _err(gw, "'at' must be a non-empty list of offsets")
-                offsets = [vertex(o, gw) for o in gs["at"]]
-            else:
-                offsets = _translations(cells + [v for v, _ in guard], vertices)
-            for off in offsets:
-                def mv(c: tuple, off: tuple = off) -> tuple:
-                    return tuple(a + b for a, b in zip(c, off))
-                placed = [mv(c) for c in cells] + [mv(v) for v, _ in guard]
-                outside = [p for p in placed if p not in vset]
-                if outside:
-                    if "at" in gs:
-                        raise _err(gw, f"placed at {list(off)} its support vertex {list(outside[0])} is not a vertex")
-                    continue
-                generators.append(_make(gw, f"{gs['name']}@{_fmt(off)}", [mv(c) for c in cells], l0, l1,
-                                        None if trace is None else [mv(c) for c in trace],
-                                        [(mv(v), a) for v, a in guard]))
-        else:
-            if "at" in gs:
-                raise _err(gw, "'at' (placement offsets) needs integer-point vertices")
-            generators.append(_make(gw, str(gs["name"]), cells, l0, l1, trace, guard))
-    home = state_values(data["home"], vertices, labels, f"{where}: home")
-    try:
-        return ReconfigurableSystem(name.strip(), vertices, list(labels.values()), generators, home,
-                                    description=str(data.get("description") or ""))
-    except SystemDefinitionError as exc:
-        raise SystemDefinitionError(str(exc) if where.startswith("<") else f"{where}: {exc}") from None
+                raise _err(gw, f"placed at {list(off)} its support vertex {list(outside[0])} is not a vertex")
+            continue
+        out.append(_make(gw, f"{gs['name']}@{_fmt(off)}", [mv(c) for c in cells], l0, l1,
+                         None if trace is None else [mv(c) for c in trace], [(mv(v), a) for v, a in guard]))
+    return out
 
 
 def _fmt(p: tuple) -> str:
