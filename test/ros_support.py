@@ -230,15 +230,29 @@ def wait_ready(ros: RosClient, pair: Pair, timeout: float = 20.0) -> None:
                interval=0.05, what=f"{pair.planner_name('plan')}\n{pair.logs()}")
     wait_until(lambda: pair.check_alive() or pair.states, timeout, interval=0.05,
                what=f"{pair.topic('arm/state')}\n{pair.logs()}")
+    wait_planner_follows(client, pair.check_alive, timeout)
+
+
+def wait_planner_follows(client: Any, check: Callable[[], Any], timeout: float = 20.0) -> Any:
+    """Call ``~/plan`` (``client``) until an answer arrives whose start is the state of a
+    live arm (neither assumed nor stale); return that answer.  ``check`` raises if a
+    node died."""
+    from robot_pip_planner.ros.demo_client import start_assumed
+    from robot_pip_planner_interfaces.srv import PlanPath
+
     deadline = time.monotonic() + timeout
     while True:
         try:
-            wait_future(client.call_async(PlanPath.Request(goal="home")), 2.0)
-            break
+            answer = wait_future(client.call_async(PlanPath.Request(goal="home")), 2.0)
         except TimeoutError:
-            pair.check_alive()
-            if time.monotonic() > deadline:
-                raise
+            answer = None
+        if answer is not None and not start_assumed(answer.message):
+            return answer
+        check()
+        if time.monotonic() > deadline:
+            raise AssertionError(f"the planner does not follow a live arm: "
+                                 f"{answer.message if answer else 'no answer'}")
+        time.sleep(0.05)
 
 
 def plan_request(ros: RosClient, pair: Pair, goal: str, start: str = "", metric: str = "") -> Any:

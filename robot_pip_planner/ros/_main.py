@@ -1,4 +1,4 @@
-"""Running a node: init, build, spin on a single-threaded executor, shut down."""
+"""Running a node: init, build, spin on an executor, shut down."""
 from __future__ import annotations
 
 import signal
@@ -8,11 +8,12 @@ import time
 from collections.abc import Callable, Sequence
 
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import Executor, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from ..errors import PipPlannerError
+from .guard import short
 
 __all__ = ["run_node"]
 
@@ -20,18 +21,24 @@ __all__ = ["run_node"]
 POLL = 0.1
 
 
-def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> int:
-    """Spin the node ``factory()`` builds until SIGINT or SIGTERM; return the exit status.
+def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None, *,
+             executor: Callable[[], Executor] = SingleThreadedExecutor) -> int:
+    """Spin the node ``factory()`` builds on ``executor()`` until SIGINT or SIGTERM;
+    return the exit status.
 
     A :class:`~robot_pip_planner.errors.PipPlannerError` while building the node (bad
     parameters) becomes one ``error: ...`` line on stderr and exit status 2.
 
-    The nodes do their waiting in coroutines, so one thread serves everything (and a
-    service answers about 15 % sooner than on rclpy's multi-threaded executor, with no
-    locks needed).  The signals are handled
+    The nodes do their waiting in coroutines, so one thread can serve everything (and a
+    service answers about 15 % sooner than on rclpy's multi-threaded executor); the
+    planner spins a multi-threaded one so that sending a large response holds up
+    nothing else.  The signals are handled
     here rather than by rclpy (whose handlers occasionally missed one): the executor
     spins in short slices and stops at the next one after a signal.  A node's
     ``close()`` method, if it has one, is called first so that waiting coroutines end.
+
+    The nodes' callbacks catch their own errors (:mod:`robot_pip_planner.ros.guard`);
+    an exception that still escapes one is logged and the node spins on.
     """
     stop = threading.Event()
     rclpy.init(args=None if args is None else list(args),
@@ -45,21 +52,21 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
         except PipPlannerError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
+        spinner = executor()
+        spinner.add_node(node)
         try:
             while not stop.is_set() and rclpy.ok():
-                executor.spin_once(timeout_sec=POLL)
+                _spin_once(spinner, node)
             close = getattr(node, "close", None)
             if close is not None:
                 close()  # let waiting coroutines finish their goals
                 deadline = time.monotonic() + 1.0
                 while time.monotonic() < deadline and rclpy.ok() and getattr(node, "busy", False):
-                    executor.spin_once(timeout_sec=0.05)
+                    spinner.spin_once(timeout_sec=0.05)
         except KeyboardInterrupt:
             pass
         finally:
-            executor.shutdown(timeout_sec=1.0)
+            spinner.shutdown(timeout_sec=1.0)
         return 0
     finally:
         if node is not None:
@@ -67,3 +74,12 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
         rclpy.try_shutdown()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+
+
+def _spin_once(executor: Executor, node: Node) -> None:
+    """One slice of spinning; an escaping callback error is logged, not fatal."""
+    try:
+        executor.spin_once(timeout_sec=POLL)
+    except Exception as exc:  # noqa: BLE001 - a node must outlive any one callback
+        if rclpy.ok():
+            node.get_logger().error(f"callback failed: {short(f'{type(exc).__name__}: {exc}')}")

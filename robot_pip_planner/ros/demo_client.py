@@ -16,6 +16,15 @@ from ..errors import PipPlannerError
 __all__ = ["DemoClient", "DemoFailed"]
 
 
+def start_assumed(message: str) -> bool:
+    """Whether a ``~/plan`` message says its start is not a live arm's report.
+
+    >>> start_assumed("19 moves in 10 steps, 10 s (steps); start EEEEEEEEE assumed: no state yet")
+    True
+    """
+    return " assumed: " in message or " stale: " in message
+
+
 class DemoFailed(PipPlannerError):
     """The demo cannot go on: a node died, refused, or did not answer in time."""
 
@@ -73,14 +82,21 @@ class DemoClient:
             check()
             if time.monotonic() > deadline:
                 raise DemoFailed("the planner's plan service did not appear")
-        # A server we can see may not see us yet, and then its answer is lost: retry.
+        # A server we can see may not see us yet, and then its answer is lost: retry; and
+        # until the planner hears the arm, its plan starts from an assumed state: retry.
         while True:
             try:
-                return self._wait(self.plan_client.call_async(PlanPath.Request(goal=goal, metric=metric)),
-                                  2.0, "plan", check)
+                response = self._wait(self.plan_client.call_async(
+                    PlanPath.Request(goal=goal, metric=metric)), 2.0, "plan", check)
             except TimeoutError:
-                if time.monotonic() > deadline:
+                response = None
+            if response is not None and (not response.success or not start_assumed(response.message)):
+                return response
+            if time.monotonic() > deadline:
+                if response is None:
                     raise DemoFailed("no answer from the planner's plan service") from None
+                raise DemoFailed(f"the planner does not hear the arm: {response.message}")
+            time.sleep(0.05)
 
     def execute(self, goal: str, metric: str, on_feedback, deadline: float, check):
         from robot_pip_planner_interfaces.action import ExecutePlan

@@ -19,7 +19,7 @@ It follows the arm on ``arm/state`` and ``arm/command_status``.  Parameters: ``a
 :mod:`robot_pip_planner.ros.params`), ``move_duration`` (s per move), ``joint_prefix``,
 ``max_replans``, ``step_timeout``, ``max_response_mb`` (a plan whose PlanPath response
 would be larger, estimated by :func:`~robot_pip_planner.ros.conversions.response_bytes`, is
-answered ``success: false``, also by ``~/execute``).
+answered ``success: false``, also by ``~/execute``), ``arm_lost_timeout``.
 
 Trajectories: for ``moves``/``steps``/``time`` one point per state at ``k *
 move_duration``; for ``euclidean`` one point per breakpoint of the geodesic, partial
@@ -32,19 +32,32 @@ system's words of labels, moves are encoded as described in
 joints).
 
 The node runs on a single-threaded executor (services answer fastest there); a goal's
-execution is a coroutine that awaits the arm's answers, so services, cancel requests
-and the arm's messages are handled while a goal runs.
+execution is a coroutine that awaits the arm's answers, and every plan (for a service
+or a goal) is computed in one of ``PLAN_WORKERS`` worker threads
+(:mod:`robot_pip_planner.ros.offload`), so a plan of seconds holds up no other client,
+cancel request or arm message.  No callback can end the node
+(:mod:`robot_pip_planner.ros.guard`); request strings are bounded before parsing.
+
+Liveness (:mod:`robot_pip_planner.ros.arm_watch`): the arm's DDS liveliness on
+``arm/state`` lapses one lease after it falls silent.  A goal sent while no arm is alive,
+or while several arms share the topics, is aborted at once with the reason; a running
+goal whose arm stays lost for ``arm_lost_timeout`` seconds is aborted with a message
+naming the arm's topic.  ``~/plan`` from the arm's state says so when that state is
+assumed (no report yet) or stale (the arm is not alive).
 """
 from __future__ import annotations
 
-import math
+import sys
+import threading
 import time
 from collections import OrderedDict
 from collections.abc import Callable, Sequence
 
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, ParameterType, SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
-from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.task import Future
 
@@ -52,28 +65,35 @@ from robot_pip_planner_interfaces.action import ExecutePlan
 from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
-from ..errors import InvalidInputError, PipPlannerError
-from ..models.base import rooted_pip
+from ..errors import PipPlannerError
 from ..poset.pip import PIP
-from ..planning.planner import METRICS, Plan, plan
 from ._main import run_node
-from .conversions import (DEFAULT_MAX_RESPONSE_MB, IN_PROGRESS, arm_state_msg, move_to_msg, plan_to_trajectory,
-                          response_too_large, steps_to_msgs)
+from .arm_watch import ArmWatch
+from .conversions import DEFAULT_MAX_RESPONSE_MB, IN_PROGRESS, arm_state_msg, move_to_msg
+from .guard import callback, quote, short
+from .offload import Offload
 from .params import ParameterError, declare_arm, declare_float, declare_string
-from .qos import COMMAND_QOS, STATE_QOS
+from .planner_services import (DEFAULT_METRIC, GET_PIP_LIMIT, MAX_METRIC_CHARS, PlanningServices,
+                               state_chars_limit)
+from .qos import COMMAND_QOS, PLANNER_ARM_STATE_QOS, STATE_QOS
 
-__all__ = ["PlannerNode", "main", "DEFAULT_METRIC", "GET_PIP_LIMIT"]
+__all__ = ["PlannerNode", "main", "DEFAULT_METRIC", "GET_PIP_LIMIT", "PLAN_WORKERS",
+           "MAX_METRIC_CHARS", "state_chars_limit"]
 
-DEFAULT_METRIC = "steps"
+#: Seconds between checks of the waits' deadlines.
+WAIT_TICK = 0.02
 
-#: Rerooted PIPs kept for ``~/get_pip``.
-PIP_CACHE_SIZE = 8
+#: Executor threads (callbacks; the arm's messages run one at a time).
+EXECUTOR_THREADS = 4
 
-#: Largest PIP ``~/get_pip`` lists (elements); a larger one answers ``success: false``.
-GET_PIP_LIMIT = 100_000
+#: Seconds the interpreter lets a thread run before another may take over (Python's
+#: default is 5 ms); short, so that a plan in a worker delays a quick request little.
+SWITCH_INTERVAL = 0.001
 
+#: Worker threads computing plans; more plans at once queue.
+PLAN_WORKERS = 4
 
-class PlannerNode(Node):
+class PlannerNode(PlanningServices, Node):
     """Plans with the core and drives the arm through ``arm/move_command``."""
 
     def __init__(self, **kwargs) -> None:
@@ -97,6 +117,10 @@ class PlannerNode(Node):
         declare_float(self, "max_response_mb", DEFAULT_MAX_RESPONSE_MB,
                       "Largest plan answered (MB of its PlanPath response); larger ones: success false",
                       low=0.001, high=1e6)
+        self._arm_lost_timeout = declare_float(
+            self, "arm_lost_timeout", 2.0,
+            "Seconds a running goal waits for an arm whose liveliness lapsed before aborting",
+            low=0.0, high=3600.0)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.arm.pip  # noqa: B018 - build the PIP once, before serving
 
@@ -111,24 +135,36 @@ class PlannerNode(Node):
         self._sequence = time.time_ns() // 1000  # increasing across restarts
         self._busy = False
         self._closing = False
+        self._state_limit = state_chars_limit(self.arm.size)
         self._pips: OrderedDict[str, PIP] = OrderedDict()
+        self._pips_lock = threading.Lock()
+        self._report_time = 0.0  # time.monotonic() of the arm's last state
         #: Coroutines waiting for a condition on the arm's messages.
-        self._waiters: list[tuple[Callable[[], bool], Future]] = []
+        self._waiters: list[tuple[Callable[[], bool], float, Future]] = []
+        self._waiters_lock = threading.Lock()
 
-        # Reentrant: a goal's coroutine must not keep the arm's messages out.
-        self._group = group = ReentrantCallbackGroup()
+        # The arm's messages, liveliness and the wait ticker one at a time; services and
+        # the action in parallel with them (a goal's coroutine must not keep them out).
+        self._tracking = group = MutuallyExclusiveCallbackGroup()
+        parallel = ReentrantCallbackGroup()
+        self._offload = Offload(self, PLAN_WORKERS, group)
+        self.create_timer(WAIT_TICK, self._notify, callback_group=group)
+        self._watch = ArmWatch(self, self.resolve_topic_name("arm/state"),
+                               self.resolve_topic_name("arm/move_command"))
         self._state_pub = self.create_publisher(ArmState, "~/state", STATE_QOS)
         self._command_pub = self.create_publisher(MoveCommand, "arm/move_command", COMMAND_QOS)
-        self.create_subscription(ArmState, "arm/state", self._on_arm_state, STATE_QOS,
-                                 callback_group=group)
+        self.create_subscription(
+            ArmState, "arm/state", self._on_arm_state, PLANNER_ARM_STATE_QOS,
+            callback_group=group,
+            event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_liveliness))
         self.create_subscription(CommandStatus, "arm/command_status", self._on_status,
                                  COMMAND_QOS, callback_group=group)
-        self.create_service(PlanPath, "~/plan", self._on_plan, callback_group=group)
-        self.create_service(GetPip, "~/get_pip", self._on_get_pip, callback_group=group)
+        self.create_service(PlanPath, "~/plan", self._on_plan, callback_group=parallel)
+        self.create_service(GetPip, "~/get_pip", self._on_get_pip, callback_group=parallel)
         self._action = ActionServer(
             self, ExecutePlan, "~/execute", execute_callback=self._execute,
             goal_callback=self._on_goal, cancel_callback=lambda _goal: CancelResponse.ACCEPT,
-            callback_group=group)
+            callback_group=parallel)
         self._publish_state()
         what = (f"{self.arm.name} arm, {self.arm.size} links" if self.arm.geometry is not None
                 else f"system {self.arm.name!r}, {self.arm.size} vertices")
@@ -150,6 +186,8 @@ class PlannerNode(Node):
                 self._step_timeout = float(p.value)
             elif p.name == "max_replans":
                 self._max_replans = int(p.value)
+            elif p.name == "arm_lost_timeout":
+                self._arm_lost_timeout = float(p.value)
         return SetParametersResult(successful=True)
 
     @property
@@ -160,48 +198,66 @@ class PlannerNode(Node):
     def close(self) -> None:
         """Wake every coroutine waiting for the arm so that the node can shut down."""
         self._closing = True
+        self._offload.close()
         self._notify()
 
-    def _notify(self) -> None:
-        for predicate, future in list(self._waiters):
-            if not future.done() and (self._closing or predicate()):
-                future.set_result(True)
+    def _arm_gone(self) -> bool:
+        """Whether the arm has been lost for longer than ``arm_lost_timeout``."""
+        return not self._watch.alive and self._watch.silent_for() > self._arm_lost_timeout
 
-    async def _wait(self, predicate: Callable[[], bool], timeout: float, *,
-                    poll: float | None = None) -> bool:
-        """Wait until ``predicate()`` holds (checked on every message from the arm, and
-        every ``poll`` seconds if given) or ``timeout`` seconds pass; return whether it
-        holds.  Returns at once when the node is closing."""
+    def _notify(self) -> None:
+        """Resolve the waits whose condition holds or whose time is up (on every message
+        from the arm and every ``WAIT_TICK`` seconds, in the tracking group)."""
+        now = time.monotonic()
+        with self._waiters_lock:
+            waiters = list(self._waiters)
+        for predicate, deadline, future in waiters:
+            if future.done():
+                continue
+            if self._closing or predicate():
+                future.set_result(True)
+            elif now >= deadline:
+                future.set_result(False)
+
+    async def _wait(self, predicate: Callable[[], bool], timeout: float) -> bool:
+        """Wait until ``predicate()`` holds (checked on every message from the arm and
+        every ``WAIT_TICK`` seconds) or ``timeout`` seconds pass; return whether it holds.
+        Returns at once when the node is closing, and while a goal runs, once the arm has
+        been lost for ``arm_lost_timeout`` seconds."""
         if self._closing or predicate():
             return predicate()
-        future = Future()
-        entry = (predicate, future)
-        self._waiters.append(entry)
-        deadline = self.create_timer(timeout, lambda: future.done() or future.set_result(False),
-                                     callback_group=self._group)
-        ticker = None
-        if poll is not None:
-            ticker = self.create_timer(poll, self._notify, callback_group=self._group)
+        if self._busy:
+            predicate = self._or_arm_gone(predicate)
+        entry = (predicate, time.monotonic() + timeout, Future())
+        with self._waiters_lock:
+            self._waiters.append(entry)
         try:
-            await future
+            await entry[2]
         finally:
-            self._waiters.remove(entry)
-            for timer in (deadline, ticker):
-                if timer is not None:
-                    timer.cancel()
-                    self.destroy_timer(timer)
+            with self._waiters_lock:
+                self._waiters.remove(entry)
         return predicate()
 
+    def _or_arm_gone(self, predicate: Callable[[], bool]) -> Callable[[], bool]:
+        return lambda: predicate() or self._arm_gone()
+
     # -------------------------------------------------------------- arm tracking
+    @callback("liveliness event")
+    def _on_liveliness(self, info) -> None:
+        self._watch.on_liveliness(info)
+        self._notify()
+
+    @callback("arm/state")
     def _on_arm_state(self, msg: ArmState) -> None:
         if msg.arm != self.arm.name or msg.links != self.arm.size or not self.arm.is_legal(msg.word):
             self.get_logger().error(
-                f"ignoring state {msg.word!r} of a {msg.arm} arm with {msg.links} links: "
+                f"ignoring state {quote(msg.word)} of a {quote(msg.arm)} arm with {msg.links} links: "
                 f"this planner is for a {self.arm.name} arm with {self.arm.size} links",
                 throttle_duration_sec=5.0)
             return
         changed = msg.word != self._word or not self._arm_reported
         self._word = msg.word
+        self._report_time = time.monotonic()
         self._arm_reported = True
         self._arm_last_command = int(msg.last_command)
         self._arm_reports += 1
@@ -212,6 +268,7 @@ class PlannerNode(Node):
             self._publish_state()
         self._notify()
 
+    @callback("arm/command_status")
     def _on_status(self, msg: CommandStatus) -> None:
         seq = int(msg.sequence)
         known = self._statuses.get(seq)
@@ -232,140 +289,60 @@ class PlannerNode(Node):
         """The planner's view of the arm's state."""
         return self._word
 
-    # ------------------------------------------------------------------- planning
-    def _metric(self, text: str) -> str:
-        metric = text.strip().lower() or DEFAULT_METRIC
-        if metric not in METRICS:
-            raise InvalidInputError(f"unknown metric {text!r} (choose from: {', '.join(METRICS)})")
-        return metric
-
-    def _plan(self, start: str, goal: str, metric: str) -> Plan:
-        return plan(self.arm, start, goal, metric, move_duration=self._move_duration)
-
-    def _check_size(self, p: Plan) -> None:
-        """Refuse a plan whose response would exceed ``max_response_mb``."""
-        why = response_too_large(p, self._joint_prefix, self.get_parameter("max_response_mb").value, self.arm)
-        if why:
-            raise InvalidInputError(why)
-
-    def _on_plan(self, request: PlanPath.Request, response: PlanPath.Response) -> PlanPath.Response:
-        try:
-            metric = self._metric(request.metric)
-            start = request.start if request.start.strip() else self.current_state
-            p = self._plan(start, request.goal, metric)
-            self._check_size(p)
-        except PipPlannerError as exc:
-            response.success = False
-            response.message = str(exc)
-            return response
-        except Exception as exc:  # keep serving; report instead of dying
-            self.get_logger().error(f"plan request {request.start!r} -> {request.goal!r} failed: {exc!r}")
-            response.success = False
-            response.message = f"internal error: {exc}"
-            return response
-        response.success = True
-        response.message = (f"{p.num_moves} moves in {len(p.steps)} steps, "
-                            f"{p.duration:g} s ({p.metric})")
-        response.metric = p.metric
-        response.start = p.start
-        response.goal = p.goal
-        response.num_moves = p.num_moves
-        response.num_steps = p.num_steps
-        response.duration = float(p.duration)
-        euclidean = p.euclidean_length
-        response.euclidean_length = math.nan if euclidean is None else float(euclidean)
-        response.steps = steps_to_msgs(p.steps, p.states, self.arm)
-        response.trajectory = plan_to_trajectory(p, self._joint_prefix,
-                                                 geometry=self.arm.geometry is not None)
-        return response
-
-    def _rooted_pip(self, root: str) -> PIP:
-        pip = self._pips.get(root)
-        if pip is None:
-            pip = rooted_pip(self.arm, root)
-            self._pips[root] = pip
-            while len(self._pips) > PIP_CACHE_SIZE:
-                self._pips.popitem(last=False)
-        else:
-            self._pips.move_to_end(root)
-        return pip
-
-    def _on_get_pip(self, request: GetPip.Request, response: GetPip.Response) -> GetPip.Response:
-        size = self.arm.pip.size
-        if size > GET_PIP_LIMIT:
-            response.success = False
-            response.message = (f"the PIP has {size} elements, too large to list (the limit is "
-                                 f"{GET_PIP_LIMIT}); ~/plan works on it")
-            response.current_state = self.current_state
-            return response
-        try:
-            root = self.arm.parse_state(request.root)
-            pip = self._rooted_pip(root)
-            root_ideal = self.arm.ideal(root)
-            current = self.current_state
-            current_ideal = self.arm.ideal(current) ^ root_ideal
-        except PipPlannerError as exc:
-            response.success = False
-            response.message = str(exc)
-            return response
-        moves = []
-        for i in range(len(pip)):
-            m = self.arm.describe_element(i)
-            moves.append(m.inverse() if i in root_ideal else m)
-        covers = pip.covers()
-        pairs = pip.minimal_inconsistent_pairs()
-        response.success = True
-        response.message = (f"{len(pip)} elements, {len(covers)} covers, "
-                            f"{len(pairs)} minimal inconsistent pairs")
-        response.root = root
-        response.elements = [self.arm.element_name(i) for i in range(len(pip))]
-        response.element_moves = [str(m) for m in moves]
-        response.element_move_details = [move_to_msg(m, self.arm) for m in moves]
-        response.cover_lower = [int(a) for a, _ in covers]
-        response.cover_upper = [int(b) for _, b in covers]
-        response.inconsistent_a = [int(a) for a, _ in pairs]
-        response.inconsistent_b = [int(b) for _, b in pairs]
-        response.current_state = current
-        response.current_ideal = sorted(int(i) for i in current_ideal)
-        return response
-
     # ------------------------------------------------------------------ execution
     def _on_goal(self, _request: ExecutePlan.Goal) -> GoalResponse:
-        if self._busy:
-            self.get_logger().warning("rejecting a goal: another goal is executing")
-            return GoalResponse.REJECT
-        self._busy = True
+        # Every goal is accepted; one that cannot run is aborted with the reason.
         return GoalResponse.ACCEPT
 
     async def _execute(self, goal_handle) -> ExecutePlan.Result:
+        if self._busy:
+            return self._finish(goal_handle, False, "another goal is executing", "abort")
+        self._busy = True
         try:
             return await self._run_goal(goal_handle)
-        except Exception as exc:  # never leave a goal hanging
-            self.get_logger().error(f"execute failed: {exc!r}")
-            if goal_handle.is_active:
-                goal_handle.abort()
-            return ExecutePlan.Result(success=False, message=f"internal error: {exc}",
-                                      final_state=self.current_state)
+        except PipPlannerError as exc:
+            return self._finish(goal_handle, False, str(exc), "abort")
+        except Exception as exc:  # noqa: BLE001 - never leave a goal hanging
+            text = short(f"{type(exc).__name__}: {exc}")
+            self.get_logger().error(f"execute failed: {text}")
+            return self._finish(goal_handle, False, f"internal error: {text}", "abort")
         finally:
             self._busy = False
+
+    def _finish(self, goal_handle, success: bool, message: str,
+                how: str = "succeed") -> ExecutePlan.Result:
+        """End the goal (``how``: succeed, abort, canceled), log and build its result."""
+        message = short(message)
+        if goal_handle.is_active:
+            getattr(goal_handle, how)()
+        goal = quote(goal_handle.request.goal)
+        # (rclpy wants one severity per logging call site)
+        if success:
+            self.get_logger().info(f"goal {goal}: {message}")
+        else:
+            self.get_logger().warning(f"goal {goal}: {message}")
+        return ExecutePlan.Result(success=success, message=message, final_state=self.current_state)
+
+    def _lost_arm(self) -> str:
+        return (f"the arm on {self._watch.state_topic} is not alive "
+                f"(for {self._watch.silent_for():.1f} s)")
+
+    async def _arm_ready(self) -> str | None:
+        """Why a goal cannot run now (waiting a little for a lost arm), or ``None``."""
+        if not self._watch.alive and self._busy:
+            await self._wait(lambda: self._watch.alive, self._arm_lost_timeout + 2 * WAIT_TICK)
+        return self._watch.problem()
 
     async def _run_goal(self, goal_handle) -> ExecutePlan.Result:
         request = goal_handle.request
 
         def finish(success: bool, message: str, how: str = "succeed") -> ExecutePlan.Result:
-            getattr(goal_handle, how)()
-            # (rclpy wants one severity per logging call site)
-            if success:
-                self.get_logger().info(f"goal {request.goal!r}: {message}")
-            else:
-                self.get_logger().warning(f"goal {request.goal!r}: {message}")
-            return ExecutePlan.Result(success=success, message=message, final_state=self.current_state)
+            return self._finish(goal_handle, success, message, how)
 
-        try:
-            metric = self._metric(request.metric)
-            goal = self.arm.parse_state(request.goal)
-        except PipPlannerError as exc:
-            return finish(False, str(exc), "abort")
+        metric = self._metric(request.metric)
+        goal = self.arm.parse_state(self._state("goal", request.goal))
+        if not self._watch.alive:  # at once: no waiting for an arm that is not there
+            return finish(False, self._watch.problem(), "abort")
         if not await self._wait(lambda: self._arm_reported, self._step_timeout):
             topic = self.resolve_topic_name("arm/state")
             return finish(False, f"no state from the arm on {topic} within "
@@ -377,15 +354,15 @@ class PlannerNode(Node):
             if current == goal:
                 return finish(True, f"reached {goal} in {done} steps"
                                     + (f" ({replans} replans)" if replans else ""))
-            try:
-                p = self._plan(current, goal, metric)
-                self._check_size(p)
-            except PipPlannerError as exc:
-                return finish(False, str(exc), "abort")
+            p = await self._offload.run(self._plan, current, goal, metric)
+            self._check_size(p)
             failure = None
             for k, step in enumerate(p.steps):
                 if goal_handle.is_cancel_requested:
                     return finish(False, f"canceled after {done} steps", "canceled")
+                problem = await self._arm_ready()
+                if problem is not None:
+                    return finish(False, f"{problem} after {done} steps", "abort")
                 duration = p.times[k + 1] - p.times[k]
                 failure = await self._do_step(p.states[k], step, p.states[k + 1], duration)
                 if failure is not None:
@@ -395,6 +372,8 @@ class PlannerNode(Node):
                     step=k + 1, num_steps=len(p.steps), state=p.states[k + 1]))
             if failure is None:
                 continue  # the loop's head checks the goal was reached
+            if self._arm_gone():
+                return finish(False, f"{self._lost_arm()} after {done} steps", "abort")
             if self._closing:
                 return finish(False, f"{failure} after {done} steps", "abort")
             replans += 1
@@ -406,7 +385,7 @@ class PlannerNode(Node):
         """Send one step and wait for the arm; return why it failed, or ``None``."""
         # A command published before the arm's subscription matched would be lost.
         if not await self._wait(lambda: self._command_pub.get_subscription_count() > 0,
-                                self._step_timeout, poll=0.01):
+                                self._step_timeout):
             if self._closing:
                 return "the planner is shutting down"
             return f"no arm subscribed to {self.resolve_topic_name('arm/move_command')}"
@@ -449,7 +428,9 @@ class PlannerNode(Node):
 
 def main(args: Sequence[str] | None = None) -> int:
     """Entry point ``planner_node``."""
-    return run_node(PlannerNode, args)
+    sys.setswitchinterval(SWITCH_INTERVAL)
+    return run_node(PlannerNode, args,
+                    executor=lambda: MultiThreadedExecutor(num_threads=EXECUTOR_THREADS))
 
 
 if __name__ == "__main__":

@@ -1,19 +1,56 @@
 """Quality-of-service profiles of the arm's topics, shared by both nodes and clients.
 
-``STATE_QOS``    reliable, transient-local, depth 1: a late subscriber still gets the
-                 current state (``arm/state``, the planner's ``~/state``, ``arm/markers``).
-``COMMAND_QOS``  reliable, volatile: commands and their statuses are never dropped
-                 between live peers, and never replayed to a late joiner.
+``STATE_QOS``      reliable, transient-local, depth 1: a late subscriber still gets the
+                   current state (the planner's ``~/state``, ``arm/markers``; clients
+                   subscribe to ``arm/state`` with it).
+``ARM_STATE_QOS``  what the arm offers on ``arm/state``: ``STATE_QOS`` plus DDS
+                   liveliness MANUAL_BY_TOPIC with a lease of :data:`ARM_LEASE` seconds;
+                   the arm asserts it every :data:`ARM_ASSERT_PERIOD` seconds from its
+                   executor, so a dead, disconnected or wedged arm loses it.
+``PLANNER_ARM_STATE_QOS``  what the planner requests on ``arm/state``: ``STATE_QOS``
+                   with a liveliness lease of :data:`PLANNER_LEASE` seconds.  DDS reports
+                   liveliness changes only to a reader that requests a finite lease, and
+                   only writers that offer one at most that long match it: an arm driver
+                   must offer a lease of at most ``PLANNER_LEASE`` seconds.
+``COMMAND_QOS``    reliable, volatile: commands and their statuses are never dropped
+                   between live peers, and never replayed to a late joiner.
+
+>>> ARM_STATE_QOS.liveliness_lease_duration.nanoseconds / 1e9 <= PLANNER_LEASE
+True
 """
 from __future__ import annotations
 
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.duration import Duration
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
+                       ReliabilityPolicy)
 
-__all__ = ["STATE_QOS", "COMMAND_QOS"]
+__all__ = ["STATE_QOS", "ARM_STATE_QOS", "PLANNER_ARM_STATE_QOS", "COMMAND_QOS",
+           "ARM_LEASE", "ARM_ASSERT_PERIOD", "PLANNER_LEASE"]
+
+#: Seconds of silence after which the arm's liveliness lapses.
+ARM_LEASE = 1.0
+
+#: Seconds between the arm's liveliness assertions.
+ARM_ASSERT_PERIOD = 0.1
+
+#: Longest liveliness lease (s) the planner accepts from an arm.
+PLANNER_LEASE = 2.0
 
 STATE_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=1,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+ARM_STATE_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    liveliness=LivelinessPolicy.MANUAL_BY_TOPIC,
+    liveliness_lease_duration=Duration(seconds=ARM_LEASE))
+
+PLANNER_ARM_STATE_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    liveliness=LivelinessPolicy.AUTOMATIC,
+    liveliness_lease_duration=Duration(seconds=PLANNER_LEASE))
 
 COMMAND_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=100,

@@ -39,10 +39,11 @@ from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveComman
 
 from ..errors import PipPlannerError
 from ._main import run_node
+from .guard import callback
 from .conversions import IN_PROGRESS, arm_state_msg, joint_angles, joint_names, move_from_msg
 from .markers import arm_markers
 from .params import declare_arm, declare_float, declare_string
-from .qos import COMMAND_QOS, STATE_QOS
+from .qos import ARM_ASSERT_PERIOD, ARM_STATE_QOS, COMMAND_QOS, STATE_QOS
 
 __all__ = ["SimArmNode", "main"]
 
@@ -84,7 +85,10 @@ class SimArmNode(Node):
         self._names = joint_names(self._joint_prefix, self.arm.size)
 
         group = ReentrantCallbackGroup()
-        self._state_pub = self.create_publisher(ArmState, "arm/state", STATE_QOS)
+        # Liveliness on arm/state: asserted from this executor, so it lapses when the
+        # node dies, is cut off or stops spinning (the planner watches it).
+        self._state_pub = self.create_publisher(ArmState, "arm/state", ARM_STATE_QOS)
+        self.create_timer(ARM_ASSERT_PERIOD, self._assert_alive, callback_group=group)
         self._status_pub = self.create_publisher(CommandStatus, "arm/command_status", COMMAND_QOS)
         self._joint_pub = self._marker_pub = None
         if self._geometry:
@@ -118,7 +122,12 @@ class SimArmNode(Node):
                 self._names = joint_names(self._joint_prefix, self.arm.size)
         return SetParametersResult(successful=True)
 
+    @callback("liveliness")
+    def _assert_alive(self) -> None:
+        self._state_pub.assert_liveliness()
+
     # -------------------------------------------------------------------- commands
+    @callback("arm/move_command")
     def _on_command(self, msg: MoveCommand) -> None:
         with self._lock:
             seq = int(msg.sequence)
@@ -192,6 +201,7 @@ class SimArmNode(Node):
                                              stamp=now))
         self._publish_joints_locked()
 
+    @callback("joint_states")
     def _publish_joints(self) -> None:
         with self._lock:
             self._publish_joints_locked()

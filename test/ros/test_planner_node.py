@@ -226,13 +226,18 @@ def test_cancel_stops_between_steps(ros, strip_pair):
         assert _set_parameter(ros, strip_pair, "move_duration", 0.02).successful
 
 
-def test_a_second_goal_is_rejected_while_one_runs(ros, strip_pair):
+def test_a_second_goal_is_aborted_with_the_reason_while_one_runs(ros, strip_pair):
+    from action_msgs.msg import GoalStatus
+
     assert _set_parameter(ros, strip_pair, "move_duration", 0.1).successful
     try:
         goal = "home" if strip_pair.word() != ARM.home else PAPER_STATE
         first = Execution(ros, strip_pair, goal)
         second = Execution(ros, strip_pair, goal)
-        assert first.handle.accepted and not second.handle.accepted
+        assert first.handle.accepted and second.handle.accepted
+        status, result = second.result()
+        assert status == GoalStatus.STATUS_ABORTED and not result.success
+        assert result.message == "another goal is executing"
         assert first.result()[1].success
     finally:
         assert _set_parameter(ros, strip_pair, "move_duration", 0.02).successful

@@ -80,10 +80,12 @@ def test_someone_elses_duplicate_of_the_running_command_is_ignored(ros, node_pro
 
 
 def test_an_arm_restarted_elsewhere_is_followed(ros, node_processes):
-    """The arm dies mid-plan and comes back in another state: the step times out and the
-    planner replans from the state the new arm reports."""
+    """The arm dies mid-plan and comes back in another state (within the planner's
+    arm_lost_timeout): the step times out and the planner replans from the state the new
+    arm reports."""
     pair = start_pair(node_processes, ros, ns="/replan2", move_duration=0.15,
-                      planner_args=("-p", "step_timeout:=1.0", "-p", "max_replans:=20"))
+                      planner_args=("-p", "step_timeout:=1.0", "-p", "max_replans:=20",
+                                    "-p", "arm_lost_timeout:=30.0"))
     run = Execution(ros, pair, GOAL)
     wait_until(lambda: len(run.feedback) >= 2, 10, what="two steps")
     pair.sim.stop()

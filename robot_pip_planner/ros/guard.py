@@ -1,0 +1,130 @@
+"""No callback takes a node down: wrappers for service, subscription and timer callbacks,
+and short messages that quote little of their input.
+
+rclpy re-raises an exception escaping a callback from the executor's ``spin``, which
+ends the node.  :func:`service` turns any exception of a service callback (plain or
+``async``) into ``success: false`` with a short message: a
+:class:`~robot_pip_planner.errors.PipPlannerError` (bad input) gives its own message, any
+other exception ``internal error: ...`` and one log line.  :func:`callback` does the same
+for subscriptions, timers and events (log, drop).  Messages never grow with the input:
+:func:`quote` shows at most :data:`QUOTE_LIMIT` characters of a string, and
+:func:`short` cuts every quoted run longer than that and the whole message at
+:data:`MESSAGE_LIMIT` characters.
+
+>>> quote("E" * 1000)
+"'EEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEE...' (1000 characters)"
+>>> short("state 'X' is bad")
+"state 'X' is bad"
+>>> len(short("word '" + "N" * 5000 + "' has 5000 links")) < 120
+True
+>>> bounded("goal", "home", 8)
+'home'
+"""
+from __future__ import annotations
+
+import functools
+import inspect
+import re
+from collections.abc import Callable
+from typing import Any
+
+from ..errors import InvalidInputError, PipPlannerError
+
+__all__ = ["QUOTE_LIMIT", "MESSAGE_LIMIT", "quote", "short", "bounded", "service", "callback"]
+
+#: Characters of an input a message quotes at most.
+QUOTE_LIMIT = 60
+
+#: Characters of a response or result message at most.
+MESSAGE_LIMIT = 300
+
+_QUOTED = re.compile(r"'([^'\n]{%d,})'" % (QUOTE_LIMIT + 1))
+
+
+def quote(text: str, limit: int = QUOTE_LIMIT) -> str:
+    """``repr(text)``, cut to ``limit`` characters of ``text`` with its length added."""
+    text = str(text)
+    if len(text) <= limit:
+        return repr(text)
+    return f"{text[:limit - 2]!r}"[:-1] + f"...' ({len(text)} characters)"
+
+
+def short(message: str) -> str:
+    """``message`` with every quoted run longer than :data:`QUOTE_LIMIT` cut and the
+    whole at most :data:`MESSAGE_LIMIT` characters."""
+    message = _QUOTED.sub(lambda m: quote(m.group(1)), str(message))
+    if len(message) > MESSAGE_LIMIT:
+        message = message[:MESSAGE_LIMIT - 3] + "..."
+    return message
+
+
+def bounded(field: str, text: str, limit: int) -> str:
+    """``text`` if it has at most ``limit`` characters, else an
+    :class:`~robot_pip_planner.errors.InvalidInputError` naming ``field``."""
+    if len(text) > limit:
+        raise InvalidInputError(f"{field} {quote(text)} is too long (at most {limit} characters)")
+    return text
+
+
+def _report(node: Any, what: str, exc: BaseException) -> str:
+    """Log an unexpected exception once; return the short message for the client."""
+    text = short(f"{type(exc).__name__}: {exc}")
+    node.get_logger().error(f"{what} failed: {text}")
+    return f"internal error: {text}"
+
+
+def _fail(response: Any, message: str) -> Any:
+    response.success = False
+    response.message = message
+    return response
+
+
+def service(what: str) -> Callable:
+    """Decorator of a node method ``(self, request, response)`` serving ``what``:
+    an escaping exception becomes ``success: false`` with a short message; every
+    message is passed through :func:`short`."""
+
+    def wrap(method: Callable) -> Callable:
+        if inspect.iscoroutinefunction(method):
+            @functools.wraps(method)
+            async def guarded_async(self, request, response):
+                try:
+                    result = await method(self, request, response)
+                except PipPlannerError as exc:
+                    return _fail(response, short(str(exc)))
+                except Exception as exc:  # noqa: BLE001 - the node must keep serving
+                    return _fail(response, _report(self, what, exc))
+                result.message = short(result.message)
+                return result
+            return guarded_async
+
+        @functools.wraps(method)
+        def guarded(self, request, response):
+            try:
+                result = method(self, request, response)
+            except PipPlannerError as exc:
+                return _fail(response, short(str(exc)))
+            except Exception as exc:  # noqa: BLE001 - the node must keep serving
+                return _fail(response, _report(self, what, exc))
+            result.message = short(result.message)
+            return result
+        return guarded
+
+    return wrap
+
+
+def callback(what: str) -> Callable:
+    """Decorator of a node method called by a subscription, timer or event: an
+    escaping exception is logged once and the message dropped."""
+
+    def wrap(method: Callable) -> Callable:
+        @functools.wraps(method)
+        def guarded(self, *args):
+            try:
+                return method(self, *args)
+            except Exception as exc:  # noqa: BLE001 - the node must keep running
+                _report(self, what, exc)
+                return None
+        return guarded
+
+    return wrap

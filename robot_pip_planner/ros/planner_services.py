@@ -1,0 +1,212 @@
+"""The planner node's services ``~/plan`` and ``~/get_pip`` (a mixin of
+:class:`~robot_pip_planner.ros.planner_node.PlannerNode`).
+
+Each request's strings are bounded before parsing (:func:`state_chars_limit`,
+:data:`MAX_METRIC_CHARS`); the plan or PIP is computed and its response filled in a
+worker thread (the node's :class:`~robot_pip_planner.ros.offload.Offload`), so a slow
+request delays no other.  Errors become ``success: false`` (:func:`~robot_pip_planner.ros.guard.service`).
+
+>>> state_chars_limit(9)
+104
+"""
+from __future__ import annotations
+
+import math
+import time
+
+from robot_pip_planner_interfaces.srv import GetPip, PlanPath
+
+from ..errors import InvalidInputError, PipPlannerError
+from ..models.arms import QuadrantArm, StripArm
+from ..poset.pip import PIP
+from ..planning.planner import METRICS, Plan, plan
+from ..models.base import rooted_pip
+from .conversions import move_to_msg, plan_to_trajectory, response_too_large, steps_to_msgs
+from .guard import bounded, quote, service
+
+__all__ = ["PlanningServices", "DEFAULT_METRIC", "GET_PIP_LIMIT", "MAX_METRIC_CHARS",
+           "PIP_CACHE_SIZE", "state_chars_limit", "moves_bound", "small_plan"]
+
+DEFAULT_METRIC = "steps"
+
+#: Rerooted PIPs kept for ``~/get_pip``.
+PIP_CACHE_SIZE = 8
+
+#: Largest PIP ``~/get_pip`` lists (elements); a larger one answers ``success: false``.
+GET_PIP_LIMIT = 100_000
+
+#: Plans of at most this many moves (bounded from the states, :func:`moves_bound`) are
+#: computed in the executor's thread: a worker's hand-over would cost them more.
+INLINE_MOVES = 2_000
+
+#: Arms of at most this many links plan in the executor's thread (their plans have at
+#: most n(n+1)/2 moves or so, a few milliseconds).
+INLINE_LINKS = 30
+
+#: Longest metric name a request may carry.
+MAX_METRIC_CHARS = 32
+
+
+def state_chars_limit(links: int) -> int:
+    """Longest state string a request may carry for an arm of ``links`` links: a
+    label ``{1, 2, ...}`` spends at most a few characters per link.
+
+    >>> state_chars_limit(2000)
+    16032
+    """
+    return 8 * links + 32
+
+
+def moves_bound(arm, start: str, goal: str) -> int | None:
+    """An upper bound of the moves of a plan from ``start`` to ``goal`` (any notation),
+    when it is cheap to tell: for the quadrant and strip arms a state's ideal has
+    ``n + 1 - a`` elements per vertical link at position ``a``, and the plan moves across
+    ``|I(start) ^ I(goal)|`` of them.  ``None`` for other arms and unreadable states.
+
+    >>> from robot_pip_planner.models.arms import make_arm
+    >>> moves_bound(make_arm("strip", 9), "home", "{1,4,7,9}")
+    19
+    """
+    if type(arm) not in (QuadrantArm, StripArm):
+        return None
+    try:
+        words = [arm.parse_state(start), arm.parse_state(goal)]
+    except PipPlannerError:
+        return None
+    n = arm.size
+    return sum(n + 1 - a for w in words for a in arm.vertical(w))
+
+
+def small_plan(arm, start: str, goal: str) -> bool:
+    """Whether a plan is small enough (at most :data:`INLINE_MOVES` moves, or an arm of
+    at most :data:`INLINE_LINKS` links) to compute without a worker."""
+    if arm.size <= INLINE_LINKS:
+        return True
+    bound = moves_bound(arm, start, goal)
+    return bound is not None and bound <= INLINE_MOVES
+
+
+
+class PlanningServices:
+    """``~/plan`` and ``~/get_pip`` of the planner node (which provides ``arm``,
+    ``current_state``, ``_offload``, ``_watch``, ``_word``, ``_arm_reported``,
+    ``_report_time``, ``_pips``, ``_pips_lock``, ``_state_limit``, ``_move_duration``,
+    ``_joint_prefix``)."""
+
+    # ------------------------------------------------------------------- planning
+    def _metric(self, text: str) -> str:
+        metric = bounded("metric", text, MAX_METRIC_CHARS).strip().lower() or DEFAULT_METRIC
+        if metric not in METRICS:
+            raise InvalidInputError(f"unknown metric {quote(text)} (choose from: {', '.join(METRICS)})")
+        return metric
+
+    def _state(self, field: str, text: str) -> str:
+        """A request's state string, bounded (parsing is the core's)."""
+        return bounded(field, text, self._state_limit)
+
+    def _plan(self, start: str, goal: str, metric: str) -> Plan:
+        return plan(self.arm, start, goal, metric, move_duration=self._move_duration)
+
+    def _check_size(self, p: Plan) -> None:
+        """Refuse a plan whose response would exceed ``max_response_mb``."""
+        why = response_too_large(p, self._joint_prefix, self.get_parameter("max_response_mb").value, self.arm)
+        if why:
+            raise InvalidInputError(why)
+
+    def _start_note(self) -> str:
+        """What the client should know of a plan from the arm's current state."""
+        topic = self._watch.state_topic
+        if not self._arm_reported:
+            return f"; start {self._word} assumed: no state from the arm on {topic} yet"
+        if not self._watch.alive:
+            age = time.monotonic() - self._report_time
+            return (f"; start {self._word} stale: the arm on {topic} is not alive "
+                    f"(last report {age:.1f} s ago)")
+        return ""
+
+    @service("~/plan")
+    async def _on_plan(self, request: PlanPath.Request, response: PlanPath.Response) -> PlanPath.Response:
+        metric = self._metric(request.metric)
+        goal = self._state("goal", request.goal)
+        start = self._state("start", request.start)
+        note = ""
+        if not start.strip():
+            start, note = self.current_state, self._start_note()
+        if small_plan(self.arm, start, goal):  # a worker's hand-over would cost more
+            self._fill_plan(response, start, goal, metric)
+        else:
+            await self._offload.run(self._fill_plan, response, start, goal, metric)
+        response.message += note
+        return response
+
+    def _fill_plan(self, response: PlanPath.Response, start: str, goal: str,
+                   metric: str) -> None:
+        """Plan and fill ``response`` (in a worker thread)."""
+        p = self._plan(start, goal, metric)
+        self._check_size(p)
+        response.success = True
+        response.message = (f"{p.num_moves} moves in {len(p.steps)} steps, "
+                            f"{p.duration:g} s ({p.metric})")
+        response.metric = p.metric
+        response.start = p.start
+        response.goal = p.goal
+        response.num_moves = p.num_moves
+        response.num_steps = p.num_steps
+        response.duration = float(p.duration)
+        euclidean = p.euclidean_length
+        response.euclidean_length = math.nan if euclidean is None else float(euclidean)
+        response.steps = steps_to_msgs(p.steps, p.states, self.arm)
+        response.trajectory = plan_to_trajectory(p, self._joint_prefix,
+                                                 geometry=self.arm.geometry is not None)
+
+    def _rooted_pip(self, root: str) -> PIP:
+        with self._pips_lock:  # worker threads share the cache
+            pip = self._pips.get(root)
+            if pip is not None:
+                self._pips.move_to_end(root)
+                return pip
+        pip = rooted_pip(self.arm, root)
+        with self._pips_lock:
+            self._pips[root] = pip
+            while len(self._pips) > PIP_CACHE_SIZE:
+                self._pips.popitem(last=False)
+        return pip
+
+    @service("~/get_pip")
+    async def _on_get_pip(self, request: GetPip.Request, response: GetPip.Response) -> GetPip.Response:
+        response.current_state = current = self.current_state
+        size = self.arm.pip.size
+        if size > GET_PIP_LIMIT:
+            response.success = False
+            response.message = (f"the PIP has {size} elements, too large to list (the limit is "
+                                f"{GET_PIP_LIMIT}); ~/plan works on it")
+            return response
+        root = self._state("root", request.root)
+        await self._offload.run(self._fill_pip, response, root, current)
+        return response
+
+    def _fill_pip(self, response: GetPip.Response, root_text: str, current: str) -> None:
+        """The PIP rooted at ``root_text`` into ``response`` (in a worker thread)."""
+        root = self.arm.parse_state(root_text)
+        pip = self._rooted_pip(root)
+        root_ideal = self.arm.ideal(root)
+        current_ideal = self.arm.ideal(current) ^ root_ideal
+        moves = []
+        for i in range(len(pip)):
+            m = self.arm.describe_element(i)
+            moves.append(m.inverse() if i in root_ideal else m)
+        covers = pip.covers()
+        pairs = pip.minimal_inconsistent_pairs()
+        response.success = True
+        response.message = (f"{len(pip)} elements, {len(covers)} covers, "
+                            f"{len(pairs)} minimal inconsistent pairs")
+        response.root = root
+        response.elements = [self.arm.element_name(i) for i in range(len(pip))]
+        response.element_moves = [str(m) for m in moves]
+        response.element_move_details = [move_to_msg(m, self.arm) for m in moves]
+        response.cover_lower = [int(a) for a, _ in covers]
+        response.cover_upper = [int(b) for _, b in covers]
+        response.inconsistent_a = [int(a) for a, _ in pairs]
+        response.inconsistent_b = [int(b) for _, b in pairs]
+        response.current_ideal = sorted(int(i) for i in current_ideal)
+
