@@ -25,7 +25,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from benchmarks.bench_ros_service import percentile  # noqa: E402
+from benchmarks.bench_ros_service import percentile, stop_process  # noqa: E402
 from robot_pip_planner.models.arms import make_arm  # noqa: E402
 
 TARGET_P99_MS = 50.0
@@ -139,15 +139,6 @@ def start(argv: list[str], **kwargs) -> subprocess.Popen:
     return subprocess.Popen(argv, stdin=subprocess.DEVNULL, **kwargs)
 
 
-def stop(proc: subprocess.Popen) -> None:
-    proc.terminate()
-    try:
-        proc.wait(5)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait()
-
-
 def run(links: int, calls: int, seed: int) -> bool:
     rng = random.Random(seed)
     ns = f"/bench_responsive_{os.getpid()}"
@@ -171,7 +162,7 @@ def run(links: int, calls: int, seed: int) -> bool:
         fast.close()
         for proc in (slow, planner):
             if proc is not None:
-                stop(proc)
+                stop_process(proc)
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
     print(f"slow plan: strip arm of {links} links, home -> {{1,3,5,...}} "
           f"({len(range(1, links + 1, 2))} vertical links); {len(slow_times)} round trips"

@@ -44,6 +44,16 @@ def percentile(values: list[float], q: float) -> float:
     return s[lo] + (s[hi] - s[lo]) * (k - lo)
 
 
+def stop_process(proc: subprocess.Popen) -> None:
+    """Terminate, wait, then kill."""
+    proc.terminate()
+    try:
+        proc.wait(5)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
 def bench_one(node, executor, name: str, n: int, calls: int, rng: random.Random) -> dict:
     from robot_pip_planner_interfaces.srv import PlanPath
 
@@ -89,12 +99,7 @@ def bench_one(node, executor, name: str, n: int, calls: int, rng: random.Random)
                 raise RuntimeError(f"{ns}: call {k} failed: {response and response.message}")
     finally:
         node.destroy_client(client)
-        proc.terminate()
-        try:
-            proc.wait(5)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        stop_process(proc)
     return {"arm": name, "n": n, "pip": len(arm.pip), "moves": mean_moves,
             "core": statistics.median(core), "p50": percentile(times, 0.5),
             "p99": percentile(times, 0.99), "max": max(times), "calls": calls}

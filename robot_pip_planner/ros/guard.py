@@ -73,10 +73,19 @@ def _report(node: Any, what: str, exc: BaseException) -> str:
     return f"internal error: {text}"
 
 
-def _fail(response: Any, message: str) -> Any:
+def _failed(node: Any, what: str, response: Any, exc: Exception) -> Any:
+    """``response`` answering ``success: false`` for ``exc``."""
     response.success = False
-    response.message = message
+    if isinstance(exc, PipPlannerError):
+        response.message = short(str(exc))
+    else:
+        response.message = _report(node, what, exc)
     return response
+
+
+def _passed(result: Any) -> Any:
+    result.message = short(result.message)
+    return result
 
 
 def service(what: str) -> Callable:
@@ -89,25 +98,17 @@ def service(what: str) -> Callable:
             @functools.wraps(method)
             async def guarded_async(self, request, response):
                 try:
-                    result = await method(self, request, response)
-                except PipPlannerError as exc:
-                    return _fail(response, short(str(exc)))
+                    return _passed(await method(self, request, response))
                 except Exception as exc:  # noqa: BLE001 - the node must keep serving
-                    return _fail(response, _report(self, what, exc))
-                result.message = short(result.message)
-                return result
+                    return _failed(self, what, response, exc)
             return guarded_async
 
         @functools.wraps(method)
         def guarded(self, request, response):
             try:
-                result = method(self, request, response)
-            except PipPlannerError as exc:
-                return _fail(response, short(str(exc)))
+                return _passed(method(self, request, response))
             except Exception as exc:  # noqa: BLE001 - the node must keep serving
-                return _fail(response, _report(self, what, exc))
-            result.message = short(result.message)
-            return result
+                return _failed(self, what, response, exc)
         return guarded
 
     return wrap
