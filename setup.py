@@ -17,7 +17,11 @@ setup(
         ("share/" + package_name + "/launch", glob("launch/*.py")),
     ],
     install_requires=["setuptools", "numpy", "networkx", "scipy", "PyYAML"],
-    extras_require={"pictures": ["matplotlib", "Pillow"], "bags": ["rosbags"]},
+    extras_require={
+        "pictures": ["matplotlib", "Pillow"],
+        "bags": ["rosbags"],
+        "test": ["pytest", "urdf-parser-py", "mcap", "mcap-ros2-support", "catkin_pkg"],
+    },
     zip_safe=True,
     maintainer="robot_pip_planner maintainers",
     maintainer_email="maintainers@robot-pip-planner.org",

@@ -28,6 +28,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "shorten",
     "demo",
     "bag",
+    "urdf",
 )
 
 

@@ -5,7 +5,8 @@
 ``grid``      what every arm of unit links in a grid shares (:class:`~.grid.Arm`)
 ``arms``      the quadrant and strip arms (QR_n, SR_n) and the registry of arms
 ``tunnel``    the arm in a tunnel of width w and its lazy coral PIP
-``geometry``  plane geometry of an arm: joints, grid, partial moves, particles
+``geometry``  plane geometry of an arm: joints, grid, partial moves, particles, sizes, walls
+``urdf``      the arm as a URDF robot model (links, joints, walls)
 ``system``    planning on any CAT(0) reconfigurable system
 """
 from .base import AnyModel, Model, ModelMove, Move, PIPView

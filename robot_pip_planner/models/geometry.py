@@ -19,6 +19,11 @@ point inside a cube of the state complex is a set of partially done moves):
 The particle view (sections ``sec:Qparticles`` and ``sec:Sparticles`` of the paper):
 vertical link ``a`` is a particle in slot ``a`` of a board of ``n`` slots.
 
+Drawn sizes (the RViz markers and the URDF robot model,
+:mod:`robot_pip_planner.models.urdf`, share them): a grid unit is :data:`UNIT` metres, a link
+is :data:`LINK_WIDTH` units thick, a joint :data:`JOINT_DIAMETER` units wide, and the
+workspace is closed by the four :func:`grid_walls` just outside the grid.
+
 Examples
 --------
 The paper's states ``3568`` of ``QR_9`` and ``1479`` of ``SR_9``:
@@ -49,6 +54,15 @@ __all__ = [
     "ArmGeometry",
     "STEP",
     "HEIGHT",
+    "UNIT",
+    "LINK_WIDTH",
+    "JOINT_DIAMETER",
+    "WALL_THICKNESS",
+    "WALL_HEIGHT",
+    "Wall",
+    "direction_angle",
+    "grid_lines",
+    "grid_walls",
     "arm_points",
     "grid_extent",
     "interpolated_points",
@@ -64,6 +78,18 @@ STEP: dict[str, tuple[int, int]] = {"E": (1, 0), "N": (0, 1), "S": (0, -1)}
 
 #: How much a link facing each direction raises the arm.
 HEIGHT: dict[str, int] = {d: dy for d, (_, dy) in STEP.items()}
+
+#: Metres per grid unit (the length of a link) in the markers and the robot model.
+UNIT = 0.1
+#: Thickness of a link, in grid units (the markers' line width, the model's boxes).
+LINK_WIDTH = 0.15
+#: Diameter of a joint, in grid units (the markers' spheres, the model's cylinders).
+JOINT_DIAMETER = 0.3
+#: Thickness of a wall, in grid units.
+WALL_THICKNESS = 0.1
+#: Height of a wall above and below the plane of the arm, in grid units.
+WALL_HEIGHT = 0.5
+
 
 class _MoveLike(Protocol):
     links: tuple[int, ...]
@@ -276,3 +302,63 @@ def particle_positions(word: str, moves: Sequence[_MoveLike] = (),
         out.append(moved[n + 1])
     return out
 
+
+
+def direction_angle(d: str) -> float:
+    """The angle (radians, counter-clockwise from ``E``) of a link facing ``d``.
+
+    >>> direction_angle("E"), direction_angle("N") == math.pi / 2, direction_angle("S") == -math.pi / 2
+    (0.0, True, True)
+    """
+    dx, dy = _step(d)
+    return math.atan2(dy, dx)
+
+
+def grid_lines(extent: tuple[int, int, int, int]) -> list[tuple[tuple[int, int], tuple[int, int]]]:
+    """The segments of the unit grid of ``extent`` (``(xmin, xmax, ymin, ymax)``, as
+    :func:`grid_extent` gives it): every vertical line, then every horizontal one.
+
+    >>> grid_lines((0, 2, 0, 1))
+    [((0, 0), (0, 1)), ((1, 0), (1, 1)), ((2, 0), (2, 1)), ((0, 0), (2, 0)), ((0, 1), (2, 1))]
+    """
+    xmin, xmax, ymin, ymax = extent
+    return ([((x, ymin), (x, ymax)) for x in range(xmin, xmax + 1)]
+            + [((xmin, y), (xmax, y)) for y in range(ymin, ymax + 1)])
+
+
+class Wall(NamedTuple):
+    """A wall of the workspace: an axis-parallel rectangle of the plane (grid units)."""
+
+    name: str
+    xmin: float
+    ymin: float
+    xmax: float
+    ymax: float
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        return ((self.xmin + self.xmax) / 2, (self.ymin + self.ymax) / 2)
+
+    @property
+    def size(self) -> tuple[float, float]:
+        return (self.xmax - self.xmin, self.ymax - self.ymin)
+
+
+def grid_walls(extent: tuple[int, int, int, int]) -> list[Wall]:
+    """The four walls around the grid of ``extent`` (the tunnel's floor and ceiling, the
+    back wall behind the base and the front wall past the reach of the arm), each
+    :data:`WALL_THICKNESS` thick with its inner face half a joint (``JOINT_DIAMETER / 2``)
+    outside the grid, so that an arm lying along a side just touches it.
+
+    >>> [(w.name, w.ymin, w.ymax) for w in grid_walls((0, 3, 0, 1))][:2]
+    [('floor', -0.25, -0.15), ('ceiling', 1.15, 1.25)]
+    """
+    xmin, xmax, ymin, ymax = extent
+    c, t = JOINT_DIAMETER / 2, WALL_THICKNESS
+    lo_x, hi_x, lo_y, hi_y = xmin - c, xmax + c, ymin - c, ymax + c
+    return [
+        Wall("floor", lo_x - t, lo_y - t, hi_x + t, lo_y),
+        Wall("ceiling", lo_x - t, hi_y, hi_x + t, hi_y + t),
+        Wall("back", lo_x - t, lo_y, lo_x, hi_y),
+        Wall("front", hi_x, lo_y, hi_x + t, hi_y),
+    ]

@@ -1,9 +1,12 @@
-"""RViz markers of an arm: its links as a line strip, its joints, and the grid it lives in.
+"""RViz markers of an arm: its links as a line strip, its joints, the grid it lives in
+and the walls around it.
 
-The geometry is :mod:`robot_pip_planner.models.geometry`'s (the pictures use the same code):
-the base sits at the origin of ``frame_id``, the lower-left corner of the grid; a link
-facing E goes +x, N +y, S -y, one unit (``scale`` metres) each.  Partly done moves
-(``moves`` with their ``fraction``) draw the arm between two states.
+The geometry is :mod:`robot_pip_planner.models.geometry`'s (the pictures and the URDF robot
+model, :mod:`robot_pip_planner.models.urdf`, use the same code and sizes): the base sits at the
+origin of ``frame_id``, the lower-left corner of the grid; a link facing E goes +x, N +y,
+S -y, one unit (``scale`` metres, :data:`~robot_pip_planner.models.geometry.UNIT` by default)
+each.  Partly done moves (``moves`` with their ``fraction``) draw the arm between two
+states.
 
 Examples
 --------
@@ -19,9 +22,13 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ..models.geometry import HasGeometry, arm_points, grid_extent, interpolated_points
+from ..models.geometry import (JOINT_DIAMETER, LINK_WIDTH, UNIT, HasGeometry, arm_points, grid_extent,
+                               grid_lines, grid_walls, interpolated_points)
 
-__all__ = ["link_points", "arm_markers"]
+__all__ = ["link_points", "arm_markers", "GRID_LINE_WIDTH"]
+
+#: Width of the grid's lines, in grid units.
+GRID_LINE_WIDTH = 0.03
 
 #: The base, every joint and the tip of a direction word (the shared geometry).
 link_points = arm_points
@@ -32,36 +39,41 @@ def _point(x: float, y: float, scale: float) -> Point:
 
 
 def arm_markers(word: str, width: int | HasGeometry, *, frame_id: str, stamp: Time, ns: str = "arm",
-                scale: float = 0.1, moves: Sequence = (),
+                scale: float = UNIT, moves: Sequence = (),
                 fraction: float | Sequence[float] = 0.0) -> MarkerArray:
-    """The arm (line strip + joint spheres) and its grid.
+    """The arm (line strip + joint spheres), its grid and its walls (flat rectangles).
 
     ``width`` is the grid's height (the grid is ``len(word) x width``) or an arm
     (:func:`~robot_pip_planner.models.geometry.grid_extent` of it).  ``moves`` done to
     ``fraction`` (one number, or one per move) draw the arm in motion.
     """
-    xmin, xmax, ymin, ymax = grid_extent(len(word), width) if isinstance(width, int) else grid_extent(width)
+    extent = grid_extent(len(word), width) if isinstance(width, int) else grid_extent(width)
     pts = interpolated_points(word, moves, fraction) if moves else arm_points(word)
-    arm = Marker(ns=ns, id=0, type=Marker.LINE_STRIP, action=Marker.ADD)
-    arm.points = [_point(x, y, scale) for x, y in pts]
-    arm.scale.x = 0.15 * scale
-    arm.color = ColorRGBA(r=0.1, g=0.4, b=0.9, a=1.0)
-    joints = Marker(ns=ns, id=1, type=Marker.SPHERE_LIST, action=Marker.ADD)
-    joints.points = arm.points[:-1]
-    joints.scale.x = joints.scale.y = joints.scale.z = 0.3 * scale
-    joints.color = ColorRGBA(r=0.9, g=0.5, b=0.1, a=1.0)
-    grid = Marker(ns=ns, id=2, type=Marker.LINE_LIST, action=Marker.ADD)
-    lines = []
-    for x in range(xmin, xmax + 1):
-        lines += [_point(x, ymin, scale), _point(x, ymax, scale)]
-    for y in range(ymin, ymax + 1):
-        lines += [_point(xmin, y, scale), _point(xmax, y, scale)]
-    grid.points = lines
-    grid.scale.x = 0.03 * scale
-    grid.color = ColorRGBA(r=0.6, g=0.6, b=0.6, a=0.8)
-    out = MarkerArray(markers=[arm, joints, grid])
+    arm = _marker(ns, 0, Marker.LINE_STRIP, LINK_WIDTH * scale, (0.1, 0.4, 0.9, 1.0),
+                  [_point(x, y, scale) for x, y in pts])
+    joints = _marker(ns, 1, Marker.SPHERE_LIST, JOINT_DIAMETER * scale, (0.9, 0.5, 0.1, 1.0),
+                     arm.points[:-1])
+    joints.scale.y = joints.scale.z = joints.scale.x
+    grid = _marker(ns, 2, Marker.LINE_LIST, GRID_LINE_WIDTH * scale, (0.6, 0.6, 0.6, 0.8),
+                   [_point(x, y, scale) for segment in grid_lines(extent) for x, y in segment])
+    walls = _marker(ns, 3, Marker.TRIANGLE_LIST, 1.0, (0.4, 0.3, 0.2, 0.9),
+                    [_point(x, y, scale) for w in grid_walls(extent)
+                     for x, y in ((w.xmin, w.ymin), (w.xmax, w.ymin), (w.xmax, w.ymax),
+                                  (w.xmin, w.ymin), (w.xmax, w.ymax), (w.xmin, w.ymax))])
+    walls.scale.y = walls.scale.z = 1.0
+    out = MarkerArray(markers=[arm, joints, grid, walls])
     for m in out.markers:
         m.header.frame_id = frame_id
         m.header.stamp = stamp
         m.pose.orientation.w = 1.0
     return out
+
+
+def _marker(ns: str, marker_id: int, kind: int, size: float, rgba: tuple[float, float, float, float],
+            points: list[Point]) -> Marker:
+    """A marker of ``kind`` with its ``points``, ``scale.x = size`` and colour ``rgba``."""
+    m = Marker(ns=ns, id=marker_id, type=kind, action=Marker.ADD)
+    m.points = points
+    m.scale.x = size
+    m.color = ColorRGBA(r=rgba[0], g=rgba[1], b=rgba[2], a=rgba[3])
+    return m

@@ -6,8 +6,11 @@ new, the arm is idle, ``expected_state`` is the arm's state, and the moves are l
 pairwise commuting there (checked with the core's :meth:`Arm.apply`); the arm then moves
 for ``duration * time_scale`` seconds and reports.  A rejected command leaves the state
 untouched.  Publishes ``arm/state`` (ArmState; reliable, transient-local, depth 1),
-``joint_states`` (interpolated while moving) and ``arm/markers`` (drawn with
-:mod:`robot_pip_planner.models.geometry`, on every state change).
+``joint_states`` (interpolated while moving), ``arm/markers`` (drawn with
+:mod:`robot_pip_planner.models.geometry`, on every state change) and ``robot_description``
+(std_msgs/String, reliable, transient-local: the URDF of :mod:`robot_pip_planner.models.urdf`,
+joints named like ``joint_states``, root link ``frame_id``; published again when
+``joint_prefix`` or ``frame_id`` changes).
 
 Parameters: ``arm``, ``links``, ``width``, ``system_file``, ``initial_state`` (see
 :mod:`robot_pip_planner.ros.params`), ``time_scale`` (0: instantaneous),
@@ -18,7 +21,8 @@ with the system's :meth:`~robot_pip_planner.systems.SystemArm.apply` (moves deco
 in :mod:`robot_pip_planner.ros.conversions`), its states are the system's words of
 labels (``ArmState.arm`` is the system's name, ``links`` its number of vertices,
 ``width`` 0, ``vertical`` empty), and as a system has no arm geometry it publishes no
-``joint_states`` and no ``arm/markers``.
+``joint_states``, no ``arm/markers`` and no ``robot_description`` (it says so once, at
+start-up).
 """
 from __future__ import annotations
 
@@ -33,11 +37,13 @@ from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
 from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
 
 from ..errors import PipPlannerError
+from ..models.urdf import arm_urdf
 from ._main import run_node
 from .guard import callback
 from .conversions import IN_PROGRESS, arm_state_msg, joint_angles, joint_names, move_from_msg
@@ -90,10 +96,12 @@ class SimArmNode(Node):
         self._state_pub = self.create_publisher(ArmState, "arm/state", ARM_STATE_QOS)
         self.create_timer(ARM_ASSERT_PERIOD, self._assert_alive, callback_group=group)
         self._status_pub = self.create_publisher(CommandStatus, "arm/command_status", COMMAND_QOS)
-        self._joint_pub = self._marker_pub = None
+        self._joint_pub = self._marker_pub = self._description_pub = None
         if self._geometry:
             self._joint_pub = self.create_publisher(JointState, "joint_states", 10)
             self._marker_pub = self.create_publisher(MarkerArray, "arm/markers", STATE_QOS)
+            self._description_pub = self.create_publisher(String, "robot_description", STATE_QOS)
+            self._publish_description()
         self.create_subscription(MoveCommand, "arm/move_command", self._on_command, COMMAND_QOS,
                                  callback_group=group)
         if self._geometry:
@@ -106,7 +114,8 @@ class SimArmNode(Node):
                 f"{self.arm.describe_state(self._word)}")
         else:
             self.get_logger().info(f"system {self.arm.name!r}, {self.arm.size} vertices, "
-                                   f"in state {self._word}")
+                                   f"in state {self._word}; no arm geometry, so no joint_states, "
+                                   "arm/markers or robot_description")
 
     # ------------------------------------------------------------------ parameters
     def _on_set_parameters(self, params: Sequence) -> SetParametersResult:
@@ -120,6 +129,8 @@ class SimArmNode(Node):
                     return SetParametersResult(successful=False, reason="joint_prefix must not be empty")
                 self._joint_prefix = str(p.value)
                 self._names = joint_names(self._joint_prefix, self.arm.size)
+        if any(p.name in ("frame_id", "joint_prefix") for p in params):
+            self._publish_description()
         return SetParametersResult(successful=True)
 
     @callback("liveliness")
@@ -185,6 +196,17 @@ class SimArmNode(Node):
         self._status(seq, True, "ok")
 
     # ------------------------------------------------------------------ publishing
+    def _publish_description(self) -> None:
+        """The URDF on ``robot_description`` (arms only)."""
+        if self._description_pub is None:
+            return
+        try:
+            text = arm_urdf(self.arm, joint_prefix=self._joint_prefix, frame=self._frame_id)
+        except PipPlannerError as exc:
+            self.get_logger().warning(f"no robot_description: {exc}")
+            return
+        self._description_pub.publish(String(data=text))
+
     def _status(self, seq: int, accepted: bool, message: str) -> None:
         self._status_pub.publish(CommandStatus(sequence=seq, accepted=accepted, message=message,
                                                state=self._word))

@@ -83,7 +83,7 @@ def test_markers_draw_the_arm_inside_its_grid():
     assert link_points(word)[-1] == (5, 0)
     assert all(0 <= y <= 1 for _x, y in link_points(word))
     markers = arm_markers(word, 1, frame_id="world", stamp=Time(sec=1)).markers
-    assert [m.id for m in markers] == [0, 1, 2]
+    assert [m.id for m in markers] == [0, 1, 2, 3]
     assert len(markers[0].points) == len(word) + 1
     assert all(m.header.frame_id == "world" for m in markers)
     grid = markers[2].points

@@ -1,0 +1,226 @@
+"""The planar arm as a URDF robot model (for ``robot_state_publisher``, RViz, MoveIt).
+
+:func:`arm_urdf` writes the model of an :class:`~robot_pip_planner.models.arms.Arm`:
+
+* a root link named ``frame`` (default ``world``, the frame of the simulated arm's
+  markers) with two fixed children: ``walls`` (the four walls around the grid, visual
+  and collision boxes) and ``base_link`` (a disc at the lower-left corner of the grid);
+* ``link1 .. linkN``: unit links (:data:`~robot_pip_planner.models.geometry.UNIT` metres) lying
+  along their frame's ``+x``, a box each (visual and collision) and a cylinder at the
+  joint;
+* revolute joints ``<joint_prefix>1 .. <joint_prefix>N`` about ``+z``, named like the
+  simulated arm's ``joint_states``: joint ``i`` sits at the end of link ``i - 1`` (joint 1
+  on the base) and turns link ``i`` relative to link ``i - 1``, so all angles zero is the
+  horizontal arm (every link facing E), and the angles of a state are
+  :func:`robot_pip_planner.ros.conversions.joint_angles` (``N - E = +pi/2``);
+* a fixed ``tip`` frame at the end of link ``N``.
+
+Joint limits are what the arm allows (:func:`joint_limits`): joint 1 in ``[0, pi/2]`` (the
+first link leaves the floor facing E or N), every other joint in ``[-pi/2, pi/2]`` (a link
+never folds back onto the previous one).  Sizes and walls come from
+:mod:`robot_pip_planner.models.geometry`, like the markers'.  Reconfigurable systems have no
+geometry: :func:`arm_urdf` refuses them with :class:`~robot_pip_planner.errors.InvalidInputError`.
+
+:func:`params_file_urdf` builds the model the simulated arm would publish from a ROS 2
+parameters file (what the launch file hands to ``robot_state_publisher``).
+
+Examples
+--------
+>>> from robot_pip_planner.models.arms import make_arm
+>>> text = arm_urdf(make_arm("strip", 3), joint_prefix="j")
+>>> text.splitlines()[1]
+'<robot name="strip_arm_3">'
+>>> [line.strip() for line in text.splitlines() if '<joint name="j' in line]
+['<joint name="j1" type="revolute">', '<joint name="j2" type="revolute">', '<joint name="j3" type="revolute">']
+>>> joint_limits(make_arm("quadrant", 2)) == [(0.0, math.pi / 2), (-math.pi / 2, math.pi / 2)]
+True
+"""
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+
+import os
+
+from .arms import Arm, make_arm
+from ..errors import InvalidInputError
+from .geometry import (JOINT_DIAMETER, LINK_WIDTH, UNIT, WALL_HEIGHT, direction_angle, grid_extent,
+                       grid_walls)
+
+__all__ = ["arm_urdf", "joint_limits", "robot_name", "params_file_urdf", "SIM_ARM_NODE", "JOINT_EFFORT", "JOINT_VELOCITY",
+           "BASE_DIAMETER", "DEFAULT_FRAME", "DEFAULT_JOINT_PREFIX"]
+
+#: Nominal effort limit of every joint (N m): the model is kinematic, URDF needs one.
+JOINT_EFFORT = 1.0
+#: Nominal velocity limit of every joint (rad/s).
+JOINT_VELOCITY = math.pi
+#: Diameter of the base's disc, in grid units.
+BASE_DIAMETER = 0.5
+#: Name of the root link when none is given (the simulated arm's default ``frame_id``).
+DEFAULT_FRAME = "world"
+#: Joint names are ``<prefix>1 .. <prefix>N``; this prefix when none is given.
+DEFAULT_JOINT_PREFIX = "joint"
+
+#: Name of the simulated arm's node (whose sections of a parameters file count).
+SIM_ARM_NODE = "sim_arm"
+
+#: A link's direction that would start below the floor.
+_BELOW_FLOOR = "S"
+#: Two directions that may not follow each other (the arm would fold back).
+_FOLD = frozenset("NS")
+
+_COLOURS = {"link": "0.1 0.4 0.9 1", "joint": "0.9 0.5 0.1 1", "base": "0.3 0.3 0.3 1",
+            "wall": "0.4 0.3 0.2 0.9"}
+
+
+def robot_name(arm: Arm) -> str:
+    """The model's name: ``<arm>_arm_<links>`` (``_w<width>`` added for the tunnel).
+
+    >>> from robot_pip_planner.models.arms import make_arm
+    >>> robot_name(make_arm("quadrant", 4)), robot_name(make_arm("tunnel", 6, 3))
+    ('quadrant_arm_4', 'tunnel_arm_6_w3')
+    """
+    own = {"quadrant": arm.links, "strip": 1}.get(arm.name)
+    return f"{arm.name}_arm_{arm.links}" + ("" if own == arm.width else f"_w{arm.width}")
+
+
+def joint_limits(arm: Arm) -> list[tuple[float, float]]:
+    """``(lower, upper)`` of every joint (radians), the angles the arm's states take:
+    joint 1 turns the first link from the base (facing E) to any direction of the arm's
+    alphabet but S; joint ``i > 1`` takes the difference of two directions that may
+    follow each other."""
+    first = [direction_angle(d) for d in arm.alphabet if d != _BELOW_FLOOR]
+    turns = [direction_angle(b) - direction_angle(a) for a in arm.alphabet for b in arm.alphabet
+             if {a, b} != _FOLD]
+    return [(min(first), max(first))] + [(min(turns), max(turns))] * (arm.links - 1)
+
+
+def arm_urdf(arm: object, *, joint_prefix: str = DEFAULT_JOINT_PREFIX,
+             frame: str = DEFAULT_FRAME) -> str:
+    """The URDF (XML text) of ``arm`` (see the module docstring).
+
+    Raises :class:`InvalidInputError` for a reconfigurable system (no arm geometry) or an
+    empty ``joint_prefix`` or ``frame``.
+    """
+    if not isinstance(arm, Arm):
+        raise InvalidInputError(f"{getattr(arm, 'name', arm)!r} is a reconfigurable system without arm "
+                                "geometry (no joints, no grid): it has no URDF")
+    for what, value in (("joint prefix", joint_prefix), ("frame", frame)):
+        if not value or any(c.isspace() for c in value):
+            raise InvalidInputError(f"the {what} must be a non-empty name without spaces, got {value!r}")
+    return _urdf(arm, joint_prefix, frame)
+
+
+def params_file_urdf(path: str | os.PathLike, *, node: str = SIM_ARM_NODE) -> str | None:
+    """The URDF of the arm a ROS 2 parameters file gives the node ``node`` (its ``arm``,
+    ``links``, ``width``, ``joint_prefix`` and ``frame_id``, from the sections for every
+    node, ``/**``, then those for ``node``), or ``None`` if it sets a ``system_file``
+    (no geometry).  Raises :class:`InvalidInputError` for a file without ``arm`` and
+    ``links``.
+
+    >>> import tempfile
+    >>> with tempfile.NamedTemporaryFile("w", suffix=".yaml") as f:
+    ...     _ = f.write("/**:\\n  ros__parameters: {arm: quadrant, links: 2, joint_prefix: q}\\n")
+    ...     f.flush()
+    ...     params_file_urdf(f.name) == arm_urdf(make_arm("quadrant", 2), joint_prefix="q")
+    True
+    """
+    import yaml
+
+    with open(path, encoding="utf-8") as f:
+        data = yaml.safe_load(f) or {}
+    values: dict = {}
+    for wanted in ("**", node):
+        for key, section in data.items():
+            if str(key).rstrip("/").rsplit("/", 1)[-1] == wanted and isinstance(section, dict):
+                values.update(section.get("ros__parameters") or {})
+    if str(values.get("system_file") or "").strip():
+        return None
+    missing = [k for k in ("arm", "links") if k not in values]
+    if missing:
+        raise InvalidInputError(f"{os.fspath(path)!r} sets no {' or '.join(missing)} for {node}")
+    arm = make_arm(str(values["arm"]), values["links"], int(values.get("width") or 0) or None)
+    return arm_urdf(arm, joint_prefix=str(values.get("joint_prefix", DEFAULT_JOINT_PREFIX)),
+                    frame=str(values.get("frame_id", DEFAULT_FRAME)))
+
+
+def _urdf(arm: Arm, joint_prefix: str, frame: str) -> str:
+    robot = ET.Element("robot", name=robot_name(arm))
+    robot.append(ET.Comment(f" {arm.name} arm, {arm.links} links in a {arm.links} x {arm.width} grid; "
+                            "joints turn each link relative to the previous one (0: all facing E) "))
+    for name, rgba in _COLOURS.items():
+        ET.SubElement(ET.SubElement(robot, "material", name=name), "color", rgba=rgba)
+    ET.SubElement(robot, "link", name=frame)
+    _walls_link(robot, arm)
+    _fixed(robot, "walls_joint", frame, "walls", 0.0)
+    base = ET.SubElement(robot, "link", name="base_link")
+    _shape(base, "visual", "base", ("cylinder", BASE_DIAMETER * UNIT / 2, LINK_WIDTH * UNIT), (0.0, 0.0))
+    _fixed(robot, "base_joint", frame, "base_link", 0.0)
+    parent = "base_link"
+    for i, (lower, upper) in enumerate(joint_limits(arm), 1):
+        _unit_link(robot, f"link{i}")
+        joint = ET.SubElement(robot, "joint", name=f"{joint_prefix}{i}", type="revolute")
+        ET.SubElement(joint, "parent", link=parent)
+        ET.SubElement(joint, "child", link=f"link{i}")
+        ET.SubElement(joint, "origin", xyz=_xyz(0.0 if i == 1 else UNIT, 0.0), rpy="0 0 0")
+        ET.SubElement(joint, "axis", xyz="0 0 1")
+        ET.SubElement(joint, "limit", lower=repr(lower), upper=repr(upper),
+                      effort=repr(JOINT_EFFORT), velocity=repr(JOINT_VELOCITY))
+        parent = f"link{i}"
+    ET.SubElement(robot, "link", name="tip")
+    _fixed(robot, "tip_joint", parent, "tip", UNIT)
+    ET.indent(robot)
+    return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
+
+
+def _unit_link(robot: ET.Element, name: str) -> None:
+    """A link along its frame's ``+x``: a box (visual, collision) and the joint's cylinder."""
+    link = ET.SubElement(robot, "link", name=name)
+    box = ("box", UNIT, LINK_WIDTH * UNIT, LINK_WIDTH * UNIT)
+    _shape(link, "visual", "link", box, (UNIT / 2, 0.0))
+    _shape(link, "collision", None, box, (UNIT / 2, 0.0))
+    _shape(link, "visual", "joint", ("cylinder", JOINT_DIAMETER * UNIT / 2, JOINT_DIAMETER * UNIT),
+           (0.0, 0.0))
+
+
+def _walls_link(robot: ET.Element, arm: Arm) -> None:
+    """The fixed link of the workspace's walls (:func:`~robot_pip_planner.models.geometry.grid_walls`)."""
+    link = ET.SubElement(robot, "link", name="walls")
+    for wall in grid_walls(grid_extent(arm)):
+        (cx, cy), (sx, sy) = wall.centre, wall.size
+        box = ("box", sx * UNIT, sy * UNIT, 2 * WALL_HEIGHT * UNIT)
+        for kind in ("visual", "collision"):
+            _shape(link, kind, "wall" if kind == "visual" else None, box, (cx * UNIT, cy * UNIT),
+                   name=wall.name)
+
+
+def _shape(link: ET.Element, kind: str, material: str | None, geometry: tuple, at: tuple[float, float],
+           name: str | None = None) -> None:
+    """A ``visual`` or ``collision`` of ``link``: ``("box", sx, sy, sz)`` or
+    ``("cylinder", radius, length)`` centred at ``at`` in the plane."""
+    element = ET.SubElement(link, kind, **({"name": name} if name else {}))
+    ET.SubElement(element, "origin", xyz=_xyz(*at), rpy="0 0 0")
+    shape = ET.SubElement(ET.SubElement(element, "geometry"), geometry[0])
+    if geometry[0] == "box":
+        shape.set("size", " ".join(_num(v) for v in geometry[1:]))
+    else:
+        shape.set("radius", _num(geometry[1]))
+        shape.set("length", _num(geometry[2]))
+    if material:
+        ET.SubElement(element, "material", name=material)
+
+
+def _fixed(robot: ET.Element, name: str, parent: str, child: str, x: float) -> None:
+    joint = ET.SubElement(robot, "joint", name=name, type="fixed")
+    ET.SubElement(joint, "parent", link=parent)
+    ET.SubElement(joint, "child", link=child)
+    ET.SubElement(joint, "origin", xyz=_xyz(x, 0.0), rpy="0 0 0")
+
+
+def _xyz(x: float, y: float) -> str:
+    return f"{_num(x)} {_num(y)} 0"
+
+
+def _num(v: float) -> str:
+    """A length in metres, without float noise (``0.30000000000000004`` -> ``0.3``)."""
+    return format(round(float(v), 12) + 0.0, ".12g")
