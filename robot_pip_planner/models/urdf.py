@@ -5,9 +5,9 @@
 * a root link named ``frame`` (default ``world``, the frame of the simulated arm's
   markers) with two fixed children: ``walls`` (the four walls around the grid, visual
   and collision boxes) and ``base_link`` (a disc at the lower-left corner of the grid);
-* ``link1 .. linkN``: unit links (:data:`~robot_pip_planner.models.geometry.UNIT` metres) lying
-  along their frame's ``+x``, a box each (visual and collision) and a cylinder at the
-  joint;
+* ``link1 .. linkN``: unit links (:data:`~robot_pip_planner.models.geometry.UNIT`
+  metres) lying along their frame's ``+x``, a box each (visual and collision) and a
+  cylinder at the joint;
 * revolute joints ``<joint_prefix>1 .. <joint_prefix>N`` about ``+z``, named like the
   simulated arm's ``joint_states``: joint ``i`` sits at the end of link ``i - 1`` (joint 1
   on the base) and turns link ``i`` relative to link ``i - 1``, so all angles zero is the
@@ -18,8 +18,9 @@
 Joint limits are what the arm allows (:func:`joint_limits`): joint 1 in ``[0, pi/2]`` (the
 first link leaves the floor facing E or N), every other joint in ``[-pi/2, pi/2]`` (a link
 never folds back onto the previous one).  Sizes and walls come from
-:mod:`robot_pip_planner.models.geometry`, like the markers'.  Reconfigurable systems have no
-geometry: :func:`arm_urdf` refuses them with :class:`~robot_pip_planner.errors.InvalidInputError`.
+:mod:`robot_pip_planner.models.geometry`, like the markers'.  Reconfigurable systems
+have no geometry: :func:`arm_urdf` refuses them with
+:class:`~robot_pip_planner.errors.InvalidInputError`.
 
 :func:`params_file_urdf` builds the model the simulated arm would publish from a ROS 2
 parameters file (what the launch file hands to ``robot_state_publisher``).
@@ -38,17 +39,16 @@ True
 from __future__ import annotations
 
 import math
+import os
 import xml.etree.ElementTree as ET
 
-import os
-
-from .arms import Arm, make_arm
 from ..errors import InvalidInputError
+from .arms import Arm, make_arm
 from .geometry import (JOINT_DIAMETER, LINK_WIDTH, UNIT, WALL_HEIGHT, direction_angle, grid_extent,
                        grid_walls)
 
-__all__ = ["arm_urdf", "joint_limits", "robot_name", "params_file_urdf", "SIM_ARM_NODE", "JOINT_EFFORT", "JOINT_VELOCITY",
-           "BASE_DIAMETER", "DEFAULT_FRAME", "DEFAULT_JOINT_PREFIX"]
+__all__ = ["arm_urdf", "joint_limits", "robot_name", "params_file_urdf", "SIM_ARM_NODE",
+           "JOINT_EFFORT", "JOINT_VELOCITY", "BASE_DIAMETER", "DEFAULT_FRAME", "DEFAULT_JOINT_PREFIX"]
 
 #: Nominal effort limit of every joint (N m): the model is kinematic, URDF needs one.
 JOINT_EFFORT = 1.0
