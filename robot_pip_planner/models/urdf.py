@@ -1,6 +1,8 @@
 """The planar arm as a URDF robot model (for ``robot_state_publisher``, RViz, MoveIt).
 
-:func:`arm_urdf` writes the model of an :class:`~robot_pip_planner.models.arms.Arm`:
+:func:`arm_urdf` writes the model of an arm (a model whose
+:attr:`~robot_pip_planner.models.base.Model.geometry` is an
+:class:`~robot_pip_planner.models.geometry.ArmGeometry`):
 
 * a root link named ``frame`` (default ``world``, the frame of the simulated arm's
   markers) with two fixed children: ``walls`` (the four walls around the grid, visual
@@ -18,8 +20,8 @@
 Joint limits are what the arm allows (:func:`joint_limits`): joint 1 in ``[0, pi/2]`` (the
 first link leaves the floor facing E or N), every other joint in ``[-pi/2, pi/2]`` (a link
 never folds back onto the previous one).  Sizes and walls come from
-:mod:`robot_pip_planner.models.geometry`, like the markers'.  Reconfigurable systems
-have no geometry: :func:`arm_urdf` refuses them with
+:mod:`robot_pip_planner.models.geometry`, like the markers'.  Models without a
+geometry (reconfigurable systems) have no URDF: :func:`arm_urdf` refuses them with
 :class:`~robot_pip_planner.errors.InvalidInputError`.
 
 :func:`params_file_urdf` builds the model the simulated arm would publish from a ROS 2
@@ -30,10 +32,10 @@ Examples
 >>> from robot_pip_planner.models.arms import make_arm
 >>> text = arm_urdf(make_arm("strip", 3), joint_prefix="j")
 >>> text.splitlines()[1]
-'<robot name="strip_arm_3">'
+'<robot name="strip_arm_3x1">'
 >>> [line.strip() for line in text.splitlines() if '<joint name="j' in line]
 ['<joint name="j1" type="revolute">', '<joint name="j2" type="revolute">', '<joint name="j3" type="revolute">']
->>> joint_limits(make_arm("quadrant", 2)) == [(0.0, math.pi / 2), (-math.pi / 2, math.pi / 2)]
+>>> joint_limits(make_arm("quadrant", 2).geometry) == [(0.0, math.pi / 2), (-math.pi / 2, math.pi / 2)]
 True
 """
 from __future__ import annotations
@@ -43,9 +45,10 @@ import os
 import xml.etree.ElementTree as ET
 
 from ..errors import InvalidInputError
-from .arms import Arm, make_arm
-from .geometry import (JOINT_DIAMETER, LINK_WIDTH, UNIT, WALL_HEIGHT, direction_angle, grid_extent,
-                       grid_walls)
+from .arms import make_arm
+from .geometry import (JOINT_DIAMETER, LINK_WIDTH, STEP, UNIT, WALL_HEIGHT, ArmGeometry, HasGeometry,
+                       direction_angle, grid_walls)
+from .labels import excerpt
 
 __all__ = ["arm_urdf", "joint_limits", "robot_name", "params_file_urdf", "SIM_ARM_NODE",
            "JOINT_EFFORT", "JOINT_VELOCITY", "BASE_DIAMETER", "DEFAULT_FRAME", "DEFAULT_JOINT_PREFIX"]
@@ -64,51 +67,46 @@ DEFAULT_JOINT_PREFIX = "joint"
 #: Name of the simulated arm's node (whose sections of a parameters file count).
 SIM_ARM_NODE = "sim_arm"
 
-#: A link's direction that would start below the floor.
-_BELOW_FLOOR = "S"
-#: Two directions that may not follow each other (the arm would fold back).
-_FOLD = frozenset("NS")
-
 _COLOURS = {"link": "0.1 0.4 0.9 1", "joint": "0.9 0.5 0.1 1", "base": "0.3 0.3 0.3 1",
             "wall": "0.4 0.3 0.2 0.9"}
 
 
-def robot_name(arm: Arm) -> str:
-    """The model's name: ``<arm>_arm_<links>`` (``_w<width>`` added for the tunnel).
+def robot_name(name: str, geometry: ArmGeometry) -> str:
+    """The model's name: ``<arm>_arm_<links>x<width>``.
 
-    >>> from robot_pip_planner.models.arms import make_arm
-    >>> robot_name(make_arm("quadrant", 4)), robot_name(make_arm("tunnel", 6, 3))
-    ('quadrant_arm_4', 'tunnel_arm_6_w3')
+    >>> robot_name("tunnel", ArmGeometry(links=6, width=3))
+    'tunnel_arm_6x3'
     """
-    own = {"quadrant": arm.links, "strip": 1}.get(arm.name)
-    return f"{arm.name}_arm_{arm.links}" + ("" if own == arm.width else f"_w{arm.width}")
+    return f"{name}_arm_{geometry.links}x{geometry.width}"
 
 
-def joint_limits(arm: Arm) -> list[tuple[float, float]]:
-    """``(lower, upper)`` of every joint (radians), the angles the arm's states take:
-    joint 1 turns the first link from the base (facing E) to any direction of the arm's
-    alphabet but S; joint ``i > 1`` takes the difference of two directions that may
-    follow each other."""
-    first = [direction_angle(d) for d in arm.alphabet if d != _BELOW_FLOOR]
-    turns = [direction_angle(b) - direction_angle(a) for a in arm.alphabet for b in arm.alphabet
-             if {a, b} != _FOLD]
-    return [(min(first), max(first))] + [(min(turns), max(turns))] * (arm.links - 1)
+def joint_limits(geometry: ArmGeometry) -> list[tuple[float, float]]:
+    """``(lower, upper)`` of every joint (radians): joint 1 turns the first link from the
+    base (facing E) to a direction that does not go below the floor; joint ``i > 1`` turns
+    link ``i`` from link ``i - 1``'s direction to any but the opposite one (no folding
+    back).  The tests check that every bound is the angle of some state, for each arm."""
+    first = [direction_angle(d) for d, (_, dy) in STEP.items() if dy >= 0]
+    turns = [direction_angle(b) - direction_angle(a) for a in STEP for b in STEP
+             if (STEP[a][0] + STEP[b][0], STEP[a][1] + STEP[b][1]) != (0, 0)]
+    return [(min(first), max(first))] + [(min(turns), max(turns))] * (geometry.links - 1)
 
 
-def arm_urdf(arm: object, *, joint_prefix: str = DEFAULT_JOINT_PREFIX,
+def arm_urdf(model: HasGeometry, *, joint_prefix: str = DEFAULT_JOINT_PREFIX,
              frame: str = DEFAULT_FRAME) -> str:
-    """The URDF (XML text) of ``arm`` (see the module docstring).
+    """The URDF (XML text) of the arm ``model`` (see the module docstring).
 
-    Raises :class:`InvalidInputError` for a reconfigurable system (no arm geometry) or an
-    empty ``joint_prefix`` or ``frame``.
+    Raises :class:`InvalidInputError` for a model without geometry (a reconfigurable
+    system) or a ``joint_prefix`` or ``frame`` that is empty or has spaces.
     """
-    if not isinstance(arm, Arm):
-        raise InvalidInputError(f"{getattr(arm, 'name', arm)!r} is a reconfigurable system without arm "
-                                "geometry (no joints, no grid): it has no URDF")
+    name = str(getattr(model, "name", "arm"))
+    geometry = model.geometry
+    if geometry is None:
+        raise InvalidInputError(f"{excerpt(name)} is a reconfigurable system without arm geometry "
+                                "(no joints, no grid): it has no URDF")
     for what, value in (("joint prefix", joint_prefix), ("frame", frame)):
         if not value or any(c.isspace() for c in value):
-            raise InvalidInputError(f"the {what} must be a non-empty name without spaces, got {value!r}")
-    return _urdf(arm, joint_prefix, frame)
+            raise InvalidInputError(f"the {what} must be a non-empty name without spaces, got {excerpt(value)}")
+    return _urdf(name, geometry, joint_prefix, frame)
 
 
 def params_file_urdf(path: str | os.PathLike, *, node: str = SIM_ARM_NODE) -> str | None:
@@ -144,20 +142,20 @@ def params_file_urdf(path: str | os.PathLike, *, node: str = SIM_ARM_NODE) -> st
                     frame=str(values.get("frame_id", DEFAULT_FRAME)))
 
 
-def _urdf(arm: Arm, joint_prefix: str, frame: str) -> str:
-    robot = ET.Element("robot", name=robot_name(arm))
-    robot.append(ET.Comment(f" {arm.name} arm, {arm.links} links in a {arm.links} x {arm.width} grid; "
+def _urdf(name: str, geometry: ArmGeometry, joint_prefix: str, frame: str) -> str:
+    robot = ET.Element("robot", name=robot_name(name, geometry))
+    robot.append(ET.Comment(f" {name} arm, {geometry.links} links in a {geometry.links} x {geometry.width} grid; "
                             "joints turn each link relative to the previous one (0: all facing E) "))
     for name, rgba in _COLOURS.items():
         ET.SubElement(ET.SubElement(robot, "material", name=name), "color", rgba=rgba)
     ET.SubElement(robot, "link", name=frame)
-    _walls_link(robot, arm)
+    _walls_link(robot, geometry)
     _fixed(robot, "walls_joint", frame, "walls", 0.0)
     base = ET.SubElement(robot, "link", name="base_link")
     _shape(base, "visual", "base", ("cylinder", BASE_DIAMETER * UNIT / 2, LINK_WIDTH * UNIT), (0.0, 0.0))
     _fixed(robot, "base_joint", frame, "base_link", 0.0)
     parent = "base_link"
-    for i, (lower, upper) in enumerate(joint_limits(arm), 1):
+    for i, (lower, upper) in enumerate(joint_limits(geometry), 1):
         _unit_link(robot, f"link{i}")
         joint = ET.SubElement(robot, "joint", name=f"{joint_prefix}{i}", type="revolute")
         ET.SubElement(joint, "parent", link=parent)
@@ -183,10 +181,10 @@ def _unit_link(robot: ET.Element, name: str) -> None:
            (0.0, 0.0))
 
 
-def _walls_link(robot: ET.Element, arm: Arm) -> None:
+def _walls_link(robot: ET.Element, geometry: ArmGeometry) -> None:
     """The fixed link of the workspace's walls (:func:`~robot_pip_planner.models.geometry.grid_walls`)."""
     link = ET.SubElement(robot, "link", name="walls")
-    for wall in grid_walls(grid_extent(arm)):
+    for wall in grid_walls(geometry.extent):
         (cx, cy), (sx, sy) = wall.centre, wall.size
         box = ("box", sx * UNIT, sy * UNIT, 2 * WALL_HEIGHT * UNIT)
         for kind in ("visual", "collision"):
