@@ -46,7 +46,7 @@ import xml.etree.ElementTree as ET
 
 from ..errors import InvalidInputError
 from .arms import make_arm
-from .geometry import (JOINT_DIAMETER, LINK_WIDTH, STEP, UNIT, WALL_HEIGHT, ArmGeometry, HasGeometry,
+from .geometry import (HEIGHT, JOINT_DIAMETER, LINK_WIDTH, STEP, UNIT, WALL_HEIGHT, ArmGeometry, HasGeometry,
                        direction_angle, grid_walls)
 from .labels import excerpt
 
@@ -85,7 +85,7 @@ def joint_limits(geometry: ArmGeometry) -> list[tuple[float, float]]:
     base (facing E) to a direction that does not go below the floor; joint ``i > 1`` turns
     link ``i`` from link ``i - 1``'s direction to any but the opposite one (no folding
     back).  The tests check that every bound is the angle of some state, for each arm."""
-    first = [direction_angle(d) for d, (_, dy) in STEP.items() if dy >= 0]
+    first = [direction_angle(d) for d in STEP if HEIGHT[d] >= 0]
     turns = [direction_angle(b) - direction_angle(a) for a in STEP for b in STEP
              if (STEP[a][0] + STEP[b][0], STEP[a][1] + STEP[b][1]) != (0, 0)]
     return [(min(first), max(first))] + [(min(turns), max(turns))] * (geometry.links - 1)
