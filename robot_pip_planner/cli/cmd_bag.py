@@ -23,6 +23,11 @@ __all__ = ["register"]
 
 #: Seconds between looks at the recording while it runs.
 POLL = 0.05
+#: Slowest and fastest ``bag replay --rate``.
+MIN_RATE, MAX_RATE = 1e-3, 1e3
+#: Longest ``bag replay --arm-wait`` and ``bag record --duration``, in seconds.
+MAX_ARM_WAIT = 3600.0
+MAX_DURATION = 7 * 24 * 3600.0
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -38,7 +43,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                           "robot_pip_planner/state arm/markers)")
     rec.add_argument("--namespace", default="", help="namespace of the planner and arm (default: none)")
     rec.add_argument("--duration", type=float, default=None, metavar="S",
-                     help="stop after S seconds (default: at Ctrl-C)")
+                     help=f"stop after S seconds, at most {MAX_DURATION:g} (default: at Ctrl-C)")
     rec.add_argument("--storage", choices=("mcap", "sqlite3"), default="mcap",
                      help="storage of the bag (default: mcap)")
     rec.set_defaults(func=run_record)
@@ -51,7 +56,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     rep = bag.add_parser("replay", help="replay a bag's move commands into a live simulated arm")
     rep.add_argument("bag", metavar="BAG", help="a bag directory")
     rep.add_argument("--rate", type=float, default=1.0, metavar="R",
-                     help="replay R times as fast as recorded (default: 1)")
+                     help=f"replay R times as fast as recorded, {MIN_RATE:g}..{MAX_RATE:g} (default: 1)")
     rep.add_argument("--check", action="store_true",
                      help="compare every state of the live arm with the recorded ones; exit 1 at "
                           "the first divergence")
@@ -59,7 +64,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                      help="replay into this namespace (default: the recorded one)")
     rep.add_argument("--arm-wait", type=float, default=None, metavar="S",
                      help="seconds to look for a running arm before starting a simulated one "
-                          "(default: 3)")
+                          f"(default: 3; at most {MAX_ARM_WAIT:g})")
     rep.add_argument("--arm", default=None,
                      help="arm model of a started arm when the bag records no state (default: strip)")
     rep.add_argument("--width", type=int, default=None,
@@ -69,8 +74,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 # ------------------------------------------------------------------------- record
 def run_record(args: argparse.Namespace) -> int:
-    if args.duration is not None and not args.duration > 0:
-        raise InvalidInputError(f"--duration must be a positive number of seconds, got {args.duration}")
+    if args.duration is not None and not 0 < args.duration <= MAX_DURATION:
+        raise InvalidInputError(f"--duration must be a positive number of seconds up to "
+                                f"MAX_DURATION = {MAX_DURATION:g}, got {args.duration}")
     stop = threading.Event()
     previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
@@ -115,8 +121,12 @@ def _size(n: int) -> str:
 
 
 def _stamp(ns: int) -> str:
-    t = datetime.datetime.fromtimestamp(ns / 1e9, tz=datetime.timezone.utc)
-    return f"{t:%b %d %Y %H:%M:%S}.{(ns // 1_000_000) % 1000:03d} UTC ({ns // 10**9}.{ns % 10**9:09d})"
+    exact = f"{ns // 10**9}.{ns % 10**9:09d}"
+    try:
+        t = datetime.datetime.fromtimestamp(ns // 10**9, tz=datetime.timezone.utc)
+    except (OverflowError, OSError, ValueError):  # not a date (before year 1 or after 9999)
+        return f"({exact})"
+    return f"{t:%b %d %Y %H:%M:%S}.{(ns // 1_000_000) % 1000:03d} UTC ({exact})"
 
 
 def _qos_text(qos) -> str:
@@ -133,7 +143,7 @@ def run_info(args: argparse.Namespace) -> int:
             "files": [{"path": name, "size": size} for name, size in info.files],
             "size": info.size, "start_ns": info.start_ns, "end_ns": info.end_ns,
             "duration_ns": info.duration_ns, "message_count": info.message_count,
-            "ros_distro": info.ros_distro,
+            "ros_distro": info.ros_distro, "metadata_disagrees": list(info.disagreements),
             "topics": [{"name": t.name, "type": t.msgtype, "count": t.count,
                         "serialization_format": t.serialization_format,
                         "offered_qos_profiles": [{"reliability": q.reliability.name.lower(),
@@ -153,6 +163,7 @@ def run_info(args: argparse.Namespace) -> int:
     if info.message_count:
         rows += [("Start:", _stamp(info.start_ns)), ("End:", _stamp(info.end_ns))]
     rows += [("Messages:", str(info.message_count))]
+    rows += [("Metadata differs:", why) for why in info.disagreements]
     for label, value in rows:
         print(f"{label:<19}{value}")
     print(f"{'Topic information:':<19}", end="")
@@ -171,6 +182,12 @@ def run_info(args: argparse.Namespace) -> int:
 
 # ------------------------------------------------------------------------- replay
 def run_replay(args: argparse.Namespace) -> int:
+    if not MIN_RATE <= args.rate <= MAX_RATE:
+        raise InvalidInputError(f"--rate must be between MIN_RATE = {MIN_RATE:g} and MAX_RATE = {MAX_RATE:g}, "
+                                f"got {args.rate:g}")
+    if args.arm_wait is not None and not 0 <= args.arm_wait <= MAX_ARM_WAIT:
+        raise InvalidInputError(f"--arm-wait must be between 0 and MAX_ARM_WAIT = {MAX_ARM_WAIT:g} s, "
+                                f"got {args.arm_wait:g}")
     from ..ros.bag_replay import DEFAULT_ARM_WAIT, replay  # (the help of --arm-wait says 3)
 
     result = replay(args.bag, rate=args.rate, check=args.check, namespace=args.namespace,

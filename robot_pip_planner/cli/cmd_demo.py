@@ -18,6 +18,7 @@ from pathlib import Path
 
 from ..models.base import AnyModel
 from ..errors import InvalidInputError
+from ..outputs import check_new_file, write_new_file
 from ..planning.planner import METRICS
 from .common import add_arm_arguments, arm_from_args
 
@@ -45,7 +46,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--timeout", type=float, default=60.0, help="give up after this many seconds (default: 60)")
     p.add_argument("--picture", metavar="FILE", default="demo_plan.png",
                    help="draw the plan into FILE (.png, .svg, .pdf or .gif; default: demo_plan.png; "
-                        "'' for none)")
+                        "'' for none; an existing FILE only with --force)")
+    p.add_argument("--force", action="store_true", help="replace an existing --picture file")
     p.add_argument("--record", metavar="DIR", default=None,
                    help="also record the session into a rosbag2 bag (mcap) at DIR (must not exist)")
     p.set_defaults(func=run)
@@ -62,6 +64,11 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidInputError(f"--move-duration must be positive, got {args.move_duration}")
     if not args.time_scale >= 0:
         raise InvalidInputError(f"--time-scale must not be negative, got {args.time_scale}")
+    if args.picture:
+        from ..draw.style import FIGURE_FORMATS, check_suffix  # matplotlib only for a picture
+
+        check_suffix(args.picture, FIGURE_FORMATS + (".gif",))
+        check_new_file(args.picture, force=args.force)
     ns = args.namespace or f"/pip_demo_{os.getpid()}"
     if not ns.startswith("/"):
         ns = "/" + ns
@@ -186,5 +193,6 @@ class _Demo:
             from ..draw.render import render_plan  # matplotlib only here
 
             drawn = plan(arm, self.start, self.goal, a.metric, move_duration=a.move_duration)
-            print(f"picture of the plan: {render_plan(drawn, a.picture)}")
+            out = write_new_file(a.picture, lambda tmp: render_plan(drawn, tmp), force=a.force)
+            print(f"picture of the plan: {out}")
         return 0

@@ -10,16 +10,22 @@ fractions ``times`` of the length where the path bends.
 from __future__ import annotations
 
 import argparse
-import json
+import os
 from pathlib import Path
 
 from ..errors import InvalidInputError
+from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_text, show
 from ..planning.geodesic import Geodesic, geodesic
 from .common import print_json
 
 __all__ = ["register", "run", "load_poset", "geodesic_to_json", "format_geodesic"]
 
 _KEYS = ("elements", "covers")
+
+#: Most elements of a poset file: the breakpoints printed are up to |B| x |B| numbers.
+MAX_POSET_ELEMENTS = 1000
+#: Most covers of a poset file (each one a constraint of the convex program).
+MAX_POSET_COVERS = 5000
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -30,7 +36,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "cube complex of its order ideals, with a certified lower bound.",
     )
     p.add_argument("--poset", required=True, metavar="FILE.json",
-                   help='JSON file {"elements": [names], "covers": [[lower, upper], ...]}')
+                   help='JSON file {"elements": [names], "covers": [[lower, upper], ...]}; at most '
+                        f'{MAX_POSET_ELEMENTS} elements, {MAX_POSET_COVERS} covers, {MAX_INPUT_BYTES} bytes')
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -40,50 +47,42 @@ def load_poset(path: str | Path) -> tuple[list[str], list[tuple[int, int]]]:
 
     Every problem with the file is an :class:`InvalidInputError` naming it.
     """
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InvalidInputError(f"poset file {str(path)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InvalidInputError(f"cannot read poset file {str(path)!r}: {exc}") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InvalidInputError(
-            f"poset file {str(path)!r} is not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"
-        ) from None
-    where = f"poset file {str(path)!r}"
+    where = f"poset file {show_path(os.fspath(path))}"
+    data = load_json(read_text(path, "poset file"), where)
     if not isinstance(data, dict):
         raise InvalidInputError(f"{where}: expected a JSON object with keys 'elements' and 'covers'")
     unknown = sorted(set(data) - set(_KEYS))
     if unknown:
-        raise InvalidInputError(f"{where}: unknown key {unknown[0]!r} (expected 'elements' and 'covers')")
+        raise InvalidInputError(f"{where}: unknown key {show(unknown[0])} (expected 'elements' and 'covers')")
     if "elements" not in data:
         raise InvalidInputError(f"{where}: missing key 'elements'")
     elements = data["elements"]
     if not isinstance(elements, list):
         raise InvalidInputError(f"{where}: 'elements' must be a list of names")
+    if len(elements) > MAX_POSET_ELEMENTS:
+        raise InvalidInputError(f"{where}: {len(elements)} elements; at most MAX_POSET_ELEMENTS = {MAX_POSET_ELEMENTS}")
     names: list[str] = []
     index: dict[str, int] = {}
     for k, name in enumerate(elements):
         if not isinstance(name, str):
-            raise InvalidInputError(f"{where}: element #{k} must be a string name, got {json.dumps(name)}")
+            raise InvalidInputError(f"{where}: element #{k} must be a string name, got {show(name)}")
         if name in index:
-            raise InvalidInputError(f"{where}: element {name!r} is listed twice")
+            raise InvalidInputError(f"{where}: element {show(name)} is listed twice")
         index[name] = len(names)
         names.append(name)
     covers_data = data.get("covers", [])
     if not isinstance(covers_data, list):
         raise InvalidInputError(f"{where}: 'covers' must be a list of [lower, upper] pairs")
+    if len(covers_data) > MAX_POSET_COVERS:
+        raise InvalidInputError(f"{where}: {len(covers_data)} covers; at most MAX_POSET_COVERS = {MAX_POSET_COVERS}")
     covers: list[tuple[int, int]] = []
     for k, pair in enumerate(covers_data):
         if not isinstance(pair, list) or len(pair) != 2:
-            raise InvalidInputError(f"{where}: cover #{k} must be a pair [lower, upper], got {json.dumps(pair)}")
+            raise InvalidInputError(f"{where}: cover #{k} must be a pair [lower, upper], got {show(pair)}")
         ends = []
         for name in pair:
             if not isinstance(name, str) or name not in index:
-                raise InvalidInputError(f"{where}: cover #{k} {json.dumps(pair)}: unknown element {json.dumps(name)}")
+                raise InvalidInputError(f"{where}: cover #{k} {show(pair)}: unknown element {show(name)}")
             ends.append(index[name])
         covers.append((ends[0], ends[1]))
     return names, covers

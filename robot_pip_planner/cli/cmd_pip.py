@@ -3,17 +3,25 @@ from __future__ import annotations
 
 import argparse
 
+from ..errors import InvalidInputError
 from ..models.base import AnyModel, rooted_pip
 from ..poset.pip import PIP
 from .common import add_arm_arguments, arm_from_args, print_json
 
 
+#: Most elements of a PIP that ``pip`` prints or draws.
+MAX_PIP_ELEMENTS = 200_000
+
+
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("pip", help="print the PIP (elements, covers, minimal inconsistent pairs)")
+    p = sub.add_parser("pip", help="print the PIP (elements, covers, minimal inconsistent pairs)",
+                       description=f"Print the PIP of an arm or system (at most {MAX_PIP_ELEMENTS} elements).")
     add_arm_arguments(p)
     p.add_argument("--root", default=None, help="reroot at this state (default: home)")
     p.add_argument("--render", metavar="FILE", default=None,
-                   help="also draw the Hasse diagram (.png, .svg, .pdf): solid covers, dotted minimal inconsistent pairs")
+                   help="also draw the Hasse diagram (.png, .svg, .pdf): solid covers, dotted minimal inconsistent "
+                        "pairs; an existing FILE only with --force")
+    p.add_argument("--force", action="store_true", help="with --render: replace an existing file")
     p.add_argument("--goal", default=None,
                    help="with --render: highlight the ideal B of this state in the PIP rooted at --root, "
                         "layered by the steps of the normal cube path")
@@ -39,10 +47,13 @@ def pip_description(arm: AnyModel, root: str | None) -> tuple[str, PIP, list[dic
 
 def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
+    if len(arm.pip) > MAX_PIP_ELEMENTS:  # (a lazy PIP knows its size without being built)
+        raise InvalidInputError(f"the PIP of {arm.name} of size {arm.size} has {len(arm.pip)} "
+                                f"elements; at most MAX_PIP_ELEMENTS = {MAX_PIP_ELEMENTS} are printed or drawn")
     if args.render or args.goal:
         from .render import cli_render_pip  # matplotlib only when a picture is asked for
 
-        cli_render_pip(arm, args.root, args.goal, args.render)
+        cli_render_pip(arm, args.root, args.goal, args.render, force=args.force)
     word, pip, elements = pip_description(arm, args.root)
     if args.json:
         print_json(

@@ -3,9 +3,11 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import math
 import sys
 from collections.abc import Iterable, Iterator
 
+from ..errors import InvalidInputError
 from ..planning.planner import METRICS, Plan, plan
 from .common import add_arm_arguments, arm_from_args
 
@@ -21,17 +23,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-states", dest="states", action="store_false",
                    help="leave the states out (JSON: no 'states' key; text: moves only)")
     p.add_argument("--render", metavar="FILE", default=None,
-                   help="also draw the plan: a picture (.png, .svg, .pdf) or an animation (.gif)")
+                   help="also draw the plan: a picture (.png, .svg, .pdf) or an animation (.gif); "
+                        "an existing FILE only with --force")
+    p.add_argument("--force", action="store_true", help="with --render: replace an existing file")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
     result = plan(arm, args.start, args.goal, args.metric, move_duration=args.move_duration)
+    if not math.isfinite(result.duration):
+        raise InvalidInputError(f"the plan's duration, {result.num_steps} steps of {args.move_duration:g} s, "
+                                "is out of range: choose a smaller --move-duration")
     if args.render:
         from .render import cli_render_plan  # matplotlib only when a picture is asked for
 
-        cli_render_plan(result, args.render)
+        cli_render_plan(result, args.render, force=args.force)
     pieces = result.iter_json(states=args.states) if args.json else plan_lines(result, states=args.states)
     write_pieces(pieces, "\n" if args.json else None)
     return 0

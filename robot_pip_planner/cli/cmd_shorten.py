@@ -16,12 +16,12 @@ On a CAT(0) state complex the result is the normal cube path: fewest moves and s
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 from ..errors import InvalidInputError
+from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_stream, read_text, show
 from ..models.base import Move
-from ..systems.shorten import shorten
+from ..systems.shorten import MAX_SHORTEN_MOVES, MAX_SHORTEN_WORK, shorten
 from .common import add_arm_arguments, arm_from_args, print_json
 
 
@@ -29,22 +29,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("shorten", help="shorten a path of moves by local rewrites (no PIP needed)")
     add_arm_arguments(p)
     p.add_argument("--start", default=None, help="start state (default: the file's start, else home)")
-    p.add_argument("--moves", required=True, metavar="FILE", help="JSON file of moves or steps ('-': stdin)")
+    p.add_argument("--moves", required=True, metavar="FILE", help="JSON file of moves or steps ('-': stdin); at most "
+                        f"{MAX_SHORTEN_MOVES} moves, {MAX_SHORTEN_WORK} moves x links (letters), {MAX_INPUT_BYTES} bytes")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
 def read_moves(text: str, *, where: str = "moves file") -> tuple[list[list], str | None]:
     """Steps and the start state (if the file names one) from a moves file's text."""
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InvalidInputError(f"{where}: not valid JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}") from None
+    data = load_json(text, where)
     start = None
     if isinstance(data, dict):
         if "steps" not in data:
             raise InvalidInputError(f"{where}: a JSON object must be a plan with 'steps'")
         start = data.get("start")
+        if start is not None and not isinstance(start, str):
+            raise InvalidInputError(f"{where}: 'start' must be a state written as a string, got {show(start)}")
         data = data["steps"]
     if not isinstance(data, list):
         raise InvalidInputError(f"{where}: expected a list of moves or of steps")
@@ -58,30 +58,31 @@ def read_moves(text: str, *, where: str = "moves file") -> tuple[list[list], str
 def _move(x: object, where: str):
     if not isinstance(x, dict) or "from" not in x or "to" not in x:
         raise InvalidInputError(f"{where}: a move is {{\"links\": [...], \"from\": ..., \"to\": ...}} "
-                                f"or {{\"generator\": ..., \"from\": ..., \"to\": ...}}, got {x!r}")
+                                f"or {{\"generator\": ..., \"from\": ..., \"to\": ...}}, got {show(x)}")
+    if not all(isinstance(x[key], str) for key in ("from", "to")):
+        raise InvalidInputError(f"{where}: 'from' and 'to' of a move are strings, got {show(x)}")
     if "generator" in x:
         from ..models.system import SystemMove
 
-        return SystemMove.from_json(x)
+        if not isinstance(x["generator"], str):
+            raise InvalidInputError(f"{where}: 'generator' is a generator's name, got {show(x)}")
+        return SystemMove(x["generator"], x["from"], x["to"])
     if "links" not in x:
-        raise InvalidInputError(f"{where}: move {x!r} names neither links nor a generator")
-    try:
-        return Move.from_json(x)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{where}: move {x!r} is malformed") from None
+        raise InvalidInputError(f"{where}: move {show(x)} names neither links nor a generator")
+    links = x["links"]
+    if not isinstance(links, list) or not all(isinstance(i, int) and not isinstance(i, bool) for i in links):
+        raise InvalidInputError(f"{where}: 'links' of a move is a list of integers, got {show(links)}")
+    return Move(tuple(links), x["from"], x["to"])
 
 
 def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
     if args.moves == "-":
-        text, where = sys.stdin.read(), "moves from stdin"
+        where = "moves from stdin"
+        text = read_stream(sys.stdin.buffer, where)
     else:
-        try:
-            with open(args.moves) as fh:
-                text = fh.read()
-        except OSError as exc:
-            raise InvalidInputError(f"cannot read moves file {args.moves}: {exc.strerror or exc}") from None
-        where = f"moves file {args.moves}"
+        where = f"moves file {show_path(args.moves)}"
+        text = read_text(args.moves, "moves file")
     steps, file_start = read_moves(text, where=where)
     start = args.start if args.start is not None else (file_start or "home")
     res = shorten(arm, start, steps)

@@ -5,6 +5,7 @@ import argparse
 import json
 import sys
 
+from ..errors import InvalidInputError
 from ..models.arms import ARMS, MAX_LINKS, make_arm
 from ..models.base import AnyModel
 
@@ -53,6 +54,10 @@ def system_from_args(args: argparse.Namespace):
 
 
 def print_json(obj: object) -> None:
-    """Print one JSON object on stdout."""
-    json.dump(obj, sys.stdout, indent=None)
-    sys.stdout.write("\n")
+    """Print one JSON object on stdout (strict JSON: a non-finite number is an error)."""
+    try:
+        text = json.dumps(obj, indent=None, allow_nan=False)
+    except ValueError:
+        raise InvalidInputError("the result has a number out of range (infinite or NaN); "
+                                "choose smaller inputs") from None
+    sys.stdout.write(text + "\n")

@@ -1,33 +1,35 @@
-"""``--render FILE`` of ``plan`` and ``pip``: draw, say where, turn OS errors into one line."""
+"""``--render FILE`` of ``plan`` and ``pip``: draw, say where, turn OS errors into one line.
+
+The picture is written with :func:`robot_pip_planner.outputs.write_new_file`: an existing
+file is replaced only with ``--force``, and never through a symlink.
+"""
 from __future__ import annotations
 
 import sys
 
 from ..draw.render import render_pip, render_plan
+from ..draw.style import FIGURE_FORMATS, check_suffix
 from ..errors import InvalidInputError
 from ..models.base import AnyModel
+from ..outputs import check_new_file, write_new_file
 from ..planning.planner import Plan
 
 
-def _cannot_write(path: str, exc: OSError) -> InvalidInputError:
-    return InvalidInputError(f"cannot write {path!r}: {exc.strerror or exc}")
-
-
-def cli_render_plan(plan: Plan, path: str) -> None:
-    """``plan --render FILE``: draw and say where (on stderr, so JSON output stays clean)."""
-    try:
-        out = render_plan(plan, path)
-    except OSError as exc:
-        raise _cannot_write(path, exc) from exc
+def _write(path: str, draw, force: bool, formats: tuple[str, ...]) -> None:
+    check_suffix(path, formats)
+    check_new_file(path, force=force)
+    out = write_new_file(path, draw, force=force)
     print(f"wrote {out}", file=sys.stderr)
 
 
-def cli_render_pip(arm: AnyModel, root: str | None, goal: str | None, path: str | None) -> None:
+def cli_render_plan(plan: Plan, path: str, *, force: bool = False) -> None:
+    """``plan --render FILE``: draw and say where (on stderr, so JSON output stays clean)."""
+    _write(path, lambda tmp: render_plan(plan, tmp), force, FIGURE_FORMATS + (".gif",))
+
+
+def cli_render_pip(arm: AnyModel, root: str | None, goal: str | None, path: str | None, *,
+                   force: bool = False) -> None:
     """``pip --render FILE [--goal G]``: draw and say where."""
     if path is None:
         raise InvalidInputError("--goal only changes the picture: give --render FILE with it")
-    try:
-        out = render_pip(arm, path, root=root, goal=goal)
-    except OSError as exc:
-        raise _cannot_write(path, exc) from exc
-    print(f"wrote {out}", file=sys.stderr)
+    _write(path, lambda tmp: render_pip(arm, tmp, root=root, goal=goal), force, FIGURE_FORMATS)

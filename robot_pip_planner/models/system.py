@@ -32,6 +32,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import IllegalMoveError, InvalidInputError
+from ..inputs import check_path
 from ..systems.cat0 import ExtractedPIP, extract_pip
 from .base import Move
 from .geometry import ArmGeometry
@@ -245,7 +246,7 @@ class SystemArm:
 def load_system_arm(path: str | os.PathLike, *, max_states: int = DEFAULT_MAX_STATES) -> SystemArm:
     """A :class:`SystemArm` for the system in a YAML file (or a shipped example's name,
     e.g. ``"hexagonal_robot"``).  The complex and the PIP are built on first use."""
-    p = os.fspath(path)
-    if not os.path.exists(p) and example_path(p).exists():
+    p = check_path(path, "system file")
+    if not os.path.exists(p) and "/" not in p and example_path(p).exists():
         p = os.fspath(example_path(p))
     return SystemArm(load_system(p), max_states=max_states)

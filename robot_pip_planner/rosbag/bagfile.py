@@ -29,6 +29,8 @@ Examples
 """
 from __future__ import annotations
 
+import errno
+import os
 import shutil
 import tempfile
 from collections.abc import Iterable, Sequence
@@ -36,7 +38,6 @@ from pathlib import Path, PurePath
 from types import TracebackType
 from typing import Any, Literal, NamedTuple
 
-import yaml
 from rosbags.highlevel import AnyReader, AnyReaderError
 from rosbags.interfaces import Qos
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer, WriterError
@@ -44,6 +45,7 @@ from rosbags.typesys import Stores, get_typestore
 from rosbags.typesys.store import Typestore
 
 from ..errors import InvalidInputError
+from ..inputs import load_yaml, read_text
 from .typestore import typestore_for
 
 __all__ = [
@@ -91,6 +93,9 @@ class BagInfo(NamedTuple):
     message_count: int
     topics: tuple[BagTopic, ...]
     ros_distro: str
+    #: Where ``metadata.yaml`` disagrees with the storage (the counts and times above
+    #: are the storage's).
+    disagreements: tuple[str, ...] = ()
 
     @property
     def duration_ns(self) -> int:
@@ -112,13 +117,23 @@ class BagMessage(NamedTuple):
     msg: Any
 
 
-def _check_bag_dir(path: Path) -> None:
+def _check_bag_dir(path: Path) -> dict:
+    """Check that ``path`` is a bag directory; return its metadata, read with the
+    bounds of :mod:`robot_pip_planner.inputs` (before ``rosbags`` parses it)."""
     if not path.exists():
         raise BagError(f"bag {path}: no such file or directory")
     if not path.is_dir():
         raise BagError(f"bag {path}: not a rosbag2 bag (a bag is a directory with metadata.yaml)")
     if not (path / "metadata.yaml").is_file():
         raise BagError(f"bag {path}: metadata.yaml is missing")
+    try:
+        meta = load_yaml(read_text(path / "metadata.yaml", "metadata file"), "metadata.yaml")
+    except InvalidInputError as exc:
+        raise BagError(f"bag {path}: cannot be read ({exc})") from None
+    info = meta.get("rosbag2_bagfile_information") if isinstance(meta, dict) else None
+    if not isinstance(info, dict):
+        raise BagError(f"bag {path}: cannot be read (metadata.yaml has no rosbag2_bagfile_information)")
+    return info
 
 
 def _damaged(path: Path, exc: BaseException) -> BagError:
@@ -131,30 +146,46 @@ def _damaged(path: Path, exc: BaseException) -> BagError:
 
 
 def bag_info(path: str | Path) -> BagInfo:
-    """Summarise the bag at ``path`` (a rosbag2 directory)."""
+    """Summarise the bag at ``path`` (a rosbag2 directory) from what its storage holds;
+    :attr:`BagInfo.disagreements` says where the metadata claims otherwise."""
     path = Path(path)
-    _check_bag_dir(path)
+    meta = _check_bag_dir(path)
     try:
         with Reader(path) as reader:
+            # (the reader has checked the metadata and opened every storage file)
+            counts = dict.fromkeys((c.id for c in reader.connections), 0)
+            first = last = None
+            for conn, timestamp, _raw in reader.messages():
+                counts[conn.id] += 1
+                first = timestamp if first is None else min(first, timestamp)
+                last = timestamp if last is None else max(last, timestamp)
             topics = tuple(
-                BagTopic(c.topic, c.msgtype, c.msgcount, c.ext.serialization_format,
+                BagTopic(c.topic, c.msgtype, counts[c.id], c.ext.serialization_format,
                          tuple(c.ext.offered_qos_profiles))
                 for c in sorted(reader.connections, key=lambda c: c.topic))
-            # (the reader has checked the metadata and opened every storage file)
-            meta = yaml.safe_load((path / "metadata.yaml").read_text(encoding="utf-8"))
-            meta = meta["rosbag2_bagfile_information"]
+            listed = {c.topic: c.msgcount for c in reader.connections}
             names = [PurePath(name).name for name in meta["relative_file_paths"]]
             files = tuple((name, (path / name).stat().st_size) for name in names)
-            storage = str(meta["storage_identifier"])
-            count = reader.message_count
-            # rosbags' end_time is one past the last message
-            return BagInfo(path=path, storage=storage, files=files,
-                           start_ns=reader.start_time if count else 0,
-                           end_ns=reader.end_time - 1 if count else 0,
-                           message_count=count, topics=topics,
+            count = sum(counts.values())
+            info = BagInfo(path=path, storage=str(meta["storage_identifier"]), files=files,
+                           start_ns=first or 0, end_ns=last or 0, message_count=count, topics=topics,
                            ros_distro=str(reader.ros_distro or ""))
+            return info._replace(disagreements=_disagreements(info, listed, reader.message_count,
+                                                              reader.start_time, reader.end_time - 1))
     except _DAMAGE as exc:
         raise _damaged(path, exc) from None
+
+
+def _disagreements(info: BagInfo, listed: dict[str, int], count: int, start: int, end: int) -> tuple[str, ...]:
+    """What the metadata says differently from the storage."""
+    out = [f"{t.name}: the metadata lists {listed[t.name]} messages, the storage holds {t.count}"
+           for t in info.topics if listed[t.name] != t.count]
+    if count != info.message_count:
+        out.append(f"the metadata lists {count} messages in all, the storage holds {info.message_count}")
+    if info.message_count and (start, end) != (info.start_ns, info.end_ns):
+        out.append(f"the metadata gives the messages the times {start}..{end} ns, the storage "
+                   f"{info.start_ns}..{info.end_ns} ns")
+    return tuple(out)
 
 
 def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> list[BagMessage]:
@@ -192,8 +223,7 @@ def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> list[BagM
 
 def _listed_count(path: Path, topic: str) -> int | None:
     """The message count ``metadata.yaml`` gives for ``topic``."""
-    meta = yaml.safe_load((path / "metadata.yaml").read_text(encoding="utf-8"))
-    for entry in meta["rosbag2_bagfile_information"]["topics_with_message_count"]:
+    for entry in _check_bag_dir(path)["topics_with_message_count"]:
         if entry["topic_metadata"]["name"] == topic:
             return int(entry["message_count"])
     return None
@@ -214,18 +244,27 @@ class BagWriter:
         self.path = Path(path)
         if storage not in STORAGES:
             raise InvalidInputError(f"unknown storage {storage!r} (choose from: {', '.join(STORAGES)})")
-        if self.path.exists():
-            raise InvalidInputError(f"{self.path} exists already, not overwriting")
+        if os.path.lexists(self.path):
+            what = " (a symlink)" if self.path.is_symlink() else ""
+            raise InvalidInputError(f"{self.path} exists already{what}, not overwriting")
         parent = self.path.parent
         if not parent.is_dir():
             raise InvalidInputError(f"cannot write {self.path}: {parent} is not a directory")
         self.storage = storage
         self.typestore = typestore
-        self._tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".recording",
-                                          dir=parent))
-        self._writer: Writer | None = Writer(self._tmp / self.path.name, version=Writer.VERSION_LATEST,
-                                             storage_plugin=STORAGES[storage])
-        self._writer.open()
+        try:
+            self._tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".recording",
+                                              dir=parent))
+        except OSError as exc:
+            raise InvalidInputError(f"cannot write {self.path}: {exc.strerror or exc}") from None
+        self._writer: Writer | None = None
+        try:
+            self._writer = Writer(self._tmp / self.path.name, version=Writer.VERSION_LATEST,
+                                  storage_plugin=STORAGES[storage])
+            self._writer.open()
+        except (WriterError, OSError) as exc:
+            self._discard()
+            raise InvalidInputError(f"cannot write {self.path}: {exc}") from None
         self._connections: dict[str, Any] = {}
         self.counts: dict[str, int] = {}
 
@@ -269,10 +308,12 @@ class BagWriter:
             if self.path.exists():
                 raise InvalidInputError(f"{self.path} appeared while recording, not overwriting; "
                                         f"the recording is in {self._tmp}")
+            if os.path.lexists(self.path):  # e.g. a symlink made meanwhile: not followed
+                raise OSError(errno.EEXIST, "it appeared while recording")
             (self._tmp / self.path.name).rename(self.path)
-        except WriterError as exc:
+        except (WriterError, OSError) as exc:
             self._discard()
-            raise InvalidInputError(f"cannot write {self.path}: {exc}") from None
+            raise InvalidInputError(f"cannot write {self.path}: {getattr(exc, 'strerror', None) or exc}") from None
         self._tmp.rmdir()
         return self.path
 

@@ -37,7 +37,7 @@ from .library import (
 )
 from .model import Generator, ReconfigurableSystem, SystemDefinitionError
 from .shorten import ShortenResult, shorten
-from .yaml_io import load_system
+from .yaml_io import load_system, load_system_text
 
 __all__ = [
     "ArmSystem",
@@ -64,6 +64,7 @@ __all__ = [
     "hyperplane_decision",
     "link_flag_witness",
     "load_system",
+    "load_system_text",
     "make_system",
     "repellent_particles",
     "shorten",

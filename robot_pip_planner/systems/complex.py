@@ -30,12 +30,19 @@ from functools import cached_property
 import numpy as np
 
 from ..errors import InvalidInputError, InvalidStateError
+from ..inputs import show
 from .model import ReconfigurableSystem, SystemDefinitionError
 
-__all__ = ["StateComplex", "StateLimitError", "explore", "DEFAULT_MAX_STATES"]
+__all__ = ["StateComplex", "StateLimitError", "explore", "DEFAULT_MAX_STATES", "MAX_STATE_CELLS"]
 
 #: Default bound on the number of states :func:`explore` visits.
 DEFAULT_MAX_STATES = 300_000
+#: Most labels (states times vertices) the search holds: with ``--max-states`` it bounds memory.
+MAX_STATE_CELLS = 30_000_000
+#: Most passes of a generator over a layer of the search (generators times layers): time.
+MAX_SEARCH_PASSES = 100_000
+#: Candidate states (edges) one layer of the search may hold, per state that fits.
+CANDIDATES_PER_STATE = 4
 
 
 class StateLimitError(InvalidInputError):
@@ -265,6 +272,42 @@ class _Packer:
         return rows.view(np.dtype((np.void, rows.shape[1] * rows.itemsize))).ravel().tolist()
 
 
+class _StateBudget:
+    """The limits of :func:`explore`: ``max_states`` states, and memory for at most
+    :data:`MAX_STATE_CELLS` labels (states times vertices) of states and candidates, and
+    time for :data:`MAX_SEARCH_PASSES` passes of a generator over a layer."""
+
+    def __init__(self, system: ReconfigurableSystem, max_states: int, num_vertices: int) -> None:
+        self.system, self.max_states, self.num_vertices = system, max_states, num_vertices
+        self.fit = max(1, MAX_STATE_CELLS // max(1, num_vertices))
+        self.pending = self.passes = 0
+
+    def _fail(self, what: str) -> None:
+        raise StateLimitError(
+            f"the state complex of {show(self.system.name)} has more than {what}; "
+            "raise the limit (--max-states) or choose a smaller system")
+
+    def layer(self) -> None:
+        self.pending = 0
+        self.passes += len(self.system.generators)
+        if self.passes > MAX_SEARCH_PASSES:
+            self._fail(f"MAX_SEARCH_PASSES = {MAX_SEARCH_PASSES} passes of a generator over a layer "
+                       f"of the search ({len(self.system.generators)} generators)")
+
+    def candidates(self, n: int) -> None:
+        self.pending += n
+        if self.pending > CANDIDATES_PER_STATE * self.fit:
+            self._fail(f"{CANDIDATES_PER_STATE * self.fit} edges of {self.num_vertices} vertices in one layer "
+                       f"of the search: {CANDIDATES_PER_STATE} x MAX_STATE_CELLS = {MAX_STATE_CELLS} labels")
+
+    def states(self, total: int) -> None:
+        if total > self.max_states:
+            self._fail(f"{self.max_states} vertices (states)")
+        if total > self.fit:
+            self._fail(f"{self.fit} states of {self.num_vertices} vertices: MAX_STATE_CELLS = "
+                       f"{MAX_STATE_CELLS} labels")
+
+
 def explore(system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATES) -> StateComplex:
     """Build the state complex of ``system`` by breadth-first search from its home state.
 
@@ -276,6 +319,7 @@ def explore(system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATE
         raise InvalidInputError(f"the state limit must be a positive integer, got {max_states!r}")
     comp = system.compiled
     V, L, G = len(system.vertices), len(system.labels), len(system.generators)
+    limit = _StateBudget(system, max_states, V)
     packer = _Packer(V, L)
     home = np.array([[system.label_index(a) for a in system.home]], dtype=np.uint8)
     index: dict = {packer.keys(home)[0]: 0}
@@ -289,16 +333,13 @@ def explore(system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATE
     total = 1
     d = 0
     while len(frontier):
-        step = _successors(comp, frontier, first, G)
+        limit.layer()
+        step = _successors(comp, frontier, first, G, limit)
         if step is None:
             break
         cand, src, step_gen, step_side = step
         dst, fresh, total = _number(packer.keys(cand), index, total)
-        if total > max_states:
-            raise StateLimitError(
-                f"the state complex of {system.name!r} has more than {max_states} vertices (states); "
-                "raise the limit (--max-states) or choose a smaller system"
-            )
+        limit.states(total)
         e_src.append(src)
         e_gen.append(step_gen)
         e_dst.append(dst)
@@ -315,9 +356,10 @@ def explore(system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATE
                      (e_src, e_gen, e_dst, e_side))
 
 
-def _successors(comp, frontier: np.ndarray, first: int, G: int):
+def _successors(comp, frontier: np.ndarray, first: int, G: int, limit: _StateBudget):
     """Every state one generator away from the frontier (states ``first, first + 1, ...``):
-    the candidate rows and, per row, its source, generator and side; ``None`` if none."""
+    the candidate rows and, per row, its source, generator and side; ``None`` if none.
+    ``limit`` counts the candidates as they are found."""
     rows, srcs, gens, sides = [], [], [], []
     for g in range(G):
         cols = comp.cells[g]
@@ -328,6 +370,7 @@ def _successors(comp, frontier: np.ndarray, first: int, G: int):
         for s, here, there in ((0, comp.loc0[g], comp.loc1[g]), (1, comp.loc1[g], comp.loc0[g])):
             hit = np.nonzero(ok & (sub == here).all(axis=1))[0]
             if len(hit):
+                limit.candidates(len(hit))
                 new = frontier[hit]
                 new[:, cols] = there
                 rows.append(new)

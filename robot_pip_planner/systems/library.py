@@ -52,6 +52,9 @@ __all__ = [
 ]
 
 
+#: Most unit squares (rows times columns) of the snake's grid.
+MAX_SNAKE_SQUARES = 1000
+
 
 def hopping_particles(n: int) -> ReconfigurableSystem:
     """Particles on slots ``1..n``; home: the empty board."""
@@ -248,6 +251,9 @@ def snake(links: int, width: int, columns: int) -> ReconfigurableSystem:
     _check_size("columns", columns)
     if links > columns:
         raise InvalidInputError(f"a snake of {links} links does not lie along the bottom of {columns} columns")
+    if width * columns > MAX_SNAKE_SQUARES:
+        raise InvalidInputError(f"a snake's grid of {width} x {columns} squares; at most "
+                                f"MAX_SNAKE_SQUARES = {MAX_SNAKE_SQUARES}")
     m, n = width, columns
 
     def h(x: int, y: int) -> str | None:

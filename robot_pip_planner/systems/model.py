@@ -44,6 +44,7 @@ from functools import cached_property
 import numpy as np
 
 from ..errors import InvalidInputError, InvalidStateError, SystemDefinitionError
+from ..inputs import show
 from ..models.labels import check_state_length, excerpt
 from .spec import state_values_from_text
 
@@ -53,8 +54,12 @@ __all__ = ["Generator", "ReconfigurableSystem", "SystemDefinitionError", "State"
 State = tuple
 
 
+#: Most generators of a system whose state complex is built (a G x G commutation table).
+MAX_GENERATORS = 10_000
+
+
 def _show(x: Hashable) -> str:
-    return repr(x) if isinstance(x, str) else str(x)
+    return show(x)
 
 
 @dataclass(frozen=True)
@@ -361,12 +366,25 @@ class ReconfigurableSystem:
             for j, (_, allowed) in enumerate(g.guard):
                 ok[j, [self._lindex[a] for a in allowed]] = True
             gok.append(ok)
-        G = len(self.generators)
-        com = np.zeros((G, G), dtype=bool)
-        for i, g in enumerate(self.generators):
-            for j in range(i + 1, G):
-                com[i, j] = com[j, i] = self.commute(g, self.generators[j])
-        return _Compiled(cells, loc0, loc1, gcells, gok, com)
+        return _Compiled(cells, loc0, loc1, gcells, gok, self._commute_table())
+
+    def _commute_table(self) -> np.ndarray:
+        """``commute(g, h)`` for every pair; generators whose supports (cells and guard)
+        are disjoint always commute, so only pairs sharing a vertex are checked."""
+        gens = self.generators
+        if len(gens) > MAX_GENERATORS:
+            raise SystemDefinitionError(f"system {show(self.name)}: {len(gens)} generators; at most "
+                                        f"MAX_GENERATORS = {MAX_GENERATORS}")
+        com = np.ones((len(gens), len(gens)), dtype=bool)
+        np.fill_diagonal(com, False)
+        at: dict[Hashable, list[int]] = {}
+        for i, g in enumerate(gens):
+            for v in set(g.cells) | {v for v, _ in g.guard}:
+                at.setdefault(v, []).append(i)
+        pairs = {(i, j) for share in at.values() for k, i in enumerate(share) for j in share[k + 1:]}
+        for i, j in pairs:
+            com[i, j] = com[j, i] = self.commute(gens[i], gens[j])
+        return com
 
 
 def _one_way(g: Generator, h: Generator) -> bool:

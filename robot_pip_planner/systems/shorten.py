@@ -40,9 +40,16 @@ from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ..errors import IllegalMoveError
+from ..errors import IllegalMoveError, InvalidInputError
 
-__all__ = ["ShortenResult", "shorten", "rewrite", "complex_loop_rewrites_to_nothing"]
+__all__ = ["ShortenResult", "shorten", "rewrite", "complex_loop_rewrites_to_nothing",
+           "MAX_SHORTEN_MOVES", "MAX_SHORTEN_WORK"]
+
+#: Most moves :func:`shorten` takes.
+MAX_SHORTEN_MOVES = 10_000
+#: Most moves times letters of a state (links of an arm) :func:`shorten` takes: a few
+#: seconds of cube checks.
+MAX_SHORTEN_WORK = 200_000
 
 
 @dataclass(frozen=True)
@@ -118,13 +125,14 @@ def rewrite(
                     changed = True
                     break
         if changed:
-            # drop empty steps and recompute the states from step k on
-            lo = k
-            path[lo:] = [s for s in path[lo:] if s]
-            del states[lo + 1:]
-            for s in path[lo:]:
-                states.append(advance(states[-1], s))
-            k = max(lo - 1, 0)
+            # the state after both steps is unchanged: recompute the one between them,
+            # then drop the steps that became empty (they leave the state as it was)
+            states[k + 1] = advance(states[k], cur) if cur else states[k]
+            for i in (k + 1, k):
+                if not path[i]:
+                    del path[i]
+                    del states[i + 1]
+            k = max(k - 1, 0)
         else:
             k += 1
     return path
@@ -132,7 +140,15 @@ def rewrite(
 
 def shorten(arm: Any, start: str, steps: Sequence[Sequence[Any]]) -> ShortenResult:
     """Shorten an edge or cube path of ``arm`` from ``start`` (any notation the arm
-    parses).  Every step is validated first (:class:`IllegalMoveError` names the step)."""
+    parses).  Every step is validated first (:class:`IllegalMoveError` names the step).
+    At most :data:`MAX_SHORTEN_MOVES` moves, and :data:`MAX_SHORTEN_WORK` moves times
+    links (each rewrite checks a cube on the whole arm)."""
+    moves = sum(len(step) for step in steps)
+    if moves > MAX_SHORTEN_MOVES:
+        raise InvalidInputError(f"{moves} moves to shorten; at most MAX_SHORTEN_MOVES = {MAX_SHORTEN_MOVES}")
+    if moves * arm.size > MAX_SHORTEN_WORK:
+        raise InvalidInputError(f"{moves} moves on states of {arm.size} letters to shorten; at most "
+                                f"MAX_SHORTEN_WORK = {MAX_SHORTEN_WORK} moves x letters")
     a = arm.parse_state(start)
     word = a
     n_in = 0

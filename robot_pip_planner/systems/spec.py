@@ -16,9 +16,16 @@ from __future__ import annotations
 from collections.abc import Hashable
 from typing import Any
 
-from ..errors import InvalidStateError, SystemDefinitionError
+from ..errors import InvalidInputError, InvalidStateError, SystemDefinitionError
+from ..inputs import load_yaml, show
 
-__all__ = ["vertex", "labels_list", "state_values", "state_values_from_text"]
+__all__ = ["vertex", "labels_list", "state_values", "state_values_from_text", "MAX_NAME_CHARS",
+           "MAX_STATE_SPEC_CHARS"]
+
+#: Longest name, label or vertex name in a YAML system.
+MAX_NAME_CHARS = 100
+#: Longest state written as YAML text (``{default: 0, where: ...}``).
+MAX_STATE_SPEC_CHARS = 100_000
 
 
 def _err(where: str, msg: str) -> SystemDefinitionError:
@@ -28,11 +35,13 @@ def _err(where: str, msg: str) -> SystemDefinitionError:
 def vertex(x: Any, where: str) -> Hashable:
     if isinstance(x, list):
         if not x or not all(isinstance(c, int) and not isinstance(c, bool) for c in x):
-            raise _err(where, f"a point vertex must be a non-empty list of integers, got {x!r}")
+            raise _err(where, f"a point vertex must be a non-empty list of integers, got {show(x)}")
         return tuple(x)
+    if isinstance(x, str) and len(x) > MAX_NAME_CHARS:
+        raise _err(where, f"a vertex name of {len(x)} characters; at most MAX_NAME_CHARS = {MAX_NAME_CHARS}")
     if isinstance(x, (str, int)) and not isinstance(x, bool):
         return x
-    raise _err(where, f"a vertex must be a name, a number or a list of integers, got {x!r}")
+    raise _err(where, f"a vertex must be a name, a number or a list of integers, got {show(x)}")
 
 
 def labels_list(x: Any, n: int, labels: dict[str, Hashable], where: str) -> list[Hashable]:
@@ -45,14 +54,14 @@ def labels_list(x: Any, n: int, labels: dict[str, Hashable], where: str) -> list
     elif n == 1 and isinstance(x, (str, int)) and str(x) in labels:
         vals = [x]
     elif isinstance(x, str):
-        raise _err(where, f"the word {x!r} does not give one label for each of the {n} vertices")
+        raise _err(where, f"the word {show(x)} does not give one label for each of the {n} vertices")
     else:
-        raise _err(where, f"expected a list of {n} labels, got {x!r}")
+        raise _err(where, f"expected a list of {n} labels, got {show(x)}")
     out = []
     for v in vals:
         key = str(v)
         if key not in labels:
-            raise _err(where, f"{v!r} is not one of the labels {list(labels.values())}")
+            raise _err(where, f"{show(v)} is not one of the labels {show(list(labels.values()))}")
         out.append(labels[key])
     return out
 
@@ -61,12 +70,13 @@ def state_values_from_text(text: str, vertices: list[Hashable], labels: dict[str
                            what: str = "state") -> list[Hashable]:
     """The labels, in vertex order, of a state written as YAML text (a mapping or a list);
     :class:`InvalidStateError` saying what is wrong."""
-    import yaml
-
+    if len(text) > MAX_STATE_SPEC_CHARS:
+        raise InvalidStateError(f"{what}: a state mapping of {len(text)} characters; at most "
+                                f"MAX_STATE_SPEC_CHARS = {MAX_STATE_SPEC_CHARS}")
     try:
-        spec = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise InvalidStateError(f"{what}: not a valid mapping: {str(exc).splitlines()[0]}") from None
+        spec = load_yaml(text, what)
+    except InvalidInputError as exc:
+        raise InvalidStateError(str(exc)) from None
     try:
         return state_values(spec, vertices, labels, what)
     except SystemDefinitionError as exc:
@@ -80,20 +90,20 @@ def state_values(spec: Any, vertices: list[Hashable], labels: dict[str, Hashable
             raise _err(where, "a state mapping needs 'default' and optionally 'where' (label -> list of vertices)")
         default = spec["default"]
         if str(default) not in labels:
-            raise _err(where, f"default label {default!r} is not one of {list(labels.values())}")
+            raise _err(where, f"default label {show(default)} is not one of {show(list(labels.values()))}")
         vals = {v: labels[str(default)] for v in vertices}
         where_spec = spec.get("where") or {}
         if not isinstance(where_spec, dict):
             raise _err(where, "'where' must map labels to lists of vertices")
         for lab, vs in where_spec.items():
             if str(lab) not in labels:
-                raise _err(where, f"{lab!r} is not one of the labels {list(labels.values())}")
+                raise _err(where, f"{show(lab)} is not one of the labels {show(list(labels.values()))}")
             if not isinstance(vs, list):
                 raise _err(where, f"'where: {lab}' must be a list of vertices")
             for x in vs:
                 v = vertex(x, where)
                 if v not in vals:
-                    raise _err(where, f"{x!r} is not a vertex")
+                    raise _err(where, f"{show(x)} is not a vertex")
                 vals[v] = labels[str(lab)]
         return [vals[v] for v in vertices]
     return labels_list(spec, len(vertices), labels, where)

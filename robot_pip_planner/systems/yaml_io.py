@@ -48,26 +48,34 @@ Examples
 ...   - {name: hop, cells: [[0], [1]], from: [1, 0], to: [0, 1]}
 ...   - {name: enter, cells: [[3]], from: [0], to: [1], at: [[0]]}
 ... '''
->>> R = load_system(text)
+>>> R = load_system_text(text)
 >>> [g.name for g in R.generators]
 ['hop@(1,)', 'hop@(2,)', 'enter@(0,)']
->>> load_system("name: x\\nlabels: [0, 1]\\nvertices: [a]\\nhome: [0]\\ngenerators: []")
+>>> load_system_text("name: x\\nlabels: [0, 1]\\nvertices: [a]\\nhome: [0]\\ngenerators: []")
 Traceback (most recent call last):
 ...
 robot_pip_planner.errors.SystemDefinitionError: system 'x': it has no generators
 """
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Hashable
 from pathlib import Path
 from typing import Any
 
-from ..errors import SystemDefinitionError
+from ..errors import InvalidInputError, SystemDefinitionError
+from ..inputs import load_yaml, read_text, show, show_path
 from .model import Generator, ReconfigurableSystem
-from .spec import labels_list, state_values, vertex
+from .spec import MAX_NAME_CHARS, labels_list, state_values, vertex
 
-__all__ = ["load_system", "parse_system", "DATA_DIR", "example_path"]
+__all__ = ["load_system", "load_system_text", "parse_system", "DATA_DIR", "example_path",
+           "MAX_SYSTEM_VERTICES", "MAX_PLACEMENTS"]
+
+#: Most vertices of a YAML system (a ``grid`` is counted before it is expanded).
+MAX_SYSTEM_VERTICES = 100_000
+#: Most cell placements tried for the generators of a YAML system (cells times offsets).
+MAX_PLACEMENTS = 1_000_000
 
 #: Directory of the shipped YAML systems.
 DATA_DIR = Path(__file__).with_name("data")
@@ -81,30 +89,27 @@ def example_path(name: str) -> Path:
     return DATA_DIR / f"{name}.yaml"
 
 
-def load_system(source: str | os.PathLike) -> ReconfigurableSystem:
-    """A system from a YAML file path or from YAML text (text containing a newline).
+def load_system(path: str | os.PathLike) -> ReconfigurableSystem:
+    """A system from the YAML file at ``path`` (always a path: YAML text goes to
+    :func:`load_system_text`).
 
-    Errors (unreadable file, malformed YAML, missing or ill-typed keys, ill-formed
-    generators) raise :class:`SystemDefinitionError` with the file and the key.
+    The file is read with the bounds of :mod:`robot_pip_planner.inputs` (size, nesting,
+    no aliases).  Errors (unreadable file, malformed YAML, missing or ill-typed keys,
+    ill-formed generators) raise :class:`SystemDefinitionError` with the file and the key.
     """
-    import yaml
-
-    if isinstance(source, os.PathLike) or (isinstance(source, str) and "\n" not in source):
-        path = Path(source)
-        where = str(path)
-        try:
-            text = path.read_text()
-        except OSError as exc:
-            raise SystemDefinitionError(f"cannot read system file {where}: {exc.strerror or exc}") from None
-    else:
-        text, where = str(source), "<yaml text>"
     try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise SystemDefinitionError(f"{where}: not valid YAML{at}: {problem}") from None
+        text = read_text(path, "system file")
+    except InvalidInputError as exc:
+        raise SystemDefinitionError(str(exc)) from None
+    return load_system_text(text, where=f"system file {show_path(os.fspath(path))}")
+
+
+def load_system_text(text: str, *, where: str = "<yaml text>") -> ReconfigurableSystem:
+    """A system from YAML text (see the module docstring for the format)."""
+    try:
+        data = load_yaml(text, where)
+    except InvalidInputError as exc:
+        raise SystemDefinitionError(str(exc)) from None
     return parse_system(data, where=where)
 
 
@@ -115,16 +120,38 @@ def _err(where: str, msg: str) -> SystemDefinitionError:
 def _vertices(spec: Any, where: str) -> list[Hashable]:
     if isinstance(spec, dict):
         if set(spec) != {"grid"}:
-            raise _err(where, f"'vertices' as a mapping takes only the key 'grid', got {sorted(map(str, spec))}")
+            raise _err(where, f"'vertices' as a mapping takes only the key 'grid', got {show(sorted(map(str, spec)))}")
         box = spec["grid"]
         if not isinstance(box, list) or not box or not all(
-            isinstance(r, list) and len(r) == 2 and all(isinstance(c, int) for c in r) and r[0] <= r[1] for r in box
+            isinstance(r, list) and len(r) == 2 and all(isinstance(c, int) and not isinstance(c, bool) for c in r)
+            and r[0] <= r[1] for r in box
         ):
-            raise _err(where, f"'grid' must be a list of [low, high] integer ranges, got {box!r}")
+            raise _err(where, f"'grid' must be a list of [low, high] integer ranges, got {show(box)}")
+        _check_vertex_count(math.prod(hi - lo + 1 for lo, hi in box), where)
         return _order_grid(box)
     if not isinstance(spec, list) or not spec:
         raise _err(where, "'vertices' must be a non-empty list or {grid: [[x0, x1], ...]}")
+    _check_vertex_count(len(spec), where)
     return [vertex(v, f"{where}: vertices[{i}]") for i, v in enumerate(spec)]
+
+
+def _check_vertex_count(n: int, where: str) -> None:
+    if n > MAX_SYSTEM_VERTICES:
+        raise _err(where, f"{n} vertices; at most MAX_SYSTEM_VERTICES = {MAX_SYSTEM_VERTICES}")
+
+
+def _check_name(x: Any, what: str, where: str) -> None:
+    if isinstance(x, str) and len(x) > MAX_NAME_CHARS:
+        raise _err(where, f"{what} of {len(x)} characters; at most MAX_NAME_CHARS = {MAX_NAME_CHARS}")
+
+
+def _placement_work(gs: Any, num_vertices: int) -> int:
+    """Cells a generator entry places and checks: (cells + guard) x (offsets or vertices)."""
+    if not isinstance(gs, dict):
+        return 0
+    def count(key: str) -> int:
+        return len(gs[key]) if isinstance(gs.get(key), list) else 0
+    return (count("cells") + count("guard")) * (count("at") or num_vertices)
 
 
 def _order_grid(box: list[list[int]]) -> list[tuple[int, ...]]:
@@ -141,6 +168,7 @@ def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
     name = data["name"]
     if not isinstance(name, str) or not name.strip():
         raise _err(where, "'name' must be a non-empty string")
+    _check_name(name, "'name'", where)
     labels = _labels(data["labels"], where)
     vertices = _vertices(data["vertices"], where)
     points = all(isinstance(v, tuple) for v in vertices)
@@ -150,7 +178,12 @@ def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
     if not isinstance(gens_spec, list):
         raise _err(where, "'generators' must be a list")
     generators: list[Generator] = []
+    work = 0
     for i, gs in enumerate(gens_spec):
+        work += _placement_work(gs, len(vertices)) if points else 0
+        if work > MAX_PLACEMENTS:
+            raise _err(f"{where}: generators[{i}]", f"placing the generators takes more than MAX_PLACEMENTS = "
+                                                   f"{MAX_PLACEMENTS} cell placements (cells x offsets)")
         generators.extend(_generators(gs, f"{where}: generators[{i}]", labels, vertices, points))
     home = state_values(data["home"], vertices, labels, f"{where}: home")
     try:
@@ -175,6 +208,8 @@ def _labels(raw_labels: Any, where: str) -> dict[str, Hashable]:
     """The labels by their text."""
     if not isinstance(raw_labels, list) or not all(isinstance(a, (str, int)) and not isinstance(a, bool) for a in raw_labels):
         raise _err(where, "'labels' must be a list of strings or integers")
+    for a in raw_labels:
+        _check_name(a, "a label", where)
     labels = {str(a): a for a in raw_labels}
     if len(labels) != len(raw_labels):
         raise _err(where, "'labels' lists a label twice")
@@ -186,8 +221,9 @@ def _generators(gs: Any, gw: str, labels: dict[str, Hashable], vertices: list[Ha
     """The generators of one entry of ``generators`` (one per placement on point vertices)."""
     if not isinstance(gs, dict):
         raise _err(gw, "a generator must be a mapping with keys name, cells, from, to")
+    _check_name(gs.get("name"), "a generator name", gw)
     if isinstance(gs.get("name"), str):
-        gw += f" ({gs['name']!r})"
+        gw += f" ({show(gs['name'])})"
     bad = set(map(str, gs)) - _GEN_KEYS
     if bad:
         raise _err(gw, f"unknown key(s) {sorted(bad)}; a generator has {sorted(_GEN_KEYS)}")
@@ -209,7 +245,7 @@ def _generators(gs: Any, gw: str, labels: dict[str, Hashable], vertices: list[Ha
     dim = len(first) if isinstance(first, tuple) else 0
     for c in cells + [v for v, _ in guard] + (trace or []):
         if not isinstance(c, tuple) or len(c) != dim:
-            raise _err(gw, f"on {dim}-dimensional point vertices the cells are offsets [dx, ...] of length {dim}, got {c!r}")
+            raise _err(gw, f"on {dim}-dimensional point vertices the cells are offsets [dx, ...] of length {dim}, got {show(c)}")
     return _placed(gs, gw, cells, l0, l1, trace, guard, vertices)
 
 
@@ -221,7 +257,7 @@ def _guard(gs: dict, gw: str, labels: dict[str, Hashable]) -> list[tuple[Hashabl
         allowed = []
         for a in gd["allowed"]:
             if str(a) not in labels:
-                raise _err(gw, f"guard[{j}]: {a!r} is not one of the labels {list(labels.values())}")
+                raise _err(gw, f"guard[{j}]: {show(a)} is not one of the labels {show(list(labels.values()))}")
             allowed.append(labels[str(a)])
         guard.append((vertex(gd["at"], gw), allowed))
     return guard

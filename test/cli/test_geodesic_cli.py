@@ -57,7 +57,7 @@ def test_empty_poset_and_missing_covers(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("content,match", [
     ('{"elements": ["a", "b"], "covers": [["a", "b"], ["b", "a"]]}', r"cycle: 'a' < 'b' < 'a'"),
-    ('{"elements": ["a", "b"], "covers": [["a", "nope"]]}', r'unknown element "nope"'),
+    ('{"elements": ["a", "b"], "covers": [["a", "nope"]]}', r"unknown element 'nope'"),
     ('{"elements": ["a", "b"], "covers": [["a"]]}', r"cover #0 must be a pair"),
     ('{"elements": ["a", "a"]}', r"element 'a' is listed twice"),
     ('{"elements": ["a", 3]}', r"element #1 must be a string"),

@@ -7,7 +7,7 @@ import pytest
 
 from robot_pip_planner.systems import (
     ExplicitCubeComplex, arm_system, decide, explore, extract_pip, gromov_decision, hexagonal_robot,
-    hopping_particles, hyperplane_decision, link_flag_witness, load_system, repellent_particles, snake,
+    hopping_particles, hyperplane_decision, link_flag_witness, load_system, load_system_text, repellent_particles, snake,
 )
 from robot_pip_planner.systems.cat0 import NotCAT0Error
 
@@ -103,7 +103,7 @@ def test_square_torus_is_not_cat0():
         *[f"  - {{name: x{i}, cells: [x], from: [{i}], to: [{(i + 1) % 3}]}}" for i in range(3)],
         *[f"  - {{name: y{i}, cells: [y], from: [{i}], to: [{(i + 1) % 3}]}}" for i in range(3)],
     ]) + "\n"
-    X = explore(load_system(text))
+    X = explore(load_system_text(text))
     assert X.f_vector == (9, 18, 9) and X.euler_characteristic == 0
     g, h = decide(X)
     assert not g.cat0 and not h.cat0

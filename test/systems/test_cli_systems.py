@@ -76,7 +76,7 @@ def test_shorten_cli(tmp_path):
 
 @pytest.mark.parametrize("args, message", [
     (["shorten", "--arm", "strip", "--links", "5", "--moves", "-"], "not valid JSON"),
-    (["shorten", "--arm", "strip", "--links", "5", "--moves", "/nonexistent.json"], "cannot read moves file"),
+    (["shorten", "--arm", "strip", "--links", "5", "--moves", "/nonexistent.json"], "moves file '/nonexistent.json' does not exist"),
     (["complex", "--arm", "tunnel", "--links", "5", "--width", "0"], "width must be an integer in 1..64"),
     (["complex", "--arm", "tunnel", "--links", "14", "--width", "3", "--max-states", "500"],
      "more than 500 vertices"),

@@ -118,7 +118,7 @@ def test_malformed_yaml(tmp_path, text, message):
 
 
 def test_missing_file():
-    with pytest.raises(SystemDefinitionError, match="cannot read system file /nonexistent/x.yaml"):
+    with pytest.raises(SystemDefinitionError, match="system file '/nonexistent/x.yaml' does not exist"):
         load_system("/nonexistent/x.yaml")
 
 
