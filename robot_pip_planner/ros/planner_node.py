@@ -75,7 +75,7 @@ from .offload import Offload
 from .params import ParameterError, declare_arm, declare_float, declare_string
 from .planner_services import (DEFAULT_METRIC, GET_PIP_LIMIT, MAX_METRIC_CHARS, PlanningServices,
                                state_chars_limit)
-from .qos import COMMAND_QOS, PLANNER_ARM_STATE_QOS, STATE_QOS
+from .qos import COMMAND_QOS, PLANNER_ARM_STATE_QOS, SERVICE_QOS, STATE_QOS
 
 __all__ = ["PlannerNode", "main", "DEFAULT_METRIC", "GET_PIP_LIMIT", "PLAN_WORKERS",
            "MAX_METRIC_CHARS", "state_chars_limit"]
@@ -159,8 +159,10 @@ class PlannerNode(PlanningServices, Node):
             event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_liveliness))
         self.create_subscription(CommandStatus, "arm/command_status", self._on_status,
                                  COMMAND_QOS, callback_group=group)
-        self.create_service(PlanPath, "~/plan", self._on_plan, callback_group=parallel)
-        self.create_service(GetPip, "~/get_pip", self._on_get_pip, callback_group=parallel)
+        self.create_service(PlanPath, "~/plan", self._on_plan, qos_profile=SERVICE_QOS,
+                            callback_group=parallel)
+        self.create_service(GetPip, "~/get_pip", self._on_get_pip, qos_profile=SERVICE_QOS,
+                            callback_group=parallel)
         self._action = ActionServer(
             self, ExecutePlan, "~/execute", execute_callback=self._execute,
             goal_callback=self._on_goal, cancel_callback=lambda _goal: CancelResponse.ACCEPT,

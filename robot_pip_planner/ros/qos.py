@@ -14,6 +14,9 @@
                    must offer a lease of at most ``PLANNER_LEASE`` seconds.
 ``COMMAND_QOS``    reliable, volatile: commands and their statuses are never dropped
                    between live peers, and never replayed to a late joiner.
+``SERVICE_QOS``    the planner's services: reliable, volatile, a queue of
+                   :data:`SERVICE_DEPTH` requests (rclpy's default keeps 10, and drops
+                   requests of many clients calling at once).
 
 >>> ARM_STATE_QOS.liveliness_lease_duration.nanoseconds / 1e9 <= PLANNER_LEASE
 True
@@ -24,7 +27,8 @@ from rclpy.duration import Duration
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
                        ReliabilityPolicy)
 
-__all__ = ["STATE_QOS", "ARM_STATE_QOS", "PLANNER_ARM_STATE_QOS", "COMMAND_QOS",
+__all__ = ["STATE_QOS", "ARM_STATE_QOS", "PLANNER_ARM_STATE_QOS", "COMMAND_QOS", "SERVICE_QOS",
+           "SERVICE_DEPTH",
            "ARM_LEASE", "ARM_ASSERT_PERIOD", "PLANNER_LEASE"]
 
 #: Seconds of silence after which the arm's liveliness lapses.
@@ -51,6 +55,13 @@ PLANNER_ARM_STATE_QOS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
     liveliness=LivelinessPolicy.AUTOMATIC,
     liveliness_lease_duration=Duration(seconds=PLANNER_LEASE))
+
+#: Requests a service of the planner queues before it takes them.
+SERVICE_DEPTH = 1000
+
+SERVICE_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=SERVICE_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 
 COMMAND_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=100,
