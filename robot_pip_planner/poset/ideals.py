@@ -18,9 +18,10 @@ Examples
 """
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 
 from ..errors import InvalidInputError
+from .order import longest_chain_layers
 from .pip import PIP
 
 __all__ = [
@@ -112,41 +113,6 @@ def layers(pip: PIP, subset: Iterable[int]) -> list[list[int]]:
     these layers are the steps of the normal cube path (Definition ``def:normal``)."""
     s = _as_set(pip, subset)
     return longest_chain_layers(s, lambda x: [y for y in pip.lower_covers(x) if y in s])
-
-
-def longest_chain_layers(elements: Iterable[int], lower: Callable[[int], list[int]]) -> list[list[int]]:
-    """Kahn's algorithm in rounds on a finite poset given by ``lower(x)``, the lower
-    covers of ``x`` (all of them inside ``elements``).  Round ``k`` holds the elements
-    whose lower covers all appeared in earlier rounds, so it is exactly the set of
-    elements whose longest chain from a minimal element has ``k + 1`` elements.
-
-    >>> longest_chain_layers([1, 2, 3], lambda x: {1: [], 2: [1], 3: []}[x])
-    [[1, 3], [2]]
-    """
-    elems = list(elements)
-    indeg: dict[int, int] = {}
-    upper: dict[int, list[int]] = {}
-    for x in elems:
-        low = lower(x)
-        indeg[x] = len(low)
-        for y in low:
-            upper.setdefault(y, []).append(x)
-    frontier = [x for x in elems if indeg[x] == 0]
-    out: list[list[int]] = []
-    done = 0
-    while frontier:
-        out.append(sorted(frontier))
-        done += len(frontier)
-        nxt = []
-        for y in frontier:
-            for x in upper.get(y, ()):
-                indeg[x] -= 1
-                if indeg[x] == 0:
-                    nxt.append(x)
-        frontier = nxt
-    if done != len(elems):
-        raise InvalidInputError("the order relation has a cycle")
-    return out
 
 
 def depth(pip: PIP, subset: Iterable[int]) -> int:

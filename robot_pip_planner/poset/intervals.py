@@ -29,8 +29,8 @@ from math import factorial
 
 import numpy as np
 
-from .csr import from_pairs, gather, kahn_layers
-from .ideals import longest_chain_layers
+from .csr import from_pairs, gather
+from .order import UnionFind, kahn_layers, longest_chain_layers
 from .pip import PIP
 
 __all__ = [
@@ -234,22 +234,13 @@ def _is_chain(iv: Interval, comp: list[int]) -> bool:
 
 
 def _components(iv: Interval) -> list[list[int]]:
-    parent = {x: x for x in iv.elements}
-
-    def find(x: int) -> int:
-        while parent[x] != x:
-            parent[x] = parent[parent[x]]
-            x = parent[x]
-        return x
-
+    uf = UnionFind(iv.elements)
     for x in iv.elements:
         for y in iv.lower[x]:
-            rx, ry = find(x), find(y)
-            if rx != ry:
-                parent[rx] = ry
+            uf.union(x, y)
     groups: dict[int, list[int]] = {}
     for x in iv.elements:
-        groups.setdefault(find(x), []).append(x)
+        groups.setdefault(uf.find(x), []).append(x)
     return list(groups.values())
 
 

@@ -30,6 +30,7 @@ from typing import Protocol
 import numpy as np
 
 from ..errors import PIPAxiomError
+from .order import kahn_rounds, topological_order, transitive_reduction
 
 __all__ = ["PIP", "PIPView"]
 
@@ -76,6 +77,14 @@ class PIPView(Protocol):
     def materialize(self) -> PIP:
         """The whole PIP, same element ids (an :class:`InvalidInputError` if too large)."""
         ...
+
+
+def _first_seen(n: int, pairs: list[tuple[int, int]]) -> list[dict[int, None]]:
+    """The upper ends of each element's pairs, without repeats, in the order first given."""
+    out: list[dict[int, None]] = [{} for _ in range(n)]
+    for a, b in pairs:
+        out[a][b] = None
+    return out
 
 
 def _csr(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -230,7 +239,8 @@ class PIP:
     def topological_order(self) -> np.ndarray:
         """A linear extension of ``P`` (every element after its lower covers)."""
         if self._topo is None:
-            order = self._kahn()
+            rounds = kahn_rounds(self._down_ptr, self._down)
+            order = np.concatenate(rounds) if rounds else np.zeros(0, dtype=np.int64)
             if len(order) < self._n:
                 raise PIPAxiomError(self._cycle_message(order))
             self._topo = order
@@ -316,13 +326,21 @@ class PIP:
             except KeyError:
                 raise PIPAxiomError(f"unknown element {x!r}") from None
 
-        g = nx.DiGraph()
-        g.add_nodes_from(range(len(labels)))
-        g.add_edges_from((idx(a), idx(b)) for a, b in relations)
-        if not nx.is_directed_acyclic_graph(g):
+        rel = [(idx(a), idx(b)) for a, b in relations]
+        ups: list[list[int]] = [list(u) for u in _first_seen(len(labels), rel)]
+        order, left = topological_order(len(labels), ups)
+        if left:
+            g = nx.DiGraph()
+            g.add_nodes_from(range(len(labels)))
+            g.add_edges_from(rel)
             cyc = [labels[u] for u, _ in nx.find_cycle(g)]
             raise PIPAxiomError(f"the order has a cycle through {cyc}")
-        hasse = nx.transitive_reduction(g)
+        covers = transitive_reduction(len(labels), ups, order)
+        cover_set = set(covers)
+        succ = [[b for b in ups[a] if (a, b) in cover_set] for a in range(len(labels))]
+        pred: list[list[int]] = [[] for _ in labels]
+        for a, b in covers:
+            pred[b].append(a)
         pairs = {frozenset((idx(a), idx(b))) for a, b in inconsistent}
         for pr in pairs:
             if len(pr) == 1:
@@ -331,7 +349,7 @@ class PIP:
         for pr in sorted(pairs, key=sorted):
             p, q = sorted(pr)
             for x, y in ((p, q), (q, p)):
-                for up in hasse.successors(x):
+                for up in succ[x]:
                     if frozenset((up, y)) not in pairs:
                         raise PIPAxiomError(
                             "inconsistency is not inherited upward: "
@@ -344,28 +362,12 @@ class PIP:
             if not any(
                 frozenset((lo, y)) in pairs
                 for x, y in (tuple(pr), tuple(pr)[::-1])
-                for lo in hasse.predecessors(x)
+                for lo in pred[x]
             )
         ]
-        return cls(len(labels), sorted(hasse.edges()), sorted(minimal), labels=labels)
+        return cls(len(labels), covers, sorted(minimal), labels=labels)
 
     # -------------------------------------------------------------- validation
-    def _kahn(self) -> np.ndarray:
-        """Topological order of the elements reachable without cycles (numpy Kahn)."""
-        indeg = np.diff(self._down_ptr).copy()
-        frontier = np.nonzero(indeg == 0)[0]
-        out = []
-        while len(frontier):
-            out.append(frontier)
-            starts, ends = self._up_ptr[frontier], self._up_ptr[frontier + 1]
-            if (ends - starts).sum() == 0:
-                break
-            succ = np.concatenate([self._up[s:e] for s, e in zip(starts.tolist(), ends.tolist())])
-            np.subtract.at(indeg, succ, 1)
-            cand = np.unique(succ)
-            frontier = cand[indeg[cand] == 0]
-        return np.concatenate(out) if out else np.zeros(0, dtype=np.int64)
-
     def _cycle_message(self, order: np.ndarray) -> str:
         import networkx as nx
 

@@ -14,6 +14,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ...errors import InvalidInputError
+from ...poset.order import topological_order, transitive_reduction
 
 # --------------------------------------------------------------------------- input
 
@@ -33,25 +34,13 @@ def _as_index(v: object, n: int, k: int, pair: object, names: Sequence[object] |
     return i
 
 
-def topological_order(n: int, succ: list[list[int]], names: Sequence[object] | None) -> list[int]:
-    """Kahn's algorithm; on a cycle, raise naming the elements of one cycle."""
-    indeg = [0] * n
-    for a in range(n):
-        for b in succ[a]:
-            indeg[b] += 1
-    order = [a for a in range(n) if indeg[a] == 0]
-    head = 0
-    while head < len(order):
-        a = order[head]
-        head += 1
-        for b in succ[a]:
-            indeg[b] -= 1
-            if indeg[b] == 0:
-                order.append(b)
-    if len(order) == n:
+def checked_order(n: int, succ: list[list[int]], names: Sequence[object] | None) -> list[int]:
+    """A topological order (:func:`~robot_pip_planner.poset.order.topological_order`);
+    on a cycle, raise naming the elements of one cycle."""
+    order, left = topological_order(n, succ)
+    if not left:
         return order
     # Every element left has a predecessor that is left: walk backwards to a cycle.
-    left = {a for a in range(n) if indeg[a] > 0}
     pred: dict[int, int] = {}
     for a in left:
         for b in succ[a]:
@@ -114,21 +103,8 @@ def hasse_covers(
             raise InvalidInputError(f"cover #{k}: element {element_name(names, a)} cannot be below itself")
         succ_sets[a].add(b)
     succ = [sorted(s) for s in succ_sets]
-    order = topological_order(n, succ, names)
-    # Transitive reduction with bitsets: above[e] = elements strictly above e.
-    above = [0] * n
-    covers: list[tuple[int, int]] = []
-    for a in reversed(order):
-        via = 0
-        for b in succ[a]:
-            via |= above[b]
-        reach = via
-        for b in succ[a]:
-            reach |= 1 << b
-            if not (via >> b) & 1:
-                covers.append((a, b))
-        above[a] = reach
-    covers.sort()
+    order = checked_order(n, succ, names)
+    covers = transitive_reduction(n, succ, order)
     return covers, order
 
 

@@ -9,6 +9,7 @@ import scipy.linalg
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from ...poset.order import UnionFind
 from .problem import Problem
 
 DENSE_LIMIT = 100  # Newton systems up to this order are factorised densely (sparse LU beyond)
@@ -57,58 +58,20 @@ def interior_point(prob: Problem, targets: Sequence[float]):
     ``(x, z)`` whenever the relative barrier gap ``m mu / f`` has dropped below the
     next of ``targets`` (decreasing).
     """
-    n, m, G, GT, h = prob.n, prob.m, prob.G, prob.GT, prob.h
+    m = prob.m
     x = prob.start_point()
-    r = h - G @ x
+    r = prob.h - prob.G @ x
     mu = prob.objective(x) / m
     z = mu / r
     targets = list(targets)
-
-    def phi(x: np.ndarray, r: np.ndarray) -> float:
-        return float(np.sum(1.0 / (x[n:] - x[:n]))) - mu * float(np.sum(np.log(r)))
-
     for _stage in range(200):
         for _inner in range(60):
-            w = x[n:] - x[:n]
-            iw2 = 1.0 / w**2
-            gphi = np.concatenate([iw2, -iw2]) + mu * (GT @ (1.0 / r))
-            try:
-                K = _Newton(prob, w, z / r)
-                dx = -K(gphi)
-            except (RuntimeError, np.linalg.LinAlgError, ValueError):
+            step = _barrier_step(prob, x, r, z, mu)
+            if step is None:
                 return
-            if not np.all(np.isfinite(dx)):
-                return
-            dec = -float(gphi @ dx)  # Newton decrement squared
-            dr = -(G @ dx)
-            dz = (mu - r * z - z * dr) / r
-            dw = dx[n:] - dx[:n]
-            a = 1.0
-            for v, dv in ((r, dr), (w, dw)):
-                neg = dv < 0
-                if neg.any():
-                    a = min(a, 0.99 * float(np.min(-v[neg] / dv[neg])))
-            # Below rounding level the line search cannot see a decrease: take the
-            # (fraction-to-boundary damped) Newton step as it is.
-            if dec > 1e-13 * (abs(phi(x, r)) + mu * m):
-                p0 = phi(x, r)
-                while a > 1e-14:
-                    xn = x + a * dx
-                    rn = h - G @ xn
-                    if np.all(rn > 0) and np.all(xn[n:] - xn[:n] > 0) and phi(xn, rn) <= p0 - 1e-4 * a * dec:
-                        break
-                    a *= 0.5
-                else:
-                    break
-            x = x + a * dx
-            r = h - G @ x
-            az = 1.0
-            neg = dz < 0
-            if neg.any():
-                az = min(1.0, 0.99 * float(np.min(-z[neg] / dz[neg])))
-            z = z + az * dz
-            # keep the multipliers within a factor of the central ones mu / r
-            z = np.clip(z, 1e-3 * mu / r, 1e3 * mu / r)
+            if step is _STALLED:
+                break
+            x, r, z, dec = step
             if dec <= 1e-4 * mu:
                 break
         gap = m * mu / prob.objective(x)
@@ -120,24 +83,64 @@ def interior_point(prob: Problem, targets: Sequence[float]):
         mu /= 10.0
 
 
+#: What :func:`_barrier_step` returns when the line search finds no decrease.
+_STALLED = object()
+
+
+def _barrier(prob: Problem, mu: float, x: np.ndarray, r: np.ndarray) -> float:
+    """``phi_mu`` at ``x`` (slacks ``r = h - G x``)."""
+    n = prob.n
+    return float(np.sum(1.0 / (x[n:] - x[:n]))) - mu * float(np.sum(np.log(r)))
+
+
+def _max_step(a: float, pairs, fraction: float = 0.99) -> float:
+    """The largest step ``<= a`` keeping every ``v + step dv`` positive, damped by ``fraction``."""
+    for v, dv in pairs:
+        neg = dv < 0
+        if neg.any():
+            a = min(a, fraction * float(np.min(-v[neg] / dv[neg])))
+    return a
+
+
+def _barrier_step(prob: Problem, x: np.ndarray, r: np.ndarray, z: np.ndarray, mu: float):
+    """One damped Newton step on ``phi_mu``: ``(x, r, z, decrement)``, :data:`_STALLED`,
+    or ``None`` when the Newton system cannot be solved (stop)."""
+    n, m, G, GT, h = prob.n, prob.m, prob.G, prob.GT, prob.h
+    w = x[n:] - x[:n]
+    iw2 = 1.0 / w**2
+    gphi = np.concatenate([iw2, -iw2]) + mu * (GT @ (1.0 / r))
+    try:
+        K = _Newton(prob, w, z / r)
+        dx = -K(gphi)
+    except (RuntimeError, np.linalg.LinAlgError, ValueError):
+        return None
+    if not np.all(np.isfinite(dx)):
+        return None
+    dec = -float(gphi @ dx)  # Newton decrement squared
+    dr = -(G @ dx)
+    dz = (mu - r * z - z * dr) / r
+    a = _max_step(1.0, ((r, dr), (w, dx[n:] - dx[:n])))
+    # Below rounding level the line search cannot see a decrease: take the
+    # (fraction-to-boundary damped) Newton step as it is.
+    if dec > 1e-13 * (abs(_barrier(prob, mu, x, r)) + mu * m):
+        p0 = _barrier(prob, mu, x, r)
+        while a > 1e-14:
+            xn = x + a * dx
+            rn = h - G @ xn
+            if np.all(rn > 0) and np.all(xn[n:] - xn[:n] > 0) and _barrier(prob, mu, xn, rn) <= p0 - 1e-4 * a * dec:
+                break
+            a *= 0.5
+        else:
+            return _STALLED
+    x = x + a * dx
+    r = h - G @ x
+    z = z + _max_step(1.0, ((z, dz),)) * dz
+    # keep the multipliers within a factor of the central ones mu / r
+    z = np.clip(z, 1e-3 * mu / r, 1e3 * mu / r)
+    return x, r, z, dec
+
+
 # ------------------------------------------------------------------------- polish
-
-
-class UnionFind:
-    def __init__(self, size: int):
-        self.parent = list(range(size))
-
-    def find(self, a: int) -> int:
-        p = self.parent
-        while p[a] != a:
-            p[a] = p[p[a]]
-            a = p[a]
-        return a
-
-    def union(self, a: int, b: int) -> None:
-        a, b = self.find(a), self.find(b)
-        if a != b:
-            self.parent[max(a, b)] = min(a, b)
 
 
 def _group_newton(
@@ -163,34 +166,12 @@ def _group_newton(
     fval = F(T)
     for _ in range(max_iter):
         w = T[ends_j] - T[ends_i]
-        g_full = np.zeros(ng)
-        np.add.at(g_full, ends_j, -1.0 / w**2)
-        np.add.at(g_full, ends_i, 1.0 / w**2)
-        grad = g_full[free]
-        c = 2.0 / w**3
-        pi, pj = pos[ends_i], pos[ends_j]
-        rows, cols, vals = [], [], []
-        for a, b, sign in ((pi, pi, 1.0), (pj, pj, 1.0), (pi, pj, -1.0), (pj, pi, -1.0)):
-            ok = (a >= 0) & (b >= 0)
-            rows.append(a[ok]), cols.append(b[ok]), vals.append(sign * c[ok])
-        Hs = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(nf, nf))
-        try:
-            if nf <= DENSE_LIMIT:
-                step = -scipy.linalg.solve(Hs.toarray(), grad, assume_a="pos", check_finite=False)
-            else:
-                step = -spla.spsolve(Hs.tocsc(), grad)
-        except (np.linalg.LinAlgError, ValueError, RuntimeError):
+        step = _group_step(ends_i, ends_j, free, pos, w)
+        if step is None:
             return None
-        if not np.all(np.isfinite(step)):
-            return None
-        decrement = -float(grad @ step)
-        full = np.zeros(ng)
-        full[free] = step
+        full, decrement = step
         dw = full[ends_j] - full[ends_i]
-        a = 1.0
-        neg = dw < 0
-        if neg.any():
-            a = min(1.0, 0.9 * float(np.min(-w[neg] / dw[neg])))
+        a = _max_step(1.0, ((w, dw),), fraction=0.9)
         while a > 1e-12:
             Tn = T + a * full
             if np.all(Tn[ends_j] - Tn[ends_i] > 0):
@@ -207,6 +188,36 @@ def _group_newton(
     return T
 
 
+def _group_step(ends_i: np.ndarray, ends_j: np.ndarray, free: np.ndarray, pos: np.ndarray,
+                w: np.ndarray) -> tuple[np.ndarray, float] | None:
+    """The Newton step of ``sum_e 1/w_e`` on the free groups (zero on the fixed ones) and
+    its decrement, or ``None`` if the Hessian cannot be solved."""
+    ng, nf = len(free), int(free.sum())
+    g_full = np.zeros(ng)
+    np.add.at(g_full, ends_j, -1.0 / w**2)
+    np.add.at(g_full, ends_i, 1.0 / w**2)
+    grad = g_full[free]
+    c = 2.0 / w**3
+    pi, pj = pos[ends_i], pos[ends_j]
+    rows, cols, vals = [], [], []
+    for a, b, sign in ((pi, pi, 1.0), (pj, pj, 1.0), (pi, pj, -1.0), (pj, pi, -1.0)):
+        ok = (a >= 0) & (b >= 0)
+        rows.append(a[ok]), cols.append(b[ok]), vals.append(sign * c[ok])
+    Hs = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(nf, nf))
+    try:
+        if nf <= DENSE_LIMIT:
+            step = -scipy.linalg.solve(Hs.toarray(), grad, assume_a="pos", check_finite=False)
+        else:
+            step = -spla.spsolve(Hs.tocsc(), grad)
+    except (np.linalg.LinAlgError, ValueError, RuntimeError):
+        return None
+    if not np.all(np.isfinite(step)):
+        return None
+    full = np.zeros(ng)
+    full[free] = step
+    return full, -float(grad @ step)
+
+
 def polish(prob: Problem, x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     """Active-set Newton polish of an interior point; returns ``(x, flow)`` or None."""
     n, m = prob.n, prob.m
@@ -214,29 +225,16 @@ def polish(prob: Problem, x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.
     f = prob.objective(x)
     active = (z / f) > r
     for _ in range(m + 1):
-        ZERO, ONE = 2 * n, 2 * n + 1
-        uf = UnionFind(2 * n + 2)
-        for i in np.flatnonzero(active):
-            a, b = int(prob.tails[i]), int(prob.heads[i])
-            if a < 0:
-                uf.union(b, ZERO)  # s_b = 0
-            elif b == n:
-                uf.union(n + a, ONE)  # t_a = 1
-            else:
-                uf.union(n + a, b)  # t_a = s_b
-        root = np.array([uf.find(v) for v in range(2 * n + 2)])
-        if root[ZERO] == root[ONE]:
+        groups = _groups(prob, active)
+        if groups is None:
             return None
-        groups, gid = np.unique(root, return_inverse=True)
-        ends_i, ends_j = gid[:n], gid[n : 2 * n]
-        if np.any(ends_i == ends_j):
-            return None
-        T = np.zeros(len(groups))
-        cnt = np.zeros(len(groups))
+        gid, zero, one = groups
+        T = np.zeros(int(gid.max()) + 1)
+        cnt = np.zeros(len(T))
         np.add.at(T, gid[: 2 * n], x)
         np.add.at(cnt, gid[: 2 * n], 1.0)
         T = T / np.maximum(cnt, 1.0)
-        T = _group_newton(ends_i, ends_j, {int(gid[ZERO]): 0.0, int(gid[ONE]): 1.0}, T)
+        T = _group_newton(gid[:n], gid[n : 2 * n], {zero: 0.0, one: 1.0}, T)
         if T is None:
             return None
         xp = T[gid[: 2 * n]]
@@ -247,14 +245,43 @@ def polish(prob: Problem, x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.
         active = active | bad
     else:  # pragma: no cover - the active set only grows
         return None
-    # Flow: per group, project the multipliers onto conservation of 1/w^2.
+    return xp, _flow(prob, xp, z, active, gid)
+
+
+def _groups(prob: Problem, active: np.ndarray) -> tuple[np.ndarray, int, int] | None:
+    """The variables ``s_0..s_{n-1}, t_0..t_{n-1}`` and the constants 0, 1 joined by the
+    active constraints (``s_b = 0``, ``t_a = 1``, ``t_a = s_b``): each one's group and the
+    groups of 0 and 1; ``None`` if 0 and 1 are joined or an element gets length 0."""
+    n = prob.n
+    ZERO, ONE = 2 * n, 2 * n + 1
+    uf = UnionFind(range(2 * n + 2))
+    for i in np.flatnonzero(active):
+        a, b = int(prob.tails[i]), int(prob.heads[i])
+        if a < 0:
+            uf.union(b, ZERO)  # s_b = 0
+        elif b == n:
+            uf.union(n + a, ONE)  # t_a = 1
+        else:
+            uf.union(n + a, b)  # t_a = s_b
+    root = np.array([uf.find(v) for v in range(2 * n + 2)])
+    if root[ZERO] == root[ONE]:
+        return None
+    _, gid = np.unique(root, return_inverse=True)
+    if np.any(gid[:n] == gid[n : 2 * n]):
+        return None
+    return gid, int(gid[ZERO]), int(gid[ONE])
+
+
+def _flow(prob: Problem, xp: np.ndarray, z: np.ndarray, active: np.ndarray, gid: np.ndarray) -> np.ndarray:
+    """Per group, the multipliers projected onto conservation of ``1/w^2``."""
+    n, m = prob.n, prob.m
     w = xp[n:] - xp[:n]
     q = 1.0 / w**2
     flow = np.where(active, np.maximum(z, 0.0), 0.0)
     row_group = np.empty(m, int)
     for i in range(m):
         a = int(prob.tails[i])
-        row_group[i] = gid[ZERO] if a < 0 else gid[n + a]
+        row_group[i] = gid[2 * n] if a < 0 else gid[n + a]
     act_rows = np.flatnonzero(active)
     for k in np.unique(row_group[act_rows]):
         rows = act_rows[row_group[act_rows] == k]
@@ -272,4 +299,4 @@ def polish(prob: Problem, x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.
         g0 = flow[rows]
         delta = np.linalg.lstsq(N, b - N @ g0, rcond=None)[0]
         flow[rows] = np.maximum(g0 + delta, 0.0)
-    return xp, flow
+    return flow
