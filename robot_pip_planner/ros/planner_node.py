@@ -44,6 +44,9 @@ or while several arms share the topics, is aborted at once with the reason; a ru
 goal whose arm stays lost for ``arm_lost_timeout`` seconds is aborted with a message
 naming the arm's topic.  ``~/plan`` from the arm's state says so when that state is
 assumed (no report yet) or stale (the arm is not alive).
+
+``/diagnostics`` (once a second, :mod:`robot_pip_planner.ros.diagnostics`): whether the
+arm is seen and the age of its last report, goals run/succeeded/aborted, plan latency.
 """
 from __future__ import annotations
 
@@ -70,6 +73,7 @@ from ..poset.pip import PIP
 from ._main import run_node
 from .arm_watch import ArmWatch
 from .conversions import DEFAULT_MAX_RESPONSE_MB, IN_PROGRESS, arm_state_msg, move_to_msg
+from .diagnostics import DiagnosticsPublisher, PlannerCounters, hardware_id, planner_status
 from .guard import callback, quote, short
 from .offload import Offload
 from .params import ParameterError, declare_arm, declare_float, declare_string
@@ -142,6 +146,7 @@ class PlannerNode(PlanningServices, Node):
         #: Coroutines waiting for a condition on the arm's messages.
         self._waiters: list[tuple[Callable[[], bool], float, Future]] = []
         self._waiters_lock = threading.Lock()
+        self._counters = PlannerCounters()  # for /diagnostics
 
         # The arm's messages, liveliness and the wait ticker one at a time; services and
         # the action in parallel with them (a goal's coroutine must not keep them out).
@@ -167,6 +172,7 @@ class PlannerNode(PlanningServices, Node):
             self, ExecutePlan, "~/execute", execute_callback=self._execute,
             goal_callback=self._on_goal, cancel_callback=lambda _goal: CancelResponse.ACCEPT,
             callback_group=parallel)
+        DiagnosticsPublisher(self, self._diagnostics, callback_group=group)
         self._publish_state()
         what = (f"{self.arm.name} arm, {self.arm.size} links" if self.arm.geometry is not None
                 else f"system {self.arm.name!r}, {self.arm.size} vertices")
@@ -286,6 +292,13 @@ class PlannerNode(PlanningServices, Node):
         msg.header.stamp = self.get_clock().now().to_msg()
         self._state_pub.publish(msg)
 
+    def _diagnostics(self):
+        """The planner's status on ``/diagnostics`` (:mod:`robot_pip_planner.ros.diagnostics`)."""
+        age = time.monotonic() - self._report_time if self._arm_reported else None
+        return planner_status(self.get_fully_qualified_name(), hardware_id(self.arm),
+                              arm_topic=self._watch.state_topic, arm_alive=self._watch.alive,
+                              report_age=age, counters=self._counters)
+
     @property
     def current_state(self) -> str:
         """The planner's view of the arm's state."""
@@ -317,6 +330,7 @@ class PlannerNode(PlanningServices, Node):
         message = short(message)
         if goal_handle.is_active:
             getattr(goal_handle, how)()
+        self._counters.goal_ended(how)
         goal = quote(goal_handle.request.goal)
         # (rclpy wants one severity per logging call site)
         if success:

@@ -90,7 +90,7 @@ def small_plan(arm, start: str, goal: str) -> bool:
 class PlanningServices:
     """``~/plan`` and ``~/get_pip`` of the planner node (which provides ``arm``,
     ``current_state``, ``_offload``, ``_watch``, ``_word``, ``_arm_reported``,
-    ``_report_time``, ``_pips``, ``_pips_lock``, ``_state_limit``, ``_move_duration``,
+    ``_report_time``, ``_counters``, ``_pips``, ``_pips_lock``, ``_state_limit``, ``_move_duration``,
     ``_joint_prefix``)."""
 
     # ------------------------------------------------------------------- planning
@@ -105,7 +105,10 @@ class PlanningServices:
         return bounded(field, text, self._state_limit)
 
     def _plan(self, start: str, goal: str, metric: str) -> Plan:
-        return plan(self.arm, start, goal, metric, move_duration=self._move_duration)
+        t0 = time.perf_counter()
+        p = plan(self.arm, start, goal, metric, move_duration=self._move_duration)
+        self._counters.plan_done(time.perf_counter() - t0)  # latency for /diagnostics
+        return p
 
     def _check_size(self, p: Plan) -> None:
         """Refuse a plan whose response would exceed ``max_response_mb``."""

@@ -10,7 +10,9 @@ untouched.  Publishes ``arm/state`` (ArmState; reliable, transient-local, depth 
 :mod:`robot_pip_planner.models.geometry`, on every state change) and ``robot_description``
 (std_msgs/String, reliable, transient-local: the URDF of :mod:`robot_pip_planner.models.urdf`,
 joints named like ``joint_states``, root link ``frame_id``; published again when
-``joint_prefix`` or ``frame_id`` changes).
+``joint_prefix`` or ``frame_id`` changes), and ``/diagnostics`` once a second (state,
+busy/idle, commands accepted and rejected, the last command; see
+:mod:`robot_pip_planner.ros.diagnostics`).
 
 Parameters: ``arm``, ``links``, ``width``, ``system_file``, ``initial_state`` (see
 :mod:`robot_pip_planner.ros.params`), ``time_scale`` (0: instantaneous),
@@ -47,6 +49,7 @@ from ..models.urdf import arm_urdf
 from ._main import run_node
 from .guard import callback
 from .conversions import IN_PROGRESS, arm_state_msg, joint_angles, joint_names, move_from_msg
+from .diagnostics import ArmCounters, DiagnosticsPublisher, arm_status, hardware_id
 from .markers import arm_markers
 from .params import declare_arm, declare_float, declare_string
 from .qos import ARM_ASSERT_PERIOD, ARM_STATE_QOS, COMMAND_QOS, STATE_QOS
@@ -88,6 +91,7 @@ class SimArmNode(Node):
         self._seen: set[int] = set()
         self._seen_order: deque[int] = deque()
         self._motion: _Motion | None = None
+        self._counters = ArmCounters()  # for /diagnostics
         self._names = joint_names(self._joint_prefix, self.arm.size)
 
         group = ReentrantCallbackGroup()
@@ -106,6 +110,7 @@ class SimArmNode(Node):
                                  callback_group=group)
         if self._geometry:
             self.create_timer(1.0 / rate, self._publish_joints, callback_group=group)
+        DiagnosticsPublisher(self, self._diagnostics, callback_group=group)
         with self._lock:
             self._publish_state()
         if self._geometry:
@@ -208,6 +213,7 @@ class SimArmNode(Node):
         self._description_pub.publish(String(data=text))
 
     def _status(self, seq: int, accepted: bool, message: str) -> None:
+        self._counters.record(seq, accepted, message)
         self._status_pub.publish(CommandStatus(sequence=seq, accepted=accepted, message=message,
                                                state=self._word))
 
@@ -222,6 +228,13 @@ class SimArmNode(Node):
         self._marker_pub.publish(arm_markers(self._word, self.arm, frame_id=self._frame_id,
                                              stamp=now))
         self._publish_joints_locked()
+
+    def _diagnostics(self):
+        """The arm's status on ``/diagnostics`` (:mod:`robot_pip_planner.ros.diagnostics`)."""
+        with self._lock:
+            return arm_status(self.get_fully_qualified_name(), hardware_id(self.arm),
+                              state=self._word, busy=self._motion is not None,
+                              counters=self._counters)
 
     @callback("joint_states")
     def _publish_joints(self) -> None:

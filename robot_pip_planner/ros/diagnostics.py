@@ -1,0 +1,198 @@
+"""Diagnostics of the nodes: ``diagnostic_msgs/DiagnosticArray`` on ``/diagnostics``.
+
+Both nodes publish one :class:`DiagnosticStatus` every :data:`DIAGNOSTICS_PERIOD`
+seconds on the absolute topic :data:`DIAGNOSTICS_TOPIC` (where ``rqt_robot_monitor``,
+``diagnostic_aggregator`` and ``ros2 topic echo /diagnostics`` look), whatever the
+node's namespace; the status ``name`` is the node's fully qualified name
+(``/robot1/sim_arm``), so the nodes of several namespaces stay apart.
+
+The arm (:func:`arm_status`): level OK, or WARN after a rejected command; keys ``state``,
+``activity`` (``idle`` or ``busy``), ``commands accepted``, ``commands rejected``,
+``last command`` (its sequence number) and ``last command result``.
+
+The planner (:func:`planner_status`): level OK while a live arm reports, WARN before the
+first report or when the arm's liveliness lapsed; keys ``arm state topic``, ``arm alive``,
+``arm last report age (s)``, ``goals run``, ``goals succeeded``, ``goals aborted``,
+``goals canceled``, ``plans``, ``last plan latency (s)``, ``max plan latency (s)``.
+
+>>> counters = ArmCounters()
+>>> counters.record(7, False, "busy: still carrying out command 6")
+>>> s = arm_status("/sim_arm", "strip arm, 9 links", state="EEEEEEEEE", busy=False,
+...                counters=counters)
+>>> s.level == DiagnosticStatus.WARN, s.message
+(True, 'idle; last command 7 rejected: busy: still carrying out command 6')
+>>> values(s)["commands rejected"]
+'1'
+"""
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+from .guard import callback, short
+
+__all__ = ["DIAGNOSTICS_TOPIC", "DIAGNOSTICS_PERIOD", "DIAGNOSTICS_DEPTH", "ArmCounters",
+           "PlannerCounters", "arm_status", "hardware_id", "planner_status", "values", "DiagnosticsPublisher"]
+
+#: The topic ROS tools read diagnostics from (absolute: the same in every namespace).
+DIAGNOSTICS_TOPIC = "/diagnostics"
+
+#: Seconds between two diagnostics of a node.
+DIAGNOSTICS_PERIOD = 1.0
+
+#: Depth of the ``/diagnostics`` publisher's history.
+DIAGNOSTICS_DEPTH = 10
+
+
+def _status(name: str, hardware_id: str, level: bytes, message: str,
+            pairs: dict[str, object]) -> DiagnosticStatus:
+    return DiagnosticStatus(level=level, name=name, hardware_id=hardware_id, message=short(message),
+                            values=[KeyValue(key=k, value=str(v)) for k, v in pairs.items()])
+
+
+def hardware_id(model) -> str:
+    """What a node's status says it is about: the arm, or the reconfigurable system.
+
+    >>> from robot_pip_planner.models.arms import make_arm
+    >>> hardware_id(make_arm("strip", 9))
+    'strip arm, 9 links'
+    """
+    if model.geometry is None:
+        return f"system {model.name!r}, {model.size} vertices"
+    return f"{model.name} arm, {model.size} links"
+
+
+def values(status: DiagnosticStatus) -> dict[str, str]:
+    """The key/value pairs of ``status`` as a dict.
+
+    >>> values(DiagnosticStatus(values=[KeyValue(key="a", value="1")]))
+    {'a': '1'}
+    """
+    return {kv.key: kv.value for kv in status.values}
+
+
+@dataclass
+class ArmCounters:
+    """What the arm did with the commands it received."""
+
+    accepted: int = 0
+    rejected: int = 0
+    last_sequence: int | None = None
+    last_accepted: bool = True
+    last_message: str = ""
+
+    def record(self, sequence: int, accepted: bool, message: str) -> None:
+        """Count one answered command (its ``CommandStatus``).
+
+        >>> c = ArmCounters(); c.record(3, True, "ok"); (c.accepted, c.last_sequence)
+        (1, 3)
+        """
+        if accepted:
+            self.accepted += 1
+        else:
+            self.rejected += 1
+        self.last_sequence, self.last_accepted, self.last_message = sequence, accepted, message
+
+
+def arm_status(name: str, hardware_id: str, *, state: str, busy: bool,
+               counters: ArmCounters) -> DiagnosticStatus:
+    """The simulated arm's status (see the module's docstring)."""
+    activity = "busy" if busy else "idle"
+    message, level = activity, DiagnosticStatus.OK
+    if counters.last_sequence is not None and not counters.last_accepted:
+        message = f"{activity}; last command {counters.last_sequence} rejected: {counters.last_message}"
+        level = DiagnosticStatus.WARN
+    last = "none" if counters.last_sequence is None else counters.last_sequence
+    result = ("none" if counters.last_sequence is None
+              else "accepted" if counters.last_accepted else f"rejected: {counters.last_message}")
+    return _status(name, hardware_id, level, message, {
+        "state": state, "activity": activity, "commands accepted": counters.accepted,
+        "commands rejected": counters.rejected, "last command": last,
+        "last command result": short(result)})
+
+
+@dataclass
+class PlannerCounters:
+    """The planner's goals and plans (plans are counted from worker threads)."""
+
+    goals_run: int = 0
+    succeeded: int = 0
+    aborted: int = 0
+    canceled: int = 0
+    plans: int = 0
+    last_latency: float | None = None
+    max_latency: float = 0.0
+    _lock: threading.Lock = field(default_factory=threading.Lock, repr=False, compare=False)
+
+    def goal_ended(self, how: str) -> None:
+        """Count a goal that ended ``how`` (``succeed``, ``abort`` or ``canceled``).
+
+        >>> c = PlannerCounters(); c.goal_ended("abort"); (c.goals_run, c.aborted)
+        (1, 1)
+        """
+        self.goals_run += 1
+        if how == "succeed":
+            self.succeeded += 1
+        elif how == "abort":
+            self.aborted += 1
+        else:
+            self.canceled += 1
+
+    def plan_done(self, seconds: float) -> None:
+        """Count one plan computed in ``seconds``."""
+        with self._lock:
+            self.plans += 1
+            self.last_latency = seconds
+            self.max_latency = max(self.max_latency, seconds)
+
+
+def planner_status(name: str, hardware_id: str, *, arm_topic: str, arm_alive: bool,
+                   report_age: float | None, counters: PlannerCounters) -> DiagnosticStatus:
+    """The planner's status; ``report_age`` is the seconds since the arm's last state
+    (``None``: no state yet).
+
+    >>> s = planner_status("/robot_pip_planner", "strip arm, 9 links", arm_topic="/arm/state",
+    ...                    arm_alive=False, report_age=None, counters=PlannerCounters())
+    >>> s.message, values(s)["arm last report age (s)"]
+    ('no state from the arm on /arm/state yet', 'never')
+    """
+    if report_age is None:
+        level, message = DiagnosticStatus.WARN, f"no state from the arm on {arm_topic} yet"
+    elif not arm_alive:
+        level = DiagnosticStatus.WARN
+        message = f"the arm on {arm_topic} is not alive (last report {report_age:.1f} s ago)"
+    else:
+        level, message = DiagnosticStatus.OK, f"following the arm on {arm_topic}"
+    c = counters
+    return _status(name, hardware_id, level, message, {
+        "arm state topic": arm_topic, "arm alive": "yes" if arm_alive else "no",
+        "arm last report age (s)": "never" if report_age is None else f"{report_age:.3f}",
+        "goals run": c.goals_run, "goals succeeded": c.succeeded, "goals aborted": c.aborted,
+        "goals canceled": c.canceled, "plans": c.plans,
+        "last plan latency (s)": "none" if c.last_latency is None else f"{c.last_latency:.6f}",
+        "max plan latency (s)": f"{c.max_latency:.6f}"})
+
+
+class DiagnosticsPublisher:
+    """Publishes ``status()`` on :data:`DIAGNOSTICS_TOPIC` every :data:`DIAGNOSTICS_PERIOD`
+    seconds from ``node``'s executor (in ``callback_group``)."""
+
+    def __init__(self, node, status: Callable[[], DiagnosticStatus], *,
+                 period: float = DIAGNOSTICS_PERIOD, callback_group=None) -> None:
+        self._node = node
+        self._build = status
+        self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, DIAGNOSTICS_DEPTH)
+        node.create_timer(period, self._publish, callback_group=callback_group)
+
+    def get_logger(self):
+        """The node's logger (for :func:`~robot_pip_planner.ros.guard.callback`)."""
+        return self._node.get_logger()
+
+    @callback("/diagnostics")
+    def _publish(self) -> None:
+        msg = DiagnosticArray(status=[self._build()])
+        msg.header.stamp = self._node.get_clock().now().to_msg()
+        self._pub.publish(msg)
