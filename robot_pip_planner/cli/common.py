@@ -7,6 +7,7 @@ import sys
 
 from ..errors import InvalidInputError
 from ..models.arms import ARMS, MAX_LINKS, make_arm
+from ..errors import InvalidInputError
 from ..models.base import AnyModel
 
 __all__ = ["add_arm_arguments", "arm_from_args", "system_from_args", "print_json", "SYSTEM_ARMS"]
@@ -21,7 +22,7 @@ def add_arm_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"which arm: {', '.join(tuple(ARMS) + SYSTEM_ARMS)} (default: strip)")
     parser.add_argument("--links", type=int, default=9, help=f"number of links n, 1..{MAX_LINKS} (default: 9)")
     parser.add_argument("--width", type=int, default=None,
-                        help="grid height, where the arm takes one (tunnel: required; snake: rows)")
+                        help="grid height, where the arm takes one (tunnel: default 2; snake: rows)")
     parser.add_argument("--columns", type=int, default=None, help="snake only: columns of the grid (default: links)")
     parser.add_argument("--system", metavar="FILE.yaml", default=None,
                         help="a reconfigurable system from a YAML file (or a shipped one: hexagonal_robot) "
@@ -31,6 +32,7 @@ def add_arm_arguments(parser: argparse.ArgumentParser) -> None:
 def arm_from_args(args: argparse.Namespace) -> AnyModel:
     """The arm the options name (errors are :class:`InvalidInputError`); a
     :class:`~robot_pip_planner.systems.SystemArm` for ``--system`` and the snake."""
+    _check_arm_name(args)
     if getattr(args, "system", None) or getattr(args, "arm", None) in SYSTEM_ARMS:
         from ..models.system import SystemArm
 
@@ -39,12 +41,19 @@ def arm_from_args(args: argparse.Namespace) -> AnyModel:
     return make_arm(args.arm, args.links, args.width)
 
 
+def _check_arm_name(args: argparse.Namespace) -> None:
+    """Refuse an ``--arm`` that is neither a registered arm nor a system-only one."""
+    if not getattr(args, "system", None) and args.arm not in ARMS and args.arm not in SYSTEM_ARMS:
+        raise InvalidInputError(f"unknown arm {args.arm!r} (choose from: {', '.join(tuple(ARMS) + SYSTEM_ARMS)})")
+
+
 def system_from_args(args: argparse.Namespace):
     """The reconfigurable system the options name: ``--system FILE``, the snake, or an
     arm as a system (quadrant, strip, tunnel)."""
     from ..models.system import load_system_arm
     from ..systems.library import arm_system, snake
 
+    _check_arm_name(args)
     if getattr(args, "system", None):
         return load_system_arm(args.system).system
     if args.arm == "snake":

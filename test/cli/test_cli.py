@@ -82,7 +82,9 @@ def test_complex_json():
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["plan", "--arm", "hexapod", "--goal", "home"], "unknown arm 'hexapod' (choose from: quadrant, strip"),
+        (["plan", "--arm", "hexapod", "--goal", "home"],
+         "unknown arm 'hexapod' (choose from: quadrant, strip, tunnel, snake)"),
+        (["complex", "--arm", "hexapod"], "unknown arm 'hexapod' (choose from: quadrant, strip, tunnel, snake)"),
         (["plan", "--goal", "home", "--metric", "fast"], "unknown metric 'fast' (choose from: moves, steps, time"),
         (["plan", "--links", "5", "--goal", "EEE"], "has 3 links; this strip arm has 5"),
         (["plan", "--links", "5", "--goal", "EEXEE"], "'X' at link 3 is not a direction of the strip arm"),
@@ -106,3 +108,20 @@ def test_bad_input_exits_2_with_one_line(args, message):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and message in lines[0], r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_every_arm_the_error_lists_is_accepted():
+    """The unknown-arm message names exactly the arms the CLI takes (the snake too)."""
+    r = cli("complex", "--arm", "hexapod")
+    listed = re.search(r"choose from: ([^)]*)\)", r.stderr).group(1).split(", ")
+    for arm in listed:
+        ok = cli("complex", "--arm", arm, "--links", "3")
+        assert ok.returncode == 0 and "states" in ok.stdout, (arm, ok.stderr)
+
+
+def test_help_gives_the_tunnel_width_default():
+    from robot_pip_planner.models.tunnel import TunnelArm
+
+    r = cli("plan", "--help")
+    assert "required;" not in r.stdout
+    assert f"tunnel: default {TunnelArm.from_options(3, None).width}" in " ".join(r.stdout.split())
