@@ -135,49 +135,16 @@ class _Demo:
 
     # ---------------------------------------------------------------------- run
     def run(self) -> int:
-        from ..ros.demo_client import DemoClient, DemoFailed  # ROS only when the demo runs
+        from ..ros.demo_client import DemoFailed  # ROS only when the demo runs
 
         a, arm = self.args, self.arm
-        if a.record:  # subscribed before the nodes start: the bag sees the whole session
-            from ..ros.bag_recorder import Recording
-
-            self.recording = Recording(a.record, namespace=self.ns)
-        common = ["-p", f"arm:={arm.name}", "-p", f"links:={arm.links}"]
-        if a.width is not None:
-            common += ["-p", f"width:={a.width}"]
-        self._spawn("robot_pip_planner.ros.sim_arm_node", *common,
-                    "-p", f"initial_state:='{self.start}'", "-p", f"time_scale:={float(a.time_scale)}")
-        self._spawn("robot_pip_planner.ros.planner_node", *common,
-                    "-p", f"move_duration:={float(a.move_duration)}")
-        print(f"demo: {arm.name} arm, {arm.links} links; nodes {self.ns}/sim_arm and "
-              f"{self.ns}/robot_pip_planner")
+        self._start_nodes()
         deadline = time.monotonic() + a.timeout
         try:
-            self.client = DemoClient(self.ns)
-            response = self.client.plan(self.goal, a.metric, deadline, self._check_alive)
-            if not response.success:
-                raise DemoFailed(f"the planner refused: {response.message}")
-            print(f"plan ({response.metric}): {response.start} {_label(arm, response.start)} -> "
-                  f"{response.goal} {_label(arm, response.goal)}: {response.num_moves} moves in "
-                  f"{len(response.steps)} steps, {response.duration:g} s")
-            planned = [step for step in response.steps]
-            if self.recording is not None and not self.recording.wait_for_publishers(
-                    max(0.0, deadline - time.monotonic())):
-                raise DemoFailed(f"the recorder did not connect to every topic: {self.recording.matched()}")
+            response = self._plan(deadline)
             t0 = time.monotonic()
-
-            def on_feedback(fb) -> None:
-                moves = ""
-                if fb.num_steps == len(planned) and 1 <= fb.step <= len(planned) \
-                        and planned[fb.step - 1].state == fb.state:
-                    moves = "  " + "; ".join(
-                        f"links {','.join(map(str, m.links))} {m.from_directions}->{m.to_directions}"
-                        for m in planned[fb.step - 1].moves)
-                width = len(str(fb.num_steps))
-                print(f"step {fb.step:>{width}}/{fb.num_steps}  {fb.state}  "
-                      f"{_label(arm, fb.state):<12}{moves}", flush=True)
-
-            result = self.client.execute(self.goal, a.metric, on_feedback, deadline, self._check_alive)
+            result = self.client.execute(self.goal, a.metric, _feedback_printer(arm, list(response.steps)),
+                                         deadline, self._check_alive)
             wall = time.monotonic() - t0
         except DemoFailed as exc:
             print(f"error: {exc}", file=sys.stderr)
@@ -196,3 +163,54 @@ class _Demo:
             out = write_new_file(a.picture, lambda tmp: render_plan(drawn, tmp), force=a.force)
             print(f"picture of the plan: {out}")
         return 0
+
+    def _start_nodes(self) -> None:
+        """The recorder (if asked for: subscribed before the nodes start, so the bag sees
+        the whole session), the simulated arm and the planner."""
+        a, arm = self.args, self.arm
+        if a.record:
+            from ..ros.bag_recorder import Recording
+
+            self.recording = Recording(a.record, namespace=self.ns)
+        common = ["-p", f"arm:={arm.name}", "-p", f"links:={arm.links}"]
+        if a.width is not None:
+            common += ["-p", f"width:={a.width}"]
+        self._spawn("robot_pip_planner.ros.sim_arm_node", *common,
+                    "-p", f"initial_state:='{self.start}'", "-p", f"time_scale:={float(a.time_scale)}")
+        self._spawn("robot_pip_planner.ros.planner_node", *common,
+                    "-p", f"move_duration:={float(a.move_duration)}")
+        print(f"demo: {arm.name} arm, {arm.links} links; nodes {self.ns}/sim_arm and "
+              f"{self.ns}/robot_pip_planner")
+
+    def _plan(self, deadline: float):
+        """Ask the planner for the plan, print it, and wait for the recorder."""
+        from ..ros.demo_client import DemoClient, DemoFailed
+
+        arm = self.arm
+        self.client = DemoClient(self.ns)
+        response = self.client.plan(self.goal, self.args.metric, deadline, self._check_alive)
+        if not response.success:
+            raise DemoFailed(f"the planner refused: {response.message}")
+        print(f"plan ({response.metric}): {response.start} {_label(arm, response.start)} -> "
+              f"{response.goal} {_label(arm, response.goal)}: {response.num_moves} moves in "
+              f"{len(response.steps)} steps, {response.duration:g} s")
+        if self.recording is not None and not self.recording.wait_for_publishers(
+                max(0.0, deadline - time.monotonic())):
+            raise DemoFailed(f"the recorder did not connect to every topic: {self.recording.matched()}")
+        return response
+
+
+def _feedback_printer(arm: AnyModel, planned: list):
+    """The action's feedback callback: one line per step the arm reports."""
+    def on_feedback(fb) -> None:
+        moves = ""
+        if fb.num_steps == len(planned) and 1 <= fb.step <= len(planned) \
+                and planned[fb.step - 1].state == fb.state:
+            moves = "  " + "; ".join(
+                f"links {','.join(map(str, m.links))} {m.from_directions}->{m.to_directions}"
+                for m in planned[fb.step - 1].moves)
+        width = len(str(fb.num_steps))
+        print(f"step {fb.step:>{width}}/{fb.num_steps}  {fb.state}  "
+              f"{_label(arm, fb.state):<12}{moves}", flush=True)
+
+    return on_feedback

@@ -30,13 +30,11 @@ from typing import Protocol
 import numpy as np
 
 from ..errors import PIPAxiomError
-from .order import kahn_rounds, topological_order, transitive_reduction
+from .axioms import FULL_VALIDATION_LIMIT, check_axioms, reduce_relations
+from .order import kahn_rounds
 
-__all__ = ["PIP", "PIPView"]
+__all__ = ["PIP", "PIPView", "FULL_VALIDATION_LIMIT"]
 
-#: Above this many elements, validation skips the quadratic-memory checks
-#: (redundant covers, common upper bounds, minimality of inconsistent pairs).
-FULL_VALIDATION_LIMIT = 20000
 
 
 class PIPView(Protocol):
@@ -77,14 +75,6 @@ class PIPView(Protocol):
     def materialize(self) -> PIP:
         """The whole PIP, same element ids (an :class:`InvalidInputError` if too large)."""
         ...
-
-
-def _first_seen(n: int, pairs: list[tuple[int, int]]) -> list[dict[int, None]]:
-    """The upper ends of each element's pairs, without repeats, in the order first given."""
-    out: list[dict[int, None]] = [{} for _ in range(n)]
-    for a, b in pairs:
-        out[a][b] = None
-    return out
 
 
 def _csr(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -313,59 +303,8 @@ class PIP:
         ...
         robot_pip_planner.errors.PIPAxiomError: inconsistency is not inherited upward: a and c are inconsistent but b > a and c are not
         """
-        import networkx as nx
-
-        labels = list(elements)
-        index = {lab: i for i, lab in enumerate(labels)}
-        if len(index) != len(labels):
-            raise PIPAxiomError("element labels must be distinct")
-
-        def idx(x: Hashable) -> int:
-            try:
-                return index[x]
-            except KeyError:
-                raise PIPAxiomError(f"unknown element {x!r}") from None
-
-        rel = [(idx(a), idx(b)) for a, b in relations]
-        ups: list[list[int]] = [list(u) for u in _first_seen(len(labels), rel)]
-        order, left = topological_order(len(labels), ups)
-        if left:
-            g = nx.DiGraph()
-            g.add_nodes_from(range(len(labels)))
-            g.add_edges_from(rel)
-            cyc = [labels[u] for u, _ in nx.find_cycle(g)]
-            raise PIPAxiomError(f"the order has a cycle through {cyc}")
-        covers = transitive_reduction(len(labels), ups, order)
-        cover_set = set(covers)
-        succ = [[b for b in ups[a] if (a, b) in cover_set] for a in range(len(labels))]
-        pred: list[list[int]] = [[] for _ in labels]
-        for a, b in covers:
-            pred[b].append(a)
-        pairs = {frozenset((idx(a), idx(b))) for a, b in inconsistent}
-        for pr in pairs:
-            if len(pr) == 1:
-                (x,) = pr
-                raise PIPAxiomError(f"element {labels[x]!r} cannot be inconsistent with itself")
-        for pr in sorted(pairs, key=sorted):
-            p, q = sorted(pr)
-            for x, y in ((p, q), (q, p)):
-                for up in succ[x]:
-                    if frozenset((up, y)) not in pairs:
-                        raise PIPAxiomError(
-                            "inconsistency is not inherited upward: "
-                            f"{labels[p]} and {labels[q]} are inconsistent but {labels[up]} > {labels[x]}"
-                            f" and {labels[y]} are not"
-                        )
-        minimal = [
-            tuple(sorted(pr))
-            for pr in pairs
-            if not any(
-                frozenset((lo, y)) in pairs
-                for x, y in (tuple(pr), tuple(pr)[::-1])
-                for lo in pred[x]
-            )
-        ]
-        return cls(len(labels), covers, sorted(minimal), labels=labels)
+        labels, covers, minimal = reduce_relations(elements, relations, inconsistent)
+        return cls(len(labels), covers, minimal, labels=labels)
 
     # -------------------------------------------------------------- validation
     def _cycle_message(self, order: np.ndarray) -> str:
@@ -377,61 +316,4 @@ class PIP:
         return f"the covers contain a cycle through elements {cyc}"
 
     def _validate(self) -> None:
-        cov = self._cov
-        if len(cov) and (cov[:, 0] == cov[:, 1]).any():
-            i = int(cov[cov[:, 0] == cov[:, 1]][0, 0])
-            raise PIPAxiomError(f"element {self.label(i)!r} cannot cover itself")
-        if len(np.unique(cov, axis=0)) != len(cov):
-            raise PIPAxiomError("a cover relation is listed twice")
-        if len(self._inc) and (self._inc[:, 0] == self._inc[:, 1]).any():
-            i = int(self._inc[self._inc[:, 0] == self._inc[:, 1]][0, 0])
-            raise PIPAxiomError(f"element {self.label(i)!r} cannot be inconsistent with itself")
-        if len(np.unique(self._inc, axis=0)) != len(self._inc):
-            raise PIPAxiomError("an inconsistent pair is listed twice")
-        order = self.topological_order()
-        if self._n > FULL_VALIDATION_LIMIT:
-            return
-        # up-closures as Python-int bitsets, in reverse topological order
-        up = [0] * self._n
-        for v in order[::-1].tolist():
-            acc = 1 << v
-            for w in self.upper_covers(v):
-                acc |= up[w]
-            up[v] = acc
-        for v in range(self._n):
-            ups = self.upper_covers(v)
-            if len(ups) > 1:
-                for u in ups:
-                    if any((up[c] >> u) & 1 for c in ups if c != u):
-                        raise PIPAxiomError(
-                            f"cover ({self.label(v)!r}, {self.label(u)!r}) is redundant: "
-                            f"{self.label(u)!r} is above another upper cover of {self.label(v)!r}"
-                        )
-        if not len(self._inc):
-            return
-        down = [0] * self._n
-        for v in order.tolist():
-            acc = 1 << v
-            for w in self.lower_covers(v):
-                acc |= down[w]
-            down[v] = acc
-        for p, q in self.minimal_inconsistent_pairs():
-            common = up[p] & up[q]
-            if common:
-                r = (common & -common).bit_length() - 1
-                raise PIPAxiomError(
-                    f"elements {self.label(p)!r} and {self.label(q)!r} are inconsistent "
-                    f"but have the common upper bound {self.label(r)!r}"
-                )
-        for p, q in self.minimal_inconsistent_pairs():
-            for x, y in ((p, q), (q, p)):
-                bits = down[x]
-                while bits:
-                    a = (bits & -bits).bit_length() - 1
-                    bits &= bits - 1
-                    for b in self.inconsistent_partners(a):
-                        if (down[y] >> b) & 1 and {a, b} != {p, q}:
-                            raise PIPAxiomError(
-                                f"inconsistent pair ({self.label(p)!r}, {self.label(q)!r}) is not minimal: "
-                                f"it lies above the inconsistent pair ({self.label(a)!r}, {self.label(b)!r})"
-                            )
+        check_axioms(self, self._cov, self._inc)

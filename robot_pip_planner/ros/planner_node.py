@@ -103,28 +103,7 @@ class PlannerNode(PlanningServices, Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("robot_pip_planner", **kwargs)
         self.arm, initial = declare_arm(self)
-        self._move_duration = declare_float(self, "move_duration", 1.0, "Seconds per move",
-                                            low=1e-3, high=3600.0)
-        self._joint_prefix = declare_string(self, "joint_prefix", "joint",
-                                            "Trajectory joint names are <joint_prefix>1..n")
-        if not self._joint_prefix:
-            raise ParameterError("parameter 'joint_prefix' must not be empty")
-        self._step_timeout = declare_float(
-            self, "step_timeout", 10.0,
-            "Seconds to wait for the arm beyond a step's duration before replanning",
-            low=0.01, high=3600.0)
-        self.declare_parameter("max_replans", 3, ParameterDescriptor(
-            type=ParameterType.PARAMETER_INTEGER,
-            description="Replans allowed per goal after a rejected or unexpected step",
-            integer_range=[IntegerRange(from_value=0, to_value=1000, step=1)]))
-        self._max_replans = int(self.get_parameter("max_replans").value)
-        declare_float(self, "max_response_mb", DEFAULT_MAX_RESPONSE_MB,
-                      "Largest plan answered (MB of its PlanPath response); larger ones: success false",
-                      low=0.001, high=1e6)
-        self._arm_lost_timeout = declare_float(
-            self, "arm_lost_timeout", 2.0,
-            "Seconds a running goal waits for an arm whose liveliness lapsed before aborting",
-            low=0.0, high=3600.0)
+        self._declare_parameters()
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.arm.pip  # noqa: B018 - build the PIP once, before serving
 
@@ -148,6 +127,41 @@ class PlannerNode(PlanningServices, Node):
         self._waiters_lock = threading.Lock()
         self._counters = PlannerCounters()  # for /diagnostics
 
+        self._create_entities()
+        self._publish_state()
+        what = (f"{self.arm.name} arm, {self.arm.size} links" if self.arm.geometry is not None
+                else f"system {self.arm.name!r}, {self.arm.size} vertices")
+        self.get_logger().info(
+            f"{what}: PIP of {self.arm.pip.size} elements; "
+            f"state {self._word} until the arm reports")
+
+    def _declare_parameters(self) -> None:
+        """The node's own parameters (the arm's are :func:`~.params.declare_arm`'s)."""
+        self._move_duration = declare_float(self, "move_duration", 1.0, "Seconds per move",
+                                            low=1e-3, high=3600.0)
+        self._joint_prefix = declare_string(self, "joint_prefix", "joint",
+                                            "Trajectory joint names are <joint_prefix>1..n")
+        if not self._joint_prefix:
+            raise ParameterError("parameter 'joint_prefix' must not be empty")
+        self._step_timeout = declare_float(
+            self, "step_timeout", 10.0,
+            "Seconds to wait for the arm beyond a step's duration before replanning",
+            low=0.01, high=3600.0)
+        self.declare_parameter("max_replans", 3, ParameterDescriptor(
+            type=ParameterType.PARAMETER_INTEGER,
+            description="Replans allowed per goal after a rejected or unexpected step",
+            integer_range=[IntegerRange(from_value=0, to_value=1000, step=1)]))
+        self._max_replans = int(self.get_parameter("max_replans").value)
+        declare_float(self, "max_response_mb", DEFAULT_MAX_RESPONSE_MB,
+                      "Largest plan answered (MB of its PlanPath response); larger ones: success false",
+                      low=0.001, high=1e6)
+        self._arm_lost_timeout = declare_float(
+            self, "arm_lost_timeout", 2.0,
+            "Seconds a running goal waits for an arm whose liveliness lapsed before aborting",
+            low=0.0, high=3600.0)
+
+    def _create_entities(self) -> None:
+        """Timers, publishers, subscriptions, services and the action."""
         # The arm's messages, liveliness and the wait ticker one at a time; services and
         # the action in parallel with them (a goal's coroutine must not keep them out).
         self._tracking = group = MutuallyExclusiveCallbackGroup()
@@ -173,12 +187,6 @@ class PlannerNode(PlanningServices, Node):
             goal_callback=self._on_goal, cancel_callback=lambda _goal: CancelResponse.ACCEPT,
             callback_group=parallel)
         DiagnosticsPublisher(self, self._diagnostics, callback_group=group)
-        self._publish_state()
-        what = (f"{self.arm.name} arm, {self.arm.size} links" if self.arm.geometry is not None
-                else f"system {self.arm.name!r}, {self.arm.size} vertices")
-        self.get_logger().info(
-            f"{what}: PIP of {self.arm.pip.size} elements; "
-            f"state {self._word} until the arm reports")
 
     # ------------------------------------------------------------------ parameters
     def _on_set_parameters(self, params: Sequence) -> SetParametersResult:

@@ -1,0 +1,47 @@
+"""Size limits of the package: small modules, short functions (found with ast)."""
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parents[1] / "robot_pip_planner"
+
+#: Most lines a module of the package may have.
+MAX_MODULE_LINES = 450
+
+#: Most lines of a function's body (its docstring not counted).
+MAX_FUNCTION_LINES = 50
+
+
+def body_lines(fn: ast.FunctionDef | ast.AsyncFunctionDef) -> int:
+    """Lines from the first statement after the docstring to the function's end."""
+    body = fn.body
+    first = body[0]
+    if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) and isinstance(first.value.value, str):
+        start = first.end_lineno + 1 if len(body) > 1 else fn.end_lineno + 1
+    else:
+        start = first.lineno
+    return max(0, (fn.end_lineno or start) - start + 1)
+
+
+def functions(path: Path):
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            yield node
+
+
+def test_modules_are_small():
+    sizes = {p.relative_to(PACKAGE.parent): len(p.read_text().splitlines()) for p in PACKAGE.rglob("*.py")}
+    big = {str(p): n for p, n in sizes.items() if n > MAX_MODULE_LINES}
+    assert sizes and not big, f"modules over {MAX_MODULE_LINES} lines: {big}"
+
+
+def test_functions_are_short():
+    long = [f"{p.relative_to(PACKAGE.parent)}:{fn.lineno} {fn.name} ({body_lines(fn)} lines)"
+            for p in sorted(PACKAGE.rglob("*.py")) for fn in functions(p) if body_lines(fn) > MAX_FUNCTION_LINES]
+    assert not long, f"functions over {MAX_FUNCTION_LINES} lines: {long}"
+
+
+def test_body_lines_skips_the_docstring():
+    (fn,) = ast.parse('def f():\n    """Doc."""\n    a = 1\n    return a\n').body
+    assert isinstance(fn, ast.FunctionDef) and body_lines(fn) == 2
