@@ -10,6 +10,7 @@ Nothing in the core imports this package.  Modules:
 ``markers``       RViz markers of an arm and its grid.
 ``runtime``       a node spun in a background thread (used by bag recording and replay).
 ``demo_client``   the demo's client: plan and execute through the planner node.
+``waits``         coroutines of a node waiting for a condition on its messages.
 ``bag_recorder``  ``bag record``: subscribe and write a bag.
 ``bag_replay``    ``bag replay``: send a bag's commands into a live arm.
 

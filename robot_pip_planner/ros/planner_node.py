@@ -62,7 +62,6 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallb
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.task import Future
 
 from robot_pip_planner_interfaces.action import ExecutePlan
 from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
@@ -80,6 +79,7 @@ from .params import ParameterError, declare_arm, declare_float, declare_string
 from .planner_services import (DEFAULT_METRIC, GET_PIP_LIMIT, MAX_METRIC_CHARS, PlanningServices,
                                state_chars_limit)
 from .qos import COMMAND_QOS, PLANNER_ARM_STATE_QOS, SERVICE_QOS, STATE_QOS
+from .waits import Waits
 
 __all__ = ["PlannerNode", "main", "DEFAULT_METRIC", "GET_PIP_LIMIT", "PLAN_WORKERS",
            "MAX_METRIC_CHARS", "state_chars_limit"]
@@ -123,8 +123,7 @@ class PlannerNode(PlanningServices, Node):
         self._pips_lock = threading.Lock()
         self._report_time = 0.0  # time.monotonic() of the arm's last state
         #: Coroutines waiting for a condition on the arm's messages.
-        self._waiters: list[tuple[Callable[[], bool], float, Future]] = []
-        self._waiters_lock = threading.Lock()
+        self._waits = Waits()
         self._counters = PlannerCounters()  # for /diagnostics
 
         self._create_entities()
@@ -224,16 +223,7 @@ class PlannerNode(PlanningServices, Node):
     def _notify(self) -> None:
         """Resolve the waits whose condition holds or whose time is up (on every message
         from the arm and every ``WAIT_TICK`` seconds, in the tracking group)."""
-        now = time.monotonic()
-        with self._waiters_lock:
-            waiters = list(self._waiters)
-        for predicate, deadline, future in waiters:
-            if future.done():
-                continue
-            if self._closing or predicate():
-                future.set_result(True)
-            elif now >= deadline:
-                future.set_result(False)
+        self._waits.notify(self._closing)
 
     async def _wait(self, predicate: Callable[[], bool], timeout: float) -> bool:
         """Wait until ``predicate()`` holds (checked on every message from the arm and
@@ -244,14 +234,7 @@ class PlannerNode(PlanningServices, Node):
             return predicate()
         if self._busy:
             predicate = self._or_arm_gone(predicate)
-        entry = (predicate, time.monotonic() + timeout, Future())
-        with self._waiters_lock:
-            self._waiters.append(entry)
-        try:
-            await entry[2]
-        finally:
-            with self._waiters_lock:
-                self._waiters.remove(entry)
+        await self._waits.wait(predicate, timeout)
         return predicate()
 
     def _or_arm_gone(self, predicate: Callable[[], bool]) -> Callable[[], bool]:
