@@ -5,7 +5,8 @@
 ``bag replay BAG``     send the recorded move commands into a live (or started) arm
 
 The bags are standard rosbag2 bags (metadata version 9), written with ``rosbags``; rclpy
-is imported only by ``record`` and ``replay``.
+is imported only by ``record`` and ``replay``.  On a terminal, ``record`` and ``replay``
+keep a progress line on stderr (messages recorded; commands sent); ``--quiet`` turns it off.
 """
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ import time
 
 from ..errors import InvalidInputError
 from .common import print_json
+from .progress import add_quiet_argument, progress_for
 
 __all__ = ["register"]
 
@@ -46,6 +48,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                      help=f"stop after S seconds, at most {MAX_DURATION:g} (default: at Ctrl-C)")
     rec.add_argument("--storage", choices=("mcap", "sqlite3"), default="mcap",
                      help="storage of the bag (default: mcap)")
+    add_quiet_argument(rec)
     rec.set_defaults(func=run_record)
 
     info = bag.add_parser("info", help="print a bag's topics, types, message counts and duration")
@@ -69,6 +72,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                      help="arm model of a started arm when the bag records no state (default: strip)")
     rep.add_argument("--width", type=int, default=None,
                      help="grid height of a started arm when the bag records no state")
+    add_quiet_argument(rep)
     rep.set_defaults(func=run_replay)
 
 
@@ -88,14 +92,8 @@ def run_record(args: argparse.Namespace) -> int:
             until = f"for {args.duration:g} s" if args.duration else "until Ctrl-C"
             print(f"bag: recording {', '.join(recording.topics)} to {args.output} "
                   f"({args.storage}) {until}", flush=True)
-            end = None if args.duration is None else time.monotonic() + args.duration
-            connected = False
-            while not stop.wait(POLL if end is None else max(0.0, min(POLL, end - time.monotonic()))):
-                if end is not None and time.monotonic() >= end:
-                    break
-                if not connected and recording.wait_for_publishers(0.0):
-                    connected = True
-                    print("bag: every topic has a publisher", flush=True)
+            with progress_for(args, "bag") as progress:
+                _record_until(recording, stop, args.duration, progress)
         except BaseException:
             recording.abort()
             raise
@@ -109,6 +107,21 @@ def run_record(args: argparse.Namespace) -> int:
     for topic, why in recording.failed.items():
         print(f"bag: not recorded: {topic}: {why}", file=sys.stderr)
     return 0
+
+
+def _record_until(recording, stop: threading.Event, duration: float | None, progress) -> None:
+    """Let ``recording`` run until ``stop`` is set or ``duration`` seconds pass, saying
+    once when every topic has a publisher; ``progress`` shows the messages recorded."""
+    t0 = time.monotonic()
+    end = None if duration is None else t0 + duration
+    connected = False
+    while not stop.wait(POLL if end is None else max(0.0, min(POLL, end - time.monotonic()))):
+        if end is not None and time.monotonic() >= end:
+            break
+        if not connected and recording.wait_for_publishers(0.0):
+            connected = True
+            progress.line("bag: every topic has a publisher")
+        progress.show(f"{recording.message_count} messages recorded in {time.monotonic() - t0:.0f} s")
 
 
 # --------------------------------------------------------------------------- info
@@ -190,7 +203,9 @@ def run_replay(args: argparse.Namespace) -> int:
                                 f"got {args.arm_wait:g}")
     from ..ros.bag_replay import DEFAULT_ARM_WAIT, replay  # (the help of --arm-wait says 3)
 
-    result = replay(args.bag, rate=args.rate, check=args.check, namespace=args.namespace,
-                    arm_wait=DEFAULT_ARM_WAIT if args.arm_wait is None else args.arm_wait,
-                    arm=args.arm, width=args.width, report=lambda line: print(line, flush=True))
+    with progress_for(args, "replay") as progress:
+        result = replay(args.bag, rate=args.rate, check=args.check, namespace=args.namespace,
+                        arm_wait=DEFAULT_ARM_WAIT if args.arm_wait is None else args.arm_wait,
+                        arm=args.arm, width=args.width, report=progress.line,
+                        progress=lambda k, n: progress.count(k, n, "commands sent", now=True))
     return result.status

@@ -5,7 +5,8 @@ a YAML system (``--system FILE.yaml``) by breadth-first search from the home sta
 decides CAT(0) in two independent ways (Gromov's link and simple-connectivity test,
 and the paper's hyperplane/PIP test; they must agree) and prints the f-vector, the
 Euler characteristic, ``cat0``, a ``witness`` when it is not CAT(0), the size of the
-extracted PIP and the number of states.
+extracted PIP and the number of states.  On a terminal, a progress line (stderr) shows
+the states found and the phase; ``--quiet`` turns it off.
 """
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ import argparse
 from ..systems.cat0 import decide, extract_pip
 from ..systems.complex import explore
 from .common import add_arm_arguments, print_json, system_from_args
+from .progress import Progress, add_quiet_argument, progress_for
 
 #: Default bound on the number of states enumerated.
 DEFAULT_MAX_STATES = 300_000
@@ -25,13 +27,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-states", type=int, default=DEFAULT_MAX_STATES,
                    help=f"refuse to enumerate more states than this (default: {DEFAULT_MAX_STATES})")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_quiet_argument(p)
     p.set_defaults(func=run)
 
 
-def describe(system, max_states: int) -> dict:
-    """The JSON object of ``complex`` for a system."""
-    x = explore(system, max_states=max_states)
+def describe(system, max_states: int, progress: Progress | None = None) -> dict:
+    """The JSON object of ``complex`` for a system (its phases shown on ``progress``)."""
+    progress = progress or Progress("complex", quiet=True)
+    x = explore(system, max_states=max_states, on_layer=lambda n: progress.count(n, what="states"))
+    progress.show(f"{x.num_states} states; counting cubes", now=True)
+    x.f_vector  # noqa: B018 - computed here, so that the progress line says what takes the time
+    progress.show(f"{x.num_states} states; CAT(0) tests", now=True)
     gromov, hyper = decide(x)
+    progress.show(f"{x.num_states} states; extracting the PIP", now=True)
     witness = gromov.witness or hyper.witness
     return {
         "f_vector": list(x.f_vector),
@@ -58,7 +66,8 @@ def run(args: argparse.Namespace) -> int:
             width = args.width or 1
             out["columns"] = args.columns or args.links
         out.update(arm=args.arm, links=args.links, width=width)
-    out.update(describe(system, args.max_states))
+    with progress_for(args, "complex") as progress:
+        out.update(describe(system, args.max_states, progress))
     if args.json:
         print_json(out)
     else:

@@ -7,6 +7,7 @@ from ..errors import InvalidInputError
 from ..models.base import AnyModel, rooted_pip
 from ..poset.pip import PIP
 from .common import add_arm_arguments, arm_from_args, print_json
+from .progress import add_quiet_argument
 
 
 #: Most elements of a PIP that ``pip`` prints or draws.
@@ -22,6 +23,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="also draw the Hasse diagram (.png, .svg, .pdf): solid covers, dotted minimal inconsistent "
                         "pairs; an existing FILE only with --force")
     p.add_argument("--force", action="store_true", help="with --render: replace an existing file")
+    add_quiet_argument(p)
     p.add_argument("--goal", default=None,
                    help="with --render: highlight the ideal B of this state in the PIP rooted at --root, "
                         "layered by the steps of the normal cube path")
@@ -53,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     if args.render or args.goal:
         from .render import cli_render_pip  # matplotlib only when a picture is asked for
 
-        cli_render_pip(arm, args.root, args.goal, args.render, force=args.force)
+        cli_render_pip(arm, args.root, args.goal, args.render, force=args.force, quiet=args.quiet)
     word, pip, elements = pip_description(arm, args.root)
     if args.json:
         print_json(

@@ -10,6 +10,7 @@ from collections.abc import Iterable, Iterator
 from ..errors import InvalidInputError
 from ..planning.planner import METRICS, Plan, plan
 from .common import add_arm_arguments, arm_from_args
+from .progress import add_quiet_argument
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -26,6 +27,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="also draw the plan: a picture (.png, .svg, .pdf) or an animation (.gif); "
                         "an existing FILE only with --force")
     p.add_argument("--force", action="store_true", help="with --render: replace an existing file")
+    add_quiet_argument(p)
     p.set_defaults(func=run)
 
 
@@ -38,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
     if args.render:
         from .render import cli_render_plan  # matplotlib only when a picture is asked for
 
-        cli_render_plan(result, args.render, force=args.force)
+        cli_render_plan(result, args.render, force=args.force, quiet=args.quiet)
     pieces = result.iter_json(states=args.states) if args.json else plan_lines(result, states=args.states)
     write_pieces(pieces, "\n" if args.json else None)
     return 0

@@ -12,6 +12,7 @@ True
 from __future__ import annotations
 
 import bisect
+from collections.abc import Callable
 from pathlib import Path
 from typing import NamedTuple
 
@@ -130,7 +131,9 @@ def _pose(p: Plan, fm: GifFrame) -> tuple[str, list[Move], list[float], str]:
     return p.states[fm.step], step, [fm.fraction] * len(step), what
 
 
-def write_gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_frames: int = MAX_GIF_FRAMES) -> Path:
+def write_gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_frames: int = MAX_GIF_FRAMES,
+              on_frame: Callable[[int, int], None] | None = None) -> Path:
+    """Animate ``p`` into ``path`` (``on_frame(frames drawn, frames)`` after each frame)."""
     from PIL import Image
 
     frames = gif_frames(p, fps=fps, max_frames=max_frames)
@@ -150,13 +153,15 @@ def write_gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_fr
     art = StateArtist(ax, extent, p.links)
     canvas = fig.canvas
     images = []
-    for fm in frames:
+    for count, fm in enumerate(frames, 1):
         word, moves, fractions, caption = _pose(p, fm)
         art.draw(word, moves, fractions)
         status.set_text(f"t = {fm.time:5.2f} s   {caption}")
         canvas.draw()
         rgba = np.asarray(canvas.buffer_rgba())
         images.append(Image.fromarray(rgba[..., :3].copy()).convert("P", palette=Image.Palette.ADAPTIVE, colors=64))
+        if on_frame is not None:
+            on_frame(count, len(frames))
     images[0].save(path, save_all=True, append_images=images[1:], duration=[f.duration_ms for f in frames],
                    loop=0, disposal=1)
     return path

@@ -34,6 +34,7 @@ True
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from ..errors import InvalidInputError
@@ -59,15 +60,15 @@ __all__ = [
 
 
 def render_plan(plan: Plan, path: str | Path, *, dpi: float | None = None, fps: float = 10.0,
-                compact: bool | None = None) -> Path:
+                compact: bool | None = None, on_frame: Callable[[int, int], None] | None = None) -> Path:
     """Draw ``plan`` into ``path``: a picture (``.png``, ``.svg``, ``.pdf``) or an
-    animation (``.gif``).  Returns the path written."""
+    animation (``.gif``; ``on_frame(frames drawn, frames)`` after each).  Returns the path written."""
     path = Path(path)
     suffix = check_suffix(path, FIGURE_FORMATS + (".gif",))
     if path.parent and not path.parent.exists():
         raise InvalidInputError(f"cannot write {str(path)!r}: the folder {str(path.parent)!r} does not exist")
     if suffix == ".gif":
-        return write_gif(plan, path, fps=fps, dpi=80 if dpi is None else dpi)
+        return write_gif(plan, path, fps=fps, dpi=80 if dpi is None else dpi, on_frame=on_frame)
     return save_figure(plan_figure(plan, compact=compact), path, dpi=100 if dpi is None else dpi)
 
 

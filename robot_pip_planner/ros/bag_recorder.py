@@ -245,6 +245,12 @@ class Recording:
             time.sleep(0.02)
 
     @property
+    def message_count(self) -> int:
+        """Messages written so far."""
+        with self._lock:
+            return sum(self._counts.values())
+
+    @property
     def failed(self) -> dict[str, str]:
         """Topics that cannot be recorded, with the reason."""
         return dict(self._failed)

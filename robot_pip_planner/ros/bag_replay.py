@@ -158,12 +158,14 @@ class _StartedArm:
 def replay(path: str | Path, *, rate: float = 1.0, check: bool = False,
            namespace: str | None = None, arm_wait: float = DEFAULT_ARM_WAIT,
            arm: str | None = None, width: int | None = None,
-           report: Callable[[str], None] = print) -> ReplayResult:
+           report: Callable[[str], None] = print,
+           progress: Callable[[int, int], None] | None = None) -> ReplayResult:
     """Replay the bag at ``path`` into a live arm; see the module's description.
 
     ``namespace`` replays into another namespace than the recorded one; ``arm`` and
     ``width`` configure a started arm when the bag has no state to take them from.
-    Lines for the user go to ``report``.  Raises
+    Lines for the user go to ``report``; ``progress(commands sent, commands)`` is called
+    before each command and after the last one (for a progress display).  Raises
     :class:`~robot_pip_planner.errors.InvalidInputError` (a
     :class:`~robot_pip_planner.rosbag.bagfile.BagError` for the bag) before anything is
     published if the bag or the options are unusable.
@@ -196,7 +198,7 @@ def replay(path: str | Path, *, rate: float = 1.0, check: bool = False,
             raise InvalidInputError(f"{live.arm_publishers()} arms publish on {topics[1]}; "
                                     "replay needs exactly one")
         return _Replay(session, live, rate=rate, check=check, report=report,
-                       started=started is not None).run()
+                       started=started is not None, progress=progress).run()
     finally:
         live.close()
         if started is not None:
@@ -226,9 +228,11 @@ def _arm_config(session: Session, arm: str | None, width: int | None) -> tuple[s
 
 class _Replay:
     def __init__(self, session: Session, live: _Live, *, rate: float, check: bool,
-                 report: Callable[[str], None], started: bool) -> None:
+                 report: Callable[[str], None], started: bool,
+                 progress: Callable[[int, int], None] | None = None) -> None:
         self.session, self.live, self.rate, self.check = session, live, rate, check
         self.report, self.started = report, started
+        self.progress = progress or (lambda _sent, _total: None)
         self.accepted = self.rejected = self.unanswered = 0
         self.seen_states = 0  # live states compared so far
         self.first_sent: float | None = None  # monotonic times of the first and last command
@@ -286,6 +290,7 @@ class _Replay:
         width = len(str(len(s.commands)))
         previous = None
         for i, cmd in enumerate(s.commands):
+            self.progress(i, len(s.commands))
             if previous is not None:  # the arm answers one command before the next goes out
                 live.wait(lambda seq=previous.sequence: seq in live.statuses, self._answer_timeout(previous))
             due = t0 + (cmd.timestamp - t_bag0) / 1e9 / self.rate
@@ -323,6 +328,7 @@ class _Replay:
                 if self.check:
                     self._check_command(cmd.sequence, bool(st.accepted), str(st.message))
             previous = cmd
+        self.progress(len(s.commands), len(s.commands))
 
     def _answer_timeout(self, cmd) -> float:
         return 2.0 * max(0.0, cmd.duration) + ANSWER_MARGIN

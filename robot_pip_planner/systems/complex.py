@@ -23,7 +23,7 @@ robot_pip_planner.systems.complex.StateLimitError: the state complex of 'hopping
 """
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -308,8 +308,10 @@ class _StateBudget:
                        f"{MAX_STATE_CELLS} labels")
 
 
-def explore(system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATES) -> StateComplex:
-    """Build the state complex of ``system`` by breadth-first search from its home state.
+def explore(system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATES,
+            on_layer: Callable[[int], None] | None = None) -> StateComplex:
+    """Build the state complex of ``system`` by breadth-first search from its home state
+    (``on_layer(states found so far)`` after each layer, for a progress display).
 
     Raises :class:`StateLimitError` as soon as more than ``max_states`` states are
     found, and :class:`SystemDefinitionError` if two generators join the same two
@@ -352,6 +354,8 @@ def explore(system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATE
         depth_l.append(np.full(len(fr), d, dtype=np.int32))
         parent_l.append(src[fr])
         pgen_l.append(e_gen[-1][fr])
+        if on_layer is not None:
+            on_layer(total)
     return _assemble(system, packer, index, total, layers, depth_l, parent_l, pgen_l,
                      (e_src, e_gen, e_dst, e_side))
 
