@@ -19,7 +19,7 @@ from pathlib import Path
 from ..models.base import AnyModel
 from ..errors import InvalidInputError
 from ..outputs import check_new_file, write_new_file
-from ..planning.planner import METRICS
+from ..planning.planner import METRICS, check_metric
 from .common import add_arm_arguments, arm_from_args
 
 __all__ = ["register", "run", "DEFAULT_GOAL"]
@@ -58,8 +58,7 @@ def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
     start = arm.parse_state(args.start)
     goal = arm.parse_state(args.goal)
-    if args.metric not in METRICS:
-        raise InvalidInputError(f"unknown metric {args.metric!r} (choose from: {', '.join(METRICS)})")
+    check_metric(args.metric)
     if not args.move_duration > 0:
         raise InvalidInputError(f"--move-duration must be positive, got {args.move_duration}")
     if not args.time_scale >= 0:

@@ -107,11 +107,7 @@ def _pose(p: Plan, fm: GifFrame) -> tuple[str, list[Move], list[float], str]:
         e = p.euclidean
         k, w = fm.step, fm.fraction
         tau = (1 - w) * e.times[k] + w * e.times[k + 1]
-
-        def done(t: float) -> list[float]:  # every move runs evenly through [start, end]
-            return [min(1.0, max(0.0, (t - a) / (b - a))) for a, b in zip(e.starts, e.ends)]
-
-        under_way = [(m, f) for m, f, before in zip(e.moves, done(tau), done(e.times[k]))
+        under_way = [(m, f) for m, f, before in zip(e.moves, e.progress_at(tau), e.progress(k))
                      if before < 1.0 and f > 0.0]
         if fm.time == 0.0:
             return p.start, [], [], f"geodesic of length {e.length:.4g}"

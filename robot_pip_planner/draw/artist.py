@@ -22,6 +22,7 @@ from ..models.geometry import (
     grid_extent,
     interpolated_points,
     moving_links,
+    particle_hop,
     particle_positions,
 )
 from ..planning.planner import Plan
@@ -164,14 +165,6 @@ class StateArtist:
                                     connectionstyle="arc3,rad=0.55" if dst < src else "arc3,rad=-0.55"),
                     zorder=6)
                 self.hops.append(arrow)
-
-
-def particle_hop(m: Move, n: int) -> tuple[int, int]:
-    """The slots a move carries its particle from and to (``n + 1``: off the board)."""
-    if len(m.links) == 1:
-        return (n + 1, n) if m.from_dirs == "E" else (n, n + 1)
-    i, j = m.links
-    return (j, i) if m.from_dirs[0] == "E" else (i, j)
 
 
 def plan_header(p: Plan) -> tuple[str, str]:

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import InvalidInputError
+from ..models.base import format_label, vertical_positions
 
 try:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -74,8 +75,9 @@ def new_figure(width: float, height: float) -> Figure:
 
 
 def state_label(word: str) -> str:
-    slots = [i for i, d in enumerate(word, 1) if d != "E"]
-    return "{" + ",".join(map(str, slots)) + "}" if slots else "home {}"
+    """The paper's label of an arm's state, ``home {}`` for the horizontal arm."""
+    slots = vertical_positions(word)
+    return format_label(slots) if slots else "home {}"
 
 
 def ellipsize(text: str, limit: int) -> str:

@@ -35,37 +35,14 @@ Move(links=(3, 4), from_dirs='EN', to_dirs='NE')
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from typing import Any, NamedTuple, Protocol, TypeVar
+from typing import Any, Protocol, TypeVar
 
 from ..poset.pip import PIP, PIPView
+from ..poset.intervals import Interval, interval
 from ..poset.reroot import reroot
-from .geometry import ArmGeometry
+from .moves import Move, MoveArrays
 
-__all__ = ["Move", "ModelMove", "Model", "AnyModel", "PIPView", "vertical_positions", "format_label", "rooted_pip"]
-
-
-class Move(NamedTuple):
-    """One move of an arm: the links it changes and their directions before and after."""
-
-    links: tuple[int, ...]
-    from_dirs: str
-    to_dirs: str
-
-    def inverse(self) -> Move:
-        """The move that undoes this one."""
-        return Move(self.links, self.to_dirs, self.from_dirs)
-
-    def to_json(self) -> dict[str, Any]:
-        """The move as ``{"links": [...], "from": ..., "to": ...}``."""
-        return {"links": list(self.links), "from": self.from_dirs, "to": self.to_dirs}
-
-    @classmethod
-    def from_json(cls, data: dict[str, Any]) -> Move:
-        """Inverse of :meth:`to_json`."""
-        return cls(tuple(int(i) for i in data["links"]), str(data["from"]), str(data["to"]))
-
-    def __str__(self) -> str:
-        return f"links {','.join(map(str, self.links))} {self.from_dirs}->{self.to_dirs}"
+__all__ = ["Move", "MoveArrays", "ModelMove", "Model", "Geometry", "AnyModel", "PIPView", "vertical_positions", "format_label", "rooted_pip"]
 
 
 def vertical_positions(word: str) -> tuple[int, ...]:
@@ -85,6 +62,22 @@ def format_label(positions: Iterable[int]) -> str:
     ('{2,5}', '{}')
     """
     return "{" + ",".join(map(str, positions)) + "}"
+
+
+class Geometry(Protocol):
+    """An arm's plane geometry (:class:`~robot_pip_planner.models.geometry.ArmGeometry`):
+    ``links`` unit links in a grid ``width`` high."""
+
+    @property
+    def links(self) -> int: ...
+
+    @property
+    def width(self) -> int: ...
+
+    @property
+    def extent(self) -> tuple[int, int, int, int]: ...
+
+    def points(self, word: str) -> list[tuple[int, int]]: ...
 
 
 _M = TypeVar("_M", bound="ModelMove")
@@ -141,7 +134,7 @@ class Model(Protocol[M]):
         ...
 
     @property
-    def geometry(self) -> ArmGeometry | None:
+    def geometry(self) -> Geometry | None:
         """The arm's plane geometry (joints, grid), or ``None`` for a model without one."""
         ...
 
@@ -190,6 +183,16 @@ class Model(Protocol[M]):
         """In the particle views (sections ``sec:Qparticles``, ``sec:Sparticles``): the
         slot to which PIP element ``i``'s move brings its particle; ``None`` for a model
         whose elements are not particle moves."""
+        ...
+
+    def interval_between(self, a: str, b: str) -> Interval:
+        """The poset ``B`` of the moves between the states ``a`` and ``b`` (Proposition
+        ``prop:reroot``): the ideal of ``b`` in the PIP rerooted at ``a``."""
+        ...
+
+    def move_arrays(self, iv: Interval) -> MoveArrays | None:
+        """The moves adding the elements of ``iv`` as arrays, in ``iv``'s order, or
+        ``None`` for a model whose moves are not arm moves."""
         ...
 
     def encode_move(self, move: M) -> Move:

@@ -29,7 +29,7 @@ import numpy as np
 
 from ..poset.csr import from_pairs
 from ..poset.intervals import Interval
-from .move_arrays import MoveArrays
+from .moves import MoveArrays
 
 __all__ = ["coral_interval", "coral_move_arrays", "Run"]
 

@@ -50,6 +50,8 @@ from typing import NamedTuple, Protocol
 
 import numpy as np
 
+from .base import vertical_positions
+
 __all__ = [
     "ArmGeometry",
     "STEP",
@@ -69,6 +71,7 @@ __all__ = [
     "link_vectors",
     "moving_links",
     "particle_slots",
+    "particle_hop",
     "particle_positions",
     "Particle",
 ]
@@ -253,10 +256,22 @@ def moving_links(moves: Iterable[_MoveLike]) -> set[int]:
     return {i for m in moves for i in m.links}
 
 
-def particle_slots(word: str) -> tuple[int, ...]:
-    """The paper's label of ``word``: the slots (1-based) holding a particle, i.e.
-    the vertical links."""
-    return tuple(i for i, d in enumerate(word, 1) if d != "E")
+#: The slots (1-based) holding a particle: the paper's label, the vertical links.
+particle_slots = vertical_positions
+
+
+def particle_hop(move: _MoveLike, n: int) -> tuple[int, int]:
+    """The slots a move carries its particle from and to on a board of ``n`` slots
+    (``n + 1``: off the board, where a particle enters or leaves by an end flip).
+
+    >>> from robot_pip_planner.models.base import Move
+    >>> particle_hop(Move((3, 4), "EN", "NE"), 9), particle_hop(Move((9,), "E", "S"), 9)
+    ((4, 3), (10, 9))
+    """
+    if len(move.links) == 1:
+        return (n + 1, n) if move.from_dirs == "E" else (n, n + 1)
+    i, j = move.links
+    return (j, i) if move.from_dirs[0] == "E" else (i, j)
 
 
 class Particle(NamedTuple):

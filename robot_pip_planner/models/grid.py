@@ -25,11 +25,12 @@ import numpy as np
 
 from ..errors import IllegalMoveError, InvalidInputError, InvalidStateError
 from ..poset.ideals import check_consistent_ideal
+from ..poset.intervals import Interval, interval
 from ..poset.pip import PIP
 from .base import Move, format_label, vertical_positions
 from .geometry import HEIGHT, ArmGeometry
 from .labels import excerpt, read_state
-from .move_arrays import MoveArrays
+from .moves import MoveArrays
 
 __all__ = ["Arm", "ALIASES", "alternating_word"]
 
@@ -331,7 +332,11 @@ class Arm:
         before = np.cumsum(counts) - counts
         return np.arange(int(counts.sum()), dtype=np.int64) + np.repeat(self._off()[: len(pos)] - before, counts)
 
-    def move_arrays(self, iv) -> MoveArrays:
+    def interval_between(self, a: str, b: str) -> Interval:
+        """The poset ``B`` from ``a`` to ``b``, from the ideals as arrays."""
+        return interval(self.pip, self.ideal_array(a), self.ideal_array(b))
+
+    def move_arrays(self, iv: Interval) -> MoveArrays:
         """The moves of the elements of the interval ``iv`` (adding each, as
         :meth:`describe_element`), as arrays in ``iv``'s order."""
         off = self._off()

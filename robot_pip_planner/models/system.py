@@ -34,6 +34,7 @@ import numpy as np
 from ..errors import IllegalMoveError, InvalidInputError
 from ..inputs import check_path
 from ..systems.cat0 import ExtractedPIP, extract_pip
+from ..poset.intervals import Interval, interval
 from .base import Move
 from .geometry import ArmGeometry
 from ..systems.complex import DEFAULT_MAX_STATES, StateComplex, explore
@@ -159,6 +160,14 @@ class SystemArm:
         g = self.system.generators[int(e.generator[i])]
         s = int(e.side[i])
         return SystemMove(g.name, self._local(g, s), self._local(g, 1 - s))
+
+    def interval_between(self, a: str, b: str) -> Interval:
+        """The poset ``B`` from ``a`` to ``b``."""
+        return interval(self.pip, self.ideal(a), self.ideal(b))
+
+    def move_arrays(self, iv: Interval) -> None:
+        """A system's moves are not arm moves: none as arrays."""
+        return None
 
     def element_slot(self, i: int) -> int | None:
         """A system's elements are not particle moves."""

@@ -61,7 +61,8 @@ import numpy as np
 from .grid import Arm, alternating_word
 from ..errors import InvalidInputError, InvalidStateError, PipPlannerError
 from .base import Move
-from .move_arrays import MoveArrays
+from .moves import MoveArrays
+from ..poset.intervals import Interval
 from ..poset.pip import PIP
 
 __all__ = ["TunnelArm", "CoralPIP", "MATERIALIZE_LIMIT", "MAX_WIDTH", "DEFAULT_WIDTH"]
@@ -374,14 +375,14 @@ class TunnelArm(Arm):
             raise InvalidInputError("the set is not a consistent order ideal of the coral PIP")
         return word
 
-    def interval_between(self, a: str, b: str):
+    def interval_between(self, a: str, b: str) -> Interval:
         """The interval ``B`` from ``a`` to ``b`` (legal words), built run by run
         (:func:`~robot_pip_planner.models.coral_interval.coral_interval`)."""
         from .coral_interval import coral_interval
 
         return coral_interval(self, a, b)
 
-    def move_arrays(self, iv) -> MoveArrays:
+    def move_arrays(self, iv: Interval) -> MoveArrays:
         """The moves of the elements of ``iv`` as arrays (from its runs when it has them)."""
         if iv.data is None:
             return MoveArrays.of([self.describe_element(x) for x in iv.elements])

@@ -25,6 +25,7 @@ from typing import NamedTuple
 from ..models.arms import Arm
 from ..errors import IllegalMoveError
 from ..models.base import Move
+from ..models.geometry import particle_hop
 
 __all__ = ["ParticleMove", "ParticleBoard", "board_of", "to_particles", "from_particles", "particle_move"]
 
@@ -93,9 +94,7 @@ def from_particles(arm: Arm, slots) -> str:
 
 
 def particle_move(arm: Arm, word: str, move: Move) -> ParticleMove:
-    """What the arm move ``move`` does on the particle board."""
-    if len(move.links) == 1:
-        n = move.links[0]
-        return ParticleMove(None, n) if move.from_dirs == "E" else ParticleMove(n, None)
-    i, j = move.links
-    return ParticleMove(j, i) if move.from_dirs[0] == "E" else ParticleMove(i, j)
+    """What the arm move ``move`` does on the particle board (``None``: off the board)."""
+    n = arm.links
+    src, dst = particle_hop(move, n)
+    return ParticleMove(None if src == n + 1 else src, None if dst == n + 1 else dst)

@@ -12,7 +12,7 @@ whose states are small explicit complexes) use :class:`ListCourse`.
 Examples
 --------
 >>> from robot_pip_planner.models.base import Move
->>> from robot_pip_planner.models.move_arrays import MoveArrays
+>>> from robot_pip_planner.models.moves import MoveArrays
 >>> import numpy as np
 >>> moves = MoveArrays.of([Move((3,), "E", "N"), Move((2, 3), "EN", "NE")])
 >>> c = ArmCourse("EEE", moves, np.array([0, 1, 2]))
@@ -29,7 +29,7 @@ from collections.abc import Iterator, Sequence
 
 import numpy as np
 
-from ..models.move_arrays import MoveArrays
+from ..models.moves import MoveArrays
 
 __all__ = ["ArmCourse", "ListCourse", "StepsView", "StatesView"]
 

@@ -61,10 +61,14 @@ class EuclideanPath:
     normal_cube_length: float
     fewest_moves_length: float
 
+    def progress_at(self, t: float) -> tuple[float, ...]:
+        """Fraction done of every move at the path parameter ``t`` in ``[0, 1]``: each move
+        runs evenly through its interval ``[start, end]``."""
+        return tuple(min(1.0, max(0.0, (t - s) / (e - s))) for s, e in zip(self.starts, self.ends))
+
     def progress(self, k: int) -> tuple[float, ...]:
         """Fraction done of every move at breakpoint ``k`` (0 at the first, 1 at the last)."""
-        t = self.times[k]
-        return tuple(min(1.0, max(0.0, (t - s) / (e - s))) for s, e in zip(self.starts, self.ends))
+        return self.progress_at(self.times[k])
 
     def in_progress(self, k: int) -> list[tuple[Move, float]]:
         """The moves partly done at breakpoint ``k``, with their fractions."""

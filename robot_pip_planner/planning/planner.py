@@ -36,9 +36,9 @@ from .course import ArmCourse, ListCourse, StatesView, StepsView
 from .euclidean import EuclideanPath, euclidean_path
 from ..models.base import AnyModel, Move
 from ..models.geometry import ArmGeometry
-from ..poset.intervals import Interval, count_linear_extensions, cube_path_arrays, interval, normal_cube_path
+from ..poset.intervals import Interval, count_linear_extensions, cube_path_arrays, normal_cube_path
 
-__all__ = ["Plan", "ScheduledMove", "plan", "plan_interval", "METRICS"]
+__all__ = ["Plan", "ScheduledMove", "plan", "plan_interval", "check_metric", "METRICS"]
 
 #: The metrics :func:`plan` accepts.
 METRICS: tuple[str, ...] = ("moves", "steps", "time", "euclidean")
@@ -157,15 +157,23 @@ def plan_interval(arm: AnyModel, start: str, goal: str) -> tuple[str, str, Inter
     """Parse ``start`` and ``goal`` and return their words and the poset ``B``."""
     a = arm.parse_state(start)
     b = arm.parse_state(goal)
-    if hasattr(arm, "interval_between"):  # the tunnel arm: B straight from the words
-        return a, b, arm.interval_between(a, b)
-    ideal = getattr(arm, "ideal_array", arm.ideal)
-    return a, b, interval(arm.pip, ideal(a), ideal(b))
+    return a, b, arm.interval_between(a, b)
+
+
+def check_metric(metric: str, *, shown: str | None = None) -> str:
+    """``metric`` if it is one of :data:`METRICS`, else an :class:`InvalidInputError`
+    quoting it as ``shown`` (default: its ``repr``).
+
+    >>> check_metric("time")
+    'time'
+    """
+    if metric not in METRICS:
+        raise InvalidInputError(f"unknown metric {shown or repr(metric)} (choose from: {', '.join(METRICS)})")
+    return metric
 
 
 def _check_options(metric: str, move_duration: float) -> None:
-    if metric not in METRICS:
-        raise InvalidInputError(f"unknown metric {metric!r} (choose from: {', '.join(METRICS)})")
+    check_metric(metric)
     if isinstance(move_duration, bool) or not isinstance(move_duration, (int, float)) or not (
         math.isfinite(move_duration) and move_duration > 0
     ):
@@ -223,9 +231,9 @@ def _move_of(arm: AnyModel, iv: Interval) -> Callable[[int], Move]:
 
 def _course(arm: AnyModel, start: str, iv: Interval, order: np.ndarray, bounds: np.ndarray) -> ArmCourse | ListCourse:
     """The plan's moves in ``order`` cut at ``bounds``: arrays for an arm, objects otherwise."""
-    if hasattr(arm, "move_arrays") and (iv.ids is not None or iv.data is not None):
-        moves = arm.move_arrays(iv).take(order).inverted(iv.undo_mask[order])
-        return ArmCourse(start, moves, bounds)
+    arrays = arm.move_arrays(iv) if iv.ids is not None or iv.data is not None else None
+    if arrays is not None:
+        return ArmCourse(start, arrays.take(order).inverted(iv.undo_mask[order]), bounds)
     move_of = _move_of(arm, iv)
     el = iv.elements
     return ListCourse(start, [move_of(el[p]) for p in order.tolist()], bounds, arm.advance)

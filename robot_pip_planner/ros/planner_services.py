@@ -19,7 +19,7 @@ from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 from ..errors import InvalidInputError, PipPlannerError
 from ..models.arms import QuadrantArm, StripArm
 from ..poset.pip import PIP
-from ..planning.planner import METRICS, Plan, plan
+from ..planning.planner import Plan, check_metric, plan
 from ..models.base import rooted_pip
 from .conversions import move_to_msg, plan_to_trajectory, response_too_large, steps_to_msgs
 from .guard import bounded, quote, service
@@ -96,9 +96,7 @@ class PlanningServices:
     # ------------------------------------------------------------------- planning
     def _metric(self, text: str) -> str:
         metric = bounded("metric", text, MAX_METRIC_CHARS).strip().lower() or DEFAULT_METRIC
-        if metric not in METRICS:
-            raise InvalidInputError(f"unknown metric {quote(text)} (choose from: {', '.join(METRICS)})")
-        return metric
+        return check_metric(metric, shown=quote(text))
 
     def _state(self, field: str, text: str) -> str:
         """A request's state string, bounded (parsing is the core's)."""

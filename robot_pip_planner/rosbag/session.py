@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, NamedTuple
 
+from ..models.base import format_label
 from .bagfile import BagError, read_bag
 from .typestore import INTERFACES
 
@@ -32,9 +33,8 @@ COMMAND_STATUS = f"{INTERFACES}/msg/CommandStatus"
 COMMAND_SUFFIX = "/arm/move_command"
 
 
-def label(vertical: tuple[int, ...]) -> str:
-    """The paper's label of a state: ``{1,4,7,9}``."""
-    return "{" + ",".join(map(str, vertical)) + "}"
+#: The paper's label of a state: ``{1,4,7,9}``.
+label = format_label
 
 
 class RecordedCommand(NamedTuple):

@@ -1,13 +1,47 @@
-"""Many arm moves as arrays: what a plan holds instead of :class:`~robot_pip_planner.models.base.Move` objects."""
+"""The moves of an arm: one :class:`Move`, or many as :class:`MoveArrays` (what a plan
+holds instead of :class:`Move` objects).
+
+A :class:`Move` names the links it changes (1-based, consecutive) and their directions
+before and after, e.g. the corner switch ``NE -> EN`` of links 3, 4 or the end flip
+``E -> N`` of link 9.
+
+Examples
+--------
+>>> m = Move((3, 4), "NE", "EN")
+>>> m.inverse(), str(m)
+(Move(links=(3, 4), from_dirs='EN', to_dirs='NE'), 'links 3,4 NE->EN')
+"""
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from .base import Move
+__all__ = ["Move", "MoveArrays"]
 
-__all__ = ["MoveArrays"]
+
+class Move(NamedTuple):
+    """One move of an arm: the links it changes and their directions before and after."""
+
+    links: tuple[int, ...]
+    from_dirs: str
+    to_dirs: str
+
+    def inverse(self) -> Move:
+        """The move that undoes this one."""
+        return Move(self.links, self.to_dirs, self.from_dirs)
+
+    def to_json(self) -> dict[str, Any]:
+        """The move as ``{"links": [...], "from": ..., "to": ...}``."""
+        return {"links": list(self.links), "from": self.from_dirs, "to": self.to_dirs}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> Move:
+        """Inverse of :meth:`to_json`."""
+        return cls(tuple(int(i) for i in data["links"]), str(data["from"]), str(data["to"]))
+
+    def __str__(self) -> str:
+        return f"links {','.join(map(str, self.links))} {self.from_dirs}->{self.to_dirs}"
 
 
 class MoveArrays(NamedTuple):
