@@ -31,10 +31,15 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+from ..errors import InvalidInputError
 from ..models.base import Move
 from ..poset.intervals import Interval
 
-__all__ = ["EuclideanPath", "euclidean_path"]
+__all__ = ["EuclideanPath", "euclidean_path", "MAX_EUCLIDEAN_MOVES"]
+
+#: Most moves (elements of ``B``) of a plan with the Euclidean metric: the geodesic has
+#: up to one breakpoint, and a state, per move.
+MAX_EUCLIDEAN_MOVES = 2000
 
 
 @dataclass(frozen=True, eq=False)
@@ -111,6 +116,9 @@ def euclidean_path(
     from .geodesic import euclidean_length_of_steps, geodesic  # scipy only when asked for
 
     elements = list(iv.elements)
+    if len(elements) > MAX_EUCLIDEAN_MOVES:
+        raise InvalidInputError(f"the Euclidean metric for a plan of {len(elements)} moves; at most "
+                                f"MAX_EUCLIDEAN_MOVES = {MAX_EUCLIDEAN_MOVES} (one state per breakpoint)")
     g = geodesic(len(elements), iv.positional_covers())
     moves = tuple(move_of(x) for x in elements)
     s, e, times = g.starts, g.ends, g.times
