@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 
 from ..systems.cat0 import decide, extract_pip
-from ..systems.complex import explore
+from ..systems.complex import MAX_SEARCH_PASSES, MAX_STATE_CELLS, explore
 from .common import add_arm_arguments, print_json, system_from_args
 from .progress import Progress, add_quiet_argument, progress_for
 
@@ -25,7 +25,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("complex", help="the state complex: f-vector, Euler characteristic, CAT(0) or not")
     add_arm_arguments(p)
     p.add_argument("--max-states", type=int, default=DEFAULT_MAX_STATES,
-                   help=f"refuse to enumerate more states than this (default: {DEFAULT_MAX_STATES})")
+                   help=f"refuse to enumerate more states than this (default: {DEFAULT_MAX_STATES}); memory "
+                        f"bounds it further to MAX_STATE_CELLS = {MAX_STATE_CELLS} labels (states x vertices), "
+                        f"time to MAX_SEARCH_PASSES = {MAX_SEARCH_PASSES} generator passes")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_quiet_argument(p)
     p.set_defaults(func=run)

@@ -8,6 +8,7 @@ import sys
 from collections.abc import Iterable, Iterator
 
 from ..errors import InvalidInputError
+from ..planning.euclidean import MAX_EUCLIDEAN_MOVES
 from ..planning.planner import METRICS, Plan, plan
 from .common import add_arm_arguments, arm_from_args
 from .progress import add_quiet_argument
@@ -18,7 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_arm_arguments(p)
     p.add_argument("--start", default="home", help="start state: word, label like {1,4} or 'home' (default: home)")
     p.add_argument("--goal", required=True, help="goal state, same notations as --start")
-    p.add_argument("--metric", default="steps", help=f"what to minimise: {' | '.join(METRICS)} (default: steps)")
+    p.add_argument("--metric", default="steps", help=f"what to minimise: {' | '.join(METRICS)} (default: steps; euclidean: "
+                                                    f"at most {MAX_EUCLIDEAN_MOVES} moves)")
     p.add_argument("--move-duration", type=float, default=1.0, help="seconds per move (default: 1.0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--no-states", dest="states", action="store_false",

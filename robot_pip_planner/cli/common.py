@@ -26,7 +26,7 @@ def add_arm_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--columns", type=int, default=None, help="snake only: columns of the grid (default: links)")
     parser.add_argument("--system", metavar="FILE.yaml", default=None,
                         help="a reconfigurable system from a YAML file (or a shipped one: hexagonal_robot) "
-                             "instead of --arm")
+                             "instead of --arm; at most 8 MiB of UTF-8, no YAML aliases (limits: README)")
 
 
 def arm_from_args(args: argparse.Namespace) -> AnyModel:
