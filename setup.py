@@ -9,7 +9,7 @@ setup(
     name=package_name,
     version="0.1.0",
     packages=find_packages(exclude=["test", "test.*", "benchmarks"]),
-    package_data={"robot_pip_planner.systems": ["data/*.yaml"]},
+    package_data={"robot_pip_planner": ["py.typed"], "robot_pip_planner.systems": ["data/*.yaml"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
@@ -22,7 +22,7 @@ setup(
         "bags": ["rosbags"],
         "test": ["pytest", "urdf-parser-py", "mcap", "mcap-ros2-support", "catkin_pkg"],
     },
-    zip_safe=True,
+    zip_safe=False,  # py.typed (PEP 561)
     maintainer="robot_pip_planner maintainers",
     maintainer_email="maintainers@robot-pip-planner.org",
     description="Optimal motion planning for CAT(0) reconfigurable robots via posets with inconsistent pairs.",

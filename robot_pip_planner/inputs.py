@@ -42,6 +42,7 @@ import math
 import os
 import re
 import reprlib
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -101,7 +102,7 @@ def _cut(text: str, limit: int = EXCERPT_CHARS) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-def check_path(path: str | os.PathLike, what: str) -> str:
+def check_path(path: str | os.PathLike[str], what: str) -> str:
     """``path`` as a string, refused if it holds a newline or a NUL (a path is a path,
     never inline text)."""
     text = os.fspath(path)
@@ -115,7 +116,7 @@ def check_path(path: str | os.PathLike, what: str) -> str:
     return text
 
 
-def read_text(path: str | os.PathLike, what: str, *, limit: int = MAX_INPUT_BYTES) -> str:
+def read_text(path: str | os.PathLike[str], what: str, *, limit: int = MAX_INPUT_BYTES) -> str:
     """The text of the file at ``path`` (see the module docstring); ``what`` names it in
     error messages, e.g. ``"moves file"``."""
     name = check_path(path, what)
@@ -166,7 +167,7 @@ def _check_nesting(text: str, where: str, *, strings: re.Pattern[str] | None = _
         raise InvalidInputError(f"{where}: nested deeper than MAX_NESTING = {MAX_NESTING} levels")
 
 
-def _json_int(where: str):
+def _json_int(where: str) -> Callable[[str], int]:
     def parse(text: str) -> int:
         if len(text.lstrip("-")) > MAX_NUMBER_DIGITS:
             raise InvalidInputError(f"{where}: a number of {len(text)} digits; at most "
@@ -175,7 +176,7 @@ def _json_int(where: str):
     return parse
 
 
-def _json_float(where: str):
+def _json_float(where: str) -> Callable[[str], float]:
     def parse(text: str) -> float:
         if len(text) > MAX_NUMBER_DIGITS:
             raise InvalidInputError(f"{where}: a number of {len(text)} characters; at most "
@@ -187,7 +188,7 @@ def _json_float(where: str):
     return parse
 
 
-def _json_constant(where: str):
+def _json_constant(where: str) -> Callable[[str], None]:
     def parse(text: str) -> None:
         raise InvalidInputError(f"{where}: {text} is not a JSON number")
     return parse

@@ -42,7 +42,7 @@ def _exists(path: Path) -> InvalidInputError:
                              + ("" if what == "a directory" else " (give --force to replace it)"))
 
 
-def check_new_file(path: str | os.PathLike, *, force: bool) -> Path:
+def check_new_file(path: str | os.PathLike[str], *, force: bool) -> Path:
     """Check up front that ``path`` can be written: its folder exists, and nothing is
     there unless ``force`` (a directory never)."""
     p = Path(check_path(path, "output file"))
@@ -54,7 +54,7 @@ def check_new_file(path: str | os.PathLike, *, force: bool) -> Path:
     return p
 
 
-def write_new_file(path: str | os.PathLike, write: Callable[[Path], object], *, force: bool) -> Path:
+def write_new_file(path: str | os.PathLike[str], write: Callable[[Path], object], *, force: bool) -> Path:
     """Call ``write(tmp)`` to fill a temporary file with the same ending as ``path``,
     then move it to ``path`` (see the module docstring).  Returns ``path``."""
     p = check_new_file(path, force=force)

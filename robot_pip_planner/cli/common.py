@@ -7,7 +7,6 @@ import sys
 
 from ..errors import InvalidInputError
 from ..models.arms import ARMS, MAX_LINKS, make_arm
-from ..errors import InvalidInputError
 from ..models.base import AnyModel
 
 __all__ = ["add_arm_arguments", "arm_from_args", "system_from_args", "print_json", "SYSTEM_ARMS"]

@@ -38,7 +38,7 @@ from collections.abc import Iterable, Sequence
 from typing import Any, Protocol, TypeVar
 
 from ..poset.pip import PIP, PIPView
-from ..poset.intervals import Interval, interval
+from ..poset.intervals import Interval
 from ..poset.reroot import reroot
 from .moves import Move, MoveArrays
 

@@ -30,7 +30,7 @@ robot_pip_planner.errors.InvalidStateError: state '{4,1}': label positions must 
 """
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 from ..errors import InvalidStateError
 
@@ -185,7 +185,7 @@ def _skip_spaces(s: str, pos: int) -> int:
     return pos
 
 
-def _checked_increase(nums: list[int], value: int, fail) -> int:
+def _checked_increase(nums: list[int], value: int, fail: Callable[[str], Exception]) -> int:
     if nums and value == nums[-1]:
         raise fail(f"the label repeats a position ({value})")
     if nums and value < nums[-1]:

@@ -19,6 +19,7 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import cached_property
 from math import comb
@@ -50,7 +51,7 @@ class CubeComplex:
         """Alternating sum of the f-vector; 1 for every finite CAT(0) cube complex."""
         return sum((-1) ** d * f for d, f in enumerate(self.f_vector))
 
-    def cubes(self, dim: int | None = None):
+    def cubes(self, dim: int | None = None) -> Iterator[tuple[frozenset[int], frozenset[int]]]:
         """Yield every cube ``C(I, M)`` (of dimension ``dim``, or all) as the pair
         ``(I, M)`` of frozensets; its vertices are ``I - S`` for ``S`` within ``M``.
 

@@ -31,7 +31,7 @@ import numpy as np
 
 from .csr import from_pairs, gather
 from .order import UnionFind, kahn_layers, longest_chain_layers
-from .pip import PIP
+from .pip import PIP, PIPView
 
 __all__ = [
     "Interval",
@@ -87,7 +87,7 @@ class Interval:
         """PIP indices of the elements, increasing."""
         if self.ids is not None:
             return tuple(self.ids.tolist())
-        return tuple(first + j for first, count in self.segments for j in range(count))
+        return tuple(first + j for first, count in self.segments or () for j in range(count))
 
     @cached_property
     def undo(self) -> frozenset[int]:
@@ -155,16 +155,16 @@ def _interval_arrays(pip: PIP, a: np.ndarray, b: np.ndarray) -> Interval:
     return Interval(undo, low_ptr, np.searchsorted(ids, low_ids), ids=ids)
 
 
-def _interval_generic(pip, start_ideal: Iterable[int], goal_ideal: Iterable[int]) -> Interval:
+def _interval_generic(pip: PIPView, start_ideal: Iterable[int], goal_ideal: Iterable[int]) -> Interval:
     a = start_ideal if isinstance(start_ideal, (set, frozenset)) else frozenset(start_ideal)
     b = goal_ideal if isinstance(goal_ideal, (set, frozenset)) else frozenset(goal_ideal)
     lower: dict[int, list[int]] = {}
     for x in a - b:  # reversed order inside I_a: upper covers in I_a become lower covers
         lower[x] = [y for y in pip.upper_covers(x) if y in a]
     for x in b - a:
-        low = [y for y in pip.lower_covers(x) if y not in a]
-        low.extend(y for y in pip.inconsistent_partners(x) if y in a)
-        lower[x] = low
+        below = [y for y in pip.lower_covers(x) if y not in a]
+        below.extend(y for y in pip.inconsistent_partners(x) if y in a)
+        lower[x] = below
     el = sorted(lower)
     pos = {x: p for p, x in enumerate(el)}
     owners = np.array([p for p, x in enumerate(el) for _ in lower[x]], dtype=np.int64)

@@ -25,7 +25,7 @@ and so (inherited upward) is nothing else.
 from __future__ import annotations
 
 from collections.abc import Hashable, Iterable, Sequence
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -187,19 +187,22 @@ class PIP:
 
     def lower_covers(self, i: int) -> list[int]:
         """Elements covered by ``i``."""
-        return self._down[self._down_ptr[i] : self._down_ptr[i + 1]].tolist()
+        out: list[int] = self._down[self._down_ptr[i] : self._down_ptr[i + 1]].tolist()
+        return out
 
     def upper_covers(self, i: int) -> list[int]:
         """Elements covering ``i``."""
-        return self._up[self._up_ptr[i] : self._up_ptr[i + 1]].tolist()
+        out: list[int] = self._up[self._up_ptr[i] : self._up_ptr[i + 1]].tolist()
+        return out
 
     def inconsistent_partners(self, i: int) -> list[int]:
         """Elements forming a *minimal* inconsistent pair with ``i``."""
-        return self._incp[self._incp_ptr[i] : self._incp_ptr[i + 1]].tolist()
+        out: list[int] = self._incp[self._incp_ptr[i] : self._incp_ptr[i + 1]].tolist()
+        return out
 
     def covers(self) -> list[tuple[int, int]]:
         """All cover relations ``(lower, upper)``."""
-        return [tuple(r) for r in self._cov.tolist()]
+        return [(a, b) for a, b in self._cov.tolist()]
 
     def cover_array(self) -> np.ndarray:
         """The cover relations as an ``(m, 2)`` integer array (a copy)."""
@@ -271,7 +274,7 @@ class PIP:
         return seen
 
     # -------------------------------------------------------------- conversion
-    def to_networkx(self):
+    def to_networkx(self) -> Any:
         """The Hasse diagram as a :class:`networkx.DiGraph` (edges lower -> upper)
         with node attribute ``label`` and graph attribute ``inconsistent``."""
         import networkx as nx

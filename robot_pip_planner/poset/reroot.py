@@ -64,4 +64,5 @@ def _orient(inc: np.ndarray, in_i: np.ndarray) -> np.ndarray:
     rows = inc[a_i ^ b_i]
     flip = ~in_i[rows[:, 0]]
     rows[flip] = rows[flip][:, ::-1]
-    return rows.reshape(-1, 2)
+    out: np.ndarray = rows.reshape(-1, 2)
+    return out

@@ -16,10 +16,10 @@ Hopping particles on three slots (equivalent to the quadrant arm ``QR_3``):
 >>> X = explore(hopping_particles(3))
 >>> X.num_states, X.num_edges, X.f_vector, X.euler_characteristic
 (8, 8, (8, 8, 1), 1)
->>> explore(hopping_particles(12), max_states=100)
+>>> explore(hopping_particles(12), max_states=100)  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
-robot_pip_planner.systems.complex.StateLimitError: the state complex of 'hopping particles on 12 slots' has more than 100 vertices (states); raise the limit (--max-states) or choose a smaller system
+robot_pip_planner.systems.complex.StateLimitError: the state complex of 'hopping particles on 12 slots' has more than 100 ...
 """
 from __future__ import annotations
 

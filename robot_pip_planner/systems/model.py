@@ -37,7 +37,7 @@ False
 """
 from __future__ import annotations
 
-from collections.abc import Hashable, Iterable, Mapping, Sequence
+from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -263,11 +263,6 @@ class ReconfigurableSystem:
         except KeyError:
             raise InvalidInputError(f"system {self.name!r} has no generator {name!r}") from None
 
-    def generator_index(self, name: str) -> int:
-        """Position of the generator called ``name``."""
-        g = self.generator(name)
-        return self.generators.index(g)
-
     # ------------------------------------------------------- the definitions
     def side(self, state: State, g: Generator) -> int | None:
         """``0`` or ``1`` if ``state`` shows local state ``u0`` or ``u1`` of ``g`` (and the
@@ -281,10 +276,6 @@ class ReconfigurableSystem:
         if here == g.local1:
             return 1
         return None
-
-    def is_admissible(self, state: State, g: Generator) -> bool:
-        """Whether ``g`` is admissible at ``state``."""
-        return self.side(state, g) is not None
 
     def act(self, state: State, g: Generator) -> State:
         """``g[state]``: switch the local state on the support."""
@@ -399,12 +390,3 @@ def _one_way(g: Generator, h: Generator) -> bool:
         if allowed is not None and not (g0[v] in allowed and g1[v] in allowed):
             return False
     return True
-
-
-def generators_from_moves(moves: Iterable[tuple[str, dict, dict]]) -> list[Generator]:
-    """Generators from ``(name, local0, local1)`` triples of mappings (a convenience)."""
-    out = []
-    for name, a, b in moves:
-        cells = tuple(a)
-        out.append(Generator(name, cells, tuple(a[c] for c in cells), tuple(b[c] for c in cells)))
-    return out

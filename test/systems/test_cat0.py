@@ -7,7 +7,7 @@ import pytest
 
 from robot_pip_planner.systems import (
     ExplicitCubeComplex, arm_system, decide, explore, extract_pip, gromov_decision, hexagonal_robot,
-    hopping_particles, hyperplane_decision, link_flag_witness, load_system, load_system_text, repellent_particles, snake,
+    hopping_particles, hyperplane_decision, link_flag_witness, load_system_text, repellent_particles, snake,
 )
 from robot_pip_planner.systems.cat0 import NotCAT0Error
 
