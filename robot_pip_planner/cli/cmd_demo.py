@@ -30,6 +30,10 @@ DEFAULT_GOAL = "{1,4,7,9}"
 EXIT_FAILED = 1
 
 
+#: Where the demo draws its plan unless told otherwise.
+DEFAULT_PICTURE = "demo_plan.png"
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("demo", help="run the planner node and a simulated arm and execute a plan")
     add_arm_arguments(p)
@@ -44,9 +48,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="namespace of the two nodes (default: /pip_demo_<pid>, so that the demo "
                         "never meets another robot)")
     p.add_argument("--timeout", type=float, default=60.0, help="give up after this many seconds (default: 60)")
-    p.add_argument("--picture", metavar="FILE", default="demo_plan.png",
-                   help="draw the plan into FILE (.png, .svg, .pdf or .gif; default: demo_plan.png; "
-                        "'' for none; an existing FILE only with --force)")
+    p.add_argument("--picture", metavar="FILE", default=None,
+                   help=f"draw the plan into FILE (.png, .svg, .pdf or .gif; '' for none; an existing "
+                        f"FILE only with --force; default: {DEFAULT_PICTURE}, which each demo replaces)")
     p.add_argument("--force", action="store_true", help="replace an existing --picture file")
     p.add_argument("--record", metavar="DIR", default=None,
                    help="also record the session into a rosbag2 bag (mcap) at DIR (must not exist)")
@@ -63,6 +67,8 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidInputError(f"--move-duration must be positive, got {args.move_duration}")
     if not args.time_scale >= 0:
         raise InvalidInputError(f"--time-scale must not be negative, got {args.time_scale}")
+    if args.picture is None:  # the demo's own picture: replaced run after run (never through a symlink)
+        args.picture, args.force = DEFAULT_PICTURE, True
     if args.picture:
         from ..draw.style import FIGURE_FORMATS, check_suffix  # matplotlib only for a picture
 

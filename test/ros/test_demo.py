@@ -28,6 +28,25 @@ def test_default_demo_executes_the_papers_example(tmp_path):
     assert (tmp_path / "demo_plan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_the_default_picture_is_replaced_but_not_through_a_symlink(tmp_path):
+    """A second demo in the same folder replaces its own ``demo_plan.png``; a symlink
+    there is replaced itself, and the file it points to is left alone."""
+    (tmp_path / "demo_plan.png").write_bytes(b"old picture")
+    victim = tmp_path / "victim.txt"
+    victim.write_text("keep me")
+    (tmp_path / "other.png").symlink_to(victim)
+    done = _demo("--arm", "strip", "--links", "3", "--goal", "{3}", "--move-duration", "0.02", cwd=tmp_path)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert (tmp_path / "demo_plan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    (tmp_path / "demo_plan.png").unlink()
+    (tmp_path / "demo_plan.png").symlink_to(victim)
+    done = _demo("--arm", "strip", "--links", "3", "--goal", "{3}", "--move-duration", "0.02", cwd=tmp_path)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert victim.read_text() == "keep me"
+    assert not (tmp_path / "demo_plan.png").is_symlink()
+    assert (tmp_path / "demo_plan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_demo_with_another_arm_and_metric(tmp_path):
     done = _demo("--arm", "quadrant", "--links", "5", "--start", "{2}", "--goal", "{1,3,5}",
                  "--metric", "moves", "--move-duration", "0.02", "--time-scale", "0.5",
