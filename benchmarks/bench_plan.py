@@ -6,7 +6,7 @@ states (the PIP is built once, as a planner node holds it), and, where the expli
 networkx state graph fits, the median time of a BFS over cube steps (simultaneous
 commuting moves) between the same states, with the graph built beforehand.
 
-Run:  .venv/bin/python benchmarks/bench_plan.py [--quick]
+Run:  .venv/bin/python benchmarks/bench_plan.py [--quick] [--bfs-max N]
 """
 from __future__ import annotations
 
@@ -76,10 +76,11 @@ def median_ms(fn, pairs) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small sizes only")
+    ap.add_argument("--bfs-max", type=int, default=None, help="largest n searched by BFS (default 16, quick 12)")
     args = ap.parse_args()
     rng = random.Random(2026)
     sizes = [10, 16, 100] if args.quick else [10, 16, 100, 1000, 2000]
-    bfs_max = 12 if args.quick else 16
+    bfs_max = args.bfs_max if args.bfs_max is not None else 12 if args.quick else 16
     print(f"{'arm':<9} {'n':>5} {'|P|':>8} {'build s':>8} {'PIP ms':>9} {'BFS ms':>10} {'BFS/PIP':>9}  (median)")
     for name in ("quadrant", "strip"):
         for n in sizes:
