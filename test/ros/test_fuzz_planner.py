@@ -9,6 +9,7 @@ import threading
 
 import pytest
 
+from fuzz_inputs import metric_text, state_text
 from oracles.reference import reference_arm
 from robot_pip_planner.ros.guard import MESSAGE_LIMIT
 from ros_support import start_pair, wait_future
@@ -19,64 +20,9 @@ PIP_REQUESTS = 600
 IN_FLIGHT = 8  # requests outstanding at once (a client keeps 10 answers)
 LINKS = 9
 REF = reference_arm("strip", LINKS)
-METRIC_WORDS = ("", "moves", "steps", "time", "euclidean", "STEPS", " moves ")
 
 
-def _reference_states() -> list[str]:
-    return REF.states()
-
-
-STATES = _reference_states()
-
-
-def _label(word: str, rng: random.Random) -> str:
-    """A label of ``word`` written some accepted or almost accepted way."""
-    vertical = [str(i) for i, d in enumerate(word, 1) if d != "E"]
-    sep = rng.choice([",", ", ", " , "])
-    body = sep.join(vertical)
-    return rng.choice([f"{{{body}}}", body, f" {{ {body} }} "]) if vertical else rng.choice(["{}", "home", ""])
-
-
-def _adversarial(rng: random.Random) -> str:
-    kind = rng.randrange(12)
-    if kind == 0:
-        return "".join(rng.choice("ENSrudenswx{},0123456789 -+.") for _ in range(rng.randrange(0, 40)))
-    if kind == 1:
-        return "9" * rng.choice([20, 400, 4301, 5000, 20_000])
-    if kind == 2:
-        return "{" + ",".join(str(rng.randrange(-5, 10**rng.randrange(1, 30))) for _ in range(rng.randrange(1, 12))) + "}"
-    if kind == 3:
-        return rng.choice(["{,}", "{ , }", ",", "{1,4", "1,4}", "{1,4,}", "{4,1}", "{1,1}", "{0}", "{-1}",
-                           "{1.5}", "{1e3}", "nan", "inf", "{١}", "{𝟙}", "HOME", "home home", "{}{}"])
-    if kind == 4:
-        return rng.choice(STATES) + rng.choice(["E", "", " ", "\x00", "N"])
-    if kind == 5:
-        return "".join(chr(rng.randrange(1, 0x2FFF)) for _ in range(rng.randrange(1, 30)))
-    if kind == 6:
-        return "E" * rng.choice([0, 8, 10, 100, 10_000, 100_000])
-    if kind == 7:
-        return "{" * rng.randrange(1, 3000) + "}" * rng.randrange(0, 3000)
-    if kind == 8:
-        return " " * rng.randrange(0, 200) + rng.choice(STATES)
-    if kind == 9:
-        return "".join(rng.choice("ENS") for _ in range(LINKS))  # often folds or leaves
-    if kind == 10:
-        return ",".join(str(i) for i in sorted(rng.sample(range(1, 12), rng.randrange(1, 5))))
-    return rng.choice(["", "home", rng.choice(STATES).lower()])
-
-
-def _state_text(rng: random.Random) -> str:
-    r = rng.random()
-    if r < 0.45:
-        word = rng.choice(STATES)
-        return word if rng.random() < 0.5 else _label(word, rng)
-    return _adversarial(rng)
-
-
-def _metric_text(rng: random.Random) -> str:
-    if rng.random() < 0.85:
-        return rng.choice(METRIC_WORDS)
-    return _adversarial(rng)
+STATES = REF.states()
 
 
 def _replay(response) -> None:
@@ -137,10 +83,10 @@ def test_seeded_fuzz_of_plan_and_get_pip(ros, fuzz_pair):
     rng = random.Random(SEED)
     plan_client = ros._client(PlanPath, fuzz_pair.planner_name("plan"))
     pip_client = ros._client(GetPip, fuzz_pair.planner_name("get_pip"))
-    calls = [(plan_client, PlanPath.Request(start=_state_text(rng), goal=_state_text(rng),
-                                            metric=_metric_text(rng)))
+    calls = [(plan_client, PlanPath.Request(start=state_text(rng, STATES), goal=state_text(rng, STATES),
+                                            metric=metric_text(rng, STATES)))
              for _ in range(PLAN_REQUESTS)]
-    calls += [(pip_client, GetPip.Request(root=_state_text(rng))) for _ in range(PIP_REQUESTS)]
+    calls += [(pip_client, GetPip.Request(root=state_text(rng, STATES))) for _ in range(PIP_REQUESTS)]
     rng.shuffle(calls)
     answers = _run_all(ros, calls)
     planned = pips = 0
