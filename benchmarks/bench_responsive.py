@@ -29,6 +29,7 @@ from benchmarks.bench_ros_service import percentile, stop_process  # noqa: E402
 from robot_pip_planner.models.arms import make_arm  # noqa: E402
 
 TARGET_P99_MS = 50.0
+SLOW_PLANS = 2
 TAIL = 9
 
 
@@ -81,12 +82,13 @@ def tail_states(n: int, count: int, rng: random.Random) -> list[tuple[str, str]]
             for _ in range(count)]
 
 
-def fast_latencies(caller: Caller, pairs, stop: threading.Event | None, calls: int,
-                   in_flight=lambda: True) -> list[float]:
-    """Time ``calls`` fast plans (only those made entirely while ``in_flight()``)."""
+def fast_latencies(caller: Caller, pairs, calls: int, in_flight=lambda: True,
+                   enough=lambda: True) -> list[float]:
+    """Time at least ``calls`` fast plans, only those made entirely while
+    ``in_flight()``, and go on until ``enough()``."""
     times: list[float] = []
     k = 0
-    while len(times) < calls and not (stop is not None and stop.is_set()):
+    while len(times) < calls or not enough():
         a, b = pairs[k % len(pairs)]
         k += 1
         before = in_flight()
@@ -153,11 +155,13 @@ def run(links: int, calls: int, seed: int) -> bool:
     slow_times: list[float] = []
     try:
         fast.ready(*pairs[0])
-        idle = fast_latencies(fast, pairs, None, calls)
+        idle = fast_latencies(fast, pairs, calls)
         slow = start([sys.executable, __file__, "--slow-client", service, "--links", str(links)],
                      stdout=subprocess.PIPE, text=True)
         threading.Thread(target=follow, args=(slow, busy, slow_times), daemon=True).start()
-        during = fast_latencies(fast, pairs, None, calls, in_flight=busy.is_set)
+        # at least two slow plans from start to end (answer received) are covered
+        during = fast_latencies(fast, pairs, calls, in_flight=busy.is_set,
+                                enough=lambda: len(slow_times) >= SLOW_PLANS)
     finally:
         fast.close()
         for proc in (slow, planner):

@@ -37,6 +37,10 @@ def test_a_killed_arm_ends_the_goal_within_5_s_naming_its_topic(ros, node_proces
     # A goal now fails at once with the reason.
     assert _aborted(Execution(ros, pair, "home"), timeout=5).message.startswith(
         "no arm is alive on /fault_kill/arm/state")
+    # Plans from the arm's state say it is stale.
+    stale = plan_request(ros, pair, "home")
+    assert stale.success and f"start {pair.word()} stale: the arm on /fault_kill/arm/state " \
+        "is not alive (last report" in stale.message, stale.message
     assert pair.planner.alive()
 
 
