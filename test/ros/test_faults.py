@@ -20,7 +20,7 @@ def _aborted(run, timeout: float = 30.0):
     from action_msgs.msg import GoalStatus
 
     status, result = run.result(timeout=timeout)
-    assert status == GoalStatus.STATUS_ABORTED and not result.success, result.message
+    assert status == GoalStatus.STATUS_ABORTED and not result.success, (result.message, run.pair.logs())
     return result
 
 
@@ -68,15 +68,17 @@ def test_a_planner_killed_mid_goal_and_restarted_takes_over(ros, node_processes)
 
 
 def test_two_arms_in_one_namespace_are_refused_with_the_count(ros, node_processes):
-    pair = start_pair(node_processes, ros, ns="/fault_two", move_duration=1.0)
+    # steps of 2 s: the goal runs for 20 s, long enough to see the second arm start
+    pair = start_pair(node_processes, ros, ns="/fault_two", move_duration=2.0)
     run = Execution(ros, pair, GOAL)
     wait_until(lambda: run.feedback, 15, what="the first step")
     second = node_processes("sim_arm_node", "--ros-args", "-r", "__ns:=/fault_two")
     wait_until(lambda: "in state" in second.output(), 15, what="the second arm")
     result = _aborted(run)
-    assert "2 arms" in result.message and "/fault_two/arm/" in result.message, result.message
+    assert "2 arms" in result.message and "/fault_two/arm/" in result.message, (result.message, pair.logs())
     refused = _aborted(Execution(ros, pair, "home"), timeout=10)
-    assert refused.message.startswith("2 arms publish /fault_two/arm/state; expected exactly one")
+    assert refused.message.startswith("2 arms publish /fault_two/arm/state; expected exactly one"), \
+        (refused.message, pair.logs())
     second.stop()  # one arm again: goals run
     ok = None
     deadline = time.monotonic() + 20
