@@ -6,6 +6,11 @@ Nothing in the core imports this package.  Modules:
                   and the joint angles of a direction word.
 ``params``        the arm parameters shared by both nodes, declared with descriptors.
 ``planner_node``  the planner node (``planner_node`` entry point).
+``planner_services``  its services ``~/plan`` and ``~/get_pip``.
+``guard``         no callback ends a node; short messages, bounded request strings.
+``offload``       slow plans in worker threads, awaited by the node's coroutines.
+``arm_watch``     the arm's DDS liveliness and the count of arms on its topics.
+``qos``           the QoS profiles of the topics and services (the arm's liveliness lease).
 ``sim_arm_node``  the simulated arm (``sim_arm_node`` entry point).
 ``markers``       RViz markers of an arm and its grid.
 ``runtime``       a node spun in a background thread (used by bag recording and replay).
