@@ -9,7 +9,8 @@ setup(
     name=package_name,
     version="0.1.0",
     packages=find_packages(exclude=["test", "test.*", "benchmarks"]),
-    package_data={"robot_pip_planner": ["py.typed"], "robot_pip_planner.systems": ["data/*.yaml"]},
+    package_data={"robot_pip_planner": ["py.typed"], "robot_pip_planner.systems": ["data/*.yaml"],
+                  "robot_pip_planner.models": ["data/*.json"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),

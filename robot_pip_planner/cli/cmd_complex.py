@@ -2,6 +2,8 @@
 
 Builds the state complex of the arm (``--arm quadrant | strip | tunnel | snake``) or of
 a YAML system (``--system FILE.yaml``) by breadth-first search from the home state,
+or ``X(P)`` of a PIP file (``--pip FILE``; CAT(0) by the theorem of Ardila, Owen and
+Sullivant, so not tested),
 decides CAT(0) in two independent ways (Gromov's link and simple-connectivity test,
 and the paper's hyperplane/PIP test; they must agree) and prints the f-vector, the
 Euler characteristic, ``cat0``, a ``witness`` when it is not CAT(0), the size of the
@@ -23,7 +25,7 @@ DEFAULT_MAX_STATES = 300_000
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("complex", help="the state complex: f-vector, Euler characteristic, CAT(0) or not")
-    add_arm_arguments(p)
+    add_arm_arguments(p, pip=True)
     p.add_argument("--max-states", type=int, default=DEFAULT_MAX_STATES,
                    help=f"refuse to enumerate more states than this (default: {DEFAULT_MAX_STATES}); memory "
                         f"bounds it further to MAX_STATE_CELLS = {MAX_STATE_CELLS} labels (states x vertices), "
@@ -55,7 +57,42 @@ def describe(system, max_states: int, progress: Progress | None = None) -> dict:
     }
 
 
+def describe_pip(args: argparse.Namespace) -> tuple[str, dict]:
+    """The title and the JSON object of ``complex --pip FILE``: ``X(P)`` enumerated."""
+    from ..models.pip_file import load_pip_file
+    from ..poset.cube_complex import cube_complex
+
+    model = load_pip_file(args.pip)
+    x = cube_complex(model.pip, limit=args.max_states)
+    return model.title, {
+        "arm": model.name, "pip": model.source, "links": model.size, "width": None,
+        "f_vector": list(x.f_vector), "euler_characteristic": x.euler_characteristic, "cat0": True,
+        "witness": None, "witnesses": {"gromov": None, "hyperplanes": None},
+        "pip_size": len(model.pip), "states": len(x.ideals),
+    }
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.pip:
+        what, out = describe_pip(args)
+    else:
+        what, out = describe_system(args)
+    if args.json:
+        print_json(out)
+    else:
+        pip = f", PIP of {out['pip_size']} elements" if out["pip_size"] is not None else ""
+        print(f"{what}: {out['states']} states{pip}")
+        print("f-vector (d-cubes for d = 0, 1, ...): " + " ".join(map(str, out["f_vector"])))
+        print(f"Euler characteristic: {out['euler_characteristic']}")
+        if args.pip:
+            print("CAT(0): yes (the complex of a PIP)")
+        else:
+            print("CAT(0): yes (both tests)" if out["cat0"] else f"CAT(0): no -- {out['witness']}")
+    return 0
+
+
+def describe_system(args: argparse.Namespace) -> tuple[str, dict]:
+    """The title and the JSON object of ``complex`` for an arm or a system."""
     system = system_from_args(args)
     out: dict = {}
     if args.system:
@@ -70,13 +107,4 @@ def run(args: argparse.Namespace) -> int:
         out.update(arm=args.arm, links=args.links, width=width)
     with progress_for(args, "complex") as progress:
         out.update(describe(system, args.max_states, progress))
-    if args.json:
-        print_json(out)
-    else:
-        what = f"system {system.name!r}" if args.system else f"{args.arm} arm, {args.links} links"
-        pip = f", PIP of {out['pip_size']} elements" if out["pip_size"] is not None else ""
-        print(f"{what}: {out['states']} states{pip}")
-        print("f-vector (d-cubes for d = 0, 1, ...): " + " ".join(map(str, out["f_vector"])))
-        print(f"Euler characteristic: {out['euler_characteristic']}")
-        print("CAT(0): yes (both tests)" if out["cat0"] else f"CAT(0): no -- {out['witness']}")
-    return 0
+    return (f"system {system.name!r}" if args.system else f"{args.arm} arm, {args.links} links"), out

@@ -6,6 +6,10 @@ allowed).  The output is the geodesic from the empty ideal to the whole poset in
 its interval complex: ``length``, ``certified_gap`` (length minus a certified lower
 bound) and ``breakpoints``, each a map element -> progress in [0, 1], at the
 fractions ``times`` of the length where the path bends.
+
+``--pip FILE --start S --goal G`` takes any PIP file instead
+(:mod:`robot_pip_planner.models.pip_file`): the poset is then the interval ``B`` of the
+goal in the PIP rerooted at the start, and its elements are the elements toggled.
 """
 from __future__ import annotations
 
@@ -16,7 +20,7 @@ from pathlib import Path
 from ..errors import InvalidInputError
 from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_text, show
 from ..planning.geodesic import Geodesic, geodesic
-from .common import print_json
+from .common import add_pip_argument, print_json
 
 __all__ = ["register", "run", "load_poset", "geodesic_to_json", "format_geodesic"]
 
@@ -35,9 +39,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="The shortest path from the empty ideal to the whole poset B in the "
         "cube complex of its order ideals, with a certified lower bound.",
     )
-    p.add_argument("--poset", required=True, metavar="FILE.json",
-                   help='JSON file {"elements": [names], "covers": [[lower, upper], ...]}; at most '
-                        f'{MAX_POSET_ELEMENTS} elements, {MAX_POSET_COVERS} covers, {MAX_INPUT_BYTES} bytes')
+    what = p.add_mutually_exclusive_group(required=True)
+    what.add_argument("--poset", metavar="FILE.json",
+                      help='JSON file {"elements": [names], "covers": [[lower, upper], ...]}; at most '
+                           f'{MAX_POSET_ELEMENTS} elements, {MAX_POSET_COVERS} covers, {MAX_INPUT_BYTES} bytes')
+    add_pip_argument(what)
+    p.add_argument("--start", default=None, help="with --pip: the start state (default: root)")
+    p.add_argument("--goal", default=None, help="with --pip: the goal state (required)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -124,11 +132,41 @@ def format_geodesic(g: Geodesic, names: list[str]) -> str:
     return "\n".join(lines)
 
 
+def pip_interval(path: str, start: str | None, goal: str | None) -> tuple[dict, list[str], list[tuple[int, int]]]:
+    """The interval ``B`` from ``start`` to ``goal`` in a PIP file: a description (title,
+    start, goal, moves), the names of its elements and its covers as index pairs."""
+    from ..models.pip_file import load_pip_file
+    from ..planning.planner import plan_interval
+
+    model = load_pip_file(path)
+    a, b, iv = plan_interval(model, model.home if start is None else start, goal or model.home)
+    moves = [model.describe_element(x) for x in iv.elements]
+    moves = [m.inverse() if x in iv.undo else m for x, m in zip(iv.elements, moves)]
+    about = {"title": model.title, "start": a, "goal": b, "moves": moves,
+             "json": {"pip": model.source, "start": model.state_json(a), "goal": model.state_json(b),
+                      "moves": [m.to_json() for m in moves]}}
+    return about, [model.element_name(x) for x in iv.elements], iv.positional_covers()
+
+
 def run(args: argparse.Namespace) -> int:
-    names, covers = load_poset(args.poset)
+    if args.pip is None and (args.start is not None or args.goal is not None):
+        raise InvalidInputError("--start and --goal go with --pip")
+    if args.pip is not None and args.goal is None:
+        raise InvalidInputError("--pip needs --goal (and --start, default: root)")
+    about = None
+    if args.pip is not None:
+        about, names, covers = pip_interval(args.pip, args.start, args.goal)
+    else:
+        names, covers = load_poset(args.poset)
     g = geodesic(len(names), covers, names=names)
     if args.json:
-        print_json(geodesic_to_json(g, names))
+        out = geodesic_to_json(g, names)
+        if about is not None:
+            out = {**about["json"], **out}
+        print_json(out)
     else:
+        if about is not None:
+            print(f"{about['title']}: {about['start']} -> {about['goal']}: "
+                  + (", ".join(map(str, about["moves"])) or "no moves"))
         print(format_geodesic(g, names))
     return 0

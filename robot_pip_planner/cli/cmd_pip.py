@@ -17,7 +17,7 @@ MAX_PIP_ELEMENTS = 200_000
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("pip", help="print the PIP (elements, covers, minimal inconsistent pairs)",
                        description=f"Print the PIP of an arm or system (at most {MAX_PIP_ELEMENTS} elements).")
-    add_arm_arguments(p)
+    add_arm_arguments(p, pip=True)
     p.add_argument("--root", default=None, help="reroot at this state (default: home)")
     p.add_argument("--render", metavar="FILE", default=None,
                    help="also draw the Hasse diagram (.png, .svg, .pdf): solid covers, dotted minimal inconsistent "
@@ -34,7 +34,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def pip_description(arm: AnyModel, root: str | None) -> tuple[str, PIP, list[dict]]:
-    """The root's word, the (rerooted) PIP and each element's id, name and move."""
+    """The root's word, the (rerooted) PIP and each element's id, name, move (JSON)
+    and ``text`` (the move for people)."""
     word = arm.parse_state(root) if root is not None else arm.home
     ideal = arm.ideal(word)
     pip = rooted_pip(arm, word)
@@ -43,7 +44,8 @@ def pip_description(arm: AnyModel, root: str | None) -> tuple[str, PIP, list[dic
         move = arm.describe_element(i)
         if i in ideal:
             move = move.inverse()
-        elements.append({"id": i, "name": arm.element_name(i), "move": move.to_json(), "undo": i in ideal})
+        elements.append({"id": i, "name": arm.element_name(i), "move": move.to_json(), "undo": i in ideal,
+                         "text": str(move)})
     return word, pip, elements
 
 
@@ -57,6 +59,7 @@ def run(args: argparse.Namespace) -> int:
 
         cli_render_pip(arm, args.root, args.goal, args.render, force=args.force, quiet=args.quiet)
     word, pip, elements = pip_description(arm, args.root)
+    texts = [e.pop("text") for e in elements]
     if args.json:
         print_json(
             {
@@ -70,27 +73,38 @@ def run(args: argparse.Namespace) -> int:
             }
         )
     elif args.dot:
-        print(to_dot(pip, elements, title=f"{arm.name} n={arm.size} rooted at {word}"))
+        title = arm.title if arm.geometry is None else f"{arm.name} n={arm.size}"
+        print(to_dot(pip, elements, texts, title=f"{title} rooted at {word}"))
     else:
-        print(f"PIP of the {arm.name} arm with {arm.size} links, rooted at {word}: "
+        what = (f"{arm.title}, PIP rooted at {word}" if arm.geometry is None
+                else f"PIP of the {arm.name} arm with {arm.size} links, rooted at {word}")
+        print(f"{what}: "
               f"{len(pip)} elements, {len(pip.covers())} covers, "
               f"{len(pip.minimal_inconsistent_pairs())} minimal inconsistent pairs")
-        for e in elements:
-            m = e["move"]
-            print(f"  {e['id']:>4} {e['name']:>9}  links {','.join(map(str, m['links']))} {m['from']}->{m['to']}")
+        for e, text in zip(elements, texts):
+            print(f"  {e['id']:>4} {e['name']:>9}  {text}")
         print("covers (lower < upper): " + ", ".join(f"{a}<{b}" for a, b in pip.covers()))
         pairs = pip.minimal_inconsistent_pairs()
         print("minimal inconsistent pairs: " + (", ".join(f"{a}~{b}" for a, b in pairs) or "none"))
     return 0
 
 
-def to_dot(pip: PIP, elements: list[dict], title: str) -> str:
-    """Graphviz source: solid cover edges upward, dotted minimal inconsistent pairs."""
-    lines = ["digraph PIP {", f'  label="{title}";', "  rankdir=BT;", "  node [shape=circle, fontsize=10];"]
-    for e in elements:
-        m = e["move"]
-        tip = f"{','.join(map(str, m['links']))} {m['from']}->{m['to']}"
-        lines.append(f'  {e["id"]} [label="{e["name"]}", tooltip="{tip}"];')
+def _dot_string(text: str) -> str:
+    """A Graphviz double-quoted string.
+
+    >>> print(_dot_string('say "hi"'))
+    "say \\"hi\\""
+    """
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def to_dot(pip: PIP, elements: list[dict], texts: list[str], title: str) -> str:
+    """Graphviz source: solid cover edges upward, dotted minimal inconsistent pairs;
+    ``texts`` are the elements' moves (tooltips)."""
+    lines = ["digraph PIP {", f"  label={_dot_string(title)};", "  rankdir=BT;", "  node [shape=circle, fontsize=10];"]
+    for e, text in zip(elements, texts):
+        tip = text.removeprefix("links ")
+        lines.append(f"  {e['id']} [label={_dot_string(e['name'])}, tooltip={_dot_string(tip)}];")
     lines += [f"  {a} -> {b};" for a, b in pip.covers()]
     lines += [f"  {a} -> {b} [style=dotted, dir=none, constraint=false];" for a, b in pip.minimal_inconsistent_pairs()]
     lines.append("}")

@@ -16,8 +16,10 @@ from .progress import add_quiet_argument
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("plan", help="plan an optimal motion between two states")
-    add_arm_arguments(p)
-    p.add_argument("--start", default="home", help="start state: word, label like {1,4} or 'home' (default: home)")
+    add_arm_arguments(p, pip=True)
+    p.add_argument("--start", default=None,
+                   help="start state: word, label like {1,4} or 'home'; a PIP's: names like {a,b} or 'root' "
+                        "(default: home, the root)")
     p.add_argument("--goal", required=True, help="goal state, same notations as --start")
     p.add_argument("--metric", default="steps", help=f"what to minimise: {' | '.join(METRICS)} (default: steps; euclidean: "
                                                     f"at most {MAX_EUCLIDEAN_MOVES} moves)")
@@ -35,15 +37,16 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
-    result = plan(arm, args.start, args.goal, args.metric, move_duration=args.move_duration)
+    start = arm.home if args.start is None else args.start
+    result = plan(arm, start, args.goal, args.metric, move_duration=args.move_duration)
     if not math.isfinite(result.duration):
         raise InvalidInputError(f"the plan's duration, {result.num_steps} steps of {args.move_duration:g} s, "
                                 "is out of range: choose a smaller --move-duration")
     if args.render:
         from .render import cli_render_plan  # matplotlib only when a picture is asked for
 
-        cli_render_plan(result, args.render, force=args.force, quiet=args.quiet)
-    pieces = result.iter_json(states=args.states) if args.json else plan_lines(result, states=args.states)
+        cli_render_plan(result, args.render, force=args.force, quiet=args.quiet, model=arm)
+    pieces = result.iter_json(states=args.states) if args.json else plan_lines(result, states=args.states, title=arm.title)
     write_pieces(pieces, "\n" if args.json else None)
     return 0
 
@@ -62,15 +65,15 @@ def write_pieces(pieces: Iterable[str], end: str | None) -> None:
     out.flush()
 
 
-def format_plan(p: Plan) -> str:
-    """The plan as text for people."""
-    return "\n".join(plan_lines(p))
+def format_plan(p: Plan, title: str | None = None) -> str:
+    """The plan as text for people (``title``: the model's, default: an arm's)."""
+    return "\n".join(plan_lines(p, title=title))
 
 
-def plan_lines(p: Plan, *, states: bool = True) -> Iterator[str]:
+def plan_lines(p: Plan, *, states: bool = True, title: str | None = None) -> Iterator[str]:
     """The lines of :func:`format_plan`, one by one (``states=False``: no state words)."""
     count = "unknown (too many to count)" if p.optimal_move_sequences is None else str(p.optimal_move_sequences)
-    yield f"{p.arm} arm, {p.links} links" + ("" if p.geometry is None else f" (width {p.geometry.width})") + f", metric {p.metric}"
+    yield (title or f"{p.arm} arm, {p.links} links") + ("" if p.geometry is None else f" (width {p.geometry.width})") + f", metric {p.metric}"
     yield f"start {p.start}  ->  goal {p.goal}"
     yield (f"{p.num_moves} moves, {p.num_steps} steps of simultaneous moves, {p.duration:g} s; "
            f"optimal move sequences: {count}")

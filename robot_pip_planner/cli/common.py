@@ -15,8 +15,9 @@ __all__ = ["add_arm_arguments", "arm_from_args", "system_from_args", "print_json
 SYSTEM_ARMS: tuple[str, ...] = ("snake",)
 
 
-def add_arm_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add ``--arm``, ``--links``, ``--width``, ``--columns`` and ``--system``."""
+def add_arm_arguments(parser: argparse.ArgumentParser, *, pip: bool = False) -> None:
+    """Add ``--arm``, ``--links``, ``--width``, ``--columns`` and ``--system`` (and
+    ``--pip`` if ``pip``)."""
     parser.add_argument("--arm", default="strip",
                         help=f"which arm: {', '.join(tuple(ARMS) + SYSTEM_ARMS)} (default: strip)")
     parser.add_argument("--links", type=int, default=9, help=f"number of links n, 1..{MAX_LINKS} (default: 9)")
@@ -26,11 +27,28 @@ def add_arm_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--system", metavar="FILE.yaml", default=None,
                         help="a reconfigurable system from a YAML file (or a shipped one: hexagonal_robot) "
                              "instead of --arm; at most 8 MiB of UTF-8, no YAML aliases (limits: README)")
+    if pip:
+        add_pip_argument(parser)
+
+
+def add_pip_argument(parser: argparse.ArgumentParser, required: bool = False) -> None:
+    """Add ``--pip FILE``: any PIP from a JSON or YAML file."""
+    parser.add_argument("--pip", metavar="FILE", default=None, required=required,
+                        help='any PIP from a JSON or YAML file {"elements": [...], "less": [[x, y], ...], '
+                             '"inconsistent": [[x, y], ...]} instead of --arm; states are element names '
+                             "like {a,b} (root: the empty ideal)")
 
 
 def arm_from_args(args: argparse.Namespace) -> AnyModel:
     """The arm the options name (errors are :class:`InvalidInputError`); a
-    :class:`~robot_pip_planner.systems.SystemArm` for ``--system`` and the snake."""
+    :class:`~robot_pip_planner.systems.SystemArm` for ``--system`` and the snake, a
+    :class:`~robot_pip_planner.models.pip_file.PipModel` for ``--pip``."""
+    if getattr(args, "pip", None):
+        from ..models.pip_file import load_pip_file
+
+        if getattr(args, "system", None):
+            raise InvalidInputError("give --pip or --system, not both")
+        return load_pip_file(args.pip)  # type: ignore[return-value]
     _check_arm_name(args)
     if getattr(args, "system", None) or getattr(args, "arm", None) in SYSTEM_ARMS:
         from ..models.system import SystemArm

@@ -27,10 +27,13 @@ def _write(path: str, draw, force: bool, formats: tuple[str, ...], progress: Pro
     print(f"wrote {out}", file=sys.stderr)
 
 
-def cli_render_plan(plan: Plan, path: str, *, force: bool = False, quiet: bool = False) -> None:
-    """``plan --render FILE``: draw and say where (on stderr, so JSON output stays clean)."""
+def cli_render_plan(plan: Plan, path: str, *, force: bool = False, quiet: bool = False,
+                    model: AnyModel | None = None) -> None:
+    """``plan --render FILE``: draw and say where (on stderr, so JSON output stays clean);
+    ``model``: the one planned on (drawn in the ideal view if it has no arm geometry)."""
     progress = Progress("render", quiet=quiet)
-    _write(path, lambda tmp: render_plan(plan, tmp, on_frame=lambda k, n: progress.count(k, n, "frames")),
+    _write(path, lambda tmp: render_plan(plan, tmp, on_frame=lambda k, n: progress.count(k, n, "frames"),
+                                         model=model),
            force, FIGURE_FORMATS + (".gif",), progress)
 
 

@@ -72,6 +72,11 @@ def _pip_positions(arm: AnyModel, pip: PIP, rank: dict[int, int]) -> dict[int, t
     return pos
 
 
+def hasse_layout(arm: AnyModel, pip: PIP) -> dict[int, tuple[float, float]]:
+    """Where :func:`pip_figure` puts each element of ``pip`` (``y``: its rank)."""
+    return _pip_positions(arm, pip, _ranks(pip))
+
+
 def _slots(arm: AnyModel, n: int) -> list[int] | None:
     """The slot of every element, or ``None`` if the model's elements are not particle moves."""
     slots = [arm.element_slot(i) for i in range(n)]
@@ -179,12 +184,16 @@ def _axes(d: _Diagram):
 
 
 def _draw_title(fig: Figure, d: _Diagram, width: float, height: float) -> None:
-    rooted = "home (all links E)" if not d.root_ideal else ellipsize(state_label(d.root), 50)
-    title = f"PIP of the {d.arm.name} arm, {d.arm.size} links, rooted at {rooted}"
+    if d.arm.geometry is None:
+        title = f"PIP of {ellipsize(d.arm.title, 60)}, rooted at {ellipsize(d.arm.describe_state(d.root), 30)}"
+    else:
+        rooted = "home (all links E)" if not d.root_ideal else ellipsize(state_label(d.root), 50)
+        title = f"PIP of the {d.arm.name} arm, {d.arm.size} links, rooted at {rooted}"
     sub = (f"{d.n} elements, {len(d.pip.covers())} covers, {len(d.pip.minimal_inconsistent_pairs())} "
            "minimal inconsistent pairs")
     if d.goal is not None:
-        sub += (f"\nB = the ideal of the goal {ellipsize(state_label(d.goal), 40)}: {len(d.B)} moves in "
+        goal = ellipsize(state_label(d.goal) if d.arm.geometry else d.arm.describe_state(d.goal), 40)
+        sub += (f"\nB = the ideal of the goal {goal}: {len(d.B)} moves in "
                 f"{len(d.steps)} step{'s' if len(d.steps) != 1 else ''} of the normal cube path")
     fig.text(0.2 / width, 1 - 0.12 / height, title, ha="left", va="top", fontsize=11, weight="bold")
     fig.text(0.2 / width, 1 - 0.4 / height, sub, ha="left", va="top", fontsize=8.5, linespacing=1.4)

@@ -60,13 +60,24 @@ __all__ = [
 
 
 def render_plan(plan: Plan, path: str | Path, *, dpi: float | None = None, fps: float = 10.0,
-                compact: bool | None = None, on_frame: Callable[[int, int], None] | None = None) -> Path:
+                compact: bool | None = None, on_frame: Callable[[int, int], None] | None = None,
+                model: AnyModel | None = None) -> Path:
     """Draw ``plan`` into ``path``: a picture (``.png``, ``.svg``, ``.pdf``) or an
-    animation (``.gif``; ``on_frame(frames drawn, frames)`` after each).  Returns the path written."""
+    animation (``.gif``; ``on_frame(frames drawn, frames)`` after each).  Returns the path
+    written.  A plan of a model without arm geometry (``model``: the one it was planned
+    on) is drawn in the ideal view
+    (:func:`~robot_pip_planner.draw.ideal_figure.ideal_plan_figure`), as a picture only."""
     path = Path(path)
     suffix = check_suffix(path, FIGURE_FORMATS + (".gif",))
     if path.parent and not path.parent.exists():
         raise InvalidInputError(f"cannot write {str(path)!r}: the folder {str(path.parent)!r} does not exist")
+    if plan.geometry is None:
+        if suffix == ".gif" or model is None:
+            raise InvalidInputError(f"cannot animate a plan of {plan.arm[:60]!r}: it has no arm geometry; "
+                                    "draw its ideal view into a picture (.png, .svg, .pdf)")
+        from .ideal_figure import ideal_plan_figure
+
+        return save_figure(ideal_plan_figure(plan, model), path, dpi=100 if dpi is None else dpi)
     if suffix == ".gif":
         return write_gif(plan, path, fps=fps, dpi=80 if dpi is None else dpi, on_frame=on_frame)
     return save_figure(plan_figure(plan, compact=compact), path, dpi=100 if dpi is None else dpi)

@@ -8,6 +8,7 @@
 ``geometry``  plane geometry of an arm: joints, grid, partial moves, particles, sizes, walls
 ``urdf``      the arm as a URDF robot model (links, joints, walls)
 ``system``    planning on any CAT(0) reconfigurable system
+``pip_file``  planning on any PIP, read from a JSON or YAML file
 """
 from .base import AnyModel, Model, ModelMove, Move, PIPView
 

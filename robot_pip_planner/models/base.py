@@ -115,7 +115,8 @@ class Model(Protocol[M]):
 
     @property
     def size(self) -> int:
-        """Letters of a state word: the links of an arm, the vertices of a system."""
+        """Letters of a state word: the links of an arm, the vertices of a system (a PIP
+        file's model: its elements; its states are sets of names, not words)."""
         ...
 
     @property
@@ -149,6 +150,17 @@ class Model(Protocol[M]):
     def describe_state(self, word: str) -> str:
         """The state for people, next to its word: an arm's label ``{1,4,7,9}``, a
         system's word itself."""
+        ...
+
+    def state_json(self, word: str) -> Any:
+        """The state in JSON output: its word (a PIP file's model: the sorted list of
+        its elements)."""
+        ...
+
+    @property
+    def title(self) -> str:
+        """What the model is, for people: ``strip arm, 9 links``, ``system 'name' (24
+        vertices)``, ``PIP file p.json (4 elements)``."""
         ...
 
     def ideal(self, word: str) -> frozenset[int]:

@@ -170,6 +170,15 @@ class Arm:
         """The paper's label of ``word``, e.g. ``{1,4,7,9}``."""
         return format_label(vertical_positions(word))
 
+    def state_json(self, word: str) -> str:
+        """A state in JSON output: its direction word."""
+        return word
+
+    @property
+    def title(self) -> str:
+        """What the model is, for people: ``strip arm, 9 links``."""
+        return f"{self.name} arm, {self.links} links"
+
     def from_vertical(self, positions: Iterable[int]) -> str:
         """The state whose vertical links are at ``positions`` (the paper's label)."""
         pos = list(positions)

@@ -119,6 +119,15 @@ class SystemArm:
         self.complex.index(state)
         return self.system.format_state(state)
 
+    def state_json(self, word: str) -> str:
+        """A state in JSON output: its text."""
+        return word
+
+    @property
+    def title(self) -> str:
+        """What the model is, for people."""
+        return f"system {self.name!r} ({self.size} vertices)"
+
     def _index(self, word: str) -> int:
         return self.complex.index(self.system.parse_state(word))
 

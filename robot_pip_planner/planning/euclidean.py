@@ -81,7 +81,7 @@ class EuclideanPath:
 
     def schedule_json(self) -> list[dict]:
         """Every move ``{"links", "from", "to", "start", "end"}``, in order of start."""
-        order = sorted(range(len(self.moves)), key=lambda i: (self.starts[i], self.ends[i], self.moves[i].links))
+        order = sorted(range(len(self.moves)), key=lambda i: (self.starts[i], self.ends[i]))
         return [{**self.moves[i].to_json(), "start": self.starts[i], "end": self.ends[i]} for i in order]
 
     def summary_lines(self) -> list[str]:

@@ -81,6 +81,8 @@ class Plan:
     def width(self) -> int | None:
         """The height of the arm's grid (``None`` without a grid)."""
         return None if self.geometry is None else self.geometry.width
+    #: A state as JSON (the model's ``state_json``; default: the state's text).
+    state_json: Callable[[str], object] | None = field(default=None, repr=False, compare=False)
 
     @property
     def steps(self) -> StepsView:
@@ -119,13 +121,14 @@ class Plan:
     def iter_json(self, *, states: bool = True) -> Iterator[str]:
         """The JSON text of :meth:`to_json`, piece by piece (``states=False``: without
         the key ``states``); pieces join to the bytes ``json.dumps`` writes."""
-        head = {k: getattr(self, k) for k in _HEAD_KEYS}
+        js = self.state_json or str
+        head = {k: getattr(self, k) for k in _HEAD_KEYS} | {"start": js(self.start), "goal": js(self.goal)}
         yield json.dumps(head, allow_nan=False)[:-1] + ', "steps": ['
         yield from _joined(self.course.iter_step_json())
         yield "]"
         if states:
             yield ', "states": ['
-            yield from _joined(json.dumps(w) for w in self.course.iter_states())
+            yield from _joined(json.dumps(js(w)) for w in self.course.iter_states())
             yield "]"
         if self.euclidean is not None:
             yield ', "schedule": ' + json.dumps(self.euclidean.schedule_json(), allow_nan=False)
@@ -215,6 +218,7 @@ def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_du
         euclidean=euclid,
         geometry=arm.geometry,
         course=course,
+        state_json=arm.state_json,
     )
 
 

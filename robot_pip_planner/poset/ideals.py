@@ -28,6 +28,7 @@ __all__ = [
     "is_order_ideal",
     "is_consistent_ideal",
     "check_consistent_ideal",
+    "consistent_ideal_problem",
     "ideal_generated_by",
     "maximal_elements",
     "minimal_elements",
@@ -70,6 +71,15 @@ def is_consistent_ideal(pip: PIP, subset: Iterable[int]) -> bool:
     the minimal pairs suffices.
     """
     return _ideal_violation(pip, _as_set(pip, subset)) is None
+
+
+def consistent_ideal_problem(pip: PIP, subset: Iterable[int]) -> str | None:
+    """Why ``subset`` is not a consistent order ideal (``None`` if it is one).
+
+    >>> consistent_ideal_problem(PIP(2, [(0, 1)], labels="ab"), [1])
+    "not an order ideal: it contains 'b' but not 'a' below it"
+    """
+    return _ideal_violation(pip, _as_set(pip, subset))
 
 
 def check_consistent_ideal(pip: PIP, subset: Iterable[int]) -> frozenset[int]:

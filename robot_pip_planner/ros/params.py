@@ -10,6 +10,10 @@
                    :data:`~robot_pip_planner.systems.DEFAULT_MAX_STATES` states) and its
                    PIP extracted at start-up; a malformed or non-CAT(0) system stops the
                    node with ``error: parameter 'system_file': ...``
+``pip_file``       any PIP instead of the arm: a JSON or YAML PIP file
+                   (:mod:`robot_pip_planner.models.pip_file`); states are sets of element
+                   names such as ``{a,b}`` (``root``: the empty ideal).  A malformed file
+                   stops the node with ``error: parameter 'pip_file': ...`` (read-only).
 ``initial_state``  the state until the arm reports (planner) / the start state (sim arm);
                    a word, a label such as ``{1,4,7,9}`` or ``home`` (read-only).  A
                    system's state of digits must be quoted as a string
@@ -44,7 +48,7 @@ def _declare(node: Node, name: str, default: Any, descriptor: ParameterDescripto
 
 
 def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 9) -> tuple[AnyModel, str]:
-    """Declare ``arm``, ``links``, ``width``, ``system_file`` and ``initial_state``;
+    """Declare ``arm``, ``links``, ``width``, ``system_file``, ``pip_file`` and ``initial_state``;
     build the arm (a :class:`~robot_pip_planner.systems.SystemArm`, with its PIP
     built, if ``system_file`` is set).
 
@@ -69,7 +73,14 @@ def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 
         dynamic_typing=True, read_only=True,
         description="Initial state: a direction word (E/N/S per link), a label like "
                     "'{1,4,7,9}', or 'home'"))
-    if system_file.strip():
+    pip_file = _declare(node, "pip_file", "", ParameterDescriptor(
+        type=ParameterType.PARAMETER_STRING, read_only=True,
+        description="Any PIP from a JSON or YAML file instead of arm/links/width; empty: the arm"))
+    if system_file.strip() and pip_file.strip():
+        raise ParameterError("parameters 'system_file' and 'pip_file': give one of them, not both")
+    if pip_file.strip():
+        arm = _pip_model(pip_file.strip())
+    elif system_file.strip():
         arm = _system_arm(system_file.strip())
     elif name not in ARM_NAMES:
         raise ParameterError(f"parameter 'arm': unknown arm {name!r} (choose from: {', '.join(ARM_NAMES)})")
@@ -87,6 +98,16 @@ def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 
     except PipPlannerError as exc:
         raise ParameterError(f"parameter 'initial_state': {exc}") from None
     return arm, word
+
+
+def _pip_model(path: str) -> AnyModel:
+    """The model of the PIP in ``pip_file``."""
+    from ..models.pip_file import load_pip_file
+
+    try:
+        return load_pip_file(path)
+    except PipPlannerError as exc:
+        raise ParameterError(f"parameter 'pip_file': {exc}") from None
 
 
 def _system_arm(path: str):

@@ -17,6 +17,7 @@ import pytest
 from robot_pip_planner.errors import IllegalMoveError, InvalidInputError
 from robot_pip_planner.models.arms import ARM_NAMES, ARMS, make_arm
 from robot_pip_planner.models.base import AnyModel, Model, rooted_pip
+from robot_pip_planner.models.pip_file import pip_file_data, pip_model_from_data
 from robot_pip_planner.models.system import load_system_arm
 from robot_pip_planner.models.tunnel import MATERIALIZE_LIMIT
 from robot_pip_planner.planning.planner import METRICS, plan
@@ -33,7 +34,16 @@ def _factories() -> list[tuple[str, Callable[[], AnyModel]]]:
     ]
     out.append(("tunnel-lazy", lambda: make_arm("tunnel", 40, 3)))
     out.append(("system-yaml", lambda: load_system_arm("hexagonal_robot")))
+    out.append(("pip-file", _pip_file_model))
     return out
+
+
+def _pip_file_model() -> AnyModel:
+    """A PIP file's model: the strip arm's PIP rerooted at {2,4} (inconsistent pairs too)."""
+    arm = make_arm("strip", 6)
+    pip = rooted_pip(arm, arm.parse_state("{2,4}"))
+    names = [arm.element_name(i) for i in range(len(pip))]
+    return pip_model_from_data(pip_file_data(pip, names), "strip6.json")
 
 
 FACTORIES = _factories()
@@ -88,7 +98,7 @@ def test_states_parse_as_themselves_and_round_trip_through_ideals(model):
     assert model.parse_state("home") == model.home
     assert model.ideal(model.home) == frozenset()
     for w in sample_states(model):
-        assert len(w) == model.size
+        assert len(w) == model.size or model.name == "pip"  # a PIP file's states are sets of names
         assert model.is_legal(w)
         assert model.parse_state(w) == w
         assert isinstance(model.describe_state(w), str)

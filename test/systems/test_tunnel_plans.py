@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import itertools
 import random
-from collections import deque
 from functools import lru_cache
 
 import pytest
+from oracles.search import bfs
 
 from robot_pip_planner.planning.planner import plan
 from robot_pip_planner.models.tunnel import TunnelArm
@@ -95,17 +95,6 @@ def graphs(n: int, w: int):
                 words.add(v)
                 todo.append(v)
     return sorted(words), single, cube
-
-
-def bfs(adj: dict, s: str) -> dict:
-    dist, q = {s: 0}, deque([s])
-    while q:
-        u = q.popleft()
-        for v in adj[u]:
-            if v not in dist:
-                dist[v] = dist[u] + 1
-                q.append(v)
-    return dist
 
 
 @pytest.mark.parametrize("n, w", [(4, 2), (6, 2), (4, 3), (6, 3)])

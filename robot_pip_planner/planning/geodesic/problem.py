@@ -14,7 +14,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ...errors import InvalidInputError
-from ...poset.order import topological_order, transitive_reduction
+from ...poset.order import find_cycle, topological_order, transitive_reduction
 
 # --------------------------------------------------------------------------- input
 
@@ -40,22 +40,7 @@ def checked_order(n: int, succ: list[list[int]], names: Sequence[object] | None)
     order, left = topological_order(n, succ)
     if not left:
         return order
-    # Every element left has a predecessor that is left: walk backwards to a cycle.
-    pred: dict[int, int] = {}
-    for a in left:
-        for b in succ[a]:
-            if b in left:
-                pred.setdefault(b, a)
-    v = min(left)
-    seen: dict[int, int] = {}
-    path = []
-    while v not in seen:
-        seen[v] = len(path)
-        path.append(v)
-        v = pred[v]
-    cycle = path[seen[v]:][::-1]
-    k = cycle.index(min(cycle))
-    cycle = cycle[k:] + cycle[:k] + [cycle[k]]
+    cycle = find_cycle(left, succ)
     text = " < ".join(element_name(names, c) for c in cycle)
     raise InvalidInputError(f"the cover relations contain a cycle: {text}")
 
