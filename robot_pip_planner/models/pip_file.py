@@ -45,6 +45,7 @@ from typing import Any, NamedTuple
 from ..errors import IllegalMoveError, InvalidInputError, InvalidStateError, PIPAxiomError
 from ..poset.generate import pip_from_generators, quote_names
 from ..poset.ideals import consistent_ideal_problem
+from ..poset.intervals import Interval, interval
 from ..poset.pip import PIP
 from .base import Move
 
@@ -303,6 +304,14 @@ class PipModel:
 
     def element_slot(self, i: int) -> int | None:
         """A PIP's elements are not particle moves."""
+        return None
+
+    def interval_between(self, a: str, b: str) -> Interval:
+        """The poset ``B`` from ``a`` to ``b``."""
+        return interval(self.pip, self.ideal(a), self.ideal(b))
+
+    def move_arrays(self, iv: Interval) -> None:
+        """A PIP's moves are not arm moves: none as arrays."""
         return None
 
     def moves_at(self, word: str) -> list[PipMove]:
