@@ -8,15 +8,20 @@ decides CAT(0) in two independent ways (Gromov's link and simple-connectivity te
 and the paper's hyperplane/PIP test; they must agree) and prints the f-vector, the
 Euler characteristic, ``cat0``, a ``witness`` when it is not CAT(0), the size of the
 extracted PIP and the number of states.  On a terminal, a progress line (stderr) shows
-the states found and the phase; ``--quiet`` turns it off.
+the states found and the phase; ``--quiet`` turns it off.  With ``--count`` (the
+quadrant, strip and tunnel arms only) it counts the states and cubes exactly without
+listing states (:mod:`robot_pip_planner.models.counting`), up to the largest number of
+links.
 """
 from __future__ import annotations
 
 import argparse
 
+from ..errors import InvalidInputError
+from ..models.counting import COUNTABLE_ARMS, count_complex
 from ..systems.cat0 import decide, extract_pip
 from ..systems.complex import MAX_SEARCH_PASSES, MAX_STATE_CELLS, explore
-from .common import add_arm_arguments, print_json, system_from_args
+from .common import SYSTEM_ARMS, add_arm_arguments, print_json, system_from_args
 from .progress import Progress, add_quiet_argument, progress_for
 
 #: Default bound on the number of states enumerated.
@@ -30,6 +35,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=f"refuse to enumerate more states than this (default: {DEFAULT_MAX_STATES}); memory "
                         f"bounds it further to MAX_STATE_CELLS = {MAX_STATE_CELLS} labels (states x vertices), "
                         f"time to MAX_SEARCH_PASSES = {MAX_SEARCH_PASSES} generator passes")
+    p.add_argument("--count", action="store_true",
+                   help=f"count states and cubes exactly without enumerating ({', '.join(COUNTABLE_ARMS)} only)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_quiet_argument(p)
     p.set_defaults(func=run)
@@ -73,6 +80,8 @@ def describe_pip(args: argparse.Namespace) -> tuple[str, dict]:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.count:
+        return run_count(args)
     if args.pip:
         what, out = describe_pip(args)
     else:
@@ -108,3 +117,21 @@ def describe_system(args: argparse.Namespace) -> tuple[str, dict]:
     with progress_for(args, "complex") as progress:
         out.update(describe(system, args.max_states, progress))
     return (f"system {system.name!r}" if args.system else f"{args.arm} arm, {args.links} links"), out
+
+
+def run_count(args: argparse.Namespace) -> int:
+    """``complex --count``: the exact f-vector of a built-in CAT(0) arm."""
+    if args.system or args.pip or args.arm in SYSTEM_ARMS:  # other arms: count_complex says what it counts
+        what = "a --system file" if args.system else "a --pip file" if args.pip else f"the {args.arm} arm"
+        raise InvalidInputError(
+            f"--count counts only the arms {', '.join(COUNTABLE_ARMS)}, not {what}; leave out --count to enumerate"
+        )
+    c = count_complex(args.arm, args.links, args.width)
+    if args.json:
+        print_json(c.to_json())
+        return 0
+    width = f", width {c.width}" if c.arm == "tunnel" else ""
+    print(f"{c.arm} arm, {c.links} links{width}: {c.states} states (counted, not enumerated)")
+    print("f-vector (d-cubes for d = 0, 1, ...): " + " ".join(map(str, c.f_vector)))
+    print(f"Euler characteristic: {c.euler_characteristic}")
+    return 0

@@ -9,6 +9,7 @@
 ``urdf``      the arm as a URDF robot model (links, joints, walls)
 ``system``    planning on any CAT(0) reconfigurable system
 ``pip_file``  planning on any PIP, read from a JSON or YAML file
+``counting``  exact f-vectors of the arms' state complexes, without listing states
 """
 from .base import AnyModel, Model, ModelMove, Move, PIPView
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 import networkx as nx
 import pytest
 
+from oracles.generating import QUADRANT, STRIP, fib, series
 from oracles.reference import PARTICLE_ARMS, reference_arm
 from robot_pip_planner.models.arms import MAX_LINKS, make_arm
 from robot_pip_planner.poset.cube_complex import cube_complex
@@ -15,29 +16,8 @@ from robot_pip_planner.paper.pyramid import fold, is_f_path, pyramid_apply, pyra
 from robot_pip_planner.paper.stategraph import is_distributive_lattice, join_irreducibles, state_graph, state_poset
 
 
-def fib(k: int) -> int:
-    a, b = 0, 1
-    for _ in range(k):
-        a, b = b, a + b
-    return a
-
-
-def series(numer: dict, denom: dict, nmax: int) -> dict[tuple[int, int], int]:
-    """Coefficients of numer/denom (polynomials in x, y as {(i, j): c}, denom(0,0) = 1)."""
-    c: dict[tuple[int, int], int] = {}
-    for n in range(nmax + 1):
-        for d in range(n + 2):
-            v = numer.get((n, d), 0)
-            for (i, j), a in denom.items():
-                if (i, j) != (0, 0):
-                    v -= a * c.get((n - i, d - j), 0)
-            if v:
-                c[n, d] = v
-    return c
-
-
-Q_GF = series({(0, 0): 1, (1, 1): 1}, {(0, 0): 1, (1, 0): -2, (2, 1): -1}, 12)
-S_GF = series({(0, 0): 1, (1, 0): 1, (1, 1): 1, (2, 1): 1}, {(0, 0): 1, (1, 0): -1, (2, 0): -1, (3, 1): -1}, 12)
+Q_GF = series(*QUADRANT, 12)
+S_GF = series(*STRIP, 12)
 
 
 @pytest.mark.parametrize("n", range(1, 13))

@@ -3,7 +3,7 @@
 The f-vector ``(f_0, f_1, ...)`` of a state complex (``f_d`` = number of ``d``-cubes,
 ``f_0`` = number of states) is the polynomial ``f(y) = sum_d f_d y^d``; this module
 computes it exactly, as Python integers, for arms of up to
-:data:`~robot_pip_planner.arms.MAX_LINKS` links.
+:data:`~robot_pip_planner.models.arms.MAX_LINKS` links.
 
 ``quadrant``  ``QR_n``: the coefficient of ``x^n`` in the paper's generating function
     ``sum q_{n,d} x^n y^d = (1 + xy) / (1 - 2x - x^2 y)`` (the proposition after
@@ -33,8 +33,8 @@ Examples
 (89, (89, 164, 89, 13), 1)
 >>> count_complex("tunnel", 6, width=2).f_vector
 (53, 81, 30, 1)
->>> len(str(count_complex("quadrant", 2000).states))    # 2^2000 states
-603
+>>> len(str(count_complex("strip", 2000).states))    # the Fibonacci number F_2002
+419
 """
 from __future__ import annotations
 
@@ -42,8 +42,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..errors import InvalidInputError
 from .arms import MAX_LINKS
-from .errors import InvalidInputError
 from .tunnel import DEFAULT_WIDTH, MAX_WIDTH
 
 __all__ = [
@@ -65,8 +65,8 @@ COUNTABLE_ARMS: tuple[str, ...] = ("quadrant", "strip", "tunnel")
 #: with ``min(width, links)``.
 MAX_COUNT_WIDTH = MAX_WIDTH
 
-#: Number of phases of the tunnel transfer; each packs coefficients as tightly as the
-#: counts of its last step allow.
+#: Number of phases of a computation; each packs coefficients as tightly as the counts
+#: of its last step allow (fewer bits early on).
 _PHASES = 8
 
 
@@ -114,7 +114,7 @@ def count_complex(arm: str, links: int, width: int | None = None) -> ComplexCoun
     """Count the states and the cubes of every dimension of an arm's state complex.
 
     ``arm`` is one of :data:`COUNTABLE_ARMS`; ``links`` is in ``1..MAX_LINKS``; ``width``
-    is the tunnel's (default :data:`~robot_pip_planner.tunnel.DEFAULT_WIDTH`, at most
+    is the tunnel's (default :data:`~robot_pip_planner.models.tunnel.DEFAULT_WIDTH`, at most
     :data:`MAX_COUNT_WIDTH`) and, if given for the quadrant or the strip, must be their
     own (``links``, 1).  Bad input raises :class:`InvalidInputError`.
 
@@ -138,7 +138,7 @@ def count_complex(arm: str, links: int, width: int | None = None) -> ComplexCoun
             raise InvalidInputError(f"the tunnel's width must be an integer in 1..{MAX_COUNT_WIDTH}, got {w!r}")
         return ComplexCounts(arm, n, int(w), tunnel_f_vector(n, int(w)))
     own = n if arm == "quadrant" else 1
-    if width is not None and width != own:
+    if width is not None and (not _is_int(width) or width != own):
         raise InvalidInputError(f"the {arm} arm with {n} links has width {own}, not {width!r}")
     gf = QUADRANT_GF if arm == "quadrant" else STRIP_GF
     return ComplexCounts(arm, n, own, gf_coefficient(gf, n))
@@ -169,7 +169,12 @@ class _Packing:
 
     def times(self, poly: tuple[int, ...], x: int) -> int:
         """``poly(y) * x`` for a polynomial with small nonnegative coefficients."""
-        return sum(a * (x << (i * self.y_shift)) for i, a in enumerate(poly) if a)
+        out = 0
+        for i, a in enumerate(poly):
+            if a:
+                t = x << (i * self.y_shift) if i else x
+                out = out + (t if a == 1 else a * t) if out else (t if a == 1 else a * t)
+        return out
 
     def slots(self, x: int) -> np.ndarray:
         """The coefficients of ``x`` as a ``(slots, nbytes)`` array of bytes."""
@@ -178,7 +183,7 @@ class _Packing:
         return np.frombuffer(raw, dtype=np.uint8).reshape(count, self.nbytes)
 
     def repack(self, x: int, old: "_Packing") -> int:
-        """``x`` packed by ``old`` (with no wider slots), packed by ``self``."""
+        """``x`` packed by ``old`` (with no wider slots, the same heights), packed by ``self``."""
         if old.nbytes == self.nbytes:
             return x
         src = old.slots(x)
@@ -206,21 +211,35 @@ def gf_coefficient(gf: RationalGF, n: int) -> tuple[int, ...]:
     >>> gf_coefficient(QUADRANT_GF, 2), gf_coefficient(STRIP_GF, 3)
     ((4, 3), (5, 4))
     """
-    total = _series(gf, n, _Packing(1, 0, 1, at_one=True))  # p_n(1), a plain integer
-    pk = _Packing(1, total, n + 2)
-    return pk.coefficients(_series(gf, n, pk))
+    one = _Packing(1, 0, 1, at_one=True)
+    at_one, past = [], []
+    for m in range(n + 1):  # p_m(1): plain integers, bounds on every coefficient of p_m
+        past = _series_step(gf, m, past, one)
+        at_one.append(past[0])
+    pk: _Packing | None = None
+    past, start = [], 0
+    for end in _phase_ends(n + 1):
+        new = _Packing(1, max(at_one[start:end]), n + 2)
+        past, pk = [new.repack(q, pk) for q in past] if pk else past, new
+        for m in range(start, end):
+            past = _series_step(gf, m, past, pk)
+        start = end
+    return pk.coefficients(past[0])
 
 
-def _series(gf: RationalGF, n: int, pk: _Packing) -> int:
-    """``p_n`` packed by ``pk``, from ``p_m = N_m + sum_j c_j p_{m-j}``, ``m = 0..n``."""
-    num = [pk.times(c, 1) for c in gf.numerator]
-    past: list[int] = []  # p_{m-1}, p_{m-2}, ...
-    for m in range(n + 1):
-        p = num[m] if m < len(num) else 0
-        for c, q in zip(gf.steps, past):
-            p += pk.times(c, q)
-        past = [p] + past[:len(gf.steps) - 1]
-    return past[0]
+def _series_step(gf: RationalGF, m: int, past: list[int], pk: _Packing) -> list[int]:
+    """``[p_m, p_{m-1}, ...]`` from ``past = [p_{m-1}, p_{m-2}, ...]``:
+    ``p_m = N_m + sum_j c_j p_{m-j}``."""
+    p = pk.times(gf.numerator[m], 1) if m < len(gf.numerator) else 0
+    for c, q in zip(gf.steps, past):
+        p += pk.times(c, q)
+    return [p] + past[:len(gf.steps) - 1]
+
+
+def _phase_ends(steps: int) -> list[int]:
+    """Where the phases of ``steps`` steps end; each packs as tightly as its last step allows."""
+    phases = min(_PHASES, steps)
+    return [steps * (j + 1) // phases for j in range(phases)]
 
 
 # ------------------------------------------------------------------ tunnel
@@ -234,8 +253,7 @@ def tunnel_f_vector(links: int, width: int) -> tuple[int, ...]:
     """
     n = links
     heights = min(width, n) + 1
-    phases = min(_PHASES, n)
-    ends = [n * (j + 1) // phases for j in range(phases)]
+    ends = _phase_ends(n)
     one = _Packing(heights, (3 ** n << (n // 2 + 2)), 1, at_one=True)  # > 2 * (#words) * 2^(#moves)
     totals = []
     state, done = _start(), 0
@@ -244,11 +262,11 @@ def tunnel_f_vector(links: int, width: int) -> tuple[int, ...]:
         totals.append(sum(one.coefficients(state[0] + state[1] + state[2])))
     (total,) = one.coefficients(_finish(state, one))
     degrees = n // 2 + 3
-    pk, state, done = None, _start(), 0
+    pk: _Packing | None = None
+    state, done = _start(), 0
     for end, bound in zip(ends, totals[:-1] + [total]):
         new = _Packing(heights, 2 * bound, degrees)  # two of a step's counts may add up before masking
-        state = tuple(new.repack(x, pk) for x in state) if pk is not None else state
-        pk = new
+        state, pk = tuple(new.repack(x, pk) for x in state) if pk else state, new
         state, done = _transfer(state, end - done, pk), end
     return pk.coefficients(_finish(state, pk))
 
