@@ -69,6 +69,9 @@ MAX_COUNT_WIDTH = MAX_WIDTH
 #: of its last step allow (fewer bits early on).
 _PHASES = 8
 
+#: Size, in bytes, of the big integers of one chunk of degrees of the tunnel transfer.
+_CHUNK_BYTES = 1 << 15
+
 
 class RationalGF(NamedTuple):
     """``sum_n p_n(y) x^n = N(x, y) / (1 - sum_j x^j c_j(y))`` with nonnegative integer
@@ -191,14 +194,17 @@ class _Packing:
         out[:, :old.nbytes] = src
         return int.from_bytes(out.tobytes(), "little")
 
-    def coefficients(self, x: int) -> tuple[int, ...]:
-        """The coefficients ``c_d`` of ``x``, summed over the heights (no trailing zeros)."""
+    def coefficients(self, x: int, count: int | None = None) -> tuple[int, ...]:
+        """The coefficients ``c_d`` of ``x``, summed over the heights: the first ``count``
+        (zeros padded), or all without trailing zeros."""
         raw = self.slots(x).tobytes()
         per_block = self.heights * self.nbytes
         out = [
             sum(int.from_bytes(raw[k:k + self.nbytes], "little") for k in range(b, b + per_block, self.nbytes))
             for b in range(0, len(raw), per_block)
         ]
+        if count is not None:
+            return tuple(out[:count] + [0] * (count - len(out)))
         while len(out) > 1 and out[-1] == 0:
             out.pop()
         return tuple(out)
@@ -246,29 +252,55 @@ def _phase_ends(steps: int) -> list[int]:
 def tunnel_f_vector(links: int, width: int) -> tuple[int, ...]:
     """The f-vector of the tunnel arm's state complex, by the transfer over the links
     (see the module docstring).  Heights above ``links`` are never reached, so the
-    time grows with ``min(width, links)``.
+    time grows with ``min(width, links)``.  The degrees in ``y`` are computed a chunk
+    at a time (the chunk below hands over its top degree, step by step), so the big
+    integers stay small enough for the processor's cache.
 
     >>> tunnel_f_vector(9, 1) == count_complex("strip", 9).f_vector
     True
     """
     n = links
     heights = min(width, n) + 1
+    ends, bounds = _tunnel_bounds(n, heights)
+    widest = _Packing(heights, 2 * bounds[-1], 1)
+    span = max(1, _CHUNK_BYTES // (heights * widest.nbytes))  # degrees per chunk
+    # two of a step's counts may add up before masking, hence 2 * bound
+    packings = [_Packing(heights, 2 * bound, span) for bound in bounds]
+    f: list[int] = []
+    handed = [(0, 0)] * (n + 2)
+    for _ in range(0, n // 2 + 2, span):
+        part, handed = _tunnel_chunk(n, ends, packings, handed, first=not f)
+        f.extend(part)
+    while len(f) > 1 and f[-1] == 0:
+        f.pop()
+    return tuple(f)
+
+
+def _tunnel_bounds(n: int, heights: int) -> tuple[list[int], list[int]]:
+    """The phases' last steps, and for each a bound on every coefficient met in it: the
+    number of partial words at its last step (all cubes, for the last phase), from the
+    transfer at ``y = 1``."""
+    one = _Packing(heights, 3 ** n << (n // 2 + 2), 1, at_one=True)  # > 2 * (#words) * 2^(#moves)
     ends = _phase_ends(n)
-    one = _Packing(heights, (3 ** n << (n // 2 + 2)), 1, at_one=True)  # > 2 * (#words) * 2^(#moves)
-    totals = []
-    state, done = _start(), 0
+    bounds, state, done = [], _start(), 0
     for end in ends:
-        state, done = _transfer(state, end - done, one), end
-        totals.append(sum(one.coefficients(state[0] + state[1] + state[2])))
-    (total,) = one.coefficients(_finish(state, one))
-    degrees = n // 2 + 3
-    pk: _Packing | None = None
-    state, done = _start(), 0
-    for end, bound in zip(ends, totals[:-1] + [total]):
-        new = _Packing(heights, 2 * bound, degrees)  # two of a step's counts may add up before masking
-        state, pk = tuple(new.repack(x, pk) for x in state) if pk else state, new
-        state, done = _transfer(state, end - done, pk), end
-    return pk.coefficients(_finish(state, pk))
+        state, done = _transfer(state, one, [(0, 0)] * (end - done), []), end
+        bounds.append(sum(one.coefficients(state[0] + state[1] + state[2])))
+    bounds[-1] = sum(one.coefficients(_finish(state, one, (0, 0))))
+    return ends, bounds
+
+
+def _tunnel_chunk(n: int, ends: list[int], packings: list[_Packing], handed: list, *, first: bool):
+    """The next ``span`` coefficients of the f-vector, and what this chunk hands over."""
+    state = _start() if first else (0, 0, 0, 0, 0)
+    record: list = [(0, 0)]
+    done, old = 0, None
+    for end, pk in zip(ends, packings):
+        state = tuple(pk.repack(x, old) for x in state) if old else state
+        state, done, old = _transfer(state, pk, handed[done + 1:end + 1], record), end, pk
+    top = (pk.blocks - 1) * pk.y_shift
+    record.append((state[3] >> top, state[4] >> top))
+    return pk.coefficients(_finish(state, pk, handed[n + 1]), pk.blocks), record
 
 
 def _start() -> tuple[int, int, int, int, int]:
@@ -276,24 +308,29 @@ def _start() -> tuple[int, int, int, int, int]:
     return 1, 0, 0, 0, 0
 
 
-def _transfer(state: tuple, steps: int, pk: _Packing) -> tuple:
-    """Append ``steps`` links.  ``state`` is ``(E, V_N, V_S, P', Q')``: the packed counts
-    of partial words whose last link faces only ``E``, may face ``N`` (an ``N`` or a
-    square ``[NE]``), may face ``S``; and ``P = E + V_N``, ``Q = E + V_S`` one link
-    earlier.  A square takes two links, hence the counts of the word one link shorter."""
+def _transfer(state: tuple, pk: _Packing, handed: list, record: list) -> tuple:
+    """Append one link per entry of ``handed``.  ``state`` is ``(E, V_N, V_S, P', Q')``:
+    the packed counts of partial words whose last link faces only ``E``, may face ``N``
+    (an ``N`` or a square ``[NE]``), may face ``S``; and ``P = E + V_N``,
+    ``Q = E + V_S`` one link earlier (a square takes two links).  ``handed`` holds the
+    top degree of ``P'``, ``Q'`` of the chunk below; ``record`` gets this chunk's."""
     e, vn, vs, pp, qp = state
     b, dy = pk.bits, pk.y_shift
+    top = (pk.blocks - 1) * dy
     up, down = pk.mask(range(1, pk.heights)), pk.mask(range(pk.heights - 1))
     p, q = e + vn, e + vs
-    for _ in range(steps):
-        vn, vs, e, pp, qp = ((p + (pp << dy)) << b) & up, ((q + (qp << dy)) >> b) & down, p + vs, p, q
+    for below_p, below_q in handed:
+        record.append((pp >> top, qp >> top))
+        vn, vs, e, pp, qp = (((p + (pp << dy) + below_p) << b) & up, ((q + (qp << dy) + below_q) >> b) & down,
+                             p + vs, p, q)
         p, q = e + vn, e + vs
     return e, vn, vs, pp, qp
 
 
-def _finish(state: tuple, pk: _Packing) -> int:
+def _finish(state: tuple, pk: _Packing, below: tuple[int, int]) -> int:
     """All cubes: the words of ``n`` links, and the half-squares on link ``n`` (the end
     flip ``E <-> N`` below the ceiling, ``E <-> S`` above the floor)."""
     e, vn, vs, pp, qp = state
-    flips = (pp & pk.mask(range(pk.heights - 1))) + (qp & pk.mask(range(1, pk.heights)))
-    return e + vn + vs + (flips << pk.y_shift)
+    below_ceiling, above_floor = pk.mask(range(pk.heights - 1)), pk.mask(range(1, pk.heights))
+    flips = (pp & below_ceiling) + (qp & above_floor)
+    return e + vn + vs + (flips << pk.y_shift) + (below[0] & below_ceiling) + (below[1] & above_floor)

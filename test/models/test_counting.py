@@ -12,6 +12,7 @@ from oracles.generating import QUADRANT, STRIP, f_vector, fib, series
 from robot_pip_planner.cli import main
 from robot_pip_planner.errors import InvalidInputError
 from robot_pip_planner.models.arms import MAX_LINKS
+from robot_pip_planner.models import counting
 from robot_pip_planner.models.counting import (
     MAX_COUNT_WIDTH,
     QUADRANT_GF,
@@ -85,6 +86,14 @@ def test_strip_states_are_fibonacci_numbers(largest):
 def test_strip_is_the_tunnel_of_width_one():
     for n in list(range(1, 120)) + [500]:
         assert count_complex("tunnel", n, width=1).f_vector == count_complex("strip", n).f_vector, n
+
+
+def test_chunks_of_degrees_hand_over_exactly(monkeypatch):
+    expected = {(n, w): tunnel_f_vector(n, w) for n in (1, 2, 5, 9, 64, 240) for w in (1, 2, 6)}
+    for chunk in (1, 97):  # one degree, or a few, per chunk
+        monkeypatch.setattr(counting, "_CHUNK_BYTES", chunk)
+        for (n, w), f in expected.items():
+            assert tunnel_f_vector(n, w) == f, (chunk, n, w)
 
 
 def legal_words(n: int, w: int) -> int:
