@@ -3,7 +3,9 @@
 For the quadrant arm QR_n and the strip arm SR_n (the paper's generating functions) and
 the arm in a tunnel of width w (the transfer over the links), the time of
 ``count_complex`` at n = 100, 300, 1000, 2000 (the best of ``--repeat`` runs), and at
-n = 2000 the number of decimal digits of the number of states and the dimension.
+n = 2000 the number of decimal digits of the number of states and the dimension.  The
+time is the process's CPU time (the computation is single-threaded; on an idle machine
+it is the wall-clock time, and on a shared one it does not count the waits).
 
 Run:  .venv/bin/python benchmarks/bench_counts.py [--widths 1 2 3 4 8] [--repeat 3]
 """
@@ -24,9 +26,9 @@ SIZES = (100, 300, 1000, 2000)
 def best_seconds(arm: str, n: int, width: int | None, repeat: int):
     best, counts = float("inf"), None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         counts = count_complex(arm, n, width)
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, time.process_time() - t0)
     return best, counts
 
 
@@ -36,7 +38,7 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3, help="runs per case; the best is shown")
     args = ap.parse_args()
     cases = [("quadrant", None), ("strip", None)] + [("tunnel", w) for w in args.widths]
-    print(f"{'arm':<12}" + "".join(f"{'n=' + str(n):>9}" for n in SIZES) + f"{'digits':>8}{'dim':>5}   (seconds)")
+    print(f"{'arm':<12}" + "".join(f"{'n=' + str(n):>9}" for n in SIZES) + f"{'digits':>8}{'dim':>5}   (CPU seconds)")
     for arm, w in cases:
         row = f"{arm if w is None else f'tunnel w={w}':<12}"
         for n in SIZES:

@@ -61,8 +61,8 @@ __all__ = [
 #: Arms whose counts are computed here (the others need enumeration).
 COUNTABLE_ARMS: tuple[str, ...] = ("quadrant", "strip", "tunnel")
 
-#: Largest tunnel width counted (the tunnel arm's own bound); the time grows linearly
-#: with ``min(width, links)``.
+#: Largest tunnel width counted (the tunnel arm's own bound); the time grows with
+#: ``min(width, links)`` (83 s at width 64 and 2000 links, see benchmarks/bench_counts.py).
 MAX_COUNT_WIDTH = MAX_WIDTH
 
 #: Number of phases of a computation; each packs coefficients as tightly as the counts
