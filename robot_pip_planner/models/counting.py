@@ -72,6 +72,12 @@ _PHASES = 8
 #: Size, in bytes, of the big integers of one chunk of degrees of the tunnel transfer.
 _CHUNK_BYTES = 1 << 15
 
+#: The transfer's packed counts ``(E, V_N, V_S, P', Q')`` (see :func:`_transfer`).
+_State = tuple[int, int, int, int, int]
+
+#: Per step, the top degree of ``P'``, ``Q'`` that a chunk hands to the next.
+_Handed = list[tuple[int, int]]
+
 
 class RationalGF(NamedTuple):
     """``sum_n p_n(y) x^n = N(x, y) / (1 - sum_j x^j c_j(y))`` with nonnegative integer
@@ -107,7 +113,7 @@ class ComplexCounts(NamedTuple):
         """Alternating sum of the f-vector (1 for a finite CAT(0) cube complex)."""
         return sum(f if d % 2 == 0 else -f for d, f in enumerate(self.f_vector))
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, object]:
         """The JSON object of ``complex --count`` (integers stay exact)."""
         return {"arm": self.arm, "links": self.links, "width": self.width, "states": self.states,
                 "f_vector": list(self.f_vector), "euler_characteristic": self.euler_characteristic}
@@ -218,15 +224,15 @@ def gf_coefficient(gf: RationalGF, n: int) -> tuple[int, ...]:
     ((4, 3), (5, 4))
     """
     one = _Packing(1, 0, 1, at_one=True)
-    at_one, past = [], []
+    at_one: list[int] = []
+    past: list[int] = []
     for m in range(n + 1):  # p_m(1): plain integers, bounds on every coefficient of p_m
         past = _series_step(gf, m, past, one)
         at_one.append(past[0])
-    pk: _Packing | None = None
-    past, start = [], 0
+    pk, past, start = one, [], 0
     for end in _phase_ends(n + 1):
         new = _Packing(1, max(at_one[start:end]), n + 2)
-        past, pk = [new.repack(q, pk) for q in past] if pk else past, new
+        past, pk = [new.repack(q, pk) for q in past], new
         for m in range(start, end):
             past = _series_step(gf, m, past, pk)
         start = end
@@ -290,25 +296,26 @@ def _tunnel_bounds(n: int, heights: int) -> tuple[list[int], list[int]]:
     return ends, bounds
 
 
-def _tunnel_chunk(n: int, ends: list[int], packings: list[_Packing], handed: list, *, first: bool):
+def _tunnel_chunk(n: int, ends: list[int], packings: list[_Packing], handed: _Handed, *,
+                  first: bool) -> tuple[tuple[int, ...], _Handed]:
     """The next ``span`` coefficients of the f-vector, and what this chunk hands over."""
     state = _start() if first else (0, 0, 0, 0, 0)
-    record: list = [(0, 0)]
-    done, old = 0, None
-    for end, pk in zip(ends, packings):
-        state = tuple(pk.repack(x, old) for x in state) if old else state
-        state, done, old = _transfer(state, pk, handed[done + 1:end + 1], record), end, pk
+    record: _Handed = [(0, 0)]
+    done, pk = 0, packings[0]
+    for end, new in zip(ends, packings):
+        e, vn, vs, pp, qp = (new.repack(x, pk) for x in state)
+        state, done, pk = _transfer((e, vn, vs, pp, qp), new, handed[done + 1:end + 1], record), end, new
     top = (pk.blocks - 1) * pk.y_shift
     record.append((state[3] >> top, state[4] >> top))
     return pk.coefficients(_finish(state, pk, handed[n + 1]), pk.blocks), record
 
 
-def _start() -> tuple[int, int, int, int, int]:
+def _start() -> _State:
     """No link yet: the empty word ends at height 0 with no vertical link."""
     return 1, 0, 0, 0, 0
 
 
-def _transfer(state: tuple, pk: _Packing, handed: list, record: list) -> tuple:
+def _transfer(state: _State, pk: _Packing, handed: _Handed, record: _Handed) -> _State:
     """Append one link per entry of ``handed``.  ``state`` is ``(E, V_N, V_S, P', Q')``:
     the packed counts of partial words whose last link faces only ``E``, may face ``N``
     (an ``N`` or a square ``[NE]``), may face ``S``; and ``P = E + V_N``,
@@ -327,10 +334,11 @@ def _transfer(state: tuple, pk: _Packing, handed: list, record: list) -> tuple:
     return e, vn, vs, pp, qp
 
 
-def _finish(state: tuple, pk: _Packing, below: tuple[int, int]) -> int:
+def _finish(state: _State, pk: _Packing, below: tuple[int, int]) -> int:
     """All cubes: the words of ``n`` links, and the half-squares on link ``n`` (the end
     flip ``E <-> N`` below the ceiling, ``E <-> S`` above the floor)."""
     e, vn, vs, pp, qp = state
     below_ceiling, above_floor = pk.mask(range(pk.heights - 1)), pk.mask(range(1, pk.heights))
     flips = (pp & below_ceiling) + (qp & above_floor)
-    return e + vn + vs + (flips << pk.y_shift) + (below[0] & below_ceiling) + (below[1] & above_floor)
+    total: int = e + vn + vs + (flips << pk.y_shift) + (below[0] & below_ceiling) + (below[1] & above_floor)
+    return total
