@@ -194,6 +194,7 @@ def test_cli_in_a_real_process():
 
 @pytest.mark.parametrize("args, match", [
     (("--system", "hexagonal_robot"), "--count counts only the arms quadrant, strip, tunnel, not a --system file"),
+    (("--pip", "any_pip.json"), "--count counts only the arms quadrant, strip, tunnel, not a --pip file"),
     (("--arm", "snake", "--links", "3"), "not the snake arm; leave out --count to enumerate"),
     (("--arm", "tunnel", "--width", str(MAX_COUNT_WIDTH + 1)), f"width must be an integer in 1..{MAX_COUNT_WIDTH}"),
     (("--arm", "strip", "--links", str(MAX_LINKS + 1)), f"between 1 and {MAX_LINKS}"),
