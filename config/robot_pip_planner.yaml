@@ -22,3 +22,5 @@
     time_scale: 1.0       # a command takes duration * time_scale seconds
     publish_rate: 10.0    # joint_states per second
     frame_id: world
+    max_command_duration: 60.0   # longer commands (and inf/nan/negative) are rejected
+    state_file: ''        # resume from this file and rewrite it after every command

@@ -25,7 +25,7 @@ def commands(ts, n=3):
         links = [3] if k == 0 else [3 - k, 4 - k]
         frm, to = ("E", "N") if k == 0 else ("EN", "NE")
         cmd = types[MOVE_COMMAND](
-            header=Header(stamp=Time(sec=0, nanosec=0), frame_id=""), sequence=100 + k,
+            header=Header(stamp=Time(sec=0, nanosec=0), frame_id=""), commander="test", sequence=100 + k,
             expected_state=words[k],
             moves=[Move(links=np.array(links, dtype=np.uint32), from_directions=frm, to_directions=to)],
             duration=0.1)

@@ -33,6 +33,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 
 from ..errors import InvalidStateError
+from .base import format_label  # the one writer of labels; read_label reads them
 
 __all__ = [
     "MAX_STATE_CHARS_PER_LINK",
@@ -66,14 +67,16 @@ _LABEL_START = "{},0123456789"
 def excerpt(text: object, limit: int = EXCERPT_CHARS) -> str:
     """``text`` quoted for an error message: its ``repr`` if it has at most ``limit``
     characters, else the ``repr`` of its first ``limit`` characters and its length.
+    Anything else than a string is shown by its (shortened) ``repr``.
 
-    >>> excerpt("{1,4}")
-    "'{1,4}'"
+    >>> excerpt("{1,4}"), excerpt(5)
+    ("'{1,4}'", '5')
     >>> excerpt("N" * 1000, limit=5)
     "'NNNNN'... (1000 characters)"
     """
     if not isinstance(text, str):
-        text = str(text)
+        shown = repr(text)
+        return shown if len(shown) <= limit else f"{shown[:limit]}... ({len(shown)} characters)"
     if len(text) <= limit:
         return repr(text)
     return f"{text[:limit]!r}... ({len(text)} characters)"
@@ -168,15 +171,6 @@ def read_label(s: str, quoted: str | None = None) -> tuple[int, ...]:
             raise fail(f"'}}' at character {pos + 1} closes no '{{'")
         raise fail(_unexpected(s, pos, "the end of the label"))
     return tuple(nums)
-
-
-def format_label(positions: Iterable[int]) -> str:
-    """The label of the given vertical-link positions, as :func:`read_label` reads it.
-
-    >>> format_label([]), read_label(format_label([2, 5]))
-    ('{}', (2, 5))
-    """
-    return "{" + ",".join(str(int(p)) for p in positions) + "}"
 
 
 def _skip_spaces(s: str, pos: int) -> int:

@@ -36,6 +36,7 @@ from ..inputs import check_path
 from ..systems.cat0 import ExtractedPIP, extract_pip
 from ..poset.intervals import Interval, interval
 from .base import Move
+from .labels import excerpt
 from .geometry import ArmGeometry
 from ..systems.complex import DEFAULT_MAX_STATES, StateComplex, explore
 from ..systems.model import Generator, ReconfigurableSystem
@@ -222,8 +223,8 @@ class SystemArm:
         found = moves.get(Move(tuple(move.links), move.from_dirs, move.to_dirs))
         if found is None:
             raise IllegalMoveError(
-                f"no generator of system {self.name!r} has cells {list(move.links)} with local states "
-                f"{move.from_dirs!r} and {move.to_dirs!r}")
+                f"no generator of system {self.name!r} has cells {excerpt(list(move.links))} with local "
+                f"states {excerpt(move.from_dirs)} and {excerpt(move.to_dirs)}")
         return found
 
     def _gen(self, m: SystemMove) -> Generator:

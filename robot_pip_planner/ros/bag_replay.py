@@ -10,10 +10,14 @@ started, configured from the bag's state at the first command (or, for a bag wit
 commands, from the first command's ``expected_state`` and the ``arm``/``width``
 options), with ``time_scale`` 1/rate; it is stopped at the end.
 
-Every command's answer (``arm/command_status``) is reported.  The arm's own validation
-keeps the replay safe: a command replayed twice carries a sequence number the arm has
-seen, one out of order or into an arm in another state has the wrong
-``expected_state``, and both are rejected with the state left untouched.
+The replay is a commander of its own: every command goes out as commander
+:data:`REPLAY_COMMANDER` (followed by ``:`` and the recorded commander, if the bag names
+one; bags recorded before commands had commanders name none), with its recorded sequence
+number, expected state, moves and duration.  Every command's final answer
+(``arm/command_status``, code ``DONE`` or a rejection) is reported.  The arm's own
+validation keeps the replay safe: a command replayed twice carries a sequence number
+the arm has seen from that commander (stale), one into an arm in another state has the
+wrong ``expected_state``, and both are rejected with the state left untouched.
 
 With ``check``, the live arm's states are compared with the recorded ones - its state
 before the first command, and its state after each command - and the replay stops at
@@ -33,9 +37,12 @@ from typing import Any, NamedTuple
 
 from ..errors import InvalidInputError
 from .runtime import BackgroundNode, join_name
-from ..rosbag.session import RecordedState, Session, label, load_session, state_from_msg
+from ..rosbag.session import RecordedCommand, RecordedState, Session, is_progress, label, load_session, state_from_msg
 
-__all__ = ["ReplayResult", "replay", "DEFAULT_ARM_WAIT"]
+__all__ = ["ReplayResult", "replay", "DEFAULT_ARM_WAIT", "REPLAY_COMMANDER", "replay_commander"]
+
+#: The commander a replay sends its commands as.
+REPLAY_COMMANDER = "bag_replay"
 
 #: Seconds to look for a running arm before starting one (discovery of another process
 #: usually takes well under a second, but can take a few).
@@ -96,9 +103,22 @@ class _Live:
             self.cond.notify_all()
 
     def _on_status(self, msg: Any) -> None:
+        if is_progress(msg) or not msg.commander.startswith(REPLAY_COMMANDER):
+            return  # a motion started (its end follows), or someone else's command
         with self.cond:
             self.statuses.setdefault(int(msg.sequence), msg)
             self.cond.notify_all()
+
+    def send(self, cmd: RecordedCommand) -> None:
+        """Publish the recorded command as the replay's commander."""
+        from robot_pip_planner_interfaces.msg import Move, MoveCommand
+
+        msg = MoveCommand(commander=replay_commander(cmd.commander), sequence=cmd.sequence,
+                          expected_state=cmd.expected_state, duration=cmd.duration,
+                          moves=[Move(links=list(links), from_directions=a, to_directions=b)
+                                 for links, a, b in cmd.move_list])
+        msg.header.stamp = self.ros.node.get_clock().now().to_msg()
+        self.publisher.publish(msg)
 
     def wait(self, predicate: Callable[[], Any], timeout: float) -> Any:
         with self.cond:
@@ -301,7 +321,7 @@ class _Replay:
                 # a running arm was discovered only after ours started: never drive two
                 raise _Stop(f"another arm appeared on {live.state_topic}; stopping before "
                             f"command {i + 1}")
-            live.publisher.publish(cmd.rawdata)
+            live.send(cmd)
             self.last_sent = time.monotonic()
             if self.first_sent is None:
                 self.first_sent = self.last_sent
@@ -316,7 +336,7 @@ class _Replay:
                     raise _Divergence(f"command {cmd.sequence}: no answer from the live arm")
             else:
                 st = live.statuses[cmd.sequence]
-                if st.accepted:
+                if st.code == st.DONE:
                     self.accepted += 1
                     self.report(f"{head}: accepted -> {st.state}")
                 else:
@@ -326,7 +346,7 @@ class _Replay:
                         note = " (as recorded)" if not recorded.accepted else " (the recorded arm accepted it)"
                     self.report(f"{head}: rejected: {st.message}{note}")
                 if self.check:
-                    self._check_command(cmd.sequence, bool(st.accepted), str(st.message))
+                    self._check_command(cmd.sequence, st.code == st.DONE, str(st.message))
             previous = cmd
         self.progress(len(s.commands), len(s.commands))
 
@@ -387,6 +407,15 @@ class _Replay:
         if rec_final is not None and live_final.config() != rec_final.config():
             raise _Divergence(f"the live arm ends as a {_what(live_final)}, the recorded one as "
                               f"a {_what(rec_final)}")
+
+
+def replay_commander(recorded: str) -> str:
+    """The commander a recorded command is replayed as.
+
+    >>> replay_commander(""), replay_commander("/robot_pip_planner")
+    ('bag_replay', 'bag_replay:/robot_pip_planner')
+    """
+    return f"{REPLAY_COMMANDER}:{recorded}" if recorded else REPLAY_COMMANDER
 
 
 def _what(s: RecordedState) -> str:

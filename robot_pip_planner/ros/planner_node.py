@@ -71,7 +71,7 @@ from ..errors import PipPlannerError
 from ..poset.pip import PIP
 from ._main import run_node
 from .arm_watch import ArmWatch
-from .conversions import DEFAULT_MAX_RESPONSE_MB, IN_PROGRESS, arm_state_msg, move_to_msg
+from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, move_to_msg
 from .diagnostics import DiagnosticsPublisher, PlannerCounters, hardware_id, planner_status
 from .guard import callback, quote, short
 from .offload import Offload
@@ -269,10 +269,12 @@ class PlannerNode(PlanningServices, Node):
 
     @callback("arm/command_status")
     def _on_status(self, msg: CommandStatus) -> None:
+        if msg.commander != self.get_fully_qualified_name():
+            return  # an answer to someone else's command
         seq = int(msg.sequence)
         known = self._statuses.get(seq)
-        if known is not None and known.accepted and not msg.accepted:
-            return  # the arm applied this number already: the rejection is of someone else's copy
+        if known is not None and not _rejected(known) and _rejected(msg):
+            return  # the arm took this number already: the rejection is of someone else's copy
         self._statuses[seq] = msg
         while len(self._statuses) > 1000:
             self._statuses.popitem(last=False)
@@ -398,7 +400,7 @@ class PlannerNode(PlanningServices, Node):
             return f"no arm subscribed to {self.resolve_topic_name('arm/move_command')}"
         self._sequence += 1
         seq = self._sequence
-        cmd = MoveCommand(sequence=seq, expected_state=before,
+        cmd = MoveCommand(commander=self.get_fully_qualified_name(), sequence=seq, expected_state=before,
                           moves=[move_to_msg(m, self.arm) for m in step],
                           duration=float(duration))
         cmd.header.stamp = self.get_clock().now().to_msg()
@@ -413,24 +415,30 @@ class PlannerNode(PlanningServices, Node):
             if seq in self._applied:
                 return True
             status = self._statuses.get(seq)
-            return status is not None and not status.accepted
+            return status is not None and _rejected(status)
 
         if not await self._wait(answered, timeout):
             if self._closing:
                 return "the planner is shutting down"
             return f"command {seq}: no answer from the arm within {timeout:g} s"
-        why = self._statuses[seq].message if seq in self._statuses else ""
-        if seq not in self._applied and why.endswith(f"({IN_PROGRESS})"):
-            # someone else's copy of our number was rejected; our command goes on
+        status = self._statuses.get(seq)
+        why, code = (status.message, status.code) if status is not None else ("", 0)
+        if seq not in self._applied and code == CommandStatus.REJECTED_DUPLICATE:
+            # a copy of our command (same commander and number) was rejected; ours goes on
             await self._wait(lambda: seq in self._applied, timeout)
         if seq not in self._applied:
-            if why.startswith("busy"):  # let the arm finish what it is doing before replanning
+            if code == CommandStatus.REJECTED_BUSY:  # let the arm finish what it is doing first
                 reports = self._arm_reports
                 await self._wait(lambda: self._arm_reports > reports, timeout)
             return f"command {seq} rejected by the arm: {why}"
         if self._word != after:
             return f"command {seq}: the arm reports {self._word}, the plan expected {after}"
         return None
+
+
+def _rejected(status: CommandStatus) -> bool:
+    """Whether the arm's answer is a rejection (decided on the code, never the text)."""
+    return status.code >= CommandStatus.REJECTED_BUSY
 
 
 def main(args: Sequence[str] | None = None) -> int:

@@ -1,11 +1,17 @@
 """The simulated arm: checks every move command on its own model and carries it out.
 
 Node ``sim_arm``.  Subscribes ``arm/move_command`` (MoveCommand); for each command it
-publishes ``arm/command_status``.  A command is accepted only if its sequence number is
-new, the arm is idle, ``expected_state`` is the arm's state, and the moves are legal and
-pairwise commuting there (checked with the core's :meth:`Arm.apply`); the arm then moves
-for ``duration * time_scale`` seconds and reports.  A rejected command leaves the state
-untouched.  Publishes ``arm/state`` (ArmState; reliable, transient-local, depth 1),
+publishes ``arm/command_status`` with a ``code`` (``CommandStatus`` constants).  A command
+is accepted only if its strings and arrays are within bounds, its sequence number is
+larger than its commander's last one, the arm is idle, ``expected_state`` is the arm's
+state, the duration is finite, ``>= 0`` and ``<= max_command_duration``, and the moves are
+legal and pairwise commuting there (checked with the core's :meth:`Arm.apply`; see
+:mod:`robot_pip_planner.ros.command_rules`); the arm then answers ``ACCEPTED``, moves for
+``duration * time_scale`` seconds and answers ``DONE`` (at once ``DONE`` if that is 0).
+A rejected command leaves the state untouched.  An unexpected failure while handling a
+command or a timer is logged and answered ``REJECTED_INTERNAL``; the node goes on.
+
+Publishes ``arm/state`` (ArmState; reliable, transient-local, depth 1),
 ``joint_states`` (interpolated while moving), ``arm/markers`` (drawn with
 :mod:`robot_pip_planner.models.geometry`, on every state change) and ``robot_description``
 (std_msgs/String, reliable, transient-local: the URDF of :mod:`robot_pip_planner.models.urdf`,
@@ -16,7 +22,10 @@ busy/idle, commands accepted and rejected, the last command; see
 
 Parameters: ``arm``, ``links``, ``width``, ``system_file``, ``initial_state`` (see
 :mod:`robot_pip_planner.ros.params`), ``time_scale`` (0: instantaneous),
-``joint_prefix``, ``frame_id``, ``publish_rate`` (Hz of ``joint_states``).
+``joint_prefix``, ``frame_id``, ``publish_rate`` (Hz of ``joint_states``),
+``max_command_duration`` (s, default 60), ``state_file`` (empty: none; else the arm
+resumes from it and rewrites it after every completed command, see
+:mod:`robot_pip_planner.ros.state_file`).
 
 With ``system_file`` the node simulates a reconfigurable system: it checks commands
 with the system's :meth:`~robot_pip_planner.systems.SystemArm.apply` (moves decoded as
@@ -28,10 +37,9 @@ start-up).
 """
 from __future__ import annotations
 
-import math
+import os
 import threading
 import time
-from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -45,23 +53,28 @@ from visualization_msgs.msg import MarkerArray
 from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
 
 from ..errors import PipPlannerError
+from ..models.labels import excerpt
 from ..models.urdf import arm_urdf
 from ._main import run_node
 from .guard import callback
+from .command_rules import (DEFAULT_MAX_COMMAND_DURATION, MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS, Rejection,
+                            SequenceBook, check_duration, check_shape)
 from .conversions import IN_PROGRESS, arm_state_msg, joint_angles, joint_names, move_from_msg
 from .diagnostics import ArmCounters, DiagnosticsPublisher, arm_status, hardware_id
 from .markers import arm_markers
-from .params import declare_arm, declare_float, declare_string
+from .params import ParameterError, declare_arm, declare_float, declare_string
 from .qos import ARM_ASSERT_PERIOD, ARM_STATE_QOS, COMMAND_QOS, STATE_QOS
+from .state_file import load_state, save_state
 
-__all__ = ["SimArmNode", "main"]
+__all__ = ["SimArmNode", "main", "MAX_STATUS_CHARS"]
 
-#: How many past sequence numbers are remembered to spot duplicates.
-SEEN_LIMIT = 100_000
+#: Longest ``CommandStatus.message`` (the reasons quote at most 60 characters of input).
+MAX_STATUS_CHARS = 240
 
 
 @dataclass
 class _Motion:
+    commander: str
     sequence: int
     start: str
     target: str
@@ -84,15 +97,24 @@ class SimArmNode(Node):
         self._frame_id = declare_string(self, "frame_id", "world", "Frame of the markers")
         rate = declare_float(self, "publish_rate", 10.0, "joint_states per second",
                              low=0.1, high=1000.0)
+        self._max_duration = declare_float(
+            self, "max_command_duration", DEFAULT_MAX_COMMAND_DURATION,
+            "Longest duration (s) a command may ask for; longer ones are rejected",
+            low=0.0, high=MAX_COMMAND_DURATION_LIMIT)
+        self._state_file = declare_string(
+            self, "state_file", "", "Resume from this file and rewrite it after every command (empty: none)")
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
         self._lock = threading.Lock()
         self._last_command = 0
-        self._seen: set[int] = set()
-        self._seen_order: deque[int] = deque()
+        self._book = SequenceBook()
         self._motion: _Motion | None = None
         self._counters = ArmCounters()  # for /diagnostics
         self._names = joint_names(self._joint_prefix, self.arm.size)
+        self._resumed = False
+        #: An arm's moves turn one or two links; a system's are bounded like states.
+        self._move_bounds = {"move_links": 2, "move_chars": 2} if self._geometry else {}
+        self._resume()
 
         group = ReentrantCallbackGroup()
         # Liveliness on arm/state: asserted from this executor, so it lapses when the
@@ -113,25 +135,31 @@ class SimArmNode(Node):
         DiagnosticsPublisher(self, self._diagnostics, callback_group=group)
         with self._lock:
             self._publish_state()
+        where = f" (resumed from {self._state_file})" if self._resumed else ""
         if self._geometry:
             self.get_logger().info(
                 f"{self.arm.name} arm, {self.arm.size} links, in state {self._word} "
-                f"{self.arm.describe_state(self._word)}")
+                f"{self.arm.describe_state(self._word)}{where}")
         else:
             self.get_logger().info(f"system {self.arm.name!r}, {self.arm.size} vertices, "
-                                   f"in state {self._word}; no arm geometry, so no joint_states, "
+                                   f"in state {self._word}{where}; no arm geometry, so no joint_states, "
                                    "arm/markers or robot_description")
 
     # ------------------------------------------------------------------ parameters
     def _on_set_parameters(self, params: Sequence) -> SetParametersResult:
         for p in params:
+            if p.name == "state_file":
+                return SetParametersResult(successful=False, reason="state_file is read at start only")
+            if p.name == "joint_prefix" and not p.value:
+                return SetParametersResult(successful=False, reason="joint_prefix must not be empty")
+        for p in params:
             if p.name == "time_scale":
                 self._time_scale = float(p.value)
+            elif p.name == "max_command_duration":
+                self._max_duration = float(p.value)
             elif p.name == "frame_id":
                 self._frame_id = str(p.value)
             elif p.name == "joint_prefix":
-                if not p.value:
-                    return SetParametersResult(successful=False, reason="joint_prefix must not be empty")
                 self._joint_prefix = str(p.value)
                 self._names = joint_names(self._joint_prefix, self.arm.size)
         if any(p.name in ("frame_id", "joint_prefix") for p in params):
@@ -142,63 +170,100 @@ class SimArmNode(Node):
     def _assert_alive(self) -> None:
         self._state_pub.assert_liveliness()
 
+    def _resume(self) -> None:
+        """Take the state from ``state_file`` if it exists; (re)write it either way."""
+        if not self._state_file:
+            return
+        try:
+            try:
+                self._word, self._last_command = load_state(self._state_file, self.arm)
+                self._resumed = True
+            except PipPlannerError:
+                if os.path.lexists(self._state_file):
+                    raise
+            save_state(self._state_file, self.arm, self._word, self._last_command)
+        except PipPlannerError as exc:
+            raise ParameterError(f"parameter 'state_file': {exc}") from None
+        except OSError as exc:
+            raise ParameterError(f"parameter 'state_file': cannot write {self._state_file}: "
+                                 f"{exc.strerror}") from None
+
     # -------------------------------------------------------------------- commands
     @callback("arm/move_command")
     def _on_command(self, msg: MoveCommand) -> None:
         with self._lock:
-            seq = int(msg.sequence)
-            if seq in self._seen:
-                running = self._motion is not None and self._motion.sequence == seq
-                self._status(seq, False, f"duplicate sequence number {seq}: ignored"
-                             + (f" ({IN_PROGRESS})" if running else ""))
-                return
-            self._remember(seq)
-            why, target = self._check(msg)
-            if why is not None:
-                self.get_logger().warning(f"command {seq} rejected: {why}")
-                self._status(seq, False, why)
-                return
-            seconds = float(msg.duration) * self._time_scale
-            if seconds <= 0.0:
-                self._finish_locked(seq, target)
-                return
-            self._motion = _Motion(seq, self._word, target, time.monotonic(), seconds)
-            timer = threading.Timer(seconds, self._finish, args=(seq, target))
-            timer.daemon = True
-            timer.start()
+            try:
+                self._handle(msg)
+            except Exception as exc:  # never let one message take the arm down
+                self.get_logger().error(f"command {int(msg.sequence)} failed: {excerpt(repr(exc))}",
+                                        throttle_duration_sec=1.0)
+                self._status(msg, CommandStatus.REJECTED_INTERNAL, f"internal error: {excerpt(str(exc))}")
 
-    def _check(self, msg: MoveCommand) -> tuple[str | None, str]:
-        """Why ``msg`` cannot be applied now (``None`` if it can) and the new state."""
-        if self._motion is not None:
-            return f"busy: still carrying out command {self._motion.sequence}", ""
-        if msg.expected_state != self._word:
-            return (f"expected state {msg.expected_state!r} is not the arm's state "
-                    f"{self._word!r}"), ""
-        if not msg.moves:
-            return "the command has no moves", ""
-        if not math.isfinite(msg.duration) or msg.duration < 0:
-            return f"duration must be a non-negative number of seconds, got {msg.duration}", ""
+    def _handle(self, msg: MoveCommand) -> None:
+        seq = int(msg.sequence)
         try:
-            return None, self.arm.apply(self._word, [move_from_msg(m, self.arm) for m in msg.moves])
+            check_shape(msg, self.arm.size, **self._move_bounds)
+            commander = str(msg.commander)
+            running = self._motion
+            if running is not None and (running.commander, running.sequence) == (commander, seq):
+                raise Rejection("REJECTED_DUPLICATE", f"duplicate sequence number {seq}: ignored ({IN_PROGRESS})")
+            self._book.admit(commander, seq)
+            target = self._check(msg)
+        except Rejection as r:
+            self.get_logger().warning(f"command {seq} rejected: {r.why}", throttle_duration_sec=0.2)
+            self._status(msg, getattr(CommandStatus, r.code), r.why)
+            return
+        seconds = float(msg.duration) * self._time_scale
+        if seconds <= 0.0:
+            self._finish_locked(msg, target)
+            return
+        self._motion = _Motion(commander, seq, self._word, target, time.monotonic(), seconds)
+        self._status(msg, CommandStatus.ACCEPTED, f"accepted: moving for {seconds:g} s")
+        timer = threading.Timer(seconds, self._finish, args=(msg, target))
+        timer.daemon = True
+        timer.start()
+
+    def _check(self, msg: MoveCommand) -> str:
+        """The state ``msg`` leads to; raises :class:`Rejection` if it cannot be applied now."""
+        if self._motion is not None:
+            raise Rejection("REJECTED_BUSY", f"busy: still carrying out command {self._motion.sequence}")
+        if msg.expected_state != self._word:
+            raise Rejection("REJECTED_WRONG_STATE", f"expected state {excerpt(msg.expected_state)} is "
+                                                    f"not the arm's state {excerpt(self._word)}")
+        check_duration(float(msg.duration), self._max_duration)
+        if not msg.moves:
+            raise Rejection("REJECTED_ILLEGAL_MOVE", "the command has no moves")
+        try:
+            return self.arm.apply(self._word, [move_from_msg(m, self.arm) for m in msg.moves])
         except PipPlannerError as exc:
-            return str(exc), ""
+            raise Rejection("REJECTED_ILLEGAL_MOVE", _short(str(exc))) from None
 
-    def _remember(self, seq: int) -> None:
-        self._seen.add(seq)
-        self._seen_order.append(seq)
-        if len(self._seen_order) > SEEN_LIMIT:
-            self._seen.discard(self._seen_order.popleft())
-
-    def _finish(self, seq: int, target: str) -> None:
+    def _finish(self, msg: MoveCommand, target: str) -> None:
         with self._lock:
-            self._finish_locked(seq, target)
+            try:
+                self._finish_locked(msg, target)
+            except Exception as exc:  # the motion must end, whatever happens
+                self._motion = None
+                self.get_logger().error(f"finishing command {int(msg.sequence)} failed: {excerpt(repr(exc))}",
+                                        throttle_duration_sec=1.0)
+                self._status(msg, CommandStatus.REJECTED_INTERNAL, f"internal error: {excerpt(str(exc))}")
 
-    def _finish_locked(self, seq: int, target: str) -> None:
+    def _finish_locked(self, msg: MoveCommand, target: str) -> None:
         self._word = target
-        self._last_command = seq
+        self._last_command = int(msg.sequence)
         self._motion = None
+        self._save()
         self._publish_state()
-        self._status(seq, True, "ok")
+        self._status(msg, CommandStatus.DONE, "ok")
+
+    def _save(self) -> None:
+        if not self._state_file:
+            return
+        try:
+            save_state(self._state_file, self.arm, self._word, self._last_command)
+        except OSError as exc:
+            self.get_logger().error(f"cannot write the state file {self._state_file}: {exc.strerror}",
+                                    throttle_duration_sec=5.0)
 
     # ------------------------------------------------------------------ publishing
     def _publish_description(self) -> None:
@@ -212,10 +277,14 @@ class SimArmNode(Node):
             return
         self._description_pub.publish(String(data=text))
 
-    def _status(self, seq: int, accepted: bool, message: str) -> None:
-        self._counters.record(seq, accepted, message)
-        self._status_pub.publish(CommandStatus(sequence=seq, accepted=accepted, message=message,
-                                               state=self._word))
+    def _status(self, msg: MoveCommand, code: int, message: str) -> None:
+        commander = msg.commander if len(msg.commander) <= MAX_COMMANDER_CHARS else ""
+        accepted, message = code in (CommandStatus.ACCEPTED, CommandStatus.DONE), _short(message)
+        if code != CommandStatus.ACCEPTED:  # count each command once, by its final answer
+            self._counters.record(int(msg.sequence), accepted, message)
+        self._status_pub.publish(CommandStatus(
+            sequence=int(msg.sequence), commander=commander, code=code, message=message,
+            accepted=accepted, state=self._word))
 
     def _publish_state(self) -> None:
         now = self.get_clock().now().to_msg()
@@ -239,7 +308,11 @@ class SimArmNode(Node):
     @callback("joint_states")
     def _publish_joints(self) -> None:
         with self._lock:
-            self._publish_joints_locked()
+            try:
+                self._publish_joints_locked()
+            except Exception as exc:  # a timer must never take the arm down
+                self.get_logger().error(f"publishing joint_states failed: {excerpt(repr(exc))}",
+                                        throttle_duration_sec=5.0)
 
     def _publish_joints_locked(self) -> None:
         positions = joint_angles(self._word)
@@ -251,6 +324,11 @@ class SimArmNode(Node):
         msg = JointState(name=self._names, position=positions)
         msg.header.stamp = self.get_clock().now().to_msg()
         self._joint_pub.publish(msg)
+
+
+def _short(message: str) -> str:
+    """A status message of at most :data:`MAX_STATUS_CHARS` characters."""
+    return message if len(message) <= MAX_STATUS_CHARS else message[: MAX_STATUS_CHARS - 3] + "..."
 
 
 def main(args: Sequence[str] | None = None) -> int:

@@ -16,7 +16,7 @@ Examples
 >>> from robot_pip_planner.rosbag.typestore import package_typestore
 >>> ts = package_typestore()
 >>> msg = ts.types["robot_pip_planner_interfaces/msg/CommandStatus"](
-...     sequence=7, accepted=True, message="ok", state="NE")
+...     sequence=7, commander="doc", accepted=True, code=2, message="ok", state="NE")
 >>> out = Path(tempfile.mkdtemp()) / "example"
 >>> with BagWriter(out, storage="mcap", typestore=ts) as bag:
 ...     bag.add_topic("/arm/command_status", "robot_pip_planner_interfaces/msg/CommandStatus")

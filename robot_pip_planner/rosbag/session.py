@@ -23,6 +23,7 @@ __all__ = [
     "Session",
     "load_session",
     "label",
+    "is_progress",
 ]
 
 MOVE_COMMAND = f"{INTERFACES}/msg/MoveCommand"
@@ -38,7 +39,9 @@ label = format_label
 
 
 class RecordedCommand(NamedTuple):
-    """A recorded ``MoveCommand``; ``rawdata`` holds the exact bytes received."""
+    """A recorded ``MoveCommand``; ``rawdata`` holds the exact bytes received,
+    ``move_list`` the moves as ``(links, from_directions, to_directions)`` and
+    ``commander`` is empty in bags recorded before commands named one."""
 
     timestamp: int
     sequence: int
@@ -46,6 +49,8 @@ class RecordedCommand(NamedTuple):
     duration: float
     moves: str
     rawdata: bytes
+    commander: str = ""
+    move_list: tuple[tuple[tuple[int, ...], str, str], ...] = ()
 
 
 class RecordedState(NamedTuple):
@@ -68,11 +73,15 @@ class RecordedState(NamedTuple):
 
 
 class RecordedStatus(NamedTuple):
+    """A recorded ``CommandStatus``: the arm's final answer to a command (``code`` is 0
+    in bags recorded before statuses had codes)."""
+
     timestamp: int
     sequence: int
     accepted: bool
     message: str
     state: str
+    code: int = 0
 
 
 def state_from_msg(timestamp: int, msg: Any) -> RecordedState:
@@ -156,12 +165,28 @@ def load_session(path: str | Path) -> Session:
     commands, states, statuses = [], [], {}
     for m in messages:
         if m.topic == topic:
-            commands.append(RecordedCommand(m.timestamp, int(m.msg.sequence), str(m.msg.expected_state),
-                                            float(m.msg.duration), _moves_text(m.msg), m.rawdata))
+            commands.append(_command(m))
         elif m.topic == f"{ns}/arm/state" and m.msgtype == ARM_STATE:
             states.append(state_from_msg(m.timestamp, m.msg))
         elif m.topic == f"{ns}/arm/command_status" and m.msgtype == COMMAND_STATUS:
+            if is_progress(m.msg):
+                continue  # the final answer (done or rejected) follows
             statuses.setdefault(int(m.msg.sequence), RecordedStatus(
                 m.timestamp, int(m.msg.sequence), bool(m.msg.accepted), str(m.msg.message),
-                str(m.msg.state)))
+                str(m.msg.state), int(getattr(m.msg, "code", 0))))
     return Session(path, ns, tuple(commands), tuple(states), statuses)
+
+
+def is_progress(status: Any) -> bool:
+    """Whether a ``CommandStatus`` (rosbags or rclpy message) only says a motion started
+    (code ``ACCEPTED``; statuses of old bags have no code and are all final)."""
+    accepted = getattr(type(status), "ACCEPTED", None)
+    return accepted is not None and int(getattr(status, "code", -1)) == int(accepted)
+
+
+def _command(m: Any) -> RecordedCommand:
+    msg = m.msg
+    moves = tuple((tuple(int(i) for i in mv.links), str(mv.from_directions), str(mv.to_directions))
+                  for mv in msg.moves)
+    return RecordedCommand(m.timestamp, int(msg.sequence), str(msg.expected_state), float(msg.duration),
+                           _moves_text(msg), m.rawdata, str(getattr(msg, "commander", "")), moves)

@@ -13,7 +13,7 @@ import pytest
 
 from robot_pip_planner.rosbag.bagfile import BagWriter, bag_info, read_bag
 from robot_pip_planner.rosbag.session import ARM_STATE, COMMAND_STATUS, MOVE_COMMAND, load_session
-from robot_pip_planner.rosbag.typestore import PACKAGE_TOPICS, package_typestore
+from robot_pip_planner.rosbag.typestore import PACKAGE_TOPICS, package_typestore, typestore_for
 from ros_support import BIN_DIR, Execution, start_pair, wait_until
 
 CLI = str(BIN_DIR / "robot-pip-planner")
@@ -132,7 +132,8 @@ def test_bag_info_lists_topics_types_counts(demo_bag):
     import json
 
     data = json.loads(as_json.stdout)
-    assert {t["name"]: t["count"] for t in data["topics"]}[f"{DEMO_NS}/arm/command_status"] == 5
+    # each command answered twice: ACCEPTED when the motion starts, DONE at its end
+    assert {t["name"]: t["count"] for t in data["topics"]}[f"{DEMO_NS}/arm/command_status"] == 10
 
 
 def test_bag_record_sqlite3_stops_cleanly_on_ctrl_c(node_processes, ros, tmp_path):
@@ -221,16 +222,18 @@ def _renumbered(source: Path, dest: Path, *, reverse: bool, first: int) -> None:
     with BagWriter(dest, typestore=ts) as bag:
         bag.add_topic("/arm/move_command", MOVE_COMMAND)
         for k, (slot, cmd) in enumerate(zip(commands, order)):
-            msg = dataclasses.replace(ts.deserialize_cdr(cmd.rawdata, MOVE_COMMAND), sequence=first + k)
+            msg = dataclasses.replace(ts.deserialize_cdr(cmd.rawdata, MOVE_COMMAND), sequence=first + k,
+                                      commander="")
             bag.write("/arm/move_command", slot.timestamp, ts.serialize_cdr(msg, MOVE_COMMAND))
 
 
 def test_replay_is_safe(followed, demo_bag, tmp_path):
     pair, _ = followed
-    # The same bag again: every command is a duplicate, nothing moves.
+    # The same bag again: every command is stale for the replay's commander, nothing moves.
     again = _run("bag", "replay", str(demo_bag), "--namespace", pair.ns, "--rate", "4", *RUNNING_ARM)
     assert again.returncode == 1, again.stdout + again.stderr
-    assert again.stdout.count("rejected: duplicate sequence number") == 5, again.stdout
+    assert again.stdout.count("rejected: stale sequence number") == 5, again.stdout
+    assert again.stdout.count(f"commander 'bag_replay:{DEMO_NS}/robot_pip_planner' already sent") == 5
     assert "0 accepted, 5 rejected" in again.stdout
     # New sequence numbers, reversed, into an arm in another state: wrong expected states.
     reordered = tmp_path / "reversed"
@@ -268,3 +271,57 @@ def test_commands_only_bag_replays_into_a_started_arm(demo_bag, tmp_path):
     assert done.returncode == 0, done.stdout + done.stderr
     assert f"started a simulated strip arm with {LINKS} links in state {HOME}" in done.stdout
     assert f"5 accepted, 0 rejected; the arm is in {GOAL} {GOAL_LABEL}" in done.stdout
+
+
+#: MoveCommand as bags recorded it before commands named a commander.
+OLD_MOVE_COMMAND = """std_msgs/Header header
+uint64 sequence
+string expected_state
+robot_pip_planner_interfaces/Move[] moves
+float64 duration
+"""
+
+#: CommandStatus before it had codes.
+OLD_COMMAND_STATUS = """uint64 sequence
+bool accepted
+string message
+string state
+"""
+
+
+def _old_format_bag(source: Path, dest: Path) -> None:
+    """``source``'s commands and statuses written with the old definitions (no commander,
+    no code), as a bag recorded before they existed holds them."""
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    ts.register(get_types_from_msg(OLD_MOVE_COMMAND, MOVE_COMMAND))
+    ts.register(get_types_from_msg(OLD_COMMAND_STATUS, COMMAND_STATUS))
+    typestore_for(["robot_pip_planner_interfaces/msg/Move"], ts)
+    old_cmd, old_status = ts.types[MOVE_COMMAND], ts.types[COMMAND_STATUS]
+    with BagWriter(dest, typestore=ts) as bag:
+        bag.add_topic("/old/arm/move_command", MOVE_COMMAND)
+        bag.add_topic("/old/arm/command_status", COMMAND_STATUS)
+        for m in read_bag(source):
+            if m.msgtype == MOVE_COMMAND:
+                c = m.msg
+                msg = old_cmd(header=c.header, sequence=c.sequence, expected_state=c.expected_state,
+                              moves=c.moves, duration=c.duration)
+                bag.write("/old/arm/move_command", m.timestamp, ts.serialize_cdr(msg, MOVE_COMMAND))
+            elif m.msgtype == COMMAND_STATUS and m.msg.code == m.msg.DONE:
+                st = m.msg
+                msg = old_status(sequence=st.sequence, accepted=st.accepted, message=st.message, state=st.state)
+                bag.write("/old/arm/command_status", m.timestamp, ts.serialize_cdr(msg, COMMAND_STATUS))
+
+
+def test_a_bag_recorded_before_commanders_and_codes_still_replays(demo_bag, tmp_path):
+    old = tmp_path / "old_format"
+    _old_format_bag(demo_bag, old)
+    session = load_session(old)
+    assert [c.commander for c in session.commands] == [""] * 5
+    assert [(s.accepted, s.code) for s in session.statuses.values()] == [(True, 0)] * 5
+    assert [c.move_list for c in session.commands] == [c.move_list for c in load_session(demo_bag).commands]
+    done = _run("bag", "replay", str(old), "--rate", "4", *NO_ARM)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert f"5 accepted, 0 rejected; the arm is in {GOAL} {GOAL_LABEL}" in done.stdout
+    assert done.stdout.count(": accepted -> ") == 5

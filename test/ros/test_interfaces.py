@@ -19,9 +19,14 @@ def test_interfaces_have_the_documented_fields() -> None:
     assert set(ArmState.get_fields_and_field_types()) == {
         "header", "arm", "links", "width", "word", "vertical", "last_command"}
     assert set(MoveCommand.get_fields_and_field_types()) == {
-        "header", "sequence", "expected_state", "moves", "duration"}
+        "header", "commander", "sequence", "expected_state", "moves", "duration"}
     assert set(CommandStatus.get_fields_and_field_types()) == {
-        "sequence", "accepted", "message", "state"}
+        "sequence", "commander", "accepted", "code", "message", "state"}
+    codes = {name: getattr(CommandStatus, name) for name in dir(CommandStatus)
+             if name.isupper() and isinstance(getattr(CommandStatus, name), int)}
+    assert codes == {"ACCEPTED": 1, "DONE": 2, "REJECTED_BUSY": 10, "REJECTED_STALE": 11,
+                     "REJECTED_DUPLICATE": 12, "REJECTED_WRONG_STATE": 13, "REJECTED_ILLEGAL_MOVE": 14,
+                     "REJECTED_BAD_DURATION": 15, "REJECTED_MALFORMED": 16, "REJECTED_INTERNAL": 17}
     assert set(PlanPath.Request.get_fields_and_field_types()) == {"start", "goal", "metric"}
     response = PlanPath.Response.get_fields_and_field_types()
     assert response["trajectory"] == "trajectory_msgs/JointTrajectory"
@@ -46,7 +51,7 @@ def test_move_command_round_trip_through_another_process(ros, node_processes) ->
     echo = node_processes([sys.executable, str(Path(__file__).with_name("echo_node.py"))])
     received = ros.collect(MoveCommand, "echo/out")
     pub = ros.node.create_publisher(MoveCommand, "echo/in", 10)
-    sent = MoveCommand(sequence=7, expected_state="ENE", duration=0.5, moves=[
+    sent = MoveCommand(commander="echo test", sequence=7, expected_state="ENE", duration=0.5, moves=[
         Move(links=[1, 2], from_directions="EN", to_directions="NE"),
         Move(links=[3], from_directions="E", to_directions="S")])
     sent.header.frame_id = "base"

@@ -11,20 +11,23 @@ PROBES = 50  # sequence numbers below this are the tests' probes
 
 
 def test_a_rejected_step_is_replanned(ros, node_processes):
-    """Someone else takes the planner's next sequence number: the arm rejects the
-    planner's second command as a duplicate, and the planner replans and arrives."""
-    from robot_pip_planner_interfaces.msg import MoveCommand
+    """Someone else takes the planner's next sequence number under the planner's name:
+    the arm rejects the planner's second command as stale, and the planner replans and
+    arrives."""
+    from robot_pip_planner_interfaces.msg import CommandStatus, MoveCommand
 
     # The intruder's command must reach the arm before the planner's second one: a
     # short plan whose first step lasts 1.5 s, plenty for one message on a loaded machine.
     pair, statuses, intruder, run, first = _intruded_run(ros, node_processes, "/replan1")
-    intruder.publish(MoveCommand(sequence=first.sequence + 1, expected_state="?"))
+    intruder.publish(MoveCommand(commander=first.commander, sequence=first.sequence + 1, expected_state="?"))
     status, result = run.result()
     assert result.success, pair.logs()
     assert result.final_state == ARM.parse_state("{8}")
     assert "(1 replans)" in result.message
     rejected = [s for s in statuses if s.sequence == first.sequence + 1]
-    assert [s.message for s in rejected][-1] == f"duplicate sequence number {first.sequence + 1}: ignored"
+    assert rejected[-1].code == CommandStatus.REJECTED_STALE
+    assert rejected[-1].message == (f"stale sequence number {first.sequence + 1}: commander "
+                                    f"{first.commander!r} already sent {first.sequence + 1}")
     assert "replanning" in pair.planner.output()
     # After the replan the feedback starts again at step 1 of the new plan.
     assert [f.step for f in run.feedback].count(1) == 2
@@ -64,17 +67,20 @@ def _arm_hears(intruder, statuses) -> None:
 
 def test_someone_elses_duplicate_of_the_running_command_is_ignored(ros, node_processes):
     """While the arm carries out the planner's command, another node sends the same
-    sequence number: the arm rejects that duplicate, and the planner (which saw its own
+    commander and sequence number: the arm rejects that duplicate, and the planner (which saw its own
     command accepted) is not misled by the rejection: no replan."""
     from robot_pip_planner_interfaces.msg import MoveCommand
 
     # A short plan of long steps: the copy arrives while the first step is running.
     pair, statuses, intruder, run, first = _intruded_run(ros, node_processes, "/replan3")
-    intruder.publish(MoveCommand(sequence=first.sequence, expected_state="?"))
+    from robot_pip_planner_interfaces.msg import CommandStatus
+
+    intruder.publish(MoveCommand(commander=first.commander, sequence=first.sequence, expected_state="?"))
     status, result = run.result()
     assert result.success, pair.logs()
     assert result.final_state == ARM.parse_state("{8}") and "replans" not in result.message, pair.logs()
     dup = [s for s in statuses if s.sequence == first.sequence and not s.accepted]
+    assert dup and dup[-1].code == CommandStatus.REJECTED_DUPLICATE
     assert dup and dup[-1].message == (f"duplicate sequence number {first.sequence}: ignored "
                                        "(it is the command being carried out)")
 

@@ -44,20 +44,34 @@ class ArmClient:
     def word(self):
         return self.states[-1].word
 
-    def send(self, moves, expected=None, duration=0.0, sequence=None):
+    def send(self, moves, expected=None, duration=0.0, sequence=None, commander=""):
+        """Send a command and return the arm's first answer to it."""
         from robot_pip_planner.ros.conversions import move_to_msg
         from robot_pip_planner_interfaces.msg import MoveCommand
 
+        return self.send_msg(MoveCommand(
+            commander=commander, sequence=self._next(sequence),
+            expected_state=self.word if expected is None else expected,
+            moves=[move_to_msg(m) for m in moves], duration=duration))
+
+    def _next(self, sequence=None):
         if sequence is None:
             self.sequence += 1
             sequence = self.sequence
-        expected = self.word if expected is None else expected
-        seen = len([s for s in self.statuses if s.sequence == sequence])
-        self.pub.publish(MoveCommand(sequence=sequence, expected_state=expected,
-                                     moves=[move_to_msg(m) for m in moves], duration=duration))
-        answers = wait_until(
-            lambda: self._check() or [s for s in self.statuses if s.sequence == sequence][seen:],
-            10, what=f"the status of command {sequence}")
+        return sequence
+
+    def answers(self, msg):
+        from robot_pip_planner.ros.command_rules import MAX_COMMANDER_CHARS
+
+        # a commander too long to be one is answered as ""
+        commander = msg.commander if len(msg.commander) <= MAX_COMMANDER_CHARS else ""
+        return [s for s in self.statuses if (s.sequence, s.commander) == (msg.sequence, commander)]
+
+    def send_msg(self, msg):
+        seen = len(self.answers(msg))
+        self.pub.publish(msg)
+        answers = wait_until(lambda: self._check() or self.answers(msg)[seen:], 10,
+                             what=f"the status of command {msg.sequence}")
         return answers[0]
 
 
@@ -94,7 +108,7 @@ def test_initial_state_and_transient_local_state(arm):
 def test_rejects_a_wrong_expected_state(arm):
     n, word = len(arm.states), arm.word
     status = arm.send([Move((9,), "E", "N")], expected=ARM.home)
-    assert not status.accepted
+    assert not status.accepted and status.code == status.REJECTED_WRONG_STATE
     assert status.message == f"expected state {ARM.home!r} is not the arm's state {word!r}"
     assert status.state == word
     _unchanged(arm, n, word)
@@ -112,6 +126,7 @@ def test_rejects_an_illegal_move(arm, move, message):
     n, word = len(arm.states), arm.word
     status = arm.send([move])
     assert not status.accepted and re.search(message, status.message), status.message
+    assert status.code == status.REJECTED_ILLEGAL_MOVE
     _unchanged(arm, n, word)
 
 
@@ -121,7 +136,7 @@ def test_rejects_moves_that_do_not_commute(arm):
     fold = Move((7, 8), "NE", "EN"), Move((9,), "E", "S")
     assert set(fold) <= set(legal)
     status = arm.send(list(fold))
-    assert not status.accepted
+    assert not status.accepted and status.code == status.REJECTED_ILLEGAL_MOVE
     assert "do not commute" in status.message and "fold the arm" in status.message
     _unchanged(arm, n, word)
 
@@ -142,6 +157,7 @@ def test_accepts_a_cube_and_publishes_state_joints_and_markers(arm):
     target = ARM.apply(word, moves)
     status = arm.send(moves)
     assert status.accepted and status.message == "ok" and status.state == target
+    assert status.code == status.DONE  # at time_scale 0: done at once, no ACCEPTED first
     wait_until(lambda: arm.word == target, 5, what="the new state")
     assert arm.states[-1].last_command == status.sequence
     wait_until(lambda: arm.joints and list(arm.joints[-1].position) == pytest.approx(joint_angles(target)),
@@ -155,18 +171,77 @@ def test_accepts_a_cube_and_publishes_state_joints_and_markers(arm):
     assert back.accepted and back.state == word
 
 
-def test_ignores_a_duplicate_sequence_number(arm):
+def test_rejects_a_repeated_or_smaller_sequence_number_as_stale(arm):
     word = arm.word
     move = ARM.moves_at(word)[0]
     first = arm.send([move])
     assert first.accepted
     wait_until(lambda: arm.word != word, 5, what="the first command's state")
     n, now = len(arm.states), arm.word
-    again = arm.send([move.inverse()], sequence=first.sequence)
-    assert not again.accepted
-    assert again.message == f"duplicate sequence number {first.sequence}: ignored"
-    _unchanged(arm, n, now)
+    for seq in (first.sequence, first.sequence - 1, 1):
+        again = arm.send([move.inverse()], sequence=seq)
+        assert not again.accepted and again.code == again.REJECTED_STALE
+        assert again.message == f"stale sequence number {seq}: commander '' already sent {first.sequence}"
+        _unchanged(arm, n, now)
     assert arm.send([move.inverse()]).accepted
+
+
+def test_sequence_numbers_increase_per_commander(arm):
+    """Each commander has its own numbers; a smaller one of the same commander is stale."""
+    word = arm.word
+    move = ARM.moves_at(word)[0]
+    a = arm.send([move], commander="alpha", sequence=10**6)
+    assert a.code == a.DONE and a.commander == "alpha"
+    b = arm.send([move.inverse()], commander="beta", sequence=3)  # smaller, other commander
+    assert b.code == b.DONE and b.commander == "beta"
+    stale = arm.send([move], commander="alpha", sequence=10**6 - 1)
+    assert stale.code == stale.REJECTED_STALE and "commander 'alpha' already sent 1000000" in stale.message
+    assert arm.word == word
+    assert arm.send([move], commander="alpha", sequence=10**6 + 1).code == a.DONE
+    assert arm.send([move.inverse()], commander="beta", sequence=4).code == a.DONE
+
+
+@pytest.mark.parametrize("duration", [float("inf"), float("-inf"), float("nan"), 1e300, 1e10, -1.0, -1e-9, 60.001])
+def test_rejects_a_bad_duration_and_stays_responsive(arm, duration):
+    n, word = len(arm.states), arm.word
+    status = arm.send([ARM.moves_at(word)[0]], duration=duration)
+    assert not status.accepted and status.code == status.REJECTED_BAD_DURATION
+    assert status.message.startswith("duration must be a finite number of seconds in [0, 60], got ")
+    _unchanged(arm, n, word)
+    assert arm.sim.alive()
+    move = ARM.moves_at(word)[0]
+    assert arm.send([move], duration=60.0).code == status.DONE  # the limit itself is fine
+    assert arm.send([move.inverse()]).code == status.DONE
+
+
+def test_bounds_every_string_and_array_before_use(arm):
+    from robot_pip_planner.ros.command_rules import MAX_COMMANDER_CHARS
+    from robot_pip_planner.ros.conversions import move_to_msg
+    from robot_pip_planner_interfaces.msg import Move as MoveMsg, MoveCommand
+
+    n, word = len(arm.states), arm.word
+    legal = [move_to_msg(ARM.moves_at(word)[0])]
+    huge = "N" * 100_000
+    cases = [
+        (MoveCommand(commander="c" * (MAX_COMMANDER_CHARS + 1), expected_state=word, moves=legal),
+         f"commander of {MAX_COMMANDER_CHARS + 1} characters"),
+        (MoveCommand(expected_state=huge, moves=legal), "expected state of 100000 characters"),
+        (MoveCommand(expected_state=word, moves=legal * 10), "10 moves: a command of this arm has at most 9"),
+        (MoveCommand(expected_state=word, moves=[MoveMsg(links=list(range(50_000)), from_directions="E",
+                                                         to_directions="N")]), "move 1 names 50000 links"),
+        (MoveCommand(expected_state=word, moves=[MoveMsg(links=[9], from_directions=huge, to_directions="E")]),
+         "move 1 names 1 links with 100000 and 1 direction characters (at most 2 links and 2 characters)"),
+    ]
+    for msg, why in cases:
+        msg.sequence = arm._next()
+        status = arm.send_msg(msg)
+        assert status.code == status.REJECTED_MALFORMED and why in status.message, status.message
+        assert len(status.message) < 200 and len(status.commander) <= MAX_COMMANDER_CHARS
+    _unchanged(arm, n, word)
+    # a wrong expected state just under the bound is quoted short
+    status = arm.send([ARM.moves_at(word)[0]], expected="E" * 100)
+    assert status.code == status.REJECTED_WRONG_STATE and len(status.message) < 200
+    assert "... (100 characters)" in status.message
 
 
 def test_rejects_commands_while_moving(arm, ros):
@@ -192,14 +267,18 @@ def test_rejects_commands_while_moving(arm, ros):
                                     moves=[move_to_msg(move)]))
         busy = arm.send([move])
         assert not busy.accepted and busy.message == f"busy: still carrying out command {slow}"
+        assert busy.code == busy.REJECTED_BUSY
         # a turning joint passes through intermediate angles
         before, after = joint_angles(word), joint_angles(ARM.apply(word, [move]))
         j = next(i for i, (a, b) in enumerate(zip(before, after)) if a != b)
         low, high = sorted((before[j], after[j]))
         wait_until(lambda: low + 0.05 < arm.joints[-1].position[j] < high - 0.05, 5,
                    interval=0.005, what="an intermediate joint angle")
-        done = wait_until(lambda: [s for s in arm.statuses if s.sequence == slow], 5, what="the slow command")
-        assert done[0].accepted
+        wait_until(lambda: len([s for s in arm.statuses if s.sequence == slow]) >= 2, 5,
+                   what="the slow command's end")
+        answers = [s for s in arm.statuses if s.sequence == slow]
+        assert [(s.code, s.accepted) for s in answers[-2:]] == [(busy.ACCEPTED, True), (busy.DONE, True)]
+        assert answers[0].message == "accepted: moving for 0.5 s"
     finally:
         time_scale(0.0)
     assert arm.send([move.inverse()]).accepted
