@@ -12,6 +12,9 @@ Nothing in the core imports this package.  Modules:
 ``arm_watch``     the arm's DDS liveliness and the count of arms on its topics.
 ``qos``           the QoS profiles of the topics and services (the arm's liveliness lease).
 ``sim_arm_node``  the simulated arm (``sim_arm_node`` entry point).
+``command_rules`` what the arm checks of a command first: bounds, duration, per-commander
+                  sequence numbers (no rclpy).
+``state_file``    the arm's state kept across restarts, written atomically (no rclpy).
 ``markers``       RViz markers of an arm and its grid.
 ``runtime``       a node spun in a background thread (used by bag recording and replay).
 ``demo_client``   the demo's client: plan and execute through the planner node.

@@ -120,7 +120,7 @@ def test_a_restarted_arm_resumes_from_its_state_file(ros, node_processes, tmp_pa
     wait_until(lambda: not sim.alive() or states, 20, what="the restarted arm's state")
     assert sim.alive(), sim.output()
     assert (states[-1].word, states[-1].last_command) == (word, 109)
-    assert f"(resumed from {state_file})" in sim.output()
+    wait_until(lambda: f"(resumed from {state_file})" in sim.output(), 10, what="the log line")
     # and it goes on from there
     assert _drive(ros, sim, states, statuses, pub, word, "{3}", first_seq=200) == load_state(state_file, ARM)[0]
 
