@@ -47,7 +47,7 @@ def follow_pair(module_processes, ros):
 def demo_bag(tmp_path_factory, follow_pair) -> Path:
     path = tmp_path_factory.mktemp("demo") / "session"
     done = _run("demo", "--record", str(path), "--links", str(LINKS), "--goal", GOAL_LABEL,
-                "--move-duration", str(MOVE), "--namespace", DEMO_NS)
+                "--move-duration", str(MOVE), "--namespace", DEMO_NS, "--picture", "")
     assert done.returncode == 0, done.stdout + done.stderr
     assert f"to {path}" in done.stdout.splitlines()[-1], done.stdout
     return path
