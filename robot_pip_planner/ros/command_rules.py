@@ -42,6 +42,7 @@ __all__ = [
     "SequenceBook",
     "check_shape",
     "check_duration",
+    "is_rejection",
 ]
 
 #: Longest ``commander`` accepted.
@@ -99,6 +100,18 @@ def check_shape(msg: Any, links: int, *, move_links: int | None = None, move_cha
                                                   f"{len(m.from_directions)} and {len(m.to_directions)} "
                                                   f"direction characters (at most {most_links} links "
                                                   f"and {most_chars} characters)")
+
+
+def is_rejection(status: Any) -> bool:
+    """Whether a ``CommandStatus`` is a rejection: decided on its code, never its text.
+
+    >>> from types import SimpleNamespace
+    >>> class Status(SimpleNamespace):
+    ...     REJECTED_BUSY = 10
+    >>> is_rejection(Status(code=2)), is_rejection(Status(code=11))
+    (False, True)
+    """
+    return int(status.code) >= int(type(status).REJECTED_BUSY)
 
 
 def check_duration(duration: float, limit: float) -> None:

@@ -71,6 +71,7 @@ from ..errors import PipPlannerError
 from ..poset.pip import PIP
 from ._main import run_node
 from .arm_watch import ArmWatch
+from .command_rules import is_rejection
 from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, move_to_msg
 from .diagnostics import DiagnosticsPublisher, PlannerCounters, hardware_id, planner_status
 from .guard import callback, quote, short
@@ -273,7 +274,7 @@ class PlannerNode(PlanningServices, Node):
             return  # an answer to someone else's command
         seq = int(msg.sequence)
         known = self._statuses.get(seq)
-        if known is not None and not _rejected(known) and _rejected(msg):
+        if known is not None and not is_rejection(known) and is_rejection(msg):
             return  # the arm took this number already: the rejection is of someone else's copy
         self._statuses[seq] = msg
         while len(self._statuses) > 1000:
@@ -415,7 +416,7 @@ class PlannerNode(PlanningServices, Node):
             if seq in self._applied:
                 return True
             status = self._statuses.get(seq)
-            return status is not None and _rejected(status)
+            return status is not None and is_rejection(status)
 
         if not await self._wait(answered, timeout):
             if self._closing:
@@ -434,11 +435,6 @@ class PlannerNode(PlanningServices, Node):
         if self._word != after:
             return f"command {seq}: the arm reports {self._word}, the plan expected {after}"
         return None
-
-
-def _rejected(status: CommandStatus) -> bool:
-    """Whether the arm's answer is a rejection (decided on the code, never the text)."""
-    return status.code >= CommandStatus.REJECTED_BUSY
 
 
 def main(args: Sequence[str] | None = None) -> int:

@@ -97,12 +97,7 @@ class SimArmNode(Node):
         self._frame_id = declare_string(self, "frame_id", "world", "Frame of the markers")
         rate = declare_float(self, "publish_rate", 10.0, "joint_states per second",
                              low=0.1, high=1000.0)
-        self._max_duration = declare_float(
-            self, "max_command_duration", DEFAULT_MAX_COMMAND_DURATION,
-            "Longest duration (s) a command may ask for; longer ones are rejected",
-            low=0.0, high=MAX_COMMAND_DURATION_LIMIT)
-        self._state_file = declare_string(
-            self, "state_file", "", "Resume from this file and rewrite it after every command (empty: none)")
+        self._declare_command_limits()
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
         self._lock = threading.Lock()
@@ -135,6 +130,18 @@ class SimArmNode(Node):
         DiagnosticsPublisher(self, self._diagnostics, callback_group=group)
         with self._lock:
             self._publish_state()
+        self._log_start()
+
+    def _declare_command_limits(self) -> None:
+        """The parameters ``max_command_duration`` and ``state_file``."""
+        self._max_duration = declare_float(
+            self, "max_command_duration", DEFAULT_MAX_COMMAND_DURATION,
+            "Longest duration (s) a command may ask for; longer ones are rejected",
+            low=0.0, high=MAX_COMMAND_DURATION_LIMIT)
+        self._state_file = declare_string(
+            self, "state_file", "", "Resume from this file and rewrite it after every command (empty: none)")
+
+    def _log_start(self) -> None:
         where = f" (resumed from {self._state_file})" if self._resumed else ""
         if self._geometry:
             self.get_logger().info(
