@@ -30,7 +30,7 @@ robot_pip_planner.errors.InvalidStateError: state '{4,1}': label positions must 
 """
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 
 from ..errors import InvalidStateError
 from .base import format_label  # the one writer of labels; read_label reads them
