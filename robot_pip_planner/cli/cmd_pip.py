@@ -76,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
         title = arm.title if arm.geometry is None else f"{arm.name} n={arm.size}"
         print(to_dot(pip, elements, texts, title=f"{title} rooted at {word}"))
     else:
-        what = (f"{arm.title}, PIP rooted at {word}" if arm.geometry is None
+        what = (f"{arm.title}, PIP rooted at {arm.describe_state(word)}" if arm.geometry is None
                 else f"PIP of the {arm.name} arm with {arm.size} links, rooted at {word}")
         print(f"{what}: "
               f"{len(pip)} elements, {len(pip.covers())} covers, "

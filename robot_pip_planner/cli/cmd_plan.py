@@ -5,9 +5,10 @@ import argparse
 import itertools
 import math
 import sys
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 
 from ..errors import InvalidInputError
+from ..models.base import AnyModel, Move
 from ..planning.euclidean import MAX_EUCLIDEAN_MOVES
 from ..planning.planner import METRICS, Plan, plan
 from .common import add_arm_arguments, arm_from_args
@@ -31,12 +32,33 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="also draw the plan: a picture (.png, .svg, .pdf) or an animation (.gif); "
                         "an existing FILE only with --force")
     p.add_argument("--force", action="store_true", help="with --render: replace an existing file")
+    p.add_argument("--view", choices=VIEWS, default="arm",
+                   help="text output: the arm's states (arm, the default), or for the strip arm the "
+                        "F-paths of the positive arm in the pyramid Pyr_n the states unfold to (pyramid)")
     add_quiet_argument(p)
     p.set_defaults(func=run)
 
 
+#: The views of ``plan --view``.
+VIEWS = ("arm", "pyramid")
+
+
+def _move_text(m, show: Callable[[str], str]) -> str:
+    """An arm's move with its directions written by ``show`` (other moves as they are)."""
+    return str(Move(m.links, show(m.from_dirs), show(m.to_dirs))) if isinstance(m, Move) else str(m)
+
+
+def _note(arm: AnyModel, view: str) -> str | None:
+    if view == "pyramid":
+        return (f"pyramid view: each state unfolded to its F-path, the positive arm in Pyr_{arm.size} "
+                "(every vertical link turned N; Proposition prop:model2)")
+    return None
+
+
 def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
+    if args.view == "pyramid":
+        _shown(arm, args.view)  # refuse other arms before planning
     start = arm.home if args.start is None else args.start
     result = plan(arm, start, args.goal, args.metric, move_duration=args.move_duration)
     if not math.isfinite(result.duration):
@@ -46,9 +68,25 @@ def run(args: argparse.Namespace) -> int:
         from .render import cli_render_plan  # matplotlib only when a picture is asked for
 
         cli_render_plan(result, args.render, force=args.force, quiet=args.quiet, model=arm)
-    pieces = result.iter_json(states=args.states) if args.json else plan_lines(result, states=args.states, title=arm.title)
+    pieces = result.iter_json(states=args.states) if args.json else plan_lines(result, states=args.states, title=arm.title, note=_note(arm, args.view),
+                                                                      show=_shown(arm, args.view))
     write_pieces(pieces, "\n" if args.json else None)
     return 0
+
+
+def _shown(arm: AnyModel, view: str = "arm") -> Callable[[str], str] | None:
+    """How the text output writes a state: an arm's as its word, other models' in their
+    readable form (:meth:`~robot_pip_planner.models.base.Model.describe_state`); with
+    ``view == "pyramid"`` a strip state as the F-path it unfolds to
+    (:func:`~robot_pip_planner.paper.pyramid.unfold`, Proposition ``prop:model2``)."""
+    if view == "pyramid":
+        if arm.name != "strip":
+            raise InvalidInputError(f"--view pyramid unfolds the strip arm into the pyramid, not the {arm.name[:60]} "
+                                    "arm (Proposition prop:model2)")
+        from ..paper.pyramid import unfold
+
+        return unfold
+    return arm.describe_state if arm.geometry is None else None
 
 
 def write_pieces(pieces: Iterable[str], end: str | None) -> None:
@@ -70,18 +108,24 @@ def format_plan(p: Plan, title: str | None = None) -> str:
     return "\n".join(plan_lines(p, title=title))
 
 
-def plan_lines(p: Plan, *, states: bool = True, title: str | None = None) -> Iterator[str]:
-    """The lines of :func:`format_plan`, one by one (``states=False``: no state words)."""
+def plan_lines(p: Plan, *, states: bool = True, title: str | None = None,
+               show: Callable[[str], str] | None = None, note: str | None = None) -> Iterator[str]:
+    """The lines of :func:`format_plan`, one by one (``states=False``: no state words;
+    ``show``: how a state, and letter by letter an arm's move, is written; default: as is;
+    ``note``: a second header line)."""
+    show = show or str
     count = "unknown (too many to count)" if p.optimal_move_sequences is None else str(p.optimal_move_sequences)
     yield (title or f"{p.arm} arm, {p.links} links") + ("" if p.geometry is None else f" (width {p.geometry.width})") + f", metric {p.metric}"
-    yield f"start {p.start}  ->  goal {p.goal}"
+    if note:
+        yield note
+    yield f"start {show(p.start)}  ->  goal {show(p.goal)}"
     yield (f"{p.num_moves} moves, {p.num_steps} steps of simultaneous moves, {p.duration:g} s; "
            f"optimal move sequences: {count}")
-    words = iter(p.states) if states else itertools.repeat("")
+    words = map(show, p.states) if states else itertools.repeat("")
     yield f"  0  {next(words)}".rstrip()
     width = max(len(str(len(p.steps))), 3)
     for k, (step, state) in enumerate(zip(p.steps, words), 1):
-        moves = "; ".join(str(m) for m in step)
+        moves = "; ".join(_move_text(m, show) for m in step)
         yield f"{k:>{width}}  {state}  {moves}" if states else f"{k:>{width}}  {moves}"
     if p.euclidean is not None:
         yield from p.euclidean.summary_lines()

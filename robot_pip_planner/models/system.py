@@ -110,8 +110,21 @@ class SystemArm:
         return self.system.format_state(self.system.home)
 
     def describe_state(self, word: str) -> str:
-        """A system's state is shown as its word."""
-        return word
+        """A system's state for people: the vertices whose label is not the one most
+        common at home, by label (``all 0`` when none).
+
+        >>> from robot_pip_planner.systems.library import repellent_particles
+        >>> SystemArm(repellent_particles(5)).describe_state("10100")
+        '1 at 1 3'
+        """
+        state = self.system.parse_state(word)
+        home = list(self.system.home)
+        default = max(self.system.labels, key=lambda a: (home.count(a), -self.system.labels.index(a)))
+        groups: dict[object, list[str]] = {}
+        for v, a in zip(self.system.vertices, state):
+            if a != default:
+                groups.setdefault(a, []).append(_vertex_text(v))
+        return "; ".join(f"{a} at {' '.join(vs)}" for a, vs in groups.items()) or f"all {default}"
 
     def parse_state(self, text: str) -> str:
         """A state in the system's notation (a word, comma-separated labels, ``home`` or a
@@ -260,6 +273,13 @@ class SystemArm:
         for g in gens:
             state = self.system.act(state, g)
         return self.system.format_state(state)
+
+
+def _vertex_text(v: object) -> str:
+    """A vertex for people: a point as ``(3,0)``, a name as itself."""
+    if isinstance(v, tuple):
+        return "(" + ",".join(map(str, v)) + ")" if len(v) > 1 else str(v[0])
+    return str(v)
 
 
 def load_system_arm(path: str | os.PathLike, *, max_states: int = DEFAULT_MAX_STATES) -> SystemArm:
