@@ -68,8 +68,11 @@ def run(args: argparse.Namespace) -> int:
         from .render import cli_render_plan  # matplotlib only when a picture is asked for
 
         cli_render_plan(result, args.render, force=args.force, quiet=args.quiet, model=arm)
-    pieces = result.iter_json(states=args.states) if args.json else plan_lines(result, states=args.states, title=arm.title, note=_note(arm, args.view),
-                                                                      show=_shown(arm, args.view))
+    if args.json:
+        pieces = result.iter_json(states=args.states)
+    else:
+        pieces = plan_lines(result, states=args.states, title=arm.title, note=_note(arm, args.view),
+                            show=_shown(arm, args.view))
     write_pieces(pieces, "\n" if args.json else None)
     return 0
 
