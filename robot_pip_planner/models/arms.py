@@ -79,7 +79,7 @@ class QuadrantArm(Arm):
 
     def paper_coordinates(self, i: int) -> tuple[int, int]:
         """Element ``i`` as the lattice point ``(x, y)`` of ``QP_n`` (``0 <= y <= x <= n-1``)."""
-        k, t = self.pip.label(i)
+        k, t = self.element_coordinates(i)
         return (t + k - 2, k - 1)
 
 

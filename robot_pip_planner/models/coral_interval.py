@@ -23,7 +23,7 @@ True
 """
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 
@@ -36,9 +36,21 @@ __all__ = ["coral_interval", "coral_move_arrays", "Run"]
 _INT64_MAX = 2**63 - 1
 
 
+class _Tunnel(Protocol):
+    """What the run-by-run interval reads of a :class:`~robot_pip_planner.models.tunnel.TunnelArm`."""
+
+    @property
+    def links(self) -> int: ...
+
+    @property
+    def coral(self) -> Any: ...
+
+    def ideal_generators(self, word: str) -> list[tuple[str, int]]: ...
+
+
 class Run(NamedTuple):
-    """The elements ``(word, f)``, ``lo <= f <= hi``, of ``B``: ids ``first .. first+count-1``
-    (decreasing ``f``) at positions ``pos .. pos+count-1``."""
+    """The elements ``(word, f)``, ``lo <= f <= hi``, of ``B``: ids ``first .. first+length-1``
+    (decreasing ``f``) at positions ``pos .. pos+length-1``."""
 
     word: str
     undo: bool
@@ -49,33 +61,34 @@ class Run(NamedTuple):
     pos: int = 0
 
     @property
-    def count(self) -> int:
+    def length(self) -> int:
+        """How many elements the run holds."""
         return self.hi - self.lo + 1
 
-    def at(self, f: np.ndarray) -> np.ndarray:
+    def at(self, f: Any) -> Any:
         """Positions of the elements ``(word, f)``."""
         return self.pos + self.hi - f
 
 
-def _runs(arm, a: str, b: str) -> list[Run]:
+def _runs(arm: _Tunnel, a: str, b: str) -> list[Run]:
     coral = arm.coral
     coral.size  # noqa: B018 - fills the subtree sizes bottom-up
-    la, lb = dict(arm._generators(a)), dict(arm._generators(b))
+    la, lb = dict(arm.ideal_generators(a)), dict(arm.ideal_generators(b))
     out = []
     for S in list(la) + [S for S in lb if S not in la]:
         fm = coral.fmax(S)
         fa, fb = la.get(S), lb.get(S)
-        if fb is None:
+        if fb is None and fa is not None:
             lo, hi, undo = fa, fm, True
-        elif fa is None:
+        elif fa is None and fb is not None:
             lo, hi, undo = fb, fm, False
-        elif fa != fb:
+        elif fa is not None and fb is not None and fa != fb:
             lo, hi, undo = min(fa, fb), max(fa, fb) - 1, fa < fb
         else:
             continue
         out.append(Run(S, undo, lo, hi, fm, coral.node(S)[3] + fm - hi))
     out.sort(key=lambda r: r.first)
-    pos = np.cumsum([0] + [r.count for r in out]).tolist()
+    pos = np.cumsum([0] + [r.length for r in out]).tolist()
     return [r._replace(pos=p) for r, p in zip(out, pos)]
 
 
@@ -85,7 +98,7 @@ def _join(owner: Run, lower: Run, lo: int, hi: int, shift: int = 0) -> tuple[np.
     return owner.at(f), lower.at(f + shift)
 
 
-def _edges(arm, runs: list[Run]) -> tuple[np.ndarray, np.ndarray]:
+def _edges(arm: _Tunnel, runs: list[Run]) -> tuple[np.ndarray, np.ndarray]:
     by_word = {r.word: r for r in runs}
     pairs = []
     for r in runs:
@@ -112,33 +125,33 @@ def _edges(arm, runs: list[Run]) -> tuple[np.ndarray, np.ndarray]:
     return owners.astype(np.int64), lower.astype(np.int64)
 
 
-def _child_words(arm, word: str) -> list[str]:
+def _child_words(arm: _Tunnel, word: str) -> list[str]:
     up, row, cost, _ = arm.coral.node(word)
-    return [word + letter for letter, *_ in arm.coral._children(up, row, cost)]
+    return [word + letter for letter, *_ in arm.coral.children(up, row, cost)]
 
 
-def coral_interval(arm, a: str, b: str) -> Interval:
+def coral_interval(arm: _Tunnel, a: str, b: str) -> Interval:
     """The interval ``B`` from state ``a`` to state ``b`` (legal words) of a
     :class:`~robot_pip_planner.models.tunnel.TunnelArm`, equal to
     :func:`~robot_pip_planner.poset.intervals.interval` on its ideals; ``data`` holds
     the runs (for :func:`coral_move_arrays`)."""
     runs = _runs(arm, a, b)
-    m = sum(r.count for r in runs)
+    m = sum(r.length for r in runs)
     owners, lower = _edges(arm, runs)
     low_ptr, low = from_pairs(m, owners, lower)
-    undo = np.repeat([r.undo for r in runs], [r.count for r in runs]).astype(bool)
-    if runs and runs[-1].first + runs[-1].count - 1 > _INT64_MAX:
-        return Interval(undo, low_ptr, low, segments=[(r.first, r.count) for r in runs], data=runs)
+    undo = np.repeat([r.undo for r in runs], [r.length for r in runs]).astype(bool)
+    if runs and runs[-1].first + runs[-1].length - 1 > _INT64_MAX:
+        return Interval(undo, low_ptr, low, segments=[(r.first, r.length) for r in runs], data=runs)
     ids = np.arange(m, dtype=np.int64)
     if runs:
-        ids += np.repeat(np.array([r.first - r.pos for r in runs], dtype=np.int64), [r.count for r in runs])
+        ids += np.repeat(np.array([r.first - r.pos for r in runs], dtype=np.int64), [r.length for r in runs])
     return Interval(undo, low_ptr, low, ids=ids, data=runs)
 
 
-def coral_move_arrays(arm, runs: list[Run]) -> MoveArrays:
+def coral_move_arrays(arm: _Tunnel, runs: list[Run]) -> MoveArrays:
     """The moves (adding each element, as :meth:`TunnelArm.describe_element`) of the
     positions of ``B`` given by its runs."""
-    counts = [r.count for r in runs]
+    counts = [r.length for r in runs]
     f = np.repeat([r.hi for r in runs], counts) - (np.arange(sum(counts)) - np.repeat([r.pos for r in runs], counts))
     n_e = np.repeat([r.word.count("E") for r in runs], counts)
     length = np.repeat([len(r.word) for r in runs], counts)

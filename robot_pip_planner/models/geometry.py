@@ -175,7 +175,7 @@ def grid_extent(arm: HasGeometry | int, width: int | None = None) -> tuple[int, 
     return geometry.extent
 
 
-def _fractions(moves: Sequence[_MoveLike], fraction) -> list[float]:
+def _fractions(moves: Sequence[_MoveLike], fraction: float | Sequence[float]) -> list[float]:
     """One fraction per move: ``fraction`` itself, or its entries (one per move)."""
     if isinstance(fraction, (int, float, np.floating, np.integer)):
         if not 0.0 <= fraction <= 1.0:
@@ -218,14 +218,14 @@ def link_vectors(word: str, moves: Iterable[_MoveLike] = (), fraction: float | S
             vec[i + 1] = a + b - mid
         elif len(m.links) == 1:
             i = m.links[0] - 1
-            a = _step(m.from_dirs)
-            b = _step(m.to_dirs)
-            cross = a[0] * b[1] - a[1] * b[0]  # +1: counter-clockwise
+            a0, a1 = _step(m.from_dirs)
+            b0, b1 = _step(m.to_dirs)
+            cross = a0 * b1 - a1 * b0  # +1: counter-clockwise
             if cross == 0:
                 raise ValueError(f"move {m} is not a quarter turn")
             t = cross * f * math.pi / 2
             c, s = math.cos(t), math.sin(t)
-            vec[i] = (c * a[0] - s * a[1], s * a[0] + c * a[1])
+            vec[i] = (c * a0 - s * a1, s * a0 + c * a1)
         else:
             raise ValueError(f"move {m} must change one or two links")
     return vec

@@ -19,6 +19,7 @@ import itertools
 import random
 from bisect import bisect_right
 from collections.abc import Iterable, Sequence
+from typing import Any, cast
 from functools import cached_property
 
 import numpy as np
@@ -26,7 +27,7 @@ import numpy as np
 from ..errors import IllegalMoveError, InvalidInputError, InvalidStateError
 from ..poset.ideals import check_consistent_ideal
 from ..poset.intervals import Interval, interval
-from ..poset.pip import PIP
+from ..poset.pip import PIP, PIPView
 from .base import Move, format_label, vertical_positions
 from .geometry import HEIGHT, ArmGeometry
 from .labels import excerpt, read_state
@@ -40,16 +41,17 @@ ALIASES = {"e": "E", "r": "E", "n": "N", "u": "N", "s": "S", "d": "S"}
 _FOLD = {"N", "S"}
 
 
-class _ChainLabels(Sequence):
+class _ChainLabels(Sequence[tuple[int, int]]):
     """Lazy labels ``(k, t)`` of a PIP stored chain by chain."""
 
     def __init__(self, offsets: np.ndarray) -> None:
         self._off = offsets.tolist()
 
     def __len__(self) -> int:
-        return self._off[-1]
+        n: int = self._off[-1]
+        return n
 
-    def __getitem__(self, i):  # type: ignore[override]
+    def __getitem__(self, i: Any) -> Any:
         if isinstance(i, slice):
             return [self[j] for j in range(*i.indices(len(self)))]
         if not -len(self) <= i < len(self):
@@ -200,7 +202,8 @@ class Arm:
     def random_state(self, rng: random.Random) -> str:
         """A random state, link by link: each link picks uniformly among the
         directions that keep the arm legal (subclasses may draw otherwise)."""
-        word, h = [], 0
+        word: list[str] = []
+        h = 0
         for _ in range(self.links):
             prev = word[-1] if word else "E"
             options = [
@@ -285,7 +288,7 @@ class Arm:
 
     # --------------------------------------------------------------- PIP
     @cached_property
-    def pip(self) -> PIP:
+    def pip(self) -> PIPView:
         """The PIP of the state complex rooted at :attr:`home` (built in O(|P|))."""
         lengths = self.chain_lengths
         off = np.zeros(len(lengths) + 1, dtype=np.int64)
@@ -339,7 +342,8 @@ class Arm:
         pos = np.array(self.vertical(word), dtype=np.int64)
         counts = self.links + 1 - pos
         before = np.cumsum(counts) - counts
-        return np.arange(int(counts.sum()), dtype=np.int64) + np.repeat(self._off()[: len(pos)] - before, counts)
+        out: np.ndarray = np.arange(int(counts.sum()), dtype=np.int64) + np.repeat(self._off()[: len(pos)] - before, counts)
+        return out
 
     def interval_between(self, a: str, b: str) -> Interval:
         """The poset ``B`` from ``a`` to ``b``, from the ideals as arrays."""
@@ -349,8 +353,9 @@ class Arm:
         """The moves of the elements of the interval ``iv`` (adding each, as
         :meth:`describe_element`), as arrays in ``iv``'s order."""
         off = self._off()
-        k = np.searchsorted(off, iv.ids, side="right")
-        t = iv.ids - off[k - 1] + 1
+        ids = iv.ids if iv.ids is not None else np.array(iv.elements, dtype=np.int64)
+        k = np.searchsorted(off, ids, side="right")
+        t = ids - off[k - 1] + 1
         v = self._vertical_codes(k)
         flip = t == 1
         e = np.full(len(t), ord("E"), dtype=np.uint8)
@@ -374,9 +379,14 @@ class Arm:
         pos = [n + 1 - int(c) for c in counts if c]
         return self._word_from_vertical(pos)
 
+    def element_coordinates(self, i: int) -> tuple[int, int]:
+        """PIP element ``i`` as ``(k, t)``: particle ``k``'s ``t``-th move."""
+        k, t = cast(tuple[int, int], self.pip.label(i))
+        return k, t
+
     def describe_element(self, i: int) -> Move:
         """The physical move of PIP element ``i`` (adding it to an ideal)."""
-        k, t = self.pip.label(i)
+        k, t = self.element_coordinates(i)
         v = self.vertical_direction(k)
         n = self.links
         if t == 1:
@@ -393,12 +403,12 @@ class Arm:
 
     def element_slot(self, i: int) -> int | None:
         """Particle ``k``'s ``t``-th move brings it to slot ``n + 1 - t``."""
-        _, t = self.pip.label(i)
+        _, t = self.element_coordinates(i)
         return self.links + 1 - t
 
     def element_name(self, i: int) -> str:
         """A short name for PIP element ``i``: particle ``k``'s ``t``-th move."""
-        k, t = self.pip.label(i)
+        k, t = self.element_coordinates(i)
         return f"({k},{t})"
 
 

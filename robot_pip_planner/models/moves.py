@@ -79,11 +79,11 @@ class MoveArrays(NamedTuple):
         return Move(tuple(range(first, first + k)), self.frm[j, :k].tobytes().decode("ascii"),
                     self.to[j, :k].tobytes().decode("ascii"))
 
-    def take(self, idx) -> "MoveArrays":
+    def take(self, idx: Any) -> "MoveArrays":
         """The moves at the indices ``idx``, in that order."""
         return MoveArrays(self.link[idx], self.nl[idx], self.frm[idx], self.to[idx])
 
-    def inverted(self, mask) -> "MoveArrays":
+    def inverted(self, mask: Any) -> "MoveArrays":
         """The same moves, those where ``mask`` is true undone (``frm`` and ``to`` swapped)."""
         m = np.asarray(mask, dtype=bool)[:, None]
         return MoveArrays(self.link, self.nl, np.where(m, self.to, self.frm), np.where(m, self.frm, self.to))

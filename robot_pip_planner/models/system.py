@@ -27,7 +27,7 @@ from __future__ import annotations
 import os
 from collections.abc import Iterable, Sequence
 from functools import cached_property
-from typing import NamedTuple
+from typing import Any, NamedTuple, cast
 
 import numpy as np
 
@@ -35,6 +35,7 @@ from ..errors import IllegalMoveError, InvalidInputError
 from ..inputs import check_path
 from ..systems.cat0 import ExtractedPIP, extract_pip
 from ..poset.intervals import Interval, interval
+from ..poset.pip import PIP
 from .base import Move
 from .labels import excerpt
 from .geometry import ArmGeometry
@@ -56,11 +57,11 @@ class SystemMove(NamedTuple):
     def inverse(self) -> "SystemMove":
         return SystemMove(self.generator, self.to_state, self.from_state)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {"generator": self.generator, "from": self.from_state, "to": self.to_state}
 
     @classmethod
-    def from_json(cls, data: dict) -> "SystemMove":
+    def from_json(cls, data: dict[str, Any]) -> "SystemMove":
         return cls(str(data["generator"]), str(data["from"]), str(data["to"]))
 
     def __str__(self) -> str:
@@ -96,7 +97,7 @@ class SystemArm:
         return extract_pip(self.complex)
 
     @property
-    def pip(self):
+    def pip(self) -> PIP:
         return self.extracted.pip
 
     @cached_property
@@ -107,7 +108,7 @@ class SystemArm:
     # ------------------------------------------------------------ states
     @property
     def home(self) -> str:
-        return self.system.format_state(self.system.home)
+        return self.system.format_state(cast(tuple[Any, ...], self.system.home))
 
     def describe_state(self, word: str) -> str:
         """A system's state for people: the vertices whose label is not the one most
@@ -197,8 +198,10 @@ class SystemArm:
         return None
 
     def element_name(self, i: int) -> str:
-        name, k = self.pip.label(i)
-        return name if sum(1 for lab in self.pip.labels if lab[0] == name) == 1 else f"{name}#{k}"
+        """The generator of element ``i``'s hyperplane, numbered if it has several."""
+        labels = cast("list[tuple[str, int]]", self.pip.labels)
+        name, k = labels[i]
+        return name if sum(1 for lab in labels if lab[0] == name) == 1 else f"{name}#{k}"
 
     def moves_at(self, word: str) -> list[SystemMove]:
         """Every generator admissible at ``word``, as a move."""
@@ -282,7 +285,7 @@ def _vertex_text(v: object) -> str:
     return str(v)
 
 
-def load_system_arm(path: str | os.PathLike, *, max_states: int = DEFAULT_MAX_STATES) -> SystemArm:
+def load_system_arm(path: str | os.PathLike[str], *, max_states: int = DEFAULT_MAX_STATES) -> SystemArm:
     """A :class:`SystemArm` for the system in a YAML file (or a shipped example's name,
     e.g. ``"hexagonal_robot"``).  The complex and the PIP are built on first use."""
     p = check_path(path, "system file")

@@ -40,7 +40,7 @@ Examples
 >>> len(arm.pip), arm.pip.minimal_inconsistent_pairs_labels()[:1]
 (16, [(('N', 3), ('E', 2))])
 >>> w = arm.parse_state("NNEES")
->>> arm._generators(w), len(arm.ideal(w))
+>>> arm.ideal_generators(w), len(arm.ideal(w))
 ([('', 0), ('N', 0), ('NE', 1)], 10)
 >>> arm.state(arm.ideal(w)) == w
 True
@@ -53,7 +53,8 @@ Move(links=(5,), from_dirs='E', to_dirs='N')
 from __future__ import annotations
 
 import sys
-from collections.abc import Iterable
+from collections.abc import Callable, Hashable, Iterable
+from typing import Any, cast
 from functools import cached_property, lru_cache
 
 import numpy as np
@@ -63,7 +64,7 @@ from ..errors import InvalidInputError, InvalidStateError, PipPlannerError
 from .base import Move
 from .moves import MoveArrays
 from ..poset.intervals import Interval
-from ..poset.pip import PIP
+from ..poset.pip import PIP, PIPView
 
 __all__ = ["TunnelArm", "CoralPIP", "MATERIALIZE_LIMIT", "MAX_WIDTH", "DEFAULT_WIDTH"]
 
@@ -94,8 +95,8 @@ class CoralPIP:
         return f"CoralPIP(links={self.n}, width={self.w}: {self.size} elements)"
 
     # ------------------------------------------------------------ the tree
-    def _children(self, up: bool, row: int, cost: int) -> list[tuple[str, bool, int, int]]:
-        out = []
+    def children(self, up: bool, row: int, cost: int) -> list[tuple[str, bool, int, int]]:
+        out: list[tuple[str, bool, int, int]] = []
         if up and row + 1 <= self.w - 1:
             out.append(("N", up, row + 1, cost + 1))
         elif not up and row - 1 >= 0:
@@ -104,14 +105,14 @@ class CoralPIP:
         return [c for c in out if c[3] <= self.n]
 
     @cached_property
-    def _subtree(self):
+    def _subtree(self) -> Callable[[bool, int, int], int]:
         n = self.n
 
         @lru_cache(maxsize=None)
         def size(up: bool, row: int, cost: int) -> int:
             if cost > n:
                 return 0
-            return n - cost + 1 + sum(size(u, r, c) for _, u, r, c in self._children(up, row, cost))
+            return n - cost + 1 + sum(size(u, r, c) for _, u, r, c in self.children(up, row, cost))
 
         return size
 
@@ -143,7 +144,7 @@ class CoralPIP:
             return got
         up, row, cost, off = self.node(word[:-1])
         off += self.n - cost + 1
-        for letter, u, r, c in self._children(up, row, cost):
+        for letter, u, r, c in self.children(up, row, cost):
             if letter == word[-1]:
                 res = (u, r, c, off)
                 self._node[word] = res
@@ -180,7 +181,7 @@ class CoralPIP:
                 res = (word, self.n - cost - i)
                 break
             i -= own
-            for letter, u, r, c in self._children(up, row, cost):
+            for letter, u, r, c in self.children(up, row, cost):
                 s = self._subtree(u, r, c)
                 if i < s:
                     word, up, row, cost = word + letter, u, r, c
@@ -191,13 +192,14 @@ class CoralPIP:
         self._label_cache[i0] = res
         return res
 
-    def index(self, label: tuple[str, int]) -> int:
-        """The id of the element with this label."""
-        word, f = label
+    def index(self, label: Hashable) -> int:
+        """The id of the element with this label ``(word, f)``."""
+        word, f = cast(tuple[str, int], label)
         return self.rank(word, int(f))
 
     @property
-    def labels(self):
+    def labels(self) -> _LazyLabels:
+        """All labels, lazily."""
         return _LazyLabels(self)
 
     # --------------------------------------------------------- relations
@@ -216,7 +218,7 @@ class CoralPIP:
         if f > 0:
             out.append(self.rank(word, f - 1))
         up, row, cost, _ = self.node(word)
-        for letter, _u, _r, c in self._children(up, row, cost):
+        for letter, _u, _r, c in self.children(up, row, cost):
             if f <= self.n - c:
                 out.append(self.rank(word + letter, f))
         return out
@@ -228,7 +230,7 @@ class CoralPIP:
             return out
         parent = word[:-1]
         up, row, cost, _ = self.node(parent)
-        for letter, _u, _r, c in self._children(up, row, cost):
+        for letter, _u, _r, c in self.children(up, row, cost):
             if letter != word[-1]:
                 out.append(self.rank(parent + letter, self.n - c))
         return out
@@ -255,9 +257,9 @@ class CoralPIP:
             for j in range(fm + 1):
                 labels[off + j] = (word, fm - j)
             if fm > 0:
-                j = np.arange(fm, dtype=np.int64)
-                covers.append(np.stack([off + j, off + j + 1], axis=1))
-            kids = self._children(up, row, cost)
+                steps = np.arange(fm, dtype=np.int64)
+                covers.append(np.stack([off + steps, off + steps + 1], axis=1))
+            kids = self.children(up, row, cost)
             tops = []
             for letter, _u, _r, c in kids:
                 child = word + letter
@@ -303,7 +305,7 @@ class TunnelArm(Arm):
         return CoralPIP(self.links, self.width)
 
     @cached_property
-    def pip(self):  # type: ignore[override]
+    def pip(self) -> PIPView:
         """The coral PIP: an ordinary PIP up to :data:`MATERIALIZE_LIMIT` elements, else lazy."""
         if self.coral.size <= MATERIALIZE_LIMIT:
             return self.coral.materialize()
@@ -318,7 +320,7 @@ class TunnelArm(Arm):
         )
 
     # ------------------------------------------------------ state <-> ideal
-    def _generators(self, word: str) -> list[tuple[str, int]]:
+    def ideal_generators(self, word: str) -> list[tuple[str, int]]:
         """The elements ``(S_k, f_k)`` of the vertical links whose down-closure is the ideal."""
         out = []
         letters = ""
@@ -341,7 +343,7 @@ class TunnelArm(Arm):
         self.check_word(word)
         coral = self.coral
         out: list[int] = []
-        for S, f in self._generators(word):
+        for S, f in self.ideal_generators(word):
             fm = coral.fmax(S)
             out.extend(coral.rank(S, g) for g in range(fm, f - 1, -1))
         return frozenset(out)
@@ -388,7 +390,7 @@ class TunnelArm(Arm):
             return MoveArrays.of([self.describe_element(x) for x in iv.elements])
         from .coral_interval import coral_move_arrays
 
-        return coral_move_arrays(self, iv.data)
+        return coral_move_arrays(self, cast("list[Any]", iv.data))
 
     def describe_element(self, i: int) -> Move:
         S, f = self.coral.label(i)

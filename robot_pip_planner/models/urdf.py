@@ -43,6 +43,7 @@ from __future__ import annotations
 import math
 import os
 import xml.etree.ElementTree as ET
+from typing import Any
 
 from ..errors import InvalidInputError
 from .arms import make_arm
@@ -109,7 +110,7 @@ def arm_urdf(model: HasGeometry, *, joint_prefix: str = DEFAULT_JOINT_PREFIX,
     return _urdf(name, geometry, joint_prefix, frame)
 
 
-def params_file_urdf(path: str | os.PathLike, *, node: str = SIM_ARM_NODE) -> str | None:
+def params_file_urdf(path: str | os.PathLike[str], *, node: str = SIM_ARM_NODE) -> str | None:
     """The URDF of the arm a ROS 2 parameters file gives the node ``node`` (its ``arm``,
     ``links``, ``width``, ``joint_prefix`` and ``frame_id``, from the sections for every
     node, ``/**``, then those for ``node``), or ``None`` if it sets a ``system_file``
@@ -127,7 +128,7 @@ def params_file_urdf(path: str | os.PathLike, *, node: str = SIM_ARM_NODE) -> st
 
     with open(path, encoding="utf-8") as f:
         data = yaml.safe_load(f) or {}
-    values: dict = {}
+    values: dict[str, Any] = {}
     for wanted in ("**", node):
         for key, section in data.items():
             if str(key).rstrip("/").rsplit("/", 1)[-1] == wanted and isinstance(section, dict):
@@ -192,11 +193,11 @@ def _walls_link(robot: ET.Element, geometry: ArmGeometry) -> None:
                    name=wall.name)
 
 
-def _shape(link: ET.Element, kind: str, material: str | None, geometry: tuple, at: tuple[float, float],
+def _shape(link: ET.Element, kind: str, material: str | None, geometry: tuple[Any, ...], at: tuple[float, float],
            name: str | None = None) -> None:
     """A ``visual`` or ``collision`` of ``link``: ``("box", sx, sy, sz)`` or
     ``("cylinder", radius, length)`` centred at ``at`` in the plane."""
-    element = ET.SubElement(link, kind, **({"name": name} if name else {}))
+    element = ET.SubElement(link, kind, {"name": name} if name else {})
     ET.SubElement(element, "origin", xyz=_xyz(*at), rpy="0 0 0")
     shape = ET.SubElement(ET.SubElement(element, "geometry"), geometry[0])
     if geometry[0] == "box":

@@ -25,11 +25,12 @@ Examples
 from __future__ import annotations
 
 import json
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
 
 import numpy as np
 
-from ..models.moves import MoveArrays
+from ..models.moves import Move, MoveArrays
 
 __all__ = ["ArmCourse", "ListCourse", "StepsView", "StatesView"]
 
@@ -64,11 +65,11 @@ class ArmCourse:
     def num_steps(self) -> int:
         return len(self.bounds) - 1
 
-    def step(self, k: int) -> tuple:
+    def step(self, k: int) -> tuple[Move, ...]:
         """The moves of step ``k`` (0-based)."""
         return tuple(self.moves.move(j) for j in range(int(self.bounds[k]), int(self.bounds[k + 1])))
 
-    def iter_steps(self) -> Iterator[tuple]:
+    def iter_steps(self) -> Iterator[tuple[Move, ...]]:
         return (self.step(k) for k in range(self.num_steps))
 
     def state(self, k: int) -> str:
@@ -129,7 +130,8 @@ class ArmCourse:
 class ListCourse:
     """A plan of any system: its moves as objects, states by the system's ``advance``."""
 
-    def __init__(self, start: str, moves: Sequence, bounds: np.ndarray, advance) -> None:
+    def __init__(self, start: str, moves: Sequence[Any], bounds: np.ndarray,
+                 advance: Callable[[str, Sequence[Any]], str]) -> None:
         b = np.asarray(bounds, dtype=np.int64).tolist()
         self.start = start
         self._steps = [tuple(moves[i:j]) for i, j in zip(b, b[1:])]
@@ -140,10 +142,10 @@ class ListCourse:
     def num_steps(self) -> int:
         return len(self._steps)
 
-    def step(self, k: int) -> tuple:
+    def step(self, k: int) -> tuple[Any, ...]:
         return self._steps[k]
 
-    def iter_steps(self) -> Iterator[tuple]:
+    def iter_steps(self) -> Iterator[tuple[Any, ...]]:
         return iter(self._steps)
 
     def _all_states(self) -> list[str]:
@@ -167,16 +169,18 @@ class ListCourse:
         return isinstance(other, ListCourse) and self.start == other.start and self._steps == other._steps
 
 
-class _View(Sequence):
+class _View(Sequence[Any]):
     """A read-only sequence computed item by item from a course."""
 
-    def __init__(self, course) -> None:
-        self._course = course
+    def __init__(self, course: ArmCourse | ListCourse | None) -> None:
+        if course is None:
+            raise ValueError("a plan without its course has no steps")
+        self._course: ArmCourse | ListCourse = course
 
-    def _item(self, k: int):
+    def _item(self, k: int) -> Any:
         raise NotImplementedError
 
-    def __getitem__(self, k):  # type: ignore[override]
+    def __getitem__(self, k: Any) -> Any:
         if isinstance(k, slice):
             return tuple(self[j] for j in range(*k.indices(len(self))))
         if not -len(self) <= k < len(self):
@@ -190,11 +194,11 @@ class _View(Sequence):
 
     __hash__ = None  # type: ignore[assignment]
 
-    def __add__(self, other: Sequence) -> tuple:
+    def __add__(self, other: Sequence[Any]) -> tuple[Any, ...]:
         """Concatenation gives a tuple, as the tuples the plan held before."""
         return tuple(self) + tuple(other)
 
-    def __radd__(self, other: Sequence) -> tuple:
+    def __radd__(self, other: Sequence[Any]) -> tuple[Any, ...]:
         return tuple(other) + tuple(self)
 
     def __repr__(self) -> str:
@@ -207,10 +211,10 @@ class StepsView(_View):
     def __len__(self) -> int:
         return self._course.num_steps
 
-    def _item(self, k: int) -> tuple:
+    def _item(self, k: int) -> tuple[Any, ...]:
         return self._course.step(k)
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[tuple[Any, ...]]:
         return self._course.iter_steps()
 
 
@@ -223,5 +227,5 @@ class StatesView(_View):
     def _item(self, k: int) -> str:
         return self._course.state(k)
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[str]:
         return self._course.iter_states()

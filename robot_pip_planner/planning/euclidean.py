@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from ..errors import InvalidInputError
 from ..models.base import Move
@@ -79,7 +80,7 @@ class EuclideanPath:
         """The moves partly done at breakpoint ``k``, with their fractions."""
         return [(m, f) for m, f in zip(self.moves, self.progress(k)) if 0.0 < f < 1.0]
 
-    def schedule_json(self) -> list[dict]:
+    def schedule_json(self) -> list[dict[str, Any]]:
         """Every move ``{"links", "from", "to", "start", "end"}``, in order of start."""
         order = sorted(range(len(self.moves)), key=lambda i: (self.starts[i], self.ends[i]))
         return [{**self.moves[i].to_json(), "start": self.starts[i], "end": self.ends[i]} for i in order]

@@ -27,15 +27,14 @@ import json
 import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from ..errors import InvalidInputError
 from .course import ArmCourse, ListCourse, StatesView, StepsView
 from .euclidean import EuclideanPath, euclidean_path
-from ..models.base import AnyModel, Move
-from ..models.geometry import ArmGeometry
+from ..models.base import AnyModel, Geometry, Move
 from ..poset.intervals import Interval, count_linear_extensions, cube_path_arrays, normal_cube_path
 
 __all__ = ["Plan", "ScheduledMove", "plan", "plan_interval", "check_metric", "METRICS"]
@@ -74,7 +73,7 @@ class Plan:
     #: The geodesic (metric ``euclidean`` only).
     euclidean: EuclideanPath | None = None
     #: The arm's grid (``None`` for a model without one).
-    geometry: ArmGeometry | None = None
+    geometry: Geometry | None = None
     course: ArmCourse | ListCourse | None = field(default=None, repr=False)
 
     @property
@@ -96,7 +95,8 @@ class Plan:
 
     def state(self, k: int) -> str:
         """The state after ``k`` steps (``k = -1``: the goal)."""
-        return self.states[k]
+        word: str = self.states[k]
+        return word
 
     @property
     def duration(self) -> float:
@@ -114,21 +114,25 @@ class Plan:
         d = self.move_duration
         return [ScheduledMove(m, k * d, (k + 1) * d) for k, step in enumerate(self.steps) for m in step]
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         """The plan as the CLI's JSON object."""
-        return json.loads("".join(self.iter_json()))
+        out: dict[str, Any] = json.loads("".join(self.iter_json()))
+        return out
 
     def iter_json(self, *, states: bool = True) -> Iterator[str]:
         """The JSON text of :meth:`to_json`, piece by piece (``states=False``: without
         the key ``states``); pieces join to the bytes ``json.dumps`` writes."""
+        course = self.course
+        if course is None:
+            raise ValueError("a plan without its course has no steps")
         js = self.state_json or str
         head = {k: getattr(self, k) for k in _HEAD_KEYS} | {"start": js(self.start), "goal": js(self.goal)}
         yield json.dumps(head, allow_nan=False)[:-1] + ', "steps": ['
-        yield from _joined(self.course.iter_step_json())
+        yield from _joined(course.iter_step_json())
         yield "]"
         if states:
             yield ', "states": ['
-            yield from _joined(json.dumps(js(w)) for w in self.course.iter_states())
+            yield from _joined(json.dumps(js(w)) for w in course.iter_states())
             yield "]"
         if self.euclidean is not None:
             yield ', "schedule": ' + json.dumps(self.euclidean.schedule_json(), allow_nan=False)
@@ -227,7 +231,7 @@ def _move_of(arm: AnyModel, iv: Interval) -> Callable[[int], Move]:
     undo = iv.undo
 
     def move_of(x: int) -> Move:
-        m = arm.describe_element(x)
+        m: Move = arm.describe_element(x)
         return m.inverse() if x in undo else m
 
     return move_of

@@ -22,7 +22,7 @@ from collections.abc import Iterable
 
 from ..errors import InvalidInputError
 from .order import longest_chain_layers
-from .pip import PIP
+from .pip import PIP, PIPView
 
 __all__ = [
     "is_order_ideal",
@@ -38,15 +38,15 @@ __all__ = [
 ]
 
 
-def _as_set(pip: PIP, subset: Iterable[int]) -> frozenset[int]:
+def _as_set(pip: PIPView, subset: Iterable[int]) -> frozenset[int]:
     s = frozenset(int(x) for x in subset)
-    bad = [x for x in s if not 0 <= x < len(pip)]
+    bad = [x for x in s if not 0 <= x < pip.size]
     if bad:
-        raise InvalidInputError(f"element {bad[0]} is not an element of the PIP (0..{len(pip) - 1})")
+        raise InvalidInputError(f"element {bad[0]} is not an element of the PIP (0..{pip.size - 1})")
     return s
 
 
-def _ideal_violation(pip: PIP, s: frozenset[int]) -> str | None:
+def _ideal_violation(pip: PIPView, s: frozenset[int]) -> str | None:
     for x in s:
         for y in pip.lower_covers(x):
             if y not in s:
@@ -58,13 +58,13 @@ def _ideal_violation(pip: PIP, s: frozenset[int]) -> str | None:
     return None
 
 
-def is_order_ideal(pip: PIP, subset: Iterable[int]) -> bool:
+def is_order_ideal(pip: PIPView, subset: Iterable[int]) -> bool:
     """Whether ``subset`` is down-closed."""
     s = _as_set(pip, subset)
     return all(y in s for x in s for y in pip.lower_covers(x))
 
 
-def is_consistent_ideal(pip: PIP, subset: Iterable[int]) -> bool:
+def is_consistent_ideal(pip: PIPView, subset: Iterable[int]) -> bool:
     """Whether ``subset`` is a consistent order ideal (a vertex of ``X(P)``).
 
     An order ideal holding an inconsistent pair holds a minimal one, so checking
@@ -73,7 +73,7 @@ def is_consistent_ideal(pip: PIP, subset: Iterable[int]) -> bool:
     return _ideal_violation(pip, _as_set(pip, subset)) is None
 
 
-def consistent_ideal_problem(pip: PIP, subset: Iterable[int]) -> str | None:
+def consistent_ideal_problem(pip: PIPView, subset: Iterable[int]) -> str | None:
     """Why ``subset`` is not a consistent order ideal (``None`` if it is one).
 
     >>> consistent_ideal_problem(PIP(2, [(0, 1)], labels="ab"), [1])
@@ -82,7 +82,7 @@ def consistent_ideal_problem(pip: PIP, subset: Iterable[int]) -> str | None:
     return _ideal_violation(pip, _as_set(pip, subset))
 
 
-def check_consistent_ideal(pip: PIP, subset: Iterable[int]) -> frozenset[int]:
+def check_consistent_ideal(pip: PIPView, subset: Iterable[int]) -> frozenset[int]:
     """Return ``subset`` as a frozenset, or raise :class:`InvalidInputError` saying why
     it is not a consistent order ideal."""
     s = _as_set(pip, subset)
@@ -92,7 +92,7 @@ def check_consistent_ideal(pip: PIP, subset: Iterable[int]) -> frozenset[int]:
     return s
 
 
-def ideal_generated_by(pip: PIP, subset: Iterable[int]) -> frozenset[int]:
+def ideal_generated_by(pip: PIPView, subset: Iterable[int]) -> frozenset[int]:
     """The smallest order ideal containing ``subset`` (its down-closure)."""
     seen = set(_as_set(pip, subset))
     stack = list(seen)
@@ -104,19 +104,19 @@ def ideal_generated_by(pip: PIP, subset: Iterable[int]) -> frozenset[int]:
     return frozenset(seen)
 
 
-def maximal_elements(pip: PIP, ideal: Iterable[int]) -> list[int]:
+def maximal_elements(pip: PIPView, ideal: Iterable[int]) -> list[int]:
     """Maximal elements of an order ideal (those with no upper cover inside it)."""
     s = _as_set(pip, ideal)
     return sorted(x for x in s if not any(y in s for y in pip.upper_covers(x)))
 
 
-def minimal_elements(pip: PIP, subset: Iterable[int]) -> list[int]:
+def minimal_elements(pip: PIPView, subset: Iterable[int]) -> list[int]:
     """Minimal elements of a convex subset (those with no lower cover inside it)."""
     s = _as_set(pip, subset)
     return sorted(x for x in s if not any(y in s for y in pip.lower_covers(x)))
 
 
-def layers(pip: PIP, subset: Iterable[int]) -> list[list[int]]:
+def layers(pip: PIPView, subset: Iterable[int]) -> list[list[int]]:
     """Split a convex subset by the length of the longest chain ending at each element:
     layer ``k`` holds the elements whose longest chain inside the subset from a minimal
     element has ``k + 1`` elements.  Every layer is an antichain.  For an ideal ``B``
@@ -125,6 +125,6 @@ def layers(pip: PIP, subset: Iterable[int]) -> list[list[int]]:
     return longest_chain_layers(s, lambda x: [y for y in pip.lower_covers(x) if y in s])
 
 
-def depth(pip: PIP, subset: Iterable[int]) -> int:
+def depth(pip: PIPView, subset: Iterable[int]) -> int:
     """Size of a longest chain in a convex subset: the paper's ``d(B)``."""
     return len(layers(pip, subset))

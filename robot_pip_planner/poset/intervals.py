@@ -112,7 +112,7 @@ class Interval:
         return list(zip(self.low.tolist(), owners.tolist()))
 
 
-def interval(pip: PIP, start_ideal: Iterable[int], goal_ideal: Iterable[int]) -> Interval:
+def interval(pip: PIPView, start_ideal: Iterable[int], goal_ideal: Iterable[int]) -> Interval:
     """The poset ``B`` for going from the vertex of ``start_ideal`` to that of ``goal_ideal``.
 
     Both ideals must be consistent order ideals of ``pip`` (not re-checked here); they

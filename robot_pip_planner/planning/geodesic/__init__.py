@@ -170,7 +170,8 @@ class Geodesic:
 
 
 def _progress(starts: np.ndarray, ends: np.ndarray, t: float) -> np.ndarray:
-    return np.clip((t - starts) / (ends - starts), 0.0, 1.0)
+    out: np.ndarray = np.clip((t - starts) / (ends - starts), 0.0, 1.0)
+    return out
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:

@@ -30,7 +30,8 @@ def walk_flow(prob: Problem, weights: np.ndarray) -> np.ndarray:
         tot = wr.sum()
         if not tot > 0:
             return np.full(len(rows), 1.0 / len(rows))
-        return wr / tot
+        out: np.ndarray = wr / tot
+        return out
 
     heads = prob.heads
     p = split(prob.source_rows)

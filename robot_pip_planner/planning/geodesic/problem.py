@@ -119,12 +119,18 @@ class Problem:
         self.tails, self.heads = tails, heads
         m = len(tails)
         self.m = m
-        rows, cols, vals = [], [], []
+        rows: list[int] = []
+        cols: list[int] = []
+        vals: list[float] = []
         for i in range(m):
             if tails[i] >= 0:  # + t_tail
-                rows.append(i), cols.append(n + tails[i]), vals.append(1.0)
+                rows.append(i)
+                cols.append(n + tails[i])
+                vals.append(1.0)
             if heads[i] < n:  # - s_head
-                rows.append(i), cols.append(heads[i]), vals.append(-1.0)
+                rows.append(i)
+                cols.append(heads[i])
+                vals.append(-1.0)
         self.G = sp.csr_matrix((vals, (rows, cols)), shape=(m, 2 * n))
         self.GT = self.G.T.tocsr()
         self.h = np.where(heads == n, 1.0, 0.0)

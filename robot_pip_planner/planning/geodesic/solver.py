@@ -2,7 +2,8 @@
 polish that ties event times exactly.  See :mod:`robot_pip_planner.planning.geodesic`."""
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from typing import Literal
 
 import numpy as np
 import scipy.linalg
@@ -31,6 +32,7 @@ class _Newton:
             shape=(2 * n, 2 * n),
         )
         M = H + prob.GT @ sp.diags(d) @ prob.G
+        self._solve: Callable[[np.ndarray], np.ndarray]
         if 2 * n <= DENSE_LIMIT:
             A = M.toarray()
             try:
@@ -44,10 +46,11 @@ class _Newton:
             self._solve = lu.solve
 
     def __call__(self, b: np.ndarray) -> np.ndarray:
-        return self._solve(b)
+        out: np.ndarray = self._solve(b)
+        return out
 
 
-def interior_point(prob: Problem, targets: Sequence[float]):
+def interior_point(prob: Problem, targets: Sequence[float]) -> Iterator[tuple[np.ndarray, np.ndarray]]:
     """Primal-dual interior point on the barrier problems
     ``min phi_mu(x) = f(x) - mu sum_i log(h - G x)_i`` for decreasing ``mu``.
 
@@ -69,7 +72,7 @@ def interior_point(prob: Problem, targets: Sequence[float]):
             step = _barrier_step(prob, x, r, z, mu)
             if step is None:
                 return
-            if step is _STALLED:
+            if isinstance(step, str):  # stalled
                 break
             x, r, z, dec = step
             if dec <= 1e-4 * mu:
@@ -84,7 +87,7 @@ def interior_point(prob: Problem, targets: Sequence[float]):
 
 
 #: What :func:`_barrier_step` returns when the line search finds no decrease.
-_STALLED = object()
+_STALLED: Literal["stalled"] = "stalled"
 
 
 def _barrier(prob: Problem, mu: float, x: np.ndarray, r: np.ndarray) -> float:
@@ -93,7 +96,7 @@ def _barrier(prob: Problem, mu: float, x: np.ndarray, r: np.ndarray) -> float:
     return float(np.sum(1.0 / (x[n:] - x[:n]))) - mu * float(np.sum(np.log(r)))
 
 
-def _max_step(a: float, pairs, fraction: float = 0.99) -> float:
+def _max_step(a: float, pairs: Iterable[tuple[np.ndarray, np.ndarray]], fraction: float = 0.99) -> float:
     """The largest step ``<= a`` keeping every ``v + step dv`` positive, damped by ``fraction``."""
     for v, dv in pairs:
         neg = dv < 0
@@ -102,7 +105,8 @@ def _max_step(a: float, pairs, fraction: float = 0.99) -> float:
     return a
 
 
-def _barrier_step(prob: Problem, x: np.ndarray, r: np.ndarray, z: np.ndarray, mu: float):
+def _barrier_step(prob: Problem, x: np.ndarray, r: np.ndarray, z: np.ndarray,
+                  mu: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, float] | Literal["stalled"] | None:
     """One damped Newton step on ``phi_mu``: ``(x, r, z, decrement)``, :data:`_STALLED`,
     or ``None`` when the Newton system cannot be solved (stop)."""
     n, m, G, GT, h = prob.n, prob.m, prob.G, prob.GT, prob.h
@@ -199,10 +203,14 @@ def _group_step(ends_i: np.ndarray, ends_j: np.ndarray, free: np.ndarray, pos: n
     grad = g_full[free]
     c = 2.0 / w**3
     pi, pj = pos[ends_i], pos[ends_j]
-    rows, cols, vals = [], [], []
+    rows: list[np.ndarray] = []
+    cols: list[np.ndarray] = []
+    vals: list[np.ndarray] = []
     for a, b, sign in ((pi, pi, 1.0), (pj, pj, 1.0), (pi, pj, -1.0), (pj, pi, -1.0)):
         ok = (a >= 0) & (b >= 0)
-        rows.append(a[ok]), cols.append(b[ok]), vals.append(sign * c[ok])
+        rows.append(a[ok])
+        cols.append(b[ok])
+        vals.append(sign * c[ok])
     Hs = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(nf, nf))
     try:
         if nf <= DENSE_LIMIT:
@@ -229,12 +237,11 @@ def polish(prob: Problem, x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.
         if groups is None:
             return None
         gid, zero, one = groups
-        T = np.zeros(int(gid.max()) + 1)
-        cnt = np.zeros(len(T))
-        np.add.at(T, gid[: 2 * n], x)
+        T0 = np.zeros(int(gid.max()) + 1)
+        cnt = np.zeros(len(T0))
+        np.add.at(T0, gid[: 2 * n], x)
         np.add.at(cnt, gid[: 2 * n], 1.0)
-        T = T / np.maximum(cnt, 1.0)
-        T = _group_newton(gid[:n], gid[n : 2 * n], {zero: 0.0, one: 1.0}, T)
+        T = _group_newton(gid[:n], gid[n : 2 * n], {zero: 0.0, one: 1.0}, T0 / np.maximum(cnt, 1.0))
         if T is None:
             return None
         xp = T[gid[: 2 * n]]
