@@ -76,11 +76,11 @@ class PipMove(NamedTuple):
     def inverse(self) -> "PipMove":
         return PipMove(self.element, self.to_side, self.from_side)
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {"element": self.element, "from": self.from_side, "to": self.to_side}
 
     @classmethod
-    def from_json(cls, data: dict) -> "PipMove":
+    def from_json(cls, data: dict[str, Any]) -> "PipMove":
         return cls(str(data["element"]), str(data["from"]), str(data["to"]))
 
     def __str__(self) -> str:
@@ -135,7 +135,7 @@ def _parse_file(path: str) -> Any:
     return load_yaml(text, where) if path.lower().endswith((".yaml", ".yml")) else load_json(text, where)
 
 
-def _pairs(data: dict, key: str, index: dict[str, int]) -> list[tuple[int, int]]:
+def _pairs(data: dict[str, Any], key: str, index: dict[str, int]) -> list[tuple[int, int]]:
     items = data.get(key, [])
     if not isinstance(items, list):
         raise PIPAxiomError(f"'{key}' must be a list of pairs of names")
@@ -150,7 +150,7 @@ def _pairs(data: dict, key: str, index: dict[str, int]) -> list[tuple[int, int]]
     return out
 
 
-def _names(data: dict) -> list[str]:
+def _names(data: dict[str, Any]) -> list[str]:
     elements = data.get("elements")
     if not isinstance(elements, list):
         raise PIPAxiomError("'elements' must be a list of names")
@@ -180,7 +180,7 @@ def pip_model_from_data(data: Any, source: str = "pip") -> "PipModel":
     return PipModel(pip, names, source)
 
 
-def load_pip_file(path: str | os.PathLike) -> "PipModel":
+def load_pip_file(path: str | os.PathLike[str]) -> "PipModel":
     """The model of the PIP in a JSON or YAML (``.yaml``, ``.yml``) file, or of a shipped
     one by name (``example_pip``: :data:`DATA_DIR` ``/example_pip.json``); every problem
     is an :class:`InvalidInputError` naming the file."""
@@ -197,7 +197,7 @@ def load_pip_file(path: str | os.PathLike) -> "PipModel":
         raise type(exc)(f"PIP file {show_path(p)}: {exc}") from None
 
 
-def pip_file_data(pip: Any, names: Sequence[str]) -> dict:
+def pip_file_data(pip: Any, names: Sequence[str]) -> dict[str, Any]:
     """A PIP as the contents of a PIP file: its covers as ``less`` and its minimal
     inconsistent pairs as ``inconsistent`` (``pip`` may be a lazy PIP view)."""
     return {

@@ -22,7 +22,7 @@ from collections.abc import Iterable
 
 from ..errors import InvalidInputError
 from .order import longest_chain_layers
-from .pip import PIP, PIPView
+from .pip import PIPView
 
 __all__ = [
     "is_order_ideal",
@@ -76,6 +76,7 @@ def is_consistent_ideal(pip: PIPView, subset: Iterable[int]) -> bool:
 def consistent_ideal_problem(pip: PIPView, subset: Iterable[int]) -> str | None:
     """Why ``subset`` is not a consistent order ideal (``None`` if it is one).
 
+    >>> from robot_pip_planner.poset.pip import PIP
     >>> consistent_ideal_problem(PIP(2, [(0, 1)], labels="ab"), [1])
     "not an order ideal: it contains 'b' but not 'a' below it"
     """
