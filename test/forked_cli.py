@@ -6,7 +6,8 @@ space (:data:`MEMORY_BYTES` beyond what the parent already maps), CPU time
 ``robot_pip_planner.cli.main`` and exits with its status.  An exception escaping
 ``main`` is printed as Python would (a traceback) and gives status 1; a child past
 :data:`WALL_SECONDS` is killed.  :func:`contract_violation` says what is wrong with a
-run under the CLI's contract: exit 0, or exit 2 with exactly one ``error:`` line.
+run under the CLI's contract: exit 0, or exit 2 with exactly one ``error:`` line of at
+most :data:`MAX_ERROR_CHARS` characters.
 """
 from __future__ import annotations
 
@@ -26,6 +27,8 @@ MEMORY_BYTES = 2 * 1024**3
 CPU_SECONDS = 20
 #: Wall-clock seconds before a child is killed (the machine may be loaded).
 WALL_SECONDS = 90
+#: Longest error message accepted (messages quote at most a short excerpt of the input).
+MAX_ERROR_CHARS = 1000
 #: Largest file a child may write (stdout included).
 FILE_BYTES = 256 * 1024**2
 
@@ -135,6 +138,8 @@ def contract_violation(run: Run) -> str | None:
         return f"exit status {run.status}: {run.stderr[-300:]}"
     if len(lines) != 1 or not lines[0].startswith("error: "):
         return f"exit 2 with {len(lines)} stderr lines: {run.stderr[:300]!r}"
+    if len(lines[0]) > MAX_ERROR_CHARS:
+        return f"an error line of {len(lines[0])} characters: {lines[0][:200]!r}"
     return None
 
 

@@ -10,10 +10,12 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import re
 import sys
 from collections.abc import Sequence
 
 from ..errors import PipPlannerError
+from ..models.labels import EXCERPT_CHARS, excerpt
 
 __all__ = ["main", "build_parser", "EXIT_USAGE"]
 
@@ -32,10 +34,15 @@ SUBCOMMANDS: tuple[str, ...] = (
 )
 
 
+_LONG_QUOTE = re.compile("'([^']{%d,})'" % (EXCERPT_CHARS + 1))
+
+
 class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one ``error:`` line and exit status 2."""
 
     def error(self, message: str) -> None:  # pragma: no cover - exercised via CLI tests
+        # argparse quotes the bad value whole: quote at most an excerpt of it, on one line
+        message = _LONG_QUOTE.sub(lambda m: excerpt(m.group(1)), message).replace("\n", " ")
         self.exit(EXIT_USAGE, f"error: {message}\n")
 
 

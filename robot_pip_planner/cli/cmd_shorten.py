@@ -25,6 +25,10 @@ from ..systems.shorten import MAX_SHORTEN_MOVES, MAX_SHORTEN_WORK, shorten
 from .common import add_arm_arguments, arm_from_args, print_json
 
 
+#: Longest ``from``, ``to`` or ``generator`` text of a move in a moves file.
+MAX_MOVE_CHARS = 1000
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("shorten", help="shorten a path of moves by local rewrites (no PIP needed)")
     add_arm_arguments(p)
@@ -61,6 +65,9 @@ def _move(x: object, where: str):
                                 f"or {{\"generator\": ..., \"from\": ..., \"to\": ...}}, got {show(x)}")
     if not all(isinstance(x[key], str) for key in ("from", "to")):
         raise InvalidInputError(f"{where}: 'from' and 'to' of a move are strings, got {show(x)}")
+    if any(isinstance(x.get(key), str) and len(x[key]) > MAX_MOVE_CHARS for key in ("from", "to", "generator")):
+        raise InvalidInputError(f"{where}: a move's 'from', 'to' or 'generator' has more than "
+                                f"MAX_MOVE_CHARS = {MAX_MOVE_CHARS} characters")
     if "generator" in x:
         from ..models.system import SystemMove
 
@@ -72,6 +79,8 @@ def _move(x: object, where: str):
     links = x["links"]
     if not isinstance(links, list) or not all(isinstance(i, int) and not isinstance(i, bool) for i in links):
         raise InvalidInputError(f"{where}: 'links' of a move is a list of integers, got {show(links)}")
+    if len(links) > 2:
+        raise InvalidInputError(f"{where}: a move names one link or two consecutive links, got {show(links)}")
     return Move(tuple(links), x["from"], x["to"])
 
 

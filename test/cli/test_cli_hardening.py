@@ -117,6 +117,10 @@ def test_yaml_aliases_are_refused(cli, tmp_path):
     done = cli("complex", "--system", _file(tmp_path, "bomb.yaml", bomb), says="aliases")
     assert len(done.stderr) < 300
     cli("plan", "--system", "hexagonal_robot", "--goal", "{default: &a [1], where: *a}", says="aliases")
+    for move in ({"links": list(range(1, 100_000)), "from": "E", "to": "N"},
+                 {"links": [9], "from": "E" * 100_000, "to": "N"}):
+        done = cli("shorten", "--moves", _file(tmp_path, "m.json", json.dumps([move])), says="error: moves file")
+        assert len(done.stderr) < 300
     long = "name: " + "n" * 100_000 + "\nlabels: [0, 1]\nvertices: [a]\nhome: [0]\ngenerators: []\n"
     done = cli("complex", "--system", _file(tmp_path, "long.yaml", long), says="MAX_NAME_CHARS")
     assert len(done.stderr) < 300
