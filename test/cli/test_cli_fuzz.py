@@ -12,8 +12,7 @@ shortened path is replayed move by move on the independent geometric model of
 search), complexes are compared with it and geodesics checked against bounds.
 
 ``demo`` and ``bag record``/``replay`` are only given arguments that fail before ROS
-starts (a real session is tested in ``test/ros``); ``pip`` of systems and the snake is
-left to the tests of every output mode for every model.
+starts (a real session is tested in ``test/ros``).
 """
 from __future__ import annotations
 
@@ -211,7 +210,9 @@ def _render(r: random.Random, f: Files) -> list[str]:
 
 
 def pip_case(r: random.Random, f: Files) -> list[str]:
-    argv, opts = arm_options(r, systems=False)
+    argv, opts = arm_options(r, systems=r.random() < 0.1)
+    if r.random() < 0.05:
+        argv, opts = ["--system", r.choice([f.system, "hexagonal_robot"] + list(f.hostile.values()))], None
     argv = ["pip", *argv]
     if r.random() < 0.7:
         argv += ["--root", state(r, opts)]
