@@ -12,7 +12,7 @@ for subscriptions, timers and events (log, drop).  Messages never grow with the 
 :data:`MESSAGE_LIMIT` characters.
 
 >>> quote("E" * 1000)
-"'EEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEE...' (1000 characters)"
+"'EEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEE'... (1000 characters)"
 >>> short("state 'X' is bad")
 "state 'X' is bad"
 >>> len(short("word '" + "N" * 5000 + "' has 5000 links")) < 120
@@ -29,11 +29,12 @@ from collections.abc import Callable
 from typing import Any
 
 from ..errors import InvalidInputError, PipPlannerError
+from ..models.labels import EXCERPT_CHARS, excerpt
 
 __all__ = ["QUOTE_LIMIT", "MESSAGE_LIMIT", "quote", "short", "bounded", "service", "callback"]
 
 #: Characters of an input a message quotes at most.
-QUOTE_LIMIT = 60
+QUOTE_LIMIT = EXCERPT_CHARS
 
 #: Characters of a response or result message at most.
 MESSAGE_LIMIT = 300
@@ -42,11 +43,8 @@ _QUOTED = re.compile(r"'([^'\n]{%d,})'" % (QUOTE_LIMIT + 1))
 
 
 def quote(text: str, limit: int = QUOTE_LIMIT) -> str:
-    """``repr(text)``, cut to ``limit`` characters of ``text`` with its length added."""
-    text = str(text)
-    if len(text) <= limit:
-        return repr(text)
-    return f"{text[:limit - 2]!r}"[:-1] + f"...' ({len(text)} characters)"
+    """``text`` quoted as every message quotes input (:func:`~robot_pip_planner.models.labels.excerpt`)."""
+    return excerpt(str(text), limit)
 
 
 def short(message: str) -> str:

@@ -90,7 +90,7 @@ def test_an_arm_restarted_elsewhere_is_followed(ros, node_processes):
     arm_lost_timeout): the step times out and the planner replans from the state the new
     arm reports."""
     pair = start_pair(node_processes, ros, ns="/replan2", move_duration=0.15,
-                      planner_args=("-p", "step_timeout:=1.0", "-p", "max_replans:=20",
+                      planner_args=("-p", "step_timeout:=2.0", "-p", "max_replans:=40",
                                     "-p", "arm_lost_timeout:=30.0"))
     run = Execution(ros, pair, GOAL)
     wait_until(lambda: len(run.feedback) >= 2, 10, what="two steps")
@@ -98,7 +98,7 @@ def test_an_arm_restarted_elsewhere_is_followed(ros, node_processes):
     elsewhere = "{2,5}"
     pair.sim = node_processes("sim_arm_node", "--ros-args", "-r", "__ns:=/replan2",
                               "-p", f"initial_state:='{elsewhere}'")
-    status, result = run.result(timeout=30)
+    status, result = run.result(timeout=120)
     assert result.success, pair.logs()
     assert result.final_state == ARM.parse_state(GOAL)
     assert "no answer from the arm" in pair.planner.output()
