@@ -89,6 +89,15 @@ def test_a_goal_with_no_arm_alive_fails_at_once_with_the_reason(ros, node_proces
 
     planner = node_processes("planner_node", "--ros-args", "-r", "__ns:=/armless")
     pair = Pair("/armless", planner, planner)
-    status, result = Execution(ros, pair, "{2,5}", timeout=20).result(timeout=5)
+    # A server that has only just appeared may not yet have discovered this client, and
+    # then its goal response is lost: send again (a goal without an arm changes nothing).
+    for attempt in range(6):
+        try:
+            run = Execution(ros, pair, "{2,5}", timeout=5)
+            break
+        except TimeoutError:
+            if attempt == 5:
+                raise
+    status, result = run.result(timeout=5)
     assert status == GoalStatus.STATUS_ABORTED and not result.success
     assert result.message == "no arm is alive on /armless/arm/state"
