@@ -34,7 +34,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--force", action="store_true", help="with --render: replace an existing file")
     p.add_argument("--view", choices=VIEWS, default="arm",
                    help="text output: the arm's states (arm, the default), or for the strip arm the "
-                        "F-paths of the positive arm in the pyramid Pyr_n the states unfold to (pyramid)")
+                        "F-paths of the positive arm in the pyramid Pyr_n the states unfold to (pyramid; "
+                        "with --render FILE.png also drawn under each state)")
     add_quiet_argument(p)
     p.set_defaults(func=run)
 
@@ -67,7 +68,8 @@ def run(args: argparse.Namespace) -> int:
     if args.render:
         from .render import cli_render_plan  # matplotlib only when a picture is asked for
 
-        cli_render_plan(result, args.render, force=args.force, quiet=args.quiet, model=arm)
+        cli_render_plan(result, args.render, force=args.force, quiet=args.quiet, model=arm,
+                        pyramid=args.view == "pyramid")
     if args.json:
         pieces = result.iter_json(states=args.states)
     else:

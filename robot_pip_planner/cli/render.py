@@ -28,12 +28,13 @@ def _write(path: str, draw, force: bool, formats: tuple[str, ...], progress: Pro
 
 
 def cli_render_plan(plan: Plan, path: str, *, force: bool = False, quiet: bool = False,
-                    model: AnyModel | None = None) -> None:
+                    model: AnyModel | None = None, pyramid: bool = False) -> None:
     """``plan --render FILE``: draw and say where (on stderr, so JSON output stays clean);
-    ``model``: the one planned on (drawn in the ideal view if it has no arm geometry)."""
+    ``model``: the one planned on (drawn in the ideal view if it has no arm geometry);
+    ``pyramid``: with each state's F-path (``--view pyramid``, strip arm)."""
     progress = Progress("render", quiet=quiet)
     _write(path, lambda tmp: render_plan(plan, tmp, on_frame=lambda k, n: progress.count(k, n, "frames"),
-                                         model=model),
+                                         model=model, pyramid=pyramid),
            force, FIGURE_FORMATS + (".gif",), progress)
 
 

@@ -11,6 +11,7 @@ True
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -21,6 +22,7 @@ from ..errors import InvalidInputError
 from ..models.geometry import arm_points, grid_extent
 from ..planning.planner import Plan
 from .artist import StateArtist, panel_frame, plan_header
+from .pyramid_panel import draw_pyramid, pyramid_height
 from .style import (
     ARM_COLOR,
     BORDER_COLOR,
@@ -40,16 +42,22 @@ from .style import (
 
 
 # -------------------------------------------------------------- plans
-def plan_figure(p: Plan, *, compact: bool | None = None) -> Figure:
+def plan_figure(p: Plan, *, compact: bool | None = None, pyramid: bool = False) -> Figure:
     """The picture of a plan: one panel (axes) per state, or the compact view (3 axes)
     when the plan has more than :data:`MAX_PANELS` states or the arm more than
-    :data:`MAX_PANEL_LINKS` links (``compact`` forces either).  A plan of a model
-    without geometry (a system) is an :class:`InvalidInputError`."""
+    :data:`MAX_PANEL_LINKS` links (``compact`` forces either).  ``pyramid`` (strip arm
+    only): under each state's panel its F-path in ``Pyr_n``
+    (:mod:`~robot_pip_planner.draw.pyramid_panel`); in the compact view an extra row of
+    two axes, the start's and the goal's.  A plan of a model without geometry (a system)
+    is an :class:`InvalidInputError`."""
     if p.geometry is None:
         raise InvalidInputError(f"cannot draw a plan of {p.arm!r}: it has no arm geometry to draw")
+    if pyramid and p.arm != "strip":
+        raise InvalidInputError(f"the pyramid view unfolds the strip arm into the pyramid, not the {p.arm[:60]} "
+                                "arm (Proposition prop:model2)")
     if compact is None:
         compact = len(p.states) > MAX_PANELS or p.links > MAX_PANEL_LINKS
-    return _compact_figure(p) if compact else _panels_figure(p)
+    return _compact_figure(p, pyramid) if compact else _panels_figure(p, pyramid)
 
 
 
@@ -61,49 +69,74 @@ def _panel_width(p: Plan, extent) -> tuple[float, float]:
     return min(7.6, max(3.0, 0.32 * p.links + 1.0)), 3.0
 
 
-def _panels_figure(p: Plan) -> Figure:
-    extent = grid_extent(p)
+class _Layout(NamedTuple):
+    """Sizes (inches) of the panels view."""
+
+    panel_w: float
+    panel_h: float
+    pyr_h: float  # the pyramid panel under each state's (0: none)
+    cols: int
+    rows: int
+    width: float
+    height: float
+
+
+_TITLE_H, _GAP_W, _GAP_H, _MARGIN, _HEADER_H, _LEGEND_H = 0.28, 0.22, 0.12, 0.25, 0.62, 0.3
+
+
+def _panels_layout(p: Plan, extent, pyramid: bool) -> _Layout:
+    """Shrink the panels (down to the smallest width) until the figure is at most
+    :data:`FIG_MAX_HEIGHT` high."""
     fr = panel_frame(extent)
     panel_w, smallest = _panel_width(p, extent)
-    title_h, gap_w, gap_h = 0.28, 0.22, 0.12
-    margin, header_h, legend_h = 0.25, 0.62, 0.3
     count = len(p.states)
-    while True:  # shrink the panels (down to ``smallest``) until the figure is at most 20 in high
-        unit = panel_w / (fr.xmax - fr.xmin)
-        panel_h = unit * (fr.ymax - fr.ymin)
-        cols = max(1, min(count, int((FIG_MAX_WIDTH - 2 * margin + gap_w) // (panel_w + gap_w))))
+    while True:
+        panel_h = panel_w / (fr.xmax - fr.xmin) * (fr.ymax - fr.ymin)
+        pyr_h = panel_w * (pyramid_height(p.links) + 0.8) / (p.links + 0.8) if pyramid else 0.0
+        cols = max(1, min(count, int((FIG_MAX_WIDTH - 2 * _MARGIN + _GAP_W) // (panel_w + _GAP_W))))
         rows = math.ceil(count / cols)
         cols = math.ceil(count / rows)
-        height = header_h + legend_h + rows * (panel_h + title_h) + (rows - 1) * gap_h + margin
+        height = (_HEADER_H + _LEGEND_H + rows * (panel_h + pyr_h + _TITLE_H) + (rows - 1) * _GAP_H
+                  + _MARGIN)
         if height <= FIG_MAX_HEIGHT or panel_w <= smallest:
             break
         panel_w = max(smallest, panel_w * 0.94)
-    width = 2 * margin + cols * panel_w + (cols - 1) * gap_w
-    width = max(width, 6.0)
+    width = max(2 * _MARGIN + cols * panel_w + (cols - 1) * _GAP_W, 6.0)
+    return _Layout(panel_w, panel_h, pyr_h, cols, rows, width, height)
+
+
+def _panel_title(p: Plan, k: int, step, label_chars: int) -> str:
+    word = p.states[k]
+    what = "start" if k == 0 else "goal" if k == len(p.states) - 1 else f"after step {k}"
+    nxt = f"   \u2192 {len(step)} move{'s' if len(step) != 1 else ''}" if step else ""
+    return f"{k}: {what}  " + ellipsize(state_label(word), label_chars - len(what) - len(nxt)) + nxt
+
+
+def _panels_figure(p: Plan, pyramid: bool = False) -> Figure:
+    extent = grid_extent(p)
+    lay = _panels_layout(p, extent, pyramid)
+    width, height = lay.width, lay.height
     fig = new_figure(width, height)
-    left0 = (width - (cols * panel_w + (cols - 1) * gap_w)) / 2
+    left0 = (width - (lay.cols * lay.panel_w + (lay.cols - 1) * _GAP_W)) / 2
     line1, line2 = plan_header(p)
-    fig.text(margin / width, 1 - 0.12 / height, line1, ha="left", va="top", fontsize=11, weight="bold")
-    fig.text(margin / width, 1 - 0.38 / height, line2, ha="left", va="top", fontsize=9.5)
-    _plan_legend(fig, margin / width, 1 - (header_h + 0.08) / height, p)
-    label_chars = max(8, int(panel_w * 72 / 5.2) - 6)
+    fig.text(_MARGIN / width, 1 - 0.12 / height, line1, ha="left", va="top", fontsize=11, weight="bold")
+    fig.text(_MARGIN / width, 1 - 0.38 / height, line2, ha="left", va="top", fontsize=9.5)
+    _plan_legend(fig, _MARGIN / width, 1 - (_HEADER_H + 0.08) / height, p)
+    label_chars = max(8, int(lay.panel_w * 72 / 5.2) - 6)
     for k, word in enumerate(p.states):
-        r, c = divmod(k, cols)
-        left = left0 + c * (panel_w + gap_w)
-        top = header_h + legend_h + r * (panel_h + title_h + gap_h) + title_h
-        ax = fig.add_axes((left / width, 1 - (top + panel_h) / height, panel_w / width, panel_h / height))
-        art = StateArtist(ax, extent, p.links)
+        r, c = divmod(k, lay.cols)
+        left = (left0 + c * (lay.panel_w + _GAP_W)) / width
+        top = _HEADER_H + _LEGEND_H + r * (lay.panel_h + lay.pyr_h + _TITLE_H + _GAP_H) + _TITLE_H
+        ax = fig.add_axes((left, 1 - (top + lay.panel_h) / height, lay.panel_w / width, lay.panel_h / height))
         step = p.steps[k] if k < len(p.steps) else ()
-        art.draw(word, step)
-        if k == 0:
-            what = "start"
-        elif k == len(p.states) - 1:
-            what = "goal"
-        else:
-            what = f"after step {k}"
-        nxt = f"   \u2192 {len(step)} move{'s' if len(step) != 1 else ''}" if step else ""
-        ax.set_title(f"{k}: {what}  " + ellipsize(state_label(word), label_chars - len(what) - len(nxt)) + nxt,
-                     fontsize=8, loc="left", pad=3)
+        StateArtist(ax, extent, p.links).draw(word, step)
+        ax.set_title(_panel_title(p, k, step, label_chars), fontsize=8, loc="left", pad=3)
+        if pyramid:
+            bottom = 1 - (top + lay.panel_h + lay.pyr_h) / height
+            pax = fig.add_axes((left, bottom, lay.panel_w / width, lay.pyr_h / height), gid="pyramid")
+            draw_pyramid(pax, word, p.links)
+            pax.text(p.links, pyramid_height(p.links), f"F-path in Pyr_{p.links}", ha="right", va="top",
+                     fontsize=7, color="#495057")
     return fig
 
 
@@ -123,12 +156,13 @@ def _plan_legend(fig: Figure, x: float, y: float, p: Plan) -> None:
                fontsize=8, handlelength=2.0, columnspacing=1.4, borderaxespad=0, borderpad=0)
 
 
-def _compact_figure(p: Plan) -> Figure:
+def _compact_figure(p: Plan, pyramid: bool = False) -> Figure:
     square = is_tall(grid_extent(p))
     width = 14.0
     arm_h = 5.0 if square else 2.9  # side by side (square grids) or one above the other
     board_h = 5.5
-    height = 0.95 + arm_h + 0.55 + board_h + 0.5
+    pyr_h = min(6.0, 6.5 * (pyramid_height(p.links) + 0.8) / (p.links + 0.8)) + 0.5 if pyramid else 0.0
+    height = 0.95 + arm_h + 0.55 + pyr_h + board_h + 0.5
     fig = new_figure(width, height)
     line1, line2 = plan_header(p)
     fig.text(0.25 / width, 1 - 0.12 / height, line1 + "   (compact view)", ha="left", va="top", fontsize=11,
@@ -136,6 +170,12 @@ def _compact_figure(p: Plan) -> Figure:
     fig.text(0.25 / width, 1 - 0.4 / height, line2, ha="left", va="top", fontsize=9.5)
     for j, (word, name) in enumerate([(p.start, "start"), (p.goal, "goal")]):
         _compact_arm(fig, p, j, word, name, arm_h)
+        if pyramid:  # the row between the arms (top-aligned) and the board (bottom-aligned)
+            box = (0.4 + j * 6.9, 0.95 + arm_h + 0.55 + pyr_h - 0.2, 6.4, pyr_h - 0.5)
+            pax = fig.add_axes((box[0] / width, 1 - box[1] / height, box[2] / width, box[3] / height),
+                               gid="pyramid")
+            draw_pyramid(pax, word, p.links)
+            pax.set_title(f"{name}: F-path in Pyr_{p.links}", fontsize=8.5, loc="left")
     _compact_board(fig, p, board_h)
     return fig
 

@@ -61,12 +61,14 @@ __all__ = [
 
 def render_plan(plan: Plan, path: str | Path, *, dpi: float | None = None, fps: float = 10.0,
                 compact: bool | None = None, on_frame: Callable[[int, int], None] | None = None,
-                model: AnyModel | None = None) -> Path:
+                model: AnyModel | None = None, pyramid: bool = False) -> Path:
     """Draw ``plan`` into ``path``: a picture (``.png``, ``.svg``, ``.pdf``) or an
     animation (``.gif``; ``on_frame(frames drawn, frames)`` after each).  Returns the path
     written.  A plan of a model without arm geometry (``model``: the one it was planned
     on) is drawn in the ideal view
-    (:func:`~robot_pip_planner.draw.ideal_figure.ideal_plan_figure`), as a picture only."""
+    (:func:`~robot_pip_planner.draw.ideal_figure.ideal_plan_figure`), as a picture only.
+    ``pyramid``: a strip plan's picture with each state's F-path in ``Pyr_n`` too (see
+    :func:`plan_figure`), not an animation."""
     path = Path(path)
     suffix = check_suffix(path, FIGURE_FORMATS + (".gif",))
     if path.parent and not path.parent.exists():
@@ -78,9 +80,11 @@ def render_plan(plan: Plan, path: str | Path, *, dpi: float | None = None, fps: 
         from .ideal_figure import ideal_plan_figure
 
         return save_figure(ideal_plan_figure(plan, model), path, dpi=100 if dpi is None else dpi)
+    if pyramid and suffix == ".gif":
+        raise InvalidInputError("the pyramid view is drawn in pictures (.png, .svg, .pdf), not in animations")
     if suffix == ".gif":
         return write_gif(plan, path, fps=fps, dpi=80 if dpi is None else dpi, on_frame=on_frame)
-    return save_figure(plan_figure(plan, compact=compact), path, dpi=100 if dpi is None else dpi)
+    return save_figure(plan_figure(plan, compact=compact, pyramid=pyramid), path, dpi=100 if dpi is None else dpi)
 
 
 def render_pip(arm: AnyModel, path: str | Path, *, root: str | None = None, goal: str | None = None,
