@@ -95,9 +95,16 @@ WALL_HEIGHT = 0.5
 
 
 class _MoveLike(Protocol):
-    links: tuple[int, ...]
-    from_dirs: str
-    to_dirs: str
+    """What the geometry reads of a move: its links and their directions before and after."""
+
+    @property
+    def links(self) -> tuple[int, ...]: ...
+
+    @property
+    def from_dirs(self) -> str: ...
+
+    @property
+    def to_dirs(self) -> str: ...
 
 
 @dataclass(frozen=True)

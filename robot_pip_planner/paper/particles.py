@@ -20,6 +20,7 @@ ParticleMove(src=None, dst=9)
 """
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import NamedTuple
 
 from ..models.arms import Arm
@@ -88,7 +89,7 @@ def to_particles(arm: Arm, word: str) -> frozenset[int]:
     return frozenset(arm.vertical(word))
 
 
-def from_particles(arm: Arm, slots) -> str:
+def from_particles(arm: Arm, slots: Iterable[int]) -> str:
     """The arm state whose vertical links are at ``slots``."""
     return arm.from_vertical(sorted(slots))
 

@@ -15,6 +15,7 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Hashable
 from itertools import combinations
 
 import networkx as nx
@@ -43,7 +44,7 @@ def state_graph(arm: Arm, *, max_states: int = 200_000) -> nx.Graph:
     return g
 
 
-def state_poset(graph: nx.Graph, home) -> nx.DiGraph:
+def state_poset(graph: nx.Graph, home: Hashable) -> nx.DiGraph:
     """Hasse diagram of ``R_u``: ``p <= q`` iff some shortest path from ``home`` to
     ``q`` passes through ``p``; the covers are the edges that go one step further."""
     dist = nx.single_source_shortest_path_length(graph, home)
@@ -59,12 +60,13 @@ def is_distributive_lattice(hasse: nx.DiGraph) -> bool:
     up = {v: nx.descendants(hasse, v) | {v} for v in nodes}
     down = {v: nx.ancestors(hasse, v) | {v} for v in nodes}
 
-    def least(cands: set, above: dict) -> object | None:
+    def least(cands: set[Hashable], above: dict[Hashable, set[Hashable]]) -> Hashable | None:
         """The element of ``cands`` below all of ``cands`` (``above[c]`` = elements >= c)."""
         best = [c for c in cands if cands <= above[c]]
         return best[0] if len(best) == 1 else None
 
-    join, meet = {}, {}
+    join: dict[tuple[Hashable, Hashable], Hashable] = {}
+    meet: dict[tuple[Hashable, Hashable], Hashable] = {}
     for a, b in combinations(nodes, 2):
         j = least(up[a] & up[b], up)
         m = least(down[a] & down[b], down)
@@ -83,6 +85,6 @@ def is_distributive_lattice(hasse: nx.DiGraph) -> bool:
     return True
 
 
-def join_irreducibles(hasse: nx.DiGraph) -> list:
+def join_irreducibles(hasse: nx.DiGraph) -> list[Hashable]:
     """Elements covering exactly one element (for a finite lattice: the join-irreducibles)."""
     return [v for v in hasse if hasse.in_degree(v) == 1]

@@ -35,11 +35,12 @@ import shutil
 import tempfile
 from collections.abc import Iterable, Sequence
 from pathlib import Path, PurePath
+from dataclasses import dataclass
 from types import TracebackType
 from typing import Any, Literal, NamedTuple
 
 from rosbags.highlevel import AnyReader, AnyReaderError
-from rosbags.interfaces import Qos
+from rosbags.interfaces import Connection, ConnectionExtRosbag2, Qos
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer, WriterError
 from rosbags.typesys import Stores, get_typestore
 from rosbags.typesys.store import Typestore
@@ -72,7 +73,8 @@ class BagError(InvalidInputError):
     """A bag is missing, is not a rosbag2 bag, or is damaged."""
 
 
-class BagTopic(NamedTuple):
+@dataclass(frozen=True)
+class BagTopic:
     """One topic of a bag."""
 
     name: str
@@ -117,7 +119,7 @@ class BagMessage(NamedTuple):
     msg: Any
 
 
-def _check_bag_dir(path: Path) -> dict:
+def _check_bag_dir(path: Path) -> dict[str, Any]:
     """Check that ``path`` is a bag directory; return its metadata, read with the
     bounds of :mod:`robot_pip_planner.inputs` (before ``rosbags`` parses it)."""
     if not path.exists():
@@ -160,9 +162,7 @@ def bag_info(path: str | Path) -> BagInfo:
                 first = timestamp if first is None else min(first, timestamp)
                 last = timestamp if last is None else max(last, timestamp)
             topics = tuple(
-                BagTopic(c.topic, c.msgtype, counts[c.id], c.ext.serialization_format,
-                         tuple(c.ext.offered_qos_profiles))
-                for c in sorted(reader.connections, key=lambda c: c.topic))
+                _topic(c, counts[c.id]) for c in sorted(reader.connections, key=lambda c: c.topic))
             listed = {c.topic: c.msgcount for c in reader.connections}
             names = [PurePath(name).name for name in meta["relative_file_paths"]]
             files = tuple((name, (path / name).stat().st_size) for name in names)
@@ -174,6 +174,15 @@ def bag_info(path: str | Path) -> BagInfo:
                                                               reader.start_time, reader.end_time - 1))
     except _DAMAGE as exc:
         raise _damaged(path, exc) from None
+
+
+def _topic(c: Connection, count: int) -> BagTopic:
+    """The topic of connection ``c`` (``count`` messages): a rosbag2 reader's connections
+    carry the rosbag2 extension."""
+    ext = c.ext
+    if not isinstance(ext, ConnectionExtRosbag2):
+        raise TypeError(f"topic {c.topic} is not a rosbag2 connection")
+    return BagTopic(c.topic, c.msgtype, count, ext.serialization_format, tuple(ext.offered_qos_profiles))
 
 
 def _disagreements(info: BagInfo, listed: dict[str, int], count: int, start: int, end: int) -> tuple[str, ...]:
@@ -265,7 +274,7 @@ class BagWriter:
         except (WriterError, OSError) as exc:
             self._discard()
             raise InvalidInputError(f"cannot write {self.path}: {exc}") from None
-        self._connections: dict[str, Any] = {}
+        self._connections: dict[str, Connection] = {}
         self.counts: dict[str, int] = {}
 
     # -- writing ---------------------------------------------------------------------
@@ -313,7 +322,8 @@ class BagWriter:
             (self._tmp / self.path.name).rename(self.path)
         except (WriterError, OSError) as exc:
             self._discard()
-            raise InvalidInputError(f"cannot write {self.path}: {getattr(exc, 'strerror', None) or exc}") from None
+            strerror = exc.strerror if isinstance(exc, OSError) else None
+            raise InvalidInputError(f"cannot write {self.path}: {strerror or exc}") from None
         self._tmp.rmdir()
         return self.path
 

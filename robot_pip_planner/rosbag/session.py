@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from ..models.base import format_label
-from .bagfile import BagError, read_bag
+from .bagfile import BagError, BagMessage, read_bag
 from .typestore import INTERFACES
 
 __all__ = [
@@ -162,7 +162,9 @@ def load_session(path: str | Path) -> Session:
     if not topic.endswith(COMMAND_SUFFIX):
         raise BagError(f"bag {path}: the command topic {topic} is not <namespace>{COMMAND_SUFFIX}")
     ns = topic[: -len(COMMAND_SUFFIX)]
-    commands, states, statuses = [], [], {}
+    commands: list[RecordedCommand] = []
+    states: list[RecordedState] = []
+    statuses: dict[int, RecordedStatus] = {}
     for m in messages:
         if m.topic == topic:
             commands.append(_command(m))
@@ -184,7 +186,7 @@ def is_progress(status: Any) -> bool:
     return accepted is not None and int(getattr(status, "code", -1)) == int(accepted)
 
 
-def _command(m: Any) -> RecordedCommand:
+def _command(m: BagMessage) -> RecordedCommand:
     msg = m.msg
     moves = tuple((tuple(int(i) for i in mv.links), str(mv.from_directions), str(mv.to_directions))
                   for mv in msg.moves)

@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from rosbags.interfaces import Nodetype
+from rosbags.interfaces.typing import Fielddefs, Typesdict
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
@@ -96,7 +97,7 @@ def typestore_for(msgtypes: Iterable[str], store: Typestore | None = None) -> Ty
     """
     ts = store if store is not None else get_typestore(Stores.ROS2_JAZZY)
     todo = [t for t in msgtypes if t not in ts.fielddefs]
-    found: dict = {}
+    found: Typesdict = {}
     while todo:
         msgtype = todo.pop()
         if msgtype in found or msgtype in ts.fielddefs:
@@ -116,7 +117,7 @@ def typestore_for(msgtypes: Iterable[str], store: Typestore | None = None) -> Ty
     return ts
 
 
-def _nested(fields: Iterable) -> Iterator[str]:
+def _nested(fields: Fielddefs) -> Iterator[str]:
     """Names of the message types that the fields of a parsed definition use."""
     for _fname, desc in fields:
         node_type, arg = desc

@@ -5,6 +5,7 @@ Modules, one topic each:
 ``model``     generators and systems (section ``sec:prelim``), with guards
 ``yaml_io``   the YAML format (documented there, with an example)
 ``complex``   the explicit state complex by breadth-first search
+``rows``      its states as rows of label indices, and their hashable keys
 ``cat0``      Gromov's test, the hyperplane/PIP test, PIP extraction
 ``shorten``   Abrams--Ghrist path shortening
 ``library``   the shipped systems

@@ -44,8 +44,9 @@ Examples
 """
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TypeAlias
 
 import numpy as np
 
@@ -86,14 +87,20 @@ class NotCAT0Error(NoPlanError):
 
 
 # ----------------------------------------------------------------- links
+#: A cube of an :class:`ExplicitCubeComplex`: its vertices and their 0/1 coordinates.
+Cube: TypeAlias = Mapping[Hashable, tuple[int, ...]]
+#: A simplex of a vertex link: the neighbours spanning a cube at the vertex.
+Simplex: TypeAlias = frozenset[Hashable]
+
+
 @dataclass
 class ExplicitCubeComplex:
     """A cube complex given by its cubes, each as the tuple of its vertices' names, listed
     with their coordinates: a ``k``-cube is a mapping ``{vertex: (0/1, ..., 0/1)}``.
     Only what the link test needs."""
 
-    cubes: Sequence[dict]
-    _links: dict = field(default_factory=dict, init=False, repr=False)
+    cubes: Sequence[Cube]
+    _links: dict[Hashable, set[Simplex]] = field(default_factory=dict, init=False, repr=False)
 
     def __post_init__(self) -> None:
         for cube in self.cubes:
@@ -101,17 +108,17 @@ class ExplicitCubeComplex:
             k = len(coords[0]) if coords else 0
             for v, c in cube.items():
                 # the link simplex at v: the edges from v inside this cube
-                edges = []
+                edges: list[Hashable] = []
                 for j in range(k):
                     c2 = tuple(b ^ (1 if i == j else 0) for i, b in enumerate(c))
                     w = next(u for u, cu in cube.items() if tuple(cu) == c2)
                     edges.append(w)
                 self._links.setdefault(v, set()).add(frozenset(edges))
 
-    def vertices(self) -> list:
+    def vertices(self) -> list[Hashable]:
         return sorted(self._links, key=str)
 
-    def link(self, v) -> set[frozenset]:
+    def link(self, v: Hashable) -> set[Simplex]:
         """Simplices of the link of ``v``: sets of neighbours spanning a cube at ``v``."""
         return self._links.get(v, set())
 
@@ -125,7 +132,7 @@ def link_flag_witness(cx: ExplicitCubeComplex) -> Witness | None:
         # grow cliques one vertex at a time; each must be a simplex
         frontier = [frozenset([w]) for w in nbrs]
         while frontier:
-            nxt = set()
+            nxt: set[Simplex] = set()
             for s in frontier:
                 if s not in simplices:
                     names = ", ".join(sorted(map(str, s)))
@@ -165,20 +172,20 @@ def _simple_connectivity_witness(cx: StateComplex) -> Witness | None:
     down = np.nonzero((depth[nbr] == depth[src] - 1) & (nbr != cx.parent[src]))[0]
     if not len(down):
         return None
-    v = src[down]
-    u = nbr[down]
-    g_par = cx.parent_gen[v]
+    vs = src[down]
+    us = nbr[down]
+    g_par = cx.parent_gen[vs]
     h = cx.gen[down]
     ok = com[g_par, h]
     # the square's fourth corner w = h[p] must lie two layers below v
     idx = np.nonzero(ok)[0]
     if len(idx):
-        p = cx.parent[v[idx]]
+        p = cx.parent[vs[idx]]
         wv = cx.steps(p, h[idx])
-        good = depth[wv] == depth[v[idx]] - 2
+        good = depth[wv] == depth[vs[idx]] - 2
         ok[idx[~good]] = False
     for k in np.nonzero(~ok)[0].tolist():
-        vv, uu = int(v[k]), int(u[k])
+        vv, uu = int(vs[k]), int(us[k])
         gens = cx.generators_from_home(vv) + [int(h[k])] + cx.generators_from_home(uu)[::-1]
         if not complex_loop_rewrites_to_nothing(cx, gens):
             cycle = fundamental_cycle(cx, vv, uu)

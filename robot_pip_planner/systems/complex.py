@@ -26,12 +26,15 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TypeAlias
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import InvalidInputError, InvalidStateError
 from ..inputs import show
-from .model import ReconfigurableSystem, SystemDefinitionError
+from .model import CompiledGenerators, ReconfigurableSystem, State, SystemDefinitionError
+from .rows import Key, RowPacker, Rows
 
 __all__ = ["StateComplex", "StateLimitError", "explore", "DEFAULT_MAX_STATES", "MAX_STATE_CELLS"]
 
@@ -43,6 +46,10 @@ MAX_STATE_CELLS = 30_000_000
 MAX_SEARCH_PASSES = 100_000
 #: Candidate states (edges) one layer of the search may hold, per state that fits.
 CANDIDATES_PER_STATE = 4
+
+
+#: The edges found by one layer of the search: candidate rows, sources, generators, sides.
+_Step: TypeAlias = tuple[Rows, npt.NDArray[np.int64], npt.NDArray[np.int32], npt.NDArray[np.int8]]
 
 
 class StateLimitError(InvalidInputError):
@@ -67,16 +74,16 @@ class StateComplex:
     """
 
     system: ReconfigurableSystem
-    labels: np.ndarray
-    depth: np.ndarray
-    parent: np.ndarray
-    parent_gen: np.ndarray
-    ptr: np.ndarray
-    nbr: np.ndarray
-    gen: np.ndarray
-    side: np.ndarray
-    _index: dict = field(repr=False)
-    _packer: "_Packer" = field(repr=False)
+    labels: Rows
+    depth: npt.NDArray[np.int32]
+    parent: npt.NDArray[np.int64]
+    parent_gen: npt.NDArray[np.int32]
+    ptr: npt.NDArray[np.int64]
+    nbr: npt.NDArray[np.int64]
+    gen: npt.NDArray[np.int32]
+    side: npt.NDArray[np.int8]
+    _index: dict[Key, int] = field(repr=False)
+    _packer: RowPacker = field(repr=False)
 
     # ------------------------------------------------------------ basics
     @property
@@ -92,14 +99,14 @@ class StateComplex:
         return len(self.system.generators)
 
     @property
-    def commute(self) -> np.ndarray:
+    def commute(self) -> npt.NDArray[np.bool_]:
         """``(G, G)`` boolean matrix of commuting generators."""
         return self.system.compiled.commute
 
     def __repr__(self) -> str:
         return f"StateComplex({self.system.name!r}: {self.num_states} states, {self.num_edges} edges)"
 
-    def state(self, i: int) -> tuple:
+    def state(self, i: int) -> State:
         """State ``i`` as labels in vertex order."""
         lab = self.system.labels
         return tuple(lab[k] for k in self.labels[i].tolist())
@@ -108,7 +115,7 @@ class StateComplex:
         """State ``i`` as text (:meth:`ReconfigurableSystem.format_state`)."""
         return self.system.format_state(self.state(i))
 
-    def index(self, state: tuple) -> int:
+    def index(self, state: State) -> int:
         """The index of a state (labels in vertex order); :class:`InvalidStateError`
         if it is not reachable from the home state."""
         row = np.array([[self.system.label_index(a) for a in state]], dtype=np.uint8)
@@ -119,7 +126,7 @@ class StateComplex:
             )
         return i
 
-    def neighbors(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+    def neighbors(self, i: int) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int32]]:
         """Neighbour states of ``i`` and the generators leading there."""
         a, b = self.ptr[i], self.ptr[i + 1]
         return self.nbr[a:b], self.gen[a:b]
@@ -134,10 +141,10 @@ class StateComplex:
             )
         return int(self.nbr[k])
 
-    def steps(self, states: np.ndarray, gens: np.ndarray) -> np.ndarray:
+    def steps(self, states: npt.NDArray[np.int64], gens: npt.NDArray[np.int32]) -> npt.NDArray[np.int64]:
         """Vectorised :meth:`step`: ``gens[j][states[j]]`` for every ``j`` (all admissible)."""
         G = self.num_generators
-        keys = self._edge_keys
+        keys = self.edge_keys
         q = states.astype(np.int64) * G + gens
         k = np.searchsorted(keys, q)
         if len(q) and (k.max(initial=0) >= len(keys) or not np.array_equal(keys[np.minimum(k, len(keys) - 1)], q)):
@@ -145,11 +152,13 @@ class StateComplex:
         return self.nbr[k]
 
     @cached_property
-    def _edge_keys(self) -> np.ndarray:
+    def edge_keys(self) -> npt.NDArray[np.int64]:
+        """``source * G + generator`` of every directed edge entry, ascending (entries
+        are sorted by source, then generator): ``searchsorted`` finds an edge."""
         src = np.repeat(np.arange(self.num_states, dtype=np.int64), np.diff(self.ptr))
         return src * self.num_generators + self.gen
 
-    def edge_sources(self) -> np.ndarray:
+    def edge_sources(self) -> npt.NDArray[np.int64]:
         """The source state of every directed edge entry (parallel to ``nbr``)."""
         return np.repeat(np.arange(self.num_states, dtype=np.int64), np.diff(self.ptr))
 
@@ -252,26 +261,6 @@ class _CliqueCounter:
         return res
 
 
-class _Packer:
-    """Turns rows of label indices into hashable keys."""
-
-    def __init__(self, num_vertices: int, num_labels: int) -> None:
-        self.bits = max(1, int(num_labels - 1).bit_length())
-        self.fits = self.bits * num_vertices <= 64
-        if self.fits:
-            self.shifts = (np.arange(num_vertices, dtype=np.uint64) * np.uint64(self.bits))
-        self.width = num_vertices
-
-    def keys(self, rows: np.ndarray) -> list:
-        if not len(rows):
-            return []
-        if self.fits:
-            packed = np.bitwise_or.reduce(rows.astype(np.uint64) << self.shifts, axis=1)
-            return packed.tolist()
-        rows = np.ascontiguousarray(rows)
-        return rows.view(np.dtype((np.void, rows.shape[1] * rows.itemsize))).ravel().tolist()
-
-
 class _StateBudget:
     """The limits of :func:`explore`: ``max_states`` states, and memory for at most
     :data:`MAX_STATE_CELLS` labels (states times vertices) of states and candidates, and
@@ -322,14 +311,17 @@ def explore(system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATE
     comp = system.compiled
     V, L, G = len(system.vertices), len(system.labels), len(system.generators)
     limit = _StateBudget(system, max_states, V)
-    packer = _Packer(V, L)
+    packer = RowPacker(V, L)
     home = np.array([[system.label_index(a) for a in system.home]], dtype=np.uint8)
-    index: dict = {packer.keys(home)[0]: 0}
+    index: dict[Key, int] = {packer.keys(home)[0]: 0}
     layers = [home]
     depth_l = [np.zeros(1, dtype=np.int32)]
     parent_l = [np.full(1, -1, dtype=np.int64)]
     pgen_l = [np.full(1, -1, dtype=np.int32)]
-    e_src, e_gen, e_dst, e_side = [], [], [], []
+    e_src: list[npt.NDArray[np.int64]] = []
+    e_gen: list[npt.NDArray[np.int32]] = []
+    e_dst: list[npt.NDArray[np.int64]] = []
+    e_side: list[npt.NDArray[np.int8]] = []
     frontier = home
     first = 0  # index of frontier[0]
     total = 1
@@ -360,11 +352,14 @@ def explore(system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATE
                      (e_src, e_gen, e_dst, e_side))
 
 
-def _successors(comp, frontier: np.ndarray, first: int, G: int, limit: _StateBudget):
+def _successors(comp: CompiledGenerators, frontier: Rows, first: int, G: int, limit: _StateBudget) -> _Step | None:
     """Every state one generator away from the frontier (states ``first, first + 1, ...``):
     the candidate rows and, per row, its source, generator and side; ``None`` if none.
     ``limit`` counts the candidates as they are found."""
-    rows, srcs, gens, sides = [], [], [], []
+    rows: list[Rows] = []
+    srcs: list[npt.NDArray[np.int64]] = []
+    gens: list[npt.NDArray[np.int32]] = []
+    sides: list[npt.NDArray[np.int8]] = []
     for g in range(G):
         cols = comp.cells[g]
         sub = frontier[:, cols]
@@ -386,7 +381,7 @@ def _successors(comp, frontier: np.ndarray, first: int, G: int, limit: _StateBud
     return np.concatenate(rows), np.concatenate(srcs), np.concatenate(gens), np.concatenate(sides)
 
 
-def _number(keys: list, index: dict, total: int) -> tuple[np.ndarray, list[int], int]:
+def _number(keys: list[Key], index: dict[Key, int], total: int) -> tuple[npt.NDArray[np.int64], list[int], int]:
     """The index of every candidate state (new ones numbered from ``total``), the
     positions of the new ones, and the new total."""
     dst = np.empty(len(keys), dtype=np.int64)
@@ -403,8 +398,14 @@ def _number(keys: list, index: dict, total: int) -> tuple[np.ndarray, list[int],
     return dst, fresh, total
 
 
-def _assemble(system: ReconfigurableSystem, packer, index: dict, total: int, layers, depth_l, parent_l,
-              pgen_l, edges) -> StateComplex:
+#: The edges of every layer: sources, generators, targets and sides.
+_Edges: TypeAlias = tuple[list[npt.NDArray[np.int64]], list[npt.NDArray[np.int32]], list[npt.NDArray[np.int64]],
+                          list[npt.NDArray[np.int8]]]
+
+
+def _assemble(system: ReconfigurableSystem, packer: RowPacker, index: dict[Key, int], total: int,
+              layers: list[Rows], depth_l: list[npt.NDArray[np.int32]], parent_l: list[npt.NDArray[np.int64]],
+              pgen_l: list[npt.NDArray[np.int32]], edges: _Edges) -> StateComplex:
     """The complex from the BFS layers and the edges found (sorted by source, generator)."""
     e_src, e_gen, e_dst, e_side = edges
     labels = np.concatenate(layers)
@@ -424,7 +425,8 @@ def _assemble(system: ReconfigurableSystem, packer, index: dict, total: int, lay
     )
 
 
-def _check_simple(system: ReconfigurableSystem, labels: np.ndarray, src, gen, dst) -> None:
+def _check_simple(system: ReconfigurableSystem, labels: Rows, src: npt.NDArray[np.int64],
+                  gen: npt.NDArray[np.int32], dst: npt.NDArray[np.int64]) -> None:
     """No two generators may join the same pair of states."""
     if not len(src):
         return

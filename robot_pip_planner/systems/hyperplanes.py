@@ -19,8 +19,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from math import comb
+from typing import TypeAlias
 
 import numpy as np
+import numpy.typing as npt
 
 from ..poset.pip import PIP
 from .complex import StateComplex
@@ -29,6 +31,13 @@ __all__ = ["Witness", "ExtractedPIP", "hyperplanes", "hyperplane_pip", "fundamen
 
 #: Rows of the state-by-hyperplane matrix processed at once (bounds temporary memory).
 CHUNK = 8192
+
+#: Integer arrays: the hyperplane of each edge entry, state and generator numbers.
+Ints: TypeAlias = npt.NDArray[np.int64]
+#: Positions found by ``np.nonzero`` (edge entries).
+Entries: TypeAlias = npt.NDArray[np.intp]
+#: Boolean matrices: ``phi`` (state by hyperplane), hyperplane relations.
+Bools: TypeAlias = npt.NDArray[np.bool_]
 
 
 @dataclass(frozen=True)
@@ -58,7 +67,7 @@ def fundamental_cycle(cx: StateComplex, u: int, v: int) -> list[int]:
 
 
 
-def hyperplanes(cx: StateComplex) -> tuple[np.ndarray, int]:
+def hyperplanes(cx: StateComplex) -> tuple[Ints, int]:
     """The hyperplane of every directed edge entry (parallel to ``cx.nbr``) and their number.
 
     Classes are numbered in order of their first edge from the BFS tree."""
@@ -72,15 +81,15 @@ def hyperplanes(cx: StateComplex) -> tuple[np.ndarray, int]:
         return np.zeros(0, dtype=np.int64), 0
     # undirected edge id: the entry with the smaller source; the twin entry maps to it
     G = cx.num_generators
-    twin = np.searchsorted(cx._edge_keys, nbr * G + cx.gen)
+    twin = np.searchsorted(cx.edge_keys, nbr * G + cx.gen)
     eid = np.minimum(np.arange(E2), twin)
     pa, pb = _square_pairs(cx, src)
     # opposite edges: (v, g) ~ (h[v], g) and (v, h) ~ (g[v], h)
     hv = nbr[pb]
     gv = nbr[pa]
     ga, gb = cx.gen[pa], cx.gen[pb]
-    opp_a = np.searchsorted(cx._edge_keys, hv * G + ga)
-    opp_b = np.searchsorted(cx._edge_keys, gv * G + gb)
+    opp_a = np.searchsorted(cx.edge_keys, hv * G + ga)
+    opp_b = np.searchsorted(cx.edge_keys, gv * G + gb)
     rows = np.concatenate([eid[pa], eid[pb], eid])
     cols = np.concatenate([eid[opp_a], eid[opp_b], eid[twin]])
     graph = coo_matrix((np.ones(len(rows), dtype=np.int8), (rows, cols)), shape=(E2, E2))
@@ -103,14 +112,15 @@ def hyperplanes(cx: StateComplex) -> tuple[np.ndarray, int]:
     return lut[comp], len(first)
 
 
-def _square_pairs(cx: StateComplex, src: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _square_pairs(cx: StateComplex, src: Ints) -> tuple[Entries, Entries]:
     """Pairs of edge entries at one state (both generators in local state ``u0``) spanning
     a square: each square once, at its low corner."""
     up = np.nonzero(cx.side == 0)[0]
     s = src[up]
     g = cx.gen[up]
     com = cx.commute
-    pa, pb = [], []
+    pa: list[Entries] = []
+    pb: list[Entries] = []
     for off in range(1, cx.num_generators):
         if off >= len(up):
             break
@@ -136,10 +146,10 @@ class ExtractedPIP:
     """
 
     pip: PIP
-    phi: np.ndarray
-    generator: np.ndarray
-    side: np.ndarray
-    gate: np.ndarray
+    phi: Bools
+    generator: Ints
+    side: npt.NDArray[np.int8]
+    gate: Ints
 
     def ideal(self, i: int) -> frozenset[int]:
         """The consistent order ideal of state ``i``."""
@@ -168,7 +178,7 @@ def hyperplane_pip(cx: StateComplex) -> ExtractedPIP | Witness:
     return ExtractedPIP(pip=pip, phi=phi, generator=gen_of, side=side_of, gate=gate)
 
 
-def _phi(cx: StateComplex, hyp: np.ndarray, h: int, tree: np.ndarray) -> np.ndarray:
+def _phi(cx: StateComplex, hyp: Ints, h: int, tree: Entries) -> Bools:
     """``phi`` along the BFS tree, layer by layer: the hyperplanes between each state and home."""
     phi = np.zeros((cx.num_states, h), dtype=bool)
     tree_h = np.zeros(cx.num_states, dtype=np.int64)
@@ -182,7 +192,7 @@ def _phi(cx: StateComplex, hyp: np.ndarray, h: int, tree: np.ndarray) -> np.ndar
     return phi
 
 
-def _separation_witness(cx: StateComplex, hyp: np.ndarray, phi: np.ndarray) -> Witness | None:
+def _separation_witness(cx: StateComplex, hyp: Ints, phi: Bools) -> Witness | None:
     """Check 1: across every edge ``phi`` changes by exactly the edge's hyperplane (in chunks)."""
     src, nbr = cx.edge_sources(), cx.nbr
     for lo in range(0, len(src), CHUNK):
@@ -202,7 +212,7 @@ def _separation_witness(cx: StateComplex, hyp: np.ndarray, phi: np.ndarray) -> W
     return None
 
 
-def _injectivity_witness(cx: StateComplex, phi: np.ndarray) -> Witness | None:
+def _injectivity_witness(cx: StateComplex, phi: Bools) -> Witness | None:
     """Check 2: ``phi`` is injective."""
     packed = np.packbits(phi, axis=1)
     _, first, counts = np.unique(packed, axis=0, return_index=True, return_counts=True)
@@ -215,7 +225,7 @@ def _injectivity_witness(cx: StateComplex, phi: np.ndarray) -> Witness | None:
                    (a, b))
 
 
-def _halfspace_order(phi: np.ndarray, h: int) -> tuple[np.ndarray, np.ndarray, np.ndarray] | Witness:
+def _halfspace_order(phi: Bools, h: int) -> tuple[Bools, Bools, Bools] | Witness:
     """Check 3 and the PIP: order by inclusion of halfspaces, inconsistency by
     disjointness; the covers, the minimal inconsistent pairs and all inconsistent pairs
     as ``(h, h)`` boolean matrices."""
@@ -241,7 +251,8 @@ def _halfspace_order(phi: np.ndarray, h: int) -> tuple[np.ndarray, np.ndarray, n
     return covers, minimal, inc
 
 
-def _crossings(cx: StateComplex, hyp: np.ndarray, h: int, tree: np.ndarray):
+def _crossings(cx: StateComplex, hyp: Ints, h: int,
+               tree: Entries) -> tuple[Ints, npt.NDArray[np.int8], Ints, list[tuple[str, int]]]:
     """Generator, side and gate of every hyperplane (the gate: the state beyond it closest
     to home, whose ideal is its down-set), and the labels ``(generator name, k)``."""
     gen_of = np.zeros(h, dtype=np.int64)
@@ -253,7 +264,7 @@ def _crossings(cx: StateComplex, hyp: np.ndarray, h: int, tree: np.ndarray):
         gen_of[x] = int(cx.gen[k])
         side_of[x] = int(cx.side[k])
     names = cx.system.generators
-    labels = []
+    labels: list[tuple[str, int]] = []
     seen: dict[str, int] = {}
     for x in range(h):
         nm = names[int(gen_of[x])].name
@@ -262,7 +273,7 @@ def _crossings(cx: StateComplex, hyp: np.ndarray, h: int, tree: np.ndarray):
     return gen_of, side_of, gate, labels
 
 
-def _onto_witness(cx: StateComplex, phi: np.ndarray, covers: np.ndarray, inc: np.ndarray) -> Witness | None:
+def _onto_witness(cx: StateComplex, phi: Bools, covers: Bools, inc: Bools) -> Witness | None:
     """Checks 4 and 5: every consistent ideal one element larger than ``phi(v)`` is ``phi``
     of an up-neighbour, and the f-vector of ``X(P)`` (maximal elements of each ideal) is
     the complex's."""

@@ -30,8 +30,9 @@ Examples
 """
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
 from functools import cached_property
+from typing import TypeAlias
 
 from ..errors import InvalidInputError, InvalidStateError
 from ..models.base import Move
@@ -75,8 +76,8 @@ def repellent_particles(n: int) -> ReconfigurableSystem:
         b = dict(a)
         a[i], b[i + 1] = 1, 1
         gens.append(Generator(f"hop {i}-{i + 1}", tuple(cells), tuple(a[c] for c in cells), tuple(b[c] for c in cells)))
-    cells = tuple(c for c in (n - 1, n) if c >= 1)
-    gens.append(Generator(f"enter {n}", cells, (0,) * len(cells), (0,) * (len(cells) - 1) + (1,)))
+    last = tuple(c for c in (n - 1, n) if c >= 1)
+    gens.append(Generator(f"enter {n}", last, (0,) * len(last), (0,) * (len(last) - 1) + (1,)))
     return ReconfigurableSystem(f"repellent particles on {n} slots", list(range(1, n + 1)), [0, 1], gens, [0] * n,
                                 description="particles at distance at least 2 hop to a free slot; they enter and leave at the last slot")
 
@@ -156,6 +157,10 @@ def arm_system(name: str, links: int, width: int | None = None) -> ArmSystem:
     return sys_
 
 
+#: An arm system's label of a link (``None``: no such link fits in the grid).
+_Label: TypeAlias = str | None
+
+
 class _ArmSystemBuilder:
     """The labels and generators of an arm of ``n`` links in a grid ``w`` high: a link's
     label is its direction and, when heights matter, the height where it ends."""
@@ -180,17 +185,18 @@ class _ArmSystemBuilder:
             return list(self.alphabet)
         return [f"{d}{h}" for h in range(self.w + 1) for d in self.alphabet if self.lab(d, h) is not None]
 
-    def add(self, gname: str, links_: tuple[int, ...], d0: str, d1: str, cells: dict, guard: dict) -> None:
-        fixed = {}
-        real_guard = {}
-        for v, allowed in guard.items():
-            allowed = [a for a in allowed if a is not None]
+    def add(self, gname: str, links_: tuple[int, ...], d0: str, d1: str,
+            cells: dict[int, tuple[_Label, _Label]], guard: dict[int, list[_Label]]) -> None:
+        fixed: dict[int, str] = {}
+        real_guard: dict[int, frozenset[str]] = {}
+        for v, labels in guard.items():
+            allowed = [a for a in labels if a is not None]
             if not allowed:
                 return
             if len(allowed) == 1:
                 fixed[v] = allowed[0]
             else:
-                real_guard[v] = allowed
+                real_guard[v] = frozenset(allowed)
         order = sorted(set(cells) | set(fixed))
         l0 = tuple(cells[c][0] if c in cells else fixed[c] for c in order)
         l1 = tuple(cells[c][1] if c in cells else fixed[c] for c in order)
@@ -230,8 +236,8 @@ class _ArmSystemBuilder:
                 self.add(f"E-S {n} h{a}", (n,), "E", "S", {n: (lab("E", a), lab("S", a - 1))}, prev_s)
 
 
-def _guards(n: int, i: int, before: list, after: list) -> dict:
-    g = {}
+def _guards(n: int, i: int, before: list[_Label], after: list[_Label]) -> dict[int, list[_Label]]:
+    g: dict[int, list[_Label]] = {}
     if i - 1 >= 1:
         g[i - 1] = before
     if i + 2 <= n:
@@ -257,22 +263,24 @@ def snake(links: int, width: int, columns: int) -> ReconfigurableSystem:
     m, n = width, columns
 
     def h(x: int, y: int) -> str | None:
-        return f"h{x},{y}" if 0 <= x < n and 0 <= y <= m else None
+        return _edge("h", x, y) if 0 <= x < n and 0 <= y <= m else None
 
     def v(x: int, y: int) -> str | None:
-        return f"v{x},{y}" if 0 <= x <= n and 0 <= y < m else None
+        return _edge("v", x, y) if 0 <= x <= n and 0 <= y < m else None
 
     def at(p: tuple[int, int]) -> set[str]:
         x, y = p
         return {e for e in (h(x, y), h(x - 1, y), v(x, y), v(x, y - 1)) if e}
 
-    verts = [h(x, y) for y in range(m + 1) for x in range(n)] + [v(x, y) for y in range(m) for x in range(n + 1)]
+    verts = ([_edge("h", x, y) for y in range(m + 1) for x in range(n)]
+             + [_edge("v", x, y) for y in range(m) for x in range(n + 1)])
     gens = []
     for x in range(n):
         for y in range(m):
             # the box's corners and the two box edges at each
-            corner = {(x, y): (h(x, y), v(x, y)), (x + 1, y): (h(x, y), v(x + 1, y)),
-                      (x + 1, y + 1): (h(x, y + 1), v(x + 1, y)), (x, y + 1): (h(x, y + 1), v(x, y))}
+            low, high, left, right = _edge("h", x, y), _edge("h", x, y + 1), _edge("v", x, y), _edge("v", x + 1, y)
+            corner = {(x, y): (low, left), (x + 1, y): (low, right), (x + 1, y + 1): (high, right),
+                      (x, y + 1): (high, left)}
             if links >= 2:
                 for c1, c2 in (((x, y), (x + 1, y + 1)), ((x + 1, y), (x, y + 1))):
                     tr1, tr2 = corner[c1], corner[c2]
@@ -287,11 +295,17 @@ def snake(links: int, width: int, columns: int) -> ReconfigurableSystem:
                 cells = (e1, e2) + tuple(ctx)
                 gens.append(Generator(f"flip{p[0]},{p[1]}:{e1}-{e2}", cells, (1, 0) + (0,) * len(ctx),
                                       (0, 1) + (0,) * len(ctx)))
-    home = {e: 0 for e in verts}
+    home: dict[Hashable, Hashable] = {e: 0 for e in verts}
     for x in range(links):
-        home[h(x, 0)] = 1
+        home[_edge("h", x, 0)] = 1
     return ReconfigurableSystem(f"snake U^{links}_{{{m},{n}}}", verts, [0, 1], gens, home,
                                 description="the unpinned robotic snake; vertices are grid edges")
+
+
+def _edge(kind: str, x: int, y: int) -> str:
+    """The snake grid's edge ``h`` (horizontal, from ``(x, y)`` to ``(x + 1, y)``) or ``v``
+    (vertical, up from ``(x, y)``)."""
+    return f"{kind}{x},{y}"
 
 
 def _other_end(edge: str, p: tuple[int, int]) -> tuple[int, int]:

@@ -37,21 +37,28 @@ False
 """
 from __future__ import annotations
 
-from collections.abc import Hashable, Mapping, Sequence
+from collections.abc import Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TypeAlias
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import InvalidInputError, InvalidStateError, SystemDefinitionError
 from ..inputs import show
 from ..models.labels import check_state_length, excerpt
 from .spec import state_values_from_text
 
-__all__ = ["Generator", "ReconfigurableSystem", "SystemDefinitionError", "State"]
+__all__ = ["Generator", "ReconfigurableSystem", "SystemDefinitionError", "State", "StateSpec", "GuardSpec",
+           "CompiledGenerators"]
 
 #: A state: one label per vertex, in the system's vertex order.
-State = tuple
+State: TypeAlias = tuple[Hashable, ...]
+#: A state as given: labels in vertex order, or a mapping vertex -> label.
+StateSpec: TypeAlias = Sequence[Hashable] | Mapping[Hashable, Hashable]
+#: A guard as given: vertex -> allowed labels, as a mapping or as pairs.
+GuardSpec: TypeAlias = Mapping[Hashable, Iterable[Hashable]] | Iterable[tuple[Hashable, Iterable[Hashable]]]
 
 
 #: Most generators of a system whose state complex is built (a G x G commutation table).
@@ -62,7 +69,7 @@ def _show(x: Hashable) -> str:
     return show(x)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class Generator:
     """One generator: local states on ``cells`` (the support without the guard).
 
@@ -81,16 +88,29 @@ class Generator:
     cells: tuple[Hashable, ...]
     local0: tuple[Hashable, ...]
     local1: tuple[Hashable, ...]
-    trace: tuple[Hashable, ...] | None = None
-    guard: tuple[tuple[Hashable, frozenset], ...] = ()
+    trace: tuple[Hashable, ...]
+    guard: tuple[tuple[Hashable, frozenset[Hashable]], ...]
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "cells", tuple(self.cells))
-        object.__setattr__(self, "local0", tuple(self.local0))
-        object.__setattr__(self, "local1", tuple(self.local1))
-        guard = self.guard.items() if isinstance(self.guard, Mapping) else self.guard
-        object.__setattr__(self, "guard", tuple((v, frozenset(a)) for v, a in guard))
+    def __init__(self, name: str, cells: Iterable[Hashable], local0: Iterable[Hashable],
+                 local1: Iterable[Hashable], trace: Iterable[Hashable] | None = None,
+                 guard: GuardSpec = ()) -> None:
+        object.__setattr__(self, "name", name)
+        object.__setattr__(self, "cells", tuple(cells))
+        object.__setattr__(self, "local0", tuple(local0))
+        object.__setattr__(self, "local1", tuple(local1))
+        pairs = guard.items() if isinstance(guard, Mapping) else guard
+        object.__setattr__(self, "guard", tuple((v, frozenset(a)) for v, a in pairs))
         where = f"generator {self.name!r}"
+        self._check_local_states(where)
+        changed = tuple(c for c, a, b in zip(self.cells, self.local0, self.local1) if a != b)
+        if not changed:
+            raise SystemDefinitionError(f"{where}: its two local states are equal, so it moves nothing")
+        object.__setattr__(self, "trace", changed if trace is None else tuple(trace))
+        if trace is not None:
+            self._check_trace(where, changed)
+        self._check_guard(where)
+
+    def _check_local_states(self, where: str) -> None:
         if not isinstance(self.name, str) or not self.name:
             raise SystemDefinitionError(f"a generator needs a non-empty name, got {self.name!r}")
         if not self.cells:
@@ -103,23 +123,19 @@ class Generator:
                 raise SystemDefinitionError(
                     f"{where}: its {side} local state has {len(loc)} labels for {len(self.cells)} support vertices"
                 )
-        changed = tuple(c for c, a, b in zip(self.cells, self.local0, self.local1) if a != b)
-        if not changed:
-            raise SystemDefinitionError(f"{where}: its two local states are equal, so it moves nothing")
-        if self.trace is None:
-            object.__setattr__(self, "trace", changed)
-        else:
-            tr = tuple(self.trace)
-            object.__setattr__(self, "trace", tr)
-            for v in tr:
-                if v not in self.cells:
-                    raise SystemDefinitionError(f"{where}: trace vertex {_show(v)} is not in its support")
-            for c in changed:
-                if c not in tr:
-                    raise SystemDefinitionError(
-                        f"{where}: the local states differ at {_show(c)}, outside the trace "
-                        "(they must agree outside the trace)"
-                    )
+
+    def _check_trace(self, where: str, changed: tuple[Hashable, ...]) -> None:
+        for v in self.trace:
+            if v not in self.cells:
+                raise SystemDefinitionError(f"{where}: trace vertex {_show(v)} is not in its support")
+        for c in changed:
+            if c not in self.trace:
+                raise SystemDefinitionError(
+                    f"{where}: the local states differ at {_show(c)}, outside the trace "
+                    "(they must agree outside the trace)"
+                )
+
+    def _check_guard(self, where: str) -> None:
         for v, allowed in self.guard:
             if v in self.cells:
                 raise SystemDefinitionError(f"{where}: guard vertex {_show(v)} is also in its local states")
@@ -141,25 +157,30 @@ class Generator:
         """Local state ``side`` (0 or 1) as a mapping on the cells."""
         return dict(zip(self.cells, self.local1 if side else self.local0))
 
-    def identity(self) -> tuple:
+    def identity(self) -> _Identity:
         """What makes two generators the same move (name aside)."""
         pair = frozenset([tuple(zip(self.cells, self.local0)), tuple(zip(self.cells, self.local1))])
         return (frozenset(self.cells), pair, frozenset(self.trace), frozenset(self.guard))
 
 
+#: What :meth:`Generator.identity` returns: cells, the two local states, trace and guard.
+_Identity: TypeAlias = tuple[frozenset[Hashable], frozenset[tuple[tuple[Hashable, Hashable], ...]],
+                             frozenset[Hashable], frozenset[tuple[Hashable, frozenset[Hashable]]]]
+
+
 @dataclass
-class _Compiled:
+class CompiledGenerators:
     """Generators as integer arrays over vertex and label indices."""
 
-    cells: list[np.ndarray]
-    loc0: list[np.ndarray]
-    loc1: list[np.ndarray]
-    guard_cells: list[np.ndarray]
-    guard_ok: list[np.ndarray]  # (len(guard), num_labels) bool
-    commute: np.ndarray  # (G, G) bool
+    cells: list[npt.NDArray[np.intp]]
+    loc0: list[npt.NDArray[np.uint8]]
+    loc1: list[npt.NDArray[np.uint8]]
+    guard_cells: list[npt.NDArray[np.intp]]
+    guard_ok: list[npt.NDArray[np.bool_]]  # (len(guard), num_labels)
+    commute: npt.NDArray[np.bool_]  # (G, G)
 
 
-@dataclass
+@dataclass(init=False)
 class ReconfigurableSystem:
     """A reconfigurable system: vertices, labels, generators and a home state.
 
@@ -169,18 +190,21 @@ class ReconfigurableSystem:
     """
 
     name: str
-    vertices: Sequence[Hashable]
-    labels: Sequence[Hashable]
-    generators: Sequence[Generator]
-    home: Sequence[Hashable] | Mapping[Hashable, Hashable]
+    vertices: tuple[Hashable, ...]
+    labels: tuple[Hashable, ...]
+    generators: tuple[Generator, ...]
+    home: State
     description: str = ""
-    _vindex: dict = field(init=False, repr=False)
-    _lindex: dict = field(init=False, repr=False)
+    _vindex: dict[Hashable, int] = field(init=False, repr=False)
+    _lindex: dict[Hashable, int] = field(init=False, repr=False)
 
-    def __post_init__(self) -> None:
-        self.vertices = tuple(self.vertices)
-        self.labels = tuple(self.labels)
-        self.generators = tuple(self.generators)
+    def __init__(self, name: str, vertices: Iterable[Hashable], labels: Iterable[Hashable],
+                 generators: Iterable[Generator], home: StateSpec, description: str = "") -> None:
+        self.name = name
+        self.vertices = tuple(vertices)
+        self.labels = tuple(labels)
+        self.generators = tuple(generators)
+        self.description = description
         where = f"system {self.name!r}"
         if not self.vertices:
             raise SystemDefinitionError(f"{where}: it has no vertices")
@@ -188,20 +212,17 @@ class ReconfigurableSystem:
             raise SystemDefinitionError(f"{where}: it needs at least two labels, got {list(self.labels)}")
         if len(self.labels) > 255:
             raise SystemDefinitionError(f"{where}: at most 255 labels are supported, got {len(self.labels)}")
-        self._vindex = {}
-        for i, v in enumerate(self.vertices):
-            if v in self._vindex:
-                raise SystemDefinitionError(f"{where}: vertex {_show(v)} is listed twice")
-            self._vindex[v] = i
-        self._lindex = {}
-        for i, a in enumerate(self.labels):
-            if a in self._lindex:
-                raise SystemDefinitionError(f"{where}: label {_show(a)} is listed twice")
-            self._lindex[a] = i
+        self._vindex = _positions(self.vertices, f"{where}: vertex")
+        self._lindex = _positions(self.labels, f"{where}: label")
         if not self.generators:
             raise SystemDefinitionError(f"{where}: it has no generators")
+        self._names = self._check_generators(where)
+        self.home = self.state_from(home, what="home state")
+
+    def _check_generators(self, where: str) -> dict[str, Generator]:
+        """The generators by name, each checked against the vertices and labels."""
         names: dict[str, Generator] = {}
-        seen: dict[tuple, str] = {}
+        seen: dict[_Identity, str] = {}
         for g in self.generators:
             if not isinstance(g, Generator):
                 raise SystemDefinitionError(f"{where}: {g!r} is not a Generator")
@@ -222,15 +243,14 @@ class ReconfigurableSystem:
                     f"generators {seen[ident]!r} and {g.name!r} are the same move; list it once"
                 )
             seen[ident] = g.name
-        self._names = names
-        self.home = self.state_from(self.home, what="home state")
+        return names
 
     # ----------------------------------------------------------------- states
     def __repr__(self) -> str:
         return (f"ReconfigurableSystem({self.name!r}, {len(self.vertices)} vertices, "
                 f"{len(self.labels)} labels, {len(self.generators)} generators)")
 
-    def state_from(self, data: Sequence[Hashable] | Mapping[Hashable, Hashable], *, what: str = "state") -> State:
+    def state_from(self, data: StateSpec, *, what: str = "state") -> State:
         """A state from labels in vertex order or a mapping vertex -> label (all vertices)."""
         if isinstance(data, Mapping):
             missing = [v for v in self.vertices if v not in data]
@@ -323,7 +343,7 @@ class ReconfigurableSystem:
             vals = state_values_from_text(s, list(self.vertices), {str(a): a for a in self.labels}, what)
             return self.state_from(vals, what=what)
         parts = list(s) if self.single_character_labels and "," not in s else [p.strip() for p in s.split(",")]
-        out = []
+        out: list[Hashable] = []
         for i, p in enumerate(parts):
             if p not in by_str:
                 raise InvalidStateError(
@@ -344,7 +364,7 @@ class ReconfigurableSystem:
 
     # ------------------------------------------------------------ compiled
     @cached_property
-    def compiled(self) -> _Compiled:
+    def compiled(self) -> CompiledGenerators:
         """Generators as integer arrays (used by the explicit state complex)."""
         L = len(self.labels)
         cells, loc0, loc1, gcells, gok = [], [], [], [], []
@@ -357,9 +377,9 @@ class ReconfigurableSystem:
             for j, (_, allowed) in enumerate(g.guard):
                 ok[j, [self._lindex[a] for a in allowed]] = True
             gok.append(ok)
-        return _Compiled(cells, loc0, loc1, gcells, gok, self._commute_table())
+        return CompiledGenerators(cells, loc0, loc1, gcells, gok, self._commute_table())
 
-    def _commute_table(self) -> np.ndarray:
+    def _commute_table(self) -> npt.NDArray[np.bool_]:
         """``commute(g, h)`` for every pair; generators whose supports (cells and guard)
         are disjoint always commute, so only pairs sharing a vertex are checked."""
         gens = self.generators
@@ -376,6 +396,16 @@ class ReconfigurableSystem:
         for i, j in pairs:
             com[i, j] = com[j, i] = self.commute(gens[i], gens[j])
         return com
+
+
+def _positions(items: tuple[Hashable, ...], what: str) -> dict[Hashable, int]:
+    """Each item's position; :class:`SystemDefinitionError` (``what`` and the item) on a repeat."""
+    out: dict[Hashable, int] = {}
+    for i, x in enumerate(items):
+        if x in out:
+            raise SystemDefinitionError(f"{what} {_show(x)} is listed twice")
+        out[x] = i
+    return out
 
 
 def _one_way(g: Generator, h: Generator) -> bool:

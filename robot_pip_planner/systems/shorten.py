@@ -17,9 +17,9 @@ wherever their edges meet) and cancel; and once every move of step ``k + 1`` is
 blocked by a move of step ``k``, step ``k`` is exactly layer ``k`` of the poset ``B``
 of section ``sec:optimization``, so there are ``d(B)`` steps, the fewest possible.
 
-:func:`shorten` works on any arm-like object with ``apply`` (validating a set of
-simultaneous moves and raising on an illegal one) and ``advance``; moves need
-``inverse()``.
+:func:`shorten` works on any :class:`~robot_pip_planner.models.base.Model`: its
+``apply`` validates a set of simultaneous moves (raising on an illegal one), its
+``advance`` applies them, and moves have ``inverse()``.
 
 Examples
 --------
@@ -38,9 +38,11 @@ from __future__ import annotations
 
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 from ..errors import IllegalMoveError, InvalidInputError
+from ..models.base import M, Model, ModelMove
+from .complex import StateComplex
 
 __all__ = ["ShortenResult", "shorten", "rewrite", "complex_loop_rewrites_to_nothing",
            "MAX_SHORTEN_MOVES", "MAX_SHORTEN_WORK"]
@@ -51,13 +53,17 @@ MAX_SHORTEN_MOVES = 10_000
 #: seconds of cube checks.
 MAX_SHORTEN_WORK = 200_000
 
+#: A state and a move of :func:`rewrite`.
+S = TypeVar("S", bound=Hashable)
+T = TypeVar("T")
+
 
 @dataclass(frozen=True)
 class ShortenResult:
     """The rewritten path: its steps and the states before and after each."""
 
     start: str
-    steps: tuple[tuple[Any, ...], ...]
+    steps: tuple[tuple[ModelMove, ...], ...]
     states: tuple[str, ...]
     input_moves: int
     input_steps: int
@@ -74,7 +80,7 @@ class ShortenResult:
     def goal(self) -> str:
         return self.states[-1]
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "start": self.start,
             "goal": self.goal,
@@ -88,13 +94,13 @@ class ShortenResult:
 
 
 def rewrite(
-    start: Hashable,
-    steps: Sequence[Sequence[Any]],
+    start: S,
+    steps: Sequence[Sequence[T]],
     *,
-    is_cube: Callable[[Hashable, list], bool],
-    advance: Callable[[Hashable, list], Hashable],
-    is_inverse: Callable[[Any, Any], bool],
-) -> list[list[Any]]:
+    is_cube: Callable[[S, list[T]], bool],
+    advance: Callable[[S, list[T]], S],
+    is_inverse: Callable[[T, T], bool],
+) -> list[list[T]]:
     """The rewriting itself, on abstract states and moves.
 
     ``is_cube(state, moves)`` says whether ``moves`` span a cube at ``state``;
@@ -138,7 +144,7 @@ def rewrite(
     return path
 
 
-def shorten(arm: Any, start: str, steps: Sequence[Sequence[Any]]) -> ShortenResult:
+def shorten(arm: Model[M], start: str, steps: Sequence[Sequence[M]]) -> ShortenResult:
     """Shorten an edge or cube path of ``arm`` from ``start`` (any notation the arm
     parses).  Every step is validated first (:class:`IllegalMoveError` names the step).
     At most :data:`MAX_SHORTEN_MOVES` moves, and :data:`MAX_SHORTEN_WORK` moves times
@@ -152,9 +158,9 @@ def shorten(arm: Any, start: str, steps: Sequence[Sequence[Any]]) -> ShortenResu
     a = arm.parse_state(start)
     word = a
     n_in = 0
-    clean = []
-    for k, step in enumerate(steps, 1):
-        step = list(step)
+    clean: list[list[M]] = []
+    for k, given in enumerate(steps, 1):
+        step = list(given)
         if not step:
             continue
         try:
@@ -164,7 +170,7 @@ def shorten(arm: Any, start: str, steps: Sequence[Sequence[Any]]) -> ShortenResu
         n_in += len(step)
         clean.append(step)
 
-    def is_cube(state: str, moves: list) -> bool:
+    def is_cube(state: str, moves: list[M]) -> bool:
         try:
             arm.apply(state, moves)
         except IllegalMoveError:
@@ -181,18 +187,18 @@ def shorten(arm: Any, start: str, steps: Sequence[Sequence[Any]]) -> ShortenResu
                          input_moves=n_in, input_steps=len(clean))
 
 
-def complex_loop_rewrites_to_nothing(cx: Any, gens: Sequence[int]) -> bool:
+def complex_loop_rewrites_to_nothing(cx: StateComplex, gens: Sequence[int]) -> bool:
     """Whether the closed edge path from home by generators ``gens`` (indices) of a state
     complex rewrites to the empty path (on a complex with flag links: whether it is
     null-homotopic)."""
     com = cx.commute
 
-    def advance(state: int, moves: list) -> int:
+    def advance(state: int, moves: list[int]) -> int:
         for g in moves:
             state = cx.step(state, g)
         return state
 
-    def is_cube(_state: int, moves: list) -> bool:
+    def is_cube(_state: int, moves: list[int]) -> bool:
         # the added generator is admissible where the step ends; commuting with the
         # step's generators keeps it admissible before the step
         new = moves[-1]

@@ -13,7 +13,7 @@ Examples
 """
 from __future__ import annotations
 
-from collections.abc import Hashable
+from collections.abc import Hashable, Sequence
 from typing import Any
 
 from ..errors import InvalidInputError, InvalidStateError, SystemDefinitionError
@@ -66,7 +66,7 @@ def labels_list(x: Any, n: int, labels: dict[str, Hashable], where: str) -> list
     return out
 
 
-def state_values_from_text(text: str, vertices: list[Hashable], labels: dict[str, Hashable],
+def state_values_from_text(text: str, vertices: Sequence[Hashable], labels: dict[str, Hashable],
                            what: str = "state") -> list[Hashable]:
     """The labels, in vertex order, of a state written as YAML text (a mapping or a list);
     :class:`InvalidStateError` saying what is wrong."""
@@ -83,7 +83,7 @@ def state_values_from_text(text: str, vertices: list[Hashable], labels: dict[str
         raise InvalidStateError(str(exc)) from None
 
 
-def state_values(spec: Any, vertices: list[Hashable], labels: dict[str, Hashable], where: str) -> list[Hashable]:
+def state_values(spec: Any, vertices: Sequence[Hashable], labels: dict[str, Hashable], where: str) -> list[Hashable]:
     if isinstance(spec, dict):
         extra = set(map(str, spec)) - {"default", "where"}
         if extra or "default" not in spec:

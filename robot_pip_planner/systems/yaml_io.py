@@ -60,9 +60,9 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Hashable
+from collections.abc import Hashable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeAlias
 
 from ..errors import InvalidInputError, SystemDefinitionError
 from ..inputs import load_yaml, read_text, show, show_path
@@ -80,6 +80,11 @@ MAX_PLACEMENTS = 1_000_000
 #: Directory of the shipped YAML systems.
 DATA_DIR = Path(__file__).with_name("data")
 
+#: An integer-point vertex, or an offset between two of them.
+Point: TypeAlias = tuple[int, ...]
+#: A guard of a generator being read: vertex (or offset) -> allowed labels.
+_Guard: TypeAlias = list[tuple[Hashable, list[Hashable]]]
+
 _KEYS = {"name", "description", "labels", "vertices", "home", "generators"}
 _GEN_KEYS = {"name", "cells", "from", "to", "trace", "guard", "at"}
 
@@ -89,7 +94,7 @@ def example_path(name: str) -> Path:
     return DATA_DIR / f"{name}.yaml"
 
 
-def load_system(path: str | os.PathLike) -> ReconfigurableSystem:
+def load_system(path: str | os.PathLike[str]) -> ReconfigurableSystem:
     """A system from the YAML file at ``path`` (always a path: YAML text goes to
     :func:`load_system_text`).
 
@@ -117,7 +122,7 @@ def _err(where: str, msg: str) -> SystemDefinitionError:
     return SystemDefinitionError(f"{where}: {msg}")
 
 
-def _vertices(spec: Any, where: str) -> list[Hashable]:
+def _vertices(spec: Any, where: str) -> Sequence[Hashable]:
     if isinstance(spec, dict):
         if set(spec) != {"grid"}:
             raise _err(where, f"'vertices' as a mapping takes only the key 'grid', got {show(sorted(map(str, spec)))}")
@@ -154,9 +159,9 @@ def _placement_work(gs: Any, num_vertices: int) -> int:
     return (count("cells") + count("guard")) * (count("at") or num_vertices)
 
 
-def _order_grid(box: list[list[int]]) -> list[tuple[int, ...]]:
+def _order_grid(box: list[list[int]]) -> list[Point]:
     """Grid points with the first coordinate varying fastest (row by row for 2-d)."""
-    pts: list[tuple[int, ...]] = [()]
+    pts: list[Point] = [()]
     for lo, hi in box:
         pts = [p + (c,) for c in range(lo, hi + 1) for p in pts]
     return pts
@@ -171,8 +176,9 @@ def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
     _check_name(name, "'name'", where)
     labels = _labels(data["labels"], where)
     vertices = _vertices(data["vertices"], where)
-    points = all(isinstance(v, tuple) for v in vertices)
-    if points and len({len(v) for v in vertices}) != 1:
+    tuples = [v for v in vertices if isinstance(v, tuple)]
+    grid = tuples if len(tuples) == len(vertices) else None
+    if grid is not None and len({len(v) for v in grid}) != 1:
         raise _err(where, "all point vertices must have the same dimension")
     gens_spec = data["generators"]
     if not isinstance(gens_spec, list):
@@ -180,11 +186,11 @@ def parse_system(data: Any, *, where: str = "<yaml>") -> ReconfigurableSystem:
     generators: list[Generator] = []
     work = 0
     for i, gs in enumerate(gens_spec):
-        work += _placement_work(gs, len(vertices)) if points else 0
+        work += _placement_work(gs, len(vertices)) if grid is not None else 0
         if work > MAX_PLACEMENTS:
             raise _err(f"{where}: generators[{i}]", f"placing the generators takes more than MAX_PLACEMENTS = "
                                                    f"{MAX_PLACEMENTS} cell placements (cells x offsets)")
-        generators.extend(_generators(gs, f"{where}: generators[{i}]", labels, vertices, points))
+        generators.extend(_generators(gs, f"{where}: generators[{i}]", labels, grid))
     home = state_values(data["home"], vertices, labels, f"{where}: home")
     try:
         return ReconfigurableSystem(name.strip(), vertices, list(labels.values()), generators, home,
@@ -216,9 +222,9 @@ def _labels(raw_labels: Any, where: str) -> dict[str, Hashable]:
     return labels
 
 
-def _generators(gs: Any, gw: str, labels: dict[str, Hashable], vertices: list[Hashable],
-                points: bool) -> list[Generator]:
-    """The generators of one entry of ``generators`` (one per placement on point vertices)."""
+def _generators(gs: Any, gw: str, labels: dict[str, Hashable], grid: list[Point] | None) -> list[Generator]:
+    """The generators of one entry of ``generators`` (one per placement on the point
+    vertices ``grid``, once on named vertices: ``grid`` is ``None``)."""
     if not isinstance(gs, dict):
         raise _err(gw, "a generator must be a mapping with keys name, cells, from, to")
     _check_name(gs.get("name"), "a generator name", gw)
@@ -237,24 +243,33 @@ def _generators(gs: Any, gw: str, labels: dict[str, Hashable], vertices: list[Ha
     l1 = labels_list(gs["to"], len(cells), labels, f"{gw}: 'to'")
     trace = [vertex(c, gw) for c in gs["trace"]] if "trace" in gs else None
     guard = _guard(gs, gw, labels)
-    if not points:
+    if grid is None:
         if "at" in gs:
             raise _err(gw, "'at' (placement offsets) needs integer-point vertices")
         return [_make(gw, str(gs["name"]), cells, l0, l1, trace, guard)]
-    first = vertices[0]
-    dim = len(first) if isinstance(first, tuple) else 0
-    for c in cells + [v for v, _ in guard] + (trace or []):
+    dim = len(grid[0])
+    offsets = _offsets(cells, dim, gw)
+    guard_offsets = list(zip(_offsets([v for v, _ in guard], dim, gw), (a for _, a in guard)))
+    trace_offsets = None if trace is None else _offsets(trace, dim, gw)
+    return _placed(gs, gw, offsets, l0, l1, trace_offsets, guard_offsets, grid)
+
+
+def _offsets(cells: list[Hashable], dim: int, gw: str, what: str = "the cells are offsets") -> list[Point]:
+    """Cells (or placements) of a generator on ``dim``-dimensional point vertices: offsets."""
+    out: list[Point] = []
+    for c in cells:
         if not isinstance(c, tuple) or len(c) != dim:
-            raise _err(gw, f"on {dim}-dimensional point vertices the cells are offsets [dx, ...] of length {dim}, got {show(c)}")
-    return _placed(gs, gw, cells, l0, l1, trace, guard, vertices)
+            raise _err(gw, f"on {dim}-dimensional point vertices {what} [dx, ...] of length {dim}, got {show(c)}")
+        out.append(c)
+    return out
 
 
-def _guard(gs: dict, gw: str, labels: dict[str, Hashable]) -> list[tuple[Hashable, list[Hashable]]]:
-    guard = []
+def _guard(gs: dict[str, Any], gw: str, labels: dict[str, Hashable]) -> _Guard:
+    guard: _Guard = []
     for j, gd in enumerate(gs.get("guard") or []):
         if not isinstance(gd, dict) or set(gd) != {"at", "allowed"} or not isinstance(gd["allowed"], list):
             raise _err(gw, f"guard[{j}] must be {{at: vertex, allowed: [labels]}}")
-        allowed = []
+        allowed: list[Hashable] = []
         for a in gd["allowed"]:
             if str(a) not in labels:
                 raise _err(gw, f"guard[{j}]: {show(a)} is not one of the labels {show(list(labels.values()))}")
@@ -263,19 +278,20 @@ def _guard(gs: dict, gw: str, labels: dict[str, Hashable]) -> list[tuple[Hashabl
     return guard
 
 
-def _placed(gs: dict, gw: str, cells: list, l0: list, l1: list, trace: list | None,
-            guard: list, vertices: list[Hashable]) -> list[Generator]:
+def _placed(gs: dict[str, Any], gw: str, cells: list[Point], l0: list[Hashable], l1: list[Hashable],
+            trace: list[Point] | None, guard: list[tuple[Point, list[Hashable]]],
+            vertices: list[Point]) -> list[Generator]:
     """A generator on point vertices, at every offset of ``at`` (or wherever it fits)."""
     vset = set(vertices)
     if "at" in gs:
         if not isinstance(gs["at"], list) or not gs["at"]:
             raise _err(gw, "'at' must be a non-empty list of offsets")
-        offsets = [vertex(o, gw) for o in gs["at"]]
+        offsets = _offsets([vertex(o, gw) for o in gs["at"]], len(vertices[0]), gw, "'at' lists offsets")
     else:
         offsets = _translations(cells + [v for v, _ in guard], vertices)
     out = []
     for off in offsets:
-        def mv(c: tuple, off: tuple = off) -> tuple:
+        def mv(c: Point, off: Point = off) -> Point:
             return tuple(a + b for a, b in zip(c, off))
         placed = [mv(c) for c in cells] + [mv(v) for v, _ in guard]
         outside = [p for p in placed if p not in vset]
@@ -288,11 +304,11 @@ def _placed(gs: dict, gw: str, cells: list, l0: list, l1: list, trace: list | No
     return out
 
 
-def _fmt(p: tuple) -> str:
+def _fmt(p: Point) -> str:
     return "(" + ",".join(map(str, p)) + ("," if len(p) == 1 else "") + ")"
 
 
-def _translations(cells: list[tuple], vertices: list[Hashable]) -> list[tuple]:
+def _translations(cells: list[Point], vertices: list[Point]) -> list[Point]:
     """Offsets moving every cell onto a vertex (candidates: vertex minus first cell)."""
     vset = set(vertices)
     first = cells[0]
@@ -304,9 +320,9 @@ def _translations(cells: list[tuple], vertices: list[Hashable]) -> list[tuple]:
     return out
 
 
-def _make(where: str, name: str, cells, l0, l1, trace, guard) -> Generator:
+def _make(where: str, name: str, cells: Sequence[Hashable], l0: list[Hashable], l1: list[Hashable],
+          trace: Sequence[Hashable] | None, guard: Sequence[tuple[Hashable, list[Hashable]]]) -> Generator:
     try:
-        return Generator(name, tuple(cells), tuple(l0), tuple(l1),
-                         None if trace is None else tuple(trace), tuple(guard))
+        return Generator(name, cells, l0, l1, trace, guard)
     except SystemDefinitionError as exc:
         raise SystemDefinitionError(f"{where}: {exc}") from None

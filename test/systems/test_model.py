@@ -102,6 +102,11 @@ BAD_YAML = [
      "cells are offsets"),
     ("name: x\nlabels: [0, 1]\nvertices: {grid: [[0, 2]]}\nhome: '000'\ngenerators:\n  - {name: g, cells: [[0]], from: [0], to: [1], at: [[5]]}\n",
      r"placed at \[5\] its support vertex \[5\] is not a vertex"),
+    ("name: x\nlabels: [0, 1]\nvertices: {grid: [[0, 2]]}\nhome: '000'\ngenerators:\n  - {name: g, cells: [[0]], from: [0], to: [1], at: [a]}\n",
+     r"'at' lists offsets \[dx, ...\] of length 1, got 'a'"),
+    ("name: x\nlabels: [0, 1]\nvertices: {grid: [[0, 2], [0, 1]]}\nhome: '000000'\ngenerators:\n"
+     "  - {name: g, cells: [[0, 0]], from: [0], to: [1], at: [[0, 0, 0]]}\n",
+     r"'at' lists offsets \[dx, ...\] of length 2, got \(0, 0, 0\)"),
     ("name: x\nlabels: [0, 1]\nvertices: [a]\nhome: [0]\ngenerators:\n  - {name: g, cells: [a], from: [0], to: [0]}\n",
      "moves nothing"),
     ("name: x\nlabels: [0, 1]\nvertices: [a]\nhome: [0]\ngenerators:\n  - {name: g, cells: [a], from: [0], to: [1], guard: [{at: b}]}\n",
