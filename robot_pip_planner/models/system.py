@@ -108,7 +108,7 @@ class SystemArm:
     # ------------------------------------------------------------ states
     @property
     def home(self) -> str:
-        return self.system.format_state(cast(tuple[Any, ...], self.system.home))
+        return self.system.format_state(self.system.home)
 
     def describe_state(self, word: str) -> str:
         """A system's state for people: the vertices whose label is not the one most
