@@ -33,7 +33,7 @@ class InvalidInputError(PipPlannerError, ValueError):
 
 
 class InvalidStateError(InvalidInputError):
-    """A state (direction word or label) is not a state of the arm."""
+    """A state (direction word or vertical set) is not a state of the arm."""
 
 
 class IllegalMoveError(InvalidInputError):

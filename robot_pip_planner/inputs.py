@@ -16,9 +16,9 @@ digits, or expand YAML aliases.  Every refusal is an
 ``load_yaml(text, where)``
     YAML with the same bounds, at most :data:`MAX_YAML_NODES` nodes and no aliases.
 ``show(value)``
-    a short excerpt (:data:`~robot_pip_planner.models.labels.EXCERPT_CHARS` characters) of
+    a short excerpt (:data:`~robot_pip_planner.models.notation.EXCERPT_CHARS` characters) of
     a parsed value for an error message (strings as
-    :func:`~robot_pip_planner.models.labels.excerpt` quotes them).
+    :func:`~robot_pip_planner.models.notation.excerpt` quotes them).
 
 Examples
 --------
@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from .errors import InvalidInputError
-from .models.labels import EXCERPT_CHARS, excerpt
+from .models.notation import EXCERPT_CHARS, excerpt
 
 __all__ = [
     "MAX_INPUT_BYTES",

@@ -16,8 +16,8 @@ __all__ = ["METRIC_WORDS", "state_text", "metric_text", "adversarial"]
 METRIC_WORDS = ("", "moves", "steps", "time", "euclidean", "STEPS", " moves ")
 
 
-def label(word: str, rng: random.Random) -> str:
-    """A label of ``word`` written some accepted way."""
+def vertical_set(word: str, rng: random.Random) -> str:
+    """The vertical set of ``word`` written some accepted way."""
     vertical = [str(i) for i, d in enumerate(word, 1) if d != "E"]
     sep = rng.choice([",", ", ", " , "])
     body = sep.join(vertical)
@@ -55,10 +55,10 @@ def adversarial(rng: random.Random, states: list[str]) -> str:
 
 
 def state_text(rng: random.Random, states: list[str]) -> str:
-    """A state of ``states`` as a word or a label (45 %), else :func:`adversarial`."""
+    """A state of ``states`` as a word or a vertical set (45 %), else :func:`adversarial`."""
     if rng.random() < 0.45:
         word = rng.choice(states)
-        return word if rng.random() < 0.5 else label(word, rng)
+        return word if rng.random() < 0.5 else vertical_set(word, rng)
     return adversarial(rng, states)
 
 

@@ -15,7 +15,7 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import PipPlannerError
-from ..models.labels import EXCERPT_CHARS, excerpt
+from ..models.notation import EXCERPT_CHARS, excerpt
 
 __all__ = ["main", "build_parser", "EXIT_USAGE"]
 

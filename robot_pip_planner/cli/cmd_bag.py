@@ -177,8 +177,8 @@ def run_info(args: argparse.Namespace) -> int:
         rows += [("Start:", _stamp(info.start_ns)), ("End:", _stamp(info.end_ns))]
     rows += [("Messages:", str(info.message_count))]
     rows += [("Metadata differs:", why) for why in info.disagreements]
-    for label, value in rows:
-        print(f"{label:<19}{value}")
+    for key, value in rows:
+        print(f"{key:<19}{value}")
     print(f"{'Topic information:':<19}", end="")
     if not info.topics:
         print()

@@ -72,7 +72,7 @@ def describe_pip(args: argparse.Namespace) -> tuple[str, dict]:
     model = load_pip_file(args.pip)
     x = cube_complex(model.pip, limit=args.max_states)
     return model.title, {
-        "arm": model.name, "pip": model.source, "links": model.size, "width": None,
+        "arm": model.name, "pip": model.source, model.size_unit: model.size, "width": None,
         "f_vector": list(x.f_vector), "euler_characteristic": x.euler_characteristic, "cat0": True,
         "witness": None, "witnesses": {"gromov": None, "hyperplanes": None},
         "pip_size": len(model.pip), "states": len(x.ideals),
@@ -105,7 +105,7 @@ def describe_system(args: argparse.Namespace) -> tuple[str, dict]:
     system = system_from_args(args)
     out: dict = {}
     if args.system:
-        out.update(arm="system", system=system.name, links=len(system.vertices), width=None)
+        out.update(arm="system", system=system.name, vertices=len(system.vertices), width=None)
     else:
         width = getattr(system, "width", None) or args.width
         if args.arm == "quadrant":

@@ -95,7 +95,7 @@ def _interrupt(_signum, _frame) -> None:
     raise KeyboardInterrupt
 
 
-def _label(arm: AnyModel, word: str) -> str:
+def _described(arm: AnyModel, word: str) -> str:
     return arm.describe_state(word)
 
 
@@ -157,7 +157,7 @@ class _Demo:
         if not result.success:
             print(f"error: execution failed: {result.message}", file=sys.stderr)
             return EXIT_FAILED
-        print(f"done: the arm reports {result.final_state} {_label(arm, result.final_state)}; "
+        print(f"done: the arm reports {result.final_state} {_described(arm, result.final_state)}; "
               f"{response.num_moves} moves, {len(response.steps)} steps, {response.duration:g} s planned, "
               f"{wall:.2f} s taken ({result.message})")
         if a.picture:
@@ -196,8 +196,8 @@ class _Demo:
         response = self.client.plan(self.goal, self.args.metric, deadline, self._check_alive)
         if not response.success:
             raise DemoFailed(f"the planner refused: {response.message}")
-        print(f"plan ({response.metric}): {response.start} {_label(arm, response.start)} -> "
-              f"{response.goal} {_label(arm, response.goal)}: {response.num_moves} moves in "
+        print(f"plan ({response.metric}): {response.start} {_described(arm, response.start)} -> "
+              f"{response.goal} {_described(arm, response.goal)}: {response.num_moves} moves in "
               f"{len(response.steps)} steps, {response.duration:g} s")
         if self.recording is not None and not self.recording.wait_for_publishers(
                 max(0.0, deadline - time.monotonic())):
@@ -216,6 +216,6 @@ def _feedback_printer(arm: AnyModel, planned: list):
                 for m in planned[fb.step - 1].moves)
         width = len(str(fb.num_steps))
         print(f"step {fb.step:>{width}}/{fb.num_steps}  {fb.state}  "
-              f"{_label(arm, fb.state):<12}{moves}", flush=True)
+              f"{_described(arm, fb.state):<12}{moves}", flush=True)
 
     return on_feedback

@@ -64,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
         print_json(
             {
                 "arm": arm.name,
-                "links": arm.size,
+                arm.size_unit: arm.size,
                 "width": arm.width,
                 "root": word,
                 "elements": elements,

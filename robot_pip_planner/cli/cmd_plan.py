@@ -19,7 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("plan", help="plan an optimal motion between two states")
     add_arm_arguments(p, pip=True)
     p.add_argument("--start", default=None,
-                   help="start state: word, label like {1,4} or 'home'; a PIP's: names like {a,b} or 'root' "
+                   help="start state: word, vertical set like {1,4} or 'home'; a PIP's: names like {a,b} or 'root' "
                         "(default: home, the root)")
     p.add_argument("--goal", required=True, help="goal state, same notations as --start")
     p.add_argument("--metric", default="steps", help=f"what to minimise: {' | '.join(METRICS)} (default: steps; euclidean: "
@@ -120,7 +120,7 @@ def plan_lines(p: Plan, *, states: bool = True, title: str | None = None,
     ``note``: a second header line)."""
     show = show or str
     count = "unknown (too many to count)" if p.optimal_move_sequences is None else str(p.optimal_move_sequences)
-    yield (title or f"{p.arm} arm, {p.links} links") + ("" if p.geometry is None else f" (width {p.geometry.width})") + f", metric {p.metric}"
+    yield (title or f"{p.arm} arm, {p.size} {p.size_unit}") + ("" if p.geometry is None else f" (width {p.geometry.width})") + f", metric {p.metric}"
     if note:
         yield note
     yield f"start {show(p.start)}  ->  goal {show(p.goal)}"

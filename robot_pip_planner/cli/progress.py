@@ -1,6 +1,6 @@
 """Progress of long commands: one status line on a terminal, nothing elsewhere.
 
-A :class:`Progress` writes ``label: text`` to stderr, overwriting itself with a carriage
+A :class:`Progress` writes ``title: text`` to stderr, overwriting itself with a carriage
 return, at most every :data:`PROGRESS_INTERVAL` seconds; it writes nothing at all when
 stderr is not a terminal (a pipe, a file, a test) or with ``--quiet``, so output that is
 captured or parsed never changes.  :meth:`Progress.line` prints an ordinary line of
@@ -39,9 +39,9 @@ class Progress:
     """A throttled status line on ``stream`` (stderr), only if it is a terminal
     (``force``: whatever it is) and not ``quiet``."""
 
-    def __init__(self, label: str, *, quiet: bool = False, stream: TextIO | None = None,
+    def __init__(self, title: str, *, quiet: bool = False, stream: TextIO | None = None,
                  force: bool = False, interval: float = PROGRESS_INTERVAL) -> None:
-        self.label = label
+        self.title = title
         self.stream = sys.stderr if stream is None else stream
         self.enabled = not quiet and (force or _is_terminal(self.stream))
         self.interval = interval
@@ -55,7 +55,7 @@ class Progress:
         self.close()
 
     def show(self, text: str, *, now: bool = False) -> None:
-        """Put ``label: text`` on the status line (unless shown less than ``interval``
+        """Put ``title: text`` on the status line (unless shown less than ``interval``
         seconds ago; ``now``: anyway)."""
         if not self.enabled:
             return
@@ -63,7 +63,7 @@ class Progress:
         if not now and t - self._last < self.interval:
             return
         self._last = t
-        line = f"{self.label}: {text}"[:max(1, self._columns() - 1)]
+        line = f"{self.title}: {text}"[:max(1, self._columns() - 1)]
         self._write("\r" + line.ljust(len(self._shown)))
         self._shown = line
 
@@ -122,6 +122,6 @@ def add_quiet_argument(parser: argparse.ArgumentParser) -> None:
                              "is not a terminal)")
 
 
-def progress_for(args: argparse.Namespace, label: str) -> Progress:
+def progress_for(args: argparse.Namespace, title: str) -> Progress:
     """The progress line of a command, quiet with ``--quiet``."""
-    return Progress(label, quiet=bool(getattr(args, "quiet", False)))
+    return Progress(title, quiet=bool(getattr(args, "quiet", False)))

@@ -136,7 +136,7 @@ def write_gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_fr
     extent = grid_extent(p)
     fr = panel_frame(extent)
     square = is_tall(extent)
-    panel_w = min(8.0, max(4.5, 0.4 * p.links + 1.5)) if square else min(12.0, max(5.5, 0.45 * p.links + 1.0))
+    panel_w = min(8.0, max(4.5, 0.4 * p.size + 1.5)) if square else min(12.0, max(5.5, 0.45 * p.size + 1.0))
     unit = panel_w / (fr.xmax - fr.xmin)
     panel_h = unit * (fr.ymax - fr.ymin)
     head = 0.75
@@ -146,7 +146,7 @@ def write_gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_fr
     fig.text(0.2 / width, 1 - 0.08 / height, line1, ha="left", va="top", fontsize=9, weight="bold")
     status = fig.text(0.2 / width, 1 - 0.38 / height, "", ha="left", va="top", fontsize=8.5)
     ax = fig.add_axes((0.2 / width, 0.2 / height, panel_w / width, panel_h / height))
-    art = StateArtist(ax, extent, p.links)
+    art = StateArtist(ax, extent, p.size)
     canvas = fig.canvas
     images = []
     for count, fm in enumerate(frames, 1):

@@ -33,7 +33,7 @@ from .style import (
     MOVE_COLOR,
     PARTICLE_COLORS,
     ellipsize,
-    state_label,
+    vertical_text,
 )
 
 
@@ -169,9 +169,9 @@ class StateArtist:
 
 def plan_header(p: Plan) -> tuple[str, str]:
     x0, x1, y0, y1 = grid_extent(p)
-    line1 = (f"{p.arm} arm, {p.links} links in a {y1 - y0} \u00d7 {x1 - x0} grid   \u2014   "
+    line1 = (f"{p.arm} arm, {p.size} links in a {y1 - y0} \u00d7 {x1 - x0} grid   \u2014   "
              f"metric: {p.metric}")
-    line2 = (f"{ellipsize(state_label(p.start), 60)}  \u2192  {ellipsize(state_label(p.goal), 60)}:   "
+    line2 = (f"{ellipsize(vertical_text(p.start), 60)}  \u2192  {ellipsize(vertical_text(p.goal), 60)}:   "
              f"{p.num_moves} moves in {p.num_steps} steps, {p.duration:g} s")
     length = p.euclidean_length
     if length is not None:

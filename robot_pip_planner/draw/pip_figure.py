@@ -32,7 +32,7 @@ from .style import (
     int_locator,
     legend_columns,
     new_figure,
-    state_label,
+    vertical_text,
 )
 
 
@@ -133,7 +133,7 @@ def pip_figure(arm: AnyModel, root: str | None = None, goal: str | None = None) 
     _draw_title(fig, d, width, fig.get_figheight())
     _draw_relations(ax, d)
     _draw_elements(ax, d)
-    _label_axes(ax, d)
+    _annotate_axes(ax, d)
     _draw_legend(fig, d, width, fig.get_figheight(), top)
     return fig
 
@@ -187,12 +187,12 @@ def _draw_title(fig: Figure, d: _Diagram, width: float, height: float) -> None:
     if d.arm.geometry is None:
         title = f"PIP of {ellipsize(d.arm.title, 60)}, rooted at {ellipsize(d.arm.describe_state(d.root), 30)}"
     else:
-        rooted = "home (all links E)" if not d.root_ideal else ellipsize(state_label(d.root), 50)
+        rooted = "home (all links E)" if not d.root_ideal else ellipsize(vertical_text(d.root), 50)
         title = f"PIP of the {d.arm.name} arm, {d.arm.size} links, rooted at {rooted}"
     sub = (f"{d.n} elements, {len(d.pip.covers())} covers, {len(d.pip.minimal_inconsistent_pairs())} "
            "minimal inconsistent pairs")
     if d.goal is not None:
-        goal = ellipsize(state_label(d.goal) if d.arm.geometry else d.arm.describe_state(d.goal), 40)
+        goal = ellipsize(vertical_text(d.goal) if d.arm.geometry else d.arm.describe_state(d.goal), 40)
         sub += (f"\nB = the ideal of the goal {goal}: {len(d.B)} moves in "
                 f"{len(d.steps)} step{'s' if len(d.steps) != 1 else ''} of the normal cube path")
     fig.text(0.2 / width, 1 - 0.12 / height, title, ha="left", va="top", fontsize=11, weight="bold")
@@ -243,7 +243,7 @@ def _draw_elements(ax, d: _Diagram) -> None:
                     va="center", color=color, zorder=4)
 
 
-def _label_axes(ax, d: _Diagram) -> None:
+def _annotate_axes(ax, d: _Diagram) -> None:
     particles = _slots(d.arm, d.n) is not None
     ax.set_xlabel("slot the move brings its particle to (labels k,t: particle k's t-th move)" if particles
                   else "elements of each rank, ordered by their lower covers", fontsize=8)

@@ -37,7 +37,7 @@ from .style import (
     is_tall,
     legend_columns,
     new_figure,
-    state_label,
+    vertical_text,
 )
 
 
@@ -56,7 +56,7 @@ def plan_figure(p: Plan, *, compact: bool | None = None, pyramid: bool = False) 
         raise InvalidInputError(f"the pyramid view unfolds the strip arm into the pyramid, not the {p.arm[:60]} "
                                 "arm (Proposition prop:model2)")
     if compact is None:
-        compact = len(p.states) > MAX_PANELS or p.links > MAX_PANEL_LINKS
+        compact = len(p.states) > MAX_PANELS or p.size > MAX_PANEL_LINKS
     return _compact_figure(p, pyramid) if compact else _panels_figure(p, pyramid)
 
 
@@ -65,8 +65,8 @@ def plan_figure(p: Plan, *, compact: bool | None = None, pyramid: bool = False) 
 def _panel_width(p: Plan, extent) -> tuple[float, float]:
     """Preferred and smallest panel width (inches)."""
     if is_tall(extent):
-        return min(4.2, max(2.4, 0.28 * p.links + 1.2)), 2.4
-    return min(7.6, max(3.0, 0.32 * p.links + 1.0)), 3.0
+        return min(4.2, max(2.4, 0.28 * p.size + 1.2)), 2.4
+    return min(7.6, max(3.0, 0.32 * p.size + 1.0)), 3.0
 
 
 class _Layout(NamedTuple):
@@ -92,7 +92,7 @@ def _panels_layout(p: Plan, extent, pyramid: bool) -> _Layout:
     count = len(p.states)
     while True:
         panel_h = panel_w / (fr.xmax - fr.xmin) * (fr.ymax - fr.ymin)
-        pyr_h = panel_w * (pyramid_height(p.links) + 0.8) / (p.links + 0.8) if pyramid else 0.0
+        pyr_h = panel_w * (pyramid_height(p.size) + 0.8) / (p.size + 0.8) if pyramid else 0.0
         cols = max(1, min(count, int((FIG_MAX_WIDTH - 2 * _MARGIN + _GAP_W) // (panel_w + _GAP_W))))
         rows = math.ceil(count / cols)
         cols = math.ceil(count / rows)
@@ -105,11 +105,11 @@ def _panels_layout(p: Plan, extent, pyramid: bool) -> _Layout:
     return _Layout(panel_w, panel_h, pyr_h, cols, rows, width, height)
 
 
-def _panel_title(p: Plan, k: int, step, label_chars: int) -> str:
+def _panel_title(p: Plan, k: int, step, title_chars: int) -> str:
     word = p.states[k]
     what = "start" if k == 0 else "goal" if k == len(p.states) - 1 else f"after step {k}"
     nxt = f"   \u2192 {len(step)} move{'s' if len(step) != 1 else ''}" if step else ""
-    return f"{k}: {what}  " + ellipsize(state_label(word), label_chars - len(what) - len(nxt)) + nxt
+    return f"{k}: {what}  " + ellipsize(vertical_text(word), title_chars - len(what) - len(nxt)) + nxt
 
 
 def _panels_figure(p: Plan, pyramid: bool = False) -> Figure:
@@ -122,20 +122,20 @@ def _panels_figure(p: Plan, pyramid: bool = False) -> Figure:
     fig.text(_MARGIN / width, 1 - 0.12 / height, line1, ha="left", va="top", fontsize=11, weight="bold")
     fig.text(_MARGIN / width, 1 - 0.38 / height, line2, ha="left", va="top", fontsize=9.5)
     _plan_legend(fig, _MARGIN / width, 1 - (_HEADER_H + 0.08) / height, p)
-    label_chars = max(8, int(lay.panel_w * 72 / 5.2) - 6)
+    title_chars = max(8, int(lay.panel_w * 72 / 5.2) - 6)
     for k, word in enumerate(p.states):
         r, c = divmod(k, lay.cols)
         left = (left0 + c * (lay.panel_w + _GAP_W)) / width
         top = _HEADER_H + _LEGEND_H + r * (lay.panel_h + lay.pyr_h + _TITLE_H + _GAP_H) + _TITLE_H
         ax = fig.add_axes((left, 1 - (top + lay.panel_h) / height, lay.panel_w / width, lay.panel_h / height))
         step = p.steps[k] if k < len(p.steps) else ()
-        StateArtist(ax, extent, p.links).draw(word, step)
-        ax.set_title(_panel_title(p, k, step, label_chars), fontsize=8, loc="left", pad=3)
+        StateArtist(ax, extent, p.size).draw(word, step)
+        ax.set_title(_panel_title(p, k, step, title_chars), fontsize=8, loc="left", pad=3)
         if pyramid:
             bottom = 1 - (top + lay.panel_h + lay.pyr_h) / height
             pax = fig.add_axes((left, bottom, lay.panel_w / width, lay.pyr_h / height), gid="pyramid")
-            draw_pyramid(pax, word, p.links)
-            pax.text(p.links, pyramid_height(p.links), f"F-path in Pyr_{p.links}", ha="right", va="top",
+            draw_pyramid(pax, word, p.size)
+            pax.text(p.size, pyramid_height(p.size), f"F-path in Pyr_{p.size}", ha="right", va="top",
                      fontsize=7, color="#495057")
     return fig
 
@@ -161,7 +161,7 @@ def _compact_figure(p: Plan, pyramid: bool = False) -> Figure:
     width = 14.0
     arm_h = 5.0 if square else 2.9  # side by side (square grids) or one above the other
     board_h = 5.5
-    pyr_h = min(6.0, 6.5 * (pyramid_height(p.links) + 0.8) / (p.links + 0.8)) + 0.5 if pyramid else 0.0
+    pyr_h = min(6.0, 6.5 * (pyramid_height(p.size) + 0.8) / (p.size + 0.8)) + 0.5 if pyramid else 0.0
     height = 0.95 + arm_h + 0.55 + pyr_h + board_h + 0.5
     fig = new_figure(width, height)
     line1, line2 = plan_header(p)
@@ -174,8 +174,8 @@ def _compact_figure(p: Plan, pyramid: bool = False) -> Figure:
             box = (0.4 + j * 6.9, 0.95 + arm_h + 0.55 + pyr_h - 0.2, 6.4, pyr_h - 0.5)
             pax = fig.add_axes((box[0] / width, 1 - box[1] / height, box[2] / width, box[3] / height),
                                gid="pyramid")
-            draw_pyramid(pax, word, p.links)
-            pax.set_title(f"{name}: F-path in Pyr_{p.links}", fontsize=8.5, loc="left")
+            draw_pyramid(pax, word, p.size)
+            pax.set_title(f"{name}: F-path in Pyr_{p.size}", fontsize=8.5, loc="left")
     _compact_board(fig, p, board_h)
     return fig
 
@@ -197,9 +197,9 @@ def _compact_arm(fig: Figure, p: Plan, j: int, word: str, name: str, arm_h: floa
         ax.set_aspect("equal", adjustable="box")
     ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec=BORDER_COLOR, lw=1))
     pts = np.asarray(arm_points(word), dtype=float)
-    ax.plot(pts[:, 0], pts[:, 1], color=ARM_COLOR, lw=2 if p.links <= 200 else 1.2, solid_joinstyle="round")
+    ax.plot(pts[:, 0], pts[:, 1], color=ARM_COLOR, lw=2 if p.size <= 200 else 1.2, solid_joinstyle="round")
     ax.plot([0], [0], marker="s", color="black", ms=5)
-    ax.set_title(f"{name}: " + ellipsize(state_label(word), 120), fontsize=8.5, loc="left")
+    ax.set_title(f"{name}: " + ellipsize(vertical_text(word), 120), fontsize=8.5, loc="left")
     ax.tick_params(labelsize=7)
     ax.xaxis.set_major_locator(int_locator())
     ax.yaxis.set_major_locator(int_locator())
@@ -222,7 +222,7 @@ def _compact_board(fig: Figure, p: Plan, board_h: float) -> None:
 
     cmap = ListedColormap(["#f1f3f5", PARTICLE_COLORS["N"], PARTICLE_COLORS["S"]])
     ax.imshow(img, cmap=cmap, vmin=0, vmax=2, aspect="auto", interpolation="nearest",
-              extent=(0.5, p.links + 0.5, len(states) - 0.5, -0.5))
+              extent=(0.5, p.size + 0.5, len(states) - 0.5, -0.5))
     ax.set_xlabel("slot (= link from the base)", fontsize=8.5)
     ax.set_ylabel("state (0 = start, k = after step k)", fontsize=8.5)
     ax.tick_params(labelsize=7)

@@ -53,9 +53,9 @@ def _outline(n: int) -> list[tuple[int, int]]:
 
 
 def draw_pyramid(ax, word: str, n: int, *, color: str = ARM_COLOR, lattice: bool = True,
-                 ls: str = "-", label: str | None = None) -> None:
+                 ls: str = "-", legend: str | None = None) -> None:
     """Draw ``Pyr_n`` (with its lattice) and the F-path of ``word`` into ``ax``; the
-    path is the line with gid ``"fpath"``."""
+    path is the line with gid ``"fpath"`` (in the legend as ``legend``, if given)."""
     rows = pyramid_rows(n)
     if lattice:
         ax.add_patch(Polygon(_outline(n), closed=True, fc="#f8f9fa", ec=BORDER_COLOR, lw=0.8))
@@ -68,4 +68,4 @@ def draw_pyramid(ax, word: str, n: int, *, color: str = ARM_COLOR, lattice: bool
         ax.set_axis_off()
     xs, ys = zip(*fpath_points(word))
     ax.plot(xs, ys, color=color, lw=2.0, ls=ls, marker="o", ms=2.5, solid_joinstyle="round",
-            gid="fpath", label=label, zorder=3)
+            gid="fpath", label=legend, zorder=3)

@@ -2,7 +2,7 @@
 
 Examples
 --------
->>> state_label("ENEEN"), ellipsize("abcdef", 4)
+>>> vertical_text("ENEEN"), ellipsize("abcdef", 4)
 ('{2,5}', 'abc\u2026')
 """
 from __future__ import annotations
@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import InvalidInputError
-from ..models.base import format_label, vertical_positions
+from ..models.base import format_vertical, vertical_positions
 
 try:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -74,10 +74,10 @@ def new_figure(width: float, height: float) -> Figure:
     return fig
 
 
-def state_label(word: str) -> str:
-    """The paper's label of an arm's state, ``home {}`` for the horizontal arm."""
+def vertical_text(word: str) -> str:
+    """The vertical set of an arm's state, ``home {}`` for the horizontal arm."""
     slots = vertical_positions(word)
-    return format_label(slots) if slots else "home {}"
+    return format_vertical(slots) if slots else "home {}"
 
 
 def ellipsize(text: str, limit: int) -> str:

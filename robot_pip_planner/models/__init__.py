@@ -1,7 +1,7 @@
 """What the planner plans on: the robots of the paper and any CAT(0) system.
 
 ``base``      the declared interface: the :class:`Model` and PIP-view protocols, the
-              :class:`Move` of an arm, label formatting and vertical positions
+              :class:`Move` of an arm, vertical sets (positions and their notation)
 ``grid``      what every arm of unit links in a grid shares (:class:`~.grid.Arm`)
 ``arms``      the quadrant and strip arms (QR_n, SR_n) and the registry of arms
 ``tunnel``    the arm in a tunnel of width w and its lazy coral PIP

@@ -106,7 +106,7 @@ class StripArm(Arm):
         return np.where(k % 2 == 1, ord("N"), ord("S")).astype(np.uint8)
 
     def random_state(self, rng: random.Random) -> str:
-        """A random spread-out label: each free slot is vertical with probability 0.3."""
+        """A random spread-out vertical set: each free slot is vertical with probability 0.3."""
         pos, i = [], 1
         while i <= self.links:
             if rng.random() < 0.3:

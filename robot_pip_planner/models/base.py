@@ -17,8 +17,8 @@ directions before and after, e.g. the corner switch ``NE -> EN`` of links 3, 4 o
 end flip ``E -> N`` of link 9.  A system's move is a
 :class:`~robot_pip_planner.models.system.SystemMove`; both are :class:`ModelMove`.
 
-The paper's *label* of an arm's state is the set of its vertical links
-(:func:`vertical_positions`), written ``{1,4,7,9}`` (:func:`format_label`).
+An arm's state is labelled in the paper by its *vertical set*, the positions of its vertical links
+(:func:`vertical_positions`), written ``{1,4,7,9}`` (:func:`format_vertical`).
 
 Examples
 --------
@@ -29,7 +29,7 @@ Move(links=(3, 4), from_dirs='EN', to_dirs='NE')
 {'links': [3, 4], 'from': 'NE', 'to': 'EN'}
 >>> str(m)
 'links 3,4 NE->EN'
->>> vertical_positions("NEESEENES"), format_label(vertical_positions("NEESEENES"))
+>>> vertical_positions("NEESEENES"), format_vertical(vertical_positions("NEESEENES"))
 ((1, 4, 7, 9), '{1,4,7,9}')
 """
 from __future__ import annotations
@@ -42,11 +42,11 @@ from ..poset.intervals import Interval
 from ..poset.reroot import reroot
 from .moves import Move, MoveArrays
 
-__all__ = ["Move", "MoveArrays", "ModelMove", "Model", "Geometry", "AnyModel", "PIPView", "vertical_positions", "format_label", "rooted_pip"]
+__all__ = ["Move", "MoveArrays", "ModelMove", "Model", "Geometry", "AnyModel", "PIPView", "vertical_positions", "format_vertical", "rooted_pip"]
 
 
 def vertical_positions(word: str) -> tuple[int, ...]:
-    """The paper's label of a direction word: the 1-based positions of its vertical links
+    """The vertical set of a direction word: the 1-based positions of its vertical links
     (for the particle views, the slots holding a particle).
 
     >>> vertical_positions("EENEN")
@@ -55,10 +55,10 @@ def vertical_positions(word: str) -> tuple[int, ...]:
     return tuple(i for i, d in enumerate(word, 1) if d != "E")
 
 
-def format_label(positions: Iterable[int]) -> str:
-    """A label as the paper writes it: ``{1,4,7,9}`` (``{}`` for none).
+def format_vertical(positions: Iterable[int]) -> str:
+    """A vertical set as the paper writes it: ``{1,4,7,9}`` (``{}`` for none).
 
-    >>> format_label([2, 5]), format_label(())
+    >>> format_vertical([2, 5]), format_vertical(())
     ('{2,5}', '{}')
     """
     return "{" + ",".join(map(str, positions)) + "}"
@@ -120,6 +120,12 @@ class Model(Protocol[M]):
         ...
 
     @property
+    def size_unit(self) -> str:
+        """What :attr:`size` counts, the key of the size in JSON output: ``links``,
+        ``vertices`` (a system) or ``elements`` (a PIP file)."""
+        ...
+
+    @property
     def width(self) -> int | None:
         """The height of the grid an arm lives in; ``None`` for a model without a grid."""
         ...
@@ -148,7 +154,7 @@ class Model(Protocol[M]):
         ...
 
     def describe_state(self, word: str) -> str:
-        """The state for people, next to its word: an arm's label ``{1,4,7,9}``, a
+        """The state for people, next to its word: an arm's vertical set ``{1,4,7,9}``, a
         system's word itself."""
         ...
 

@@ -263,7 +263,7 @@ def moving_links(moves: Iterable[_MoveLike]) -> set[int]:
     return {i for m in moves for i in m.links}
 
 
-#: The slots (1-based) holding a particle: the paper's label, the vertical links.
+#: The slots (1-based) holding a particle: the vertical set, the vertical links.
 particle_slots = vertical_positions
 
 

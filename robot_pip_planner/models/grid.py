@@ -28,9 +28,9 @@ from ..errors import IllegalMoveError, InvalidInputError, InvalidStateError
 from ..poset.ideals import check_consistent_ideal
 from ..poset.intervals import Interval, interval
 from ..poset.pip import PIP, PIPView
-from .base import Move, format_label, vertical_positions
+from .base import Move, format_vertical, vertical_positions
 from .geometry import HEIGHT, ArmGeometry
-from .labels import excerpt, read_state
+from .notation import excerpt, read_state
 from .moves import MoveArrays
 
 __all__ = ["Arm", "ALIASES", "alternating_word"]
@@ -41,8 +41,8 @@ ALIASES = {"e": "E", "r": "E", "n": "N", "u": "N", "s": "S", "d": "S"}
 _FOLD = {"N", "S"}
 
 
-class _ChainLabels(Sequence[tuple[int, int]]):
-    """Lazy labels ``(k, t)`` of a PIP stored chain by chain."""
+class _ChainNames(Sequence[tuple[int, int]]):
+    """Lazy element names ``(k, t)`` of a PIP stored chain by chain."""
 
     def __init__(self, offsets: np.ndarray) -> None:
         self._off = offsets.tolist()
@@ -83,6 +83,9 @@ class Arm:
         """Letters of a state word: the links."""
         return self.links
 
+    #: What :attr:`size` counts.
+    size_unit = "links"
+
     @property
     def geometry(self) -> ArmGeometry:
         """The arm's joints and grid."""
@@ -112,9 +115,9 @@ class Arm:
         """Read a state in any accepted notation and return its direction word.
 
         Accepted: a direction word of length ``links`` over ``E N S`` (any case;
-        ``r u d`` are aliases); the paper's label, the set of vertical link positions
+        ``r u d`` are aliases); the vertical set, the positions of the vertical links
         (1-based, increasing) written ``{1,4,7,9}`` or ``1,4,7,9``; ``home`` or the empty
-        string for the horizontal arm — the grammar of :mod:`.labels`.  Raises
+        string for the horizontal arm — the grammar of :mod:`.notation`.  Raises
         :class:`InvalidStateError` saying what is wrong.
         """
         got = read_state(text, self.links)
@@ -127,7 +130,7 @@ class Arm:
                 allowed = ", ".join(self.alphabet)
                 raise InvalidStateError(
                     f"state {excerpt(text)}: {ch!r} at link {i} is not a direction of the {self.name} arm "
-                    f"(allowed: {allowed}, or their aliases {self._alias_hint()}; or a label like {{1,4}}, or 'home')"
+                    f"(allowed: {allowed}, or their aliases {self._alias_hint()}; or a vertical set like {{1,4}}, or 'home')"
                 )
             word.append(d)
         w = "".join(word)
@@ -165,12 +168,12 @@ class Arm:
         return None
 
     def vertical(self, word: str) -> tuple[int, ...]:
-        """The paper's label: positions of the vertical links, 1-based."""
+        """The vertical set: positions of the vertical links, 1-based."""
         return vertical_positions(word)
 
     def describe_state(self, word: str) -> str:
-        """The paper's label of ``word``, e.g. ``{1,4,7,9}``."""
-        return format_label(vertical_positions(word))
+        """The vertical set of ``word``, e.g. ``{1,4,7,9}``."""
+        return format_vertical(vertical_positions(word))
 
     def state_json(self, word: str) -> str:
         """A state in JSON output: its direction word."""
@@ -182,15 +185,15 @@ class Arm:
         return f"{self.name} arm, {self.links} links"
 
     def from_vertical(self, positions: Iterable[int]) -> str:
-        """The state whose vertical links are at ``positions`` (the paper's label)."""
+        """The state whose vertical links are at ``positions`` (its vertical set)."""
         pos = list(positions)
         for p in pos:
             if not 1 <= p <= self.links:
                 raise InvalidStateError(
-                    f"label position {p} is outside 1..{self.links} (a label lists the vertical links, 1-based)"
+                    f"vertical position {p} is outside 1..{self.links} (a vertical set lists the vertical links, 1-based)"
                 )
         if len(set(pos)) != len(pos):
-            raise InvalidStateError(f"label {pos} repeats a position")
+            raise InvalidStateError(f"vertical set {pos} repeats a position")
         pos.sort()
         word = self._word_from_vertical(pos)
         self.check_word(word)
@@ -305,7 +308,7 @@ class Arm:
             cross.append(np.stack([off[k - 1] + t + gap - 1, off[k] + t - 1], axis=1))
         covers = np.concatenate([within] + cross) if cross else within
         self._offsets = off
-        return PIP(total, covers, labels=_ChainLabels(off), validate=False)
+        return PIP(total, covers, names=_ChainNames(off), validate=False)
 
     @property
     def chain_lengths(self) -> list[int]:
@@ -381,7 +384,7 @@ class Arm:
 
     def element_coordinates(self, i: int) -> tuple[int, int]:
         """PIP element ``i`` as ``(k, t)``: particle ``k``'s ``t``-th move."""
-        k, t = cast(tuple[int, int], self.pip.label(i))
+        k, t = cast(tuple[int, int], self.pip.name(i))
         return k, t
 
     def describe_element(self, i: int) -> Move:
@@ -421,7 +424,7 @@ def alternating_word(links: int, pos: list[int]) -> str:
     for p, q in zip(pos, pos[1:]):
         if q == p + 1:
             raise InvalidStateError(
-                f"label positions {p} and {q} are adjacent: in the strip two vertical links never touch"
+                f"vertical positions {p} and {q} are adjacent: in the strip two vertical links never touch"
             )
     w = ["E"] * links
     for k, p in enumerate(pos):

@@ -219,6 +219,7 @@ class PipModel:
         self._index = {name: i for i, name in enumerate(self.names)}
         self.name = "pip"
         self.size = len(self.names)
+        self.size_unit = "elements"
         self.width = None
         self.geometry = None
         self._max_state_chars = sum(len(n) for n in self.names) + 3 * len(self.names) + 16
@@ -331,7 +332,7 @@ class PipModel:
     def encode_move(self, move: PipMove) -> Move:
         """The move as the 1-based position of its element and the sides ``out``/``in``.
 
-        >>> m = PipModel(PIP(2, labels="ab"), "ab")
+        >>> m = PipModel(PIP(2, names="ab"), "ab")
         >>> m.encode_move(PipMove("b", "out", "in")), m.decode_move(Move((2,), "out", "in"))
         (Move(links=(2,), from_dirs='out', to_dirs='in'), PipMove(element='b', from_side='out', to_side='in'))
         """

@@ -37,7 +37,7 @@ from ..systems.cat0 import ExtractedPIP, extract_pip
 from ..poset.intervals import Interval, interval
 from ..poset.pip import PIP
 from .base import Move
-from .labels import excerpt
+from .notation import excerpt
 from .geometry import ArmGeometry
 from ..systems.complex import DEFAULT_MAX_STATES, StateComplex, explore
 from ..systems.model import Generator, ReconfigurableSystem
@@ -77,6 +77,7 @@ class SystemArm:
         self.name = system.name
         #: Letters of a state word: the system's vertices.
         self.size = len(system.vertices)
+        self.size_unit = "vertices"
         #: A system has no grid.
         self.width: int | None = None
         #: ... and no plane geometry.
@@ -199,9 +200,9 @@ class SystemArm:
 
     def element_name(self, i: int) -> str:
         """The generator of element ``i``'s hyperplane, numbered if it has several."""
-        labels = cast("list[tuple[str, int]]", self.pip.labels)
-        name, k = labels[i]
-        return name if sum(1 for lab in labels if lab[0] == name) == 1 else f"{name}#{k}"
+        names = cast("list[tuple[str, int]]", self.pip.names)
+        name, k = names[i]
+        return name if sum(1 for other, _ in names if other == name) == 1 else f"{name}#{k}"
 
     def moves_at(self, word: str) -> list[SystemMove]:
         """Every generator admissible at ``word``, as a move."""

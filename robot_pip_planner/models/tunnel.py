@@ -37,7 +37,7 @@ Up to :data:`MATERIALIZE_LIMIT` elements :attr:`TunnelArm.pip` is an ordinary
 Examples
 --------
 >>> arm = TunnelArm(links=5, width=2)
->>> len(arm.pip), arm.pip.minimal_inconsistent_pairs_labels()[:1]
+>>> len(arm.pip), arm.pip.minimal_inconsistent_pairs_names()[:1]
 (16, [(('N', 3), ('E', 2))])
 >>> w = arm.parse_state("NNEES")
 >>> arm.ideal_generators(w), len(arm.ideal(w))
@@ -89,7 +89,7 @@ class CoralPIP:
         self.n = int(links)
         self.w = int(width)
         self._node: dict[str, tuple[bool, int, int, int]] = {"": (True, 0, 1, 0)}
-        self._label_cache: dict[int, tuple[str, int]] = {}
+        self._name_cache: dict[int, tuple[str, int]] = {}
 
     def __repr__(self) -> str:
         return f"CoralPIP(links={self.n}, width={self.w}: {self.size} elements)"
@@ -162,12 +162,12 @@ class CoralPIP:
         if not 0 <= f <= fm:
             raise InvalidInputError(f"({word!r}, {f}) is not an element of the coral PIP (f must be in 0..{fm})")
         r = self.node(word)[3] + fm - f
-        self._label_cache[r] = (word, f)
+        self._name_cache[r] = (word, f)
         return r
 
-    def label(self, i: int) -> tuple[str, int]:
+    def name(self, i: int) -> tuple[str, int]:
         """Element ``i`` as ``(word, f)``."""
-        got = self._label_cache.get(i)
+        got = self._name_cache.get(i)
         if got is not None:
             return got
         i0 = i
@@ -187,24 +187,24 @@ class CoralPIP:
                     word, up, row, cost = word + letter, u, r, c
                     break
                 i -= s
-        if len(self._label_cache) > 4_000_000:
-            self._label_cache.clear()
-        self._label_cache[i0] = res
+        if len(self._name_cache) > 4_000_000:
+            self._name_cache.clear()
+        self._name_cache[i0] = res
         return res
 
-    def index(self, label: Hashable) -> int:
-        """The id of the element with this label ``(word, f)``."""
-        word, f = cast(tuple[str, int], label)
+    def index(self, name: Hashable) -> int:
+        """The id of the element with this name ``(word, f)``."""
+        word, f = cast(tuple[str, int], name)
         return self.rank(word, int(f))
 
     @property
-    def labels(self) -> _LazyLabels:
-        """All labels, lazily."""
-        return _LazyLabels(self)
+    def names(self) -> _LazyNames:
+        """All names, lazily."""
+        return _LazyNames(self)
 
     # --------------------------------------------------------- relations
     def lower_covers(self, i: int) -> list[int]:
-        word, f = self.label(i)
+        word, f = self.name(i)
         out: list[int] = []
         if f < self.fmax(word):
             out.append(self.rank(word, f + 1))
@@ -213,7 +213,7 @@ class CoralPIP:
         return out
 
     def upper_covers(self, i: int) -> list[int]:
-        word, f = self.label(i)
+        word, f = self.name(i)
         out: list[int] = []
         if f > 0:
             out.append(self.rank(word, f - 1))
@@ -224,7 +224,7 @@ class CoralPIP:
         return out
 
     def inconsistent_partners(self, i: int) -> list[int]:
-        word, f = self.label(i)
+        word, f = self.name(i)
         out: list[int] = []
         if not word or f != self.fmax(word):
             return out
@@ -246,7 +246,7 @@ class CoralPIP:
             raise InvalidInputError(
                 f"the coral PIP of {self.n} links in width {self.w} has {self.size} elements, more than {limit}"
             )
-        labels: list[tuple[str, int]] = [("", 0)] * self.size
+        names: list[tuple[str, int]] = [("", 0)] * self.size
         covers: list[np.ndarray] = []
         inc: list[tuple[int, int]] = []
         stack = [""]
@@ -255,7 +255,7 @@ class CoralPIP:
             up, row, cost, off = self.node(word)
             fm = self.n - cost
             for j in range(fm + 1):
-                labels[off + j] = (word, fm - j)
+                names[off + j] = (word, fm - j)
             if fm > 0:
                 steps = np.arange(fm, dtype=np.int64)
                 covers.append(np.stack([off + steps, off + steps + 1], axis=1))
@@ -272,15 +272,15 @@ class CoralPIP:
             if len(tops) == 2:
                 inc.append((min(tops), max(tops)))
         cov = np.concatenate(covers) if covers else np.zeros((0, 2), dtype=np.int64)
-        return PIP(self.size, cov, inc, labels=labels, validate=self.size <= 5000)
+        return PIP(self.size, cov, inc, names=names, validate=self.size <= 5000)
 
 
-class _LazyLabels:
+class _LazyNames:
     def __init__(self, pip: CoralPIP) -> None:
         self._pip = pip
 
     def __getitem__(self, i: int) -> tuple[str, int]:
-        return self._pip.label(i)
+        return self._pip.name(i)
 
 
 class TunnelArm(Arm):
@@ -353,7 +353,7 @@ class TunnelArm(Arm):
         s = frozenset(int(x) for x in ideal)
         low: dict[str, int] = {}
         for x in s:
-            S, f = coral.label(x)
+            S, f = coral.name(x)
             if S not in low or f < low[S]:
                 low[S] = f
         if not low:
@@ -393,7 +393,7 @@ class TunnelArm(Arm):
         return coral_move_arrays(self, cast("list[Any]", iv.data))
 
     def describe_element(self, i: int) -> Move:
-        S, f = self.coral.label(i)
+        S, f = self.coral.name(i)
         up = S.count("E") % 2 == 0
         d = "N" if up else "S"
         if f == self.coral.fmax(S):
@@ -406,6 +406,6 @@ class TunnelArm(Arm):
         return None
 
     def element_name(self, i: int) -> str:
-        S, f = self.coral.label(i)
+        S, f = self.coral.name(i)
         return f"({S or '-'},{f})"
 

@@ -47,9 +47,9 @@ from typing import Any
 
 from ..errors import InvalidInputError
 from .arms import make_arm
-from .geometry import (HEIGHT, JOINT_DIAMETER, LINK_WIDTH, STEP, UNIT, WALL_HEIGHT, ArmGeometry, HasGeometry,
-                       direction_angle, grid_walls)
-from .labels import excerpt
+from .base import AnyModel, Geometry
+from .geometry import (HEIGHT, JOINT_DIAMETER, LINK_WIDTH, STEP, UNIT, WALL_HEIGHT, direction_angle, grid_walls)
+from .notation import excerpt
 
 __all__ = ["arm_urdf", "joint_limits", "robot_name", "params_file_urdf", "SIM_ARM_NODE",
            "JOINT_EFFORT", "JOINT_VELOCITY", "BASE_DIAMETER", "DEFAULT_FRAME", "DEFAULT_JOINT_PREFIX"]
@@ -72,16 +72,17 @@ _COLOURS = {"link": "0.1 0.4 0.9 1", "joint": "0.9 0.5 0.1 1", "base": "0.3 0.3 
             "wall": "0.4 0.3 0.2 0.9"}
 
 
-def robot_name(name: str, geometry: ArmGeometry) -> str:
+def robot_name(name: str, geometry: Geometry) -> str:
     """The model's name: ``<arm>_arm_<links>x<width>``.
 
+    >>> from robot_pip_planner.models.geometry import ArmGeometry
     >>> robot_name("tunnel", ArmGeometry(links=6, width=3))
     'tunnel_arm_6x3'
     """
     return f"{name}_arm_{geometry.links}x{geometry.width}"
 
 
-def joint_limits(geometry: ArmGeometry) -> list[tuple[float, float]]:
+def joint_limits(geometry: Geometry) -> list[tuple[float, float]]:
     """``(lower, upper)`` of every joint (radians): joint 1 turns the first link from the
     base (facing E) to a direction that does not go below the floor; joint ``i > 1`` turns
     link ``i`` from link ``i - 1``'s direction to any but the opposite one (no folding
@@ -92,14 +93,14 @@ def joint_limits(geometry: ArmGeometry) -> list[tuple[float, float]]:
     return [(min(first), max(first))] + [(min(turns), max(turns))] * (geometry.links - 1)
 
 
-def arm_urdf(model: HasGeometry, *, joint_prefix: str = DEFAULT_JOINT_PREFIX,
+def arm_urdf(model: AnyModel, *, joint_prefix: str = DEFAULT_JOINT_PREFIX,
              frame: str = DEFAULT_FRAME) -> str:
     """The URDF (XML text) of the arm ``model`` (see the module docstring).
 
     Raises :class:`InvalidInputError` for a model without geometry (a reconfigurable
     system) or a ``joint_prefix`` or ``frame`` that is empty or has spaces.
     """
-    name = str(getattr(model, "name", "arm"))
+    name = model.name
     geometry = model.geometry
     if geometry is None:
         raise InvalidInputError(f"{excerpt(name)} is a reconfigurable system without arm geometry "
@@ -143,7 +144,7 @@ def params_file_urdf(path: str | os.PathLike[str], *, node: str = SIM_ARM_NODE) 
                     frame=str(values.get("frame_id", DEFAULT_FRAME)))
 
 
-def _urdf(name: str, geometry: ArmGeometry, joint_prefix: str, frame: str) -> str:
+def _urdf(name: str, geometry: Geometry, joint_prefix: str, frame: str) -> str:
     robot = ET.Element("robot", name=robot_name(name, geometry))
     robot.append(ET.Comment(f" {name} arm, {geometry.links} links in a {geometry.links} x {geometry.width} grid; "
                             "joints turn each link relative to the previous one (0: all facing E) "))
@@ -182,7 +183,7 @@ def _unit_link(robot: ET.Element, name: str) -> None:
            (0.0, 0.0))
 
 
-def _walls_link(robot: ET.Element, geometry: ArmGeometry) -> None:
+def _walls_link(robot: ET.Element, geometry: Geometry) -> None:
     """The fixed link of the workspace's walls (:func:`~robot_pip_planner.models.geometry.grid_walls`)."""
     link = ET.SubElement(robot, "link", name="walls")
     for wall in grid_walls(geometry.extent):

@@ -61,7 +61,9 @@ class Plan:
     """
 
     arm: str
-    links: int
+    #: The model's :attr:`~robot_pip_planner.models.base.Model.size`: letters of a state
+    #: word, counted in :attr:`size_unit`.
+    size: int
     metric: str
     start: str
     goal: str
@@ -75,6 +77,8 @@ class Plan:
     #: The arm's grid (``None`` for a model without one).
     geometry: Geometry | None = None
     course: ArmCourse | ListCourse | None = field(default=None, repr=False)
+    #: What :attr:`size` counts (``links``, ``vertices``, ``elements``): its JSON key.
+    size_unit: str = "links"
 
     @property
     def width(self) -> int | None:
@@ -126,7 +130,8 @@ class Plan:
         if course is None:
             raise ValueError("a plan without its course has no steps")
         js = self.state_json or str
-        head = {k: getattr(self, k) for k in _HEAD_KEYS} | {"start": js(self.start), "goal": js(self.goal)}
+        head = ({"arm": self.arm, self.size_unit: self.size} | {k: getattr(self, k) for k in _HEAD_KEYS}
+                | {"start": js(self.start), "goal": js(self.goal)})
         yield json.dumps(head, allow_nan=False)[:-1] + ', "steps": ['
         yield from _joined(course.iter_step_json())
         yield "]"
@@ -139,8 +144,8 @@ class Plan:
         yield "}"
 
 
-#: The keys of :meth:`Plan.to_json` before ``steps``, in order.
-_HEAD_KEYS = ("arm", "links", "width", "metric", "start", "goal", "num_moves", "num_steps", "duration",
+#: The keys of :meth:`Plan.to_json` after ``arm`` and the size, before ``steps``, in order.
+_HEAD_KEYS = ("width", "metric", "start", "goal", "num_moves", "num_steps", "duration",
               "euclidean_length", "optimal_move_sequences")
 
 #: Pieces of JSON text gathered before :meth:`Plan.iter_json` hands them out.
@@ -210,7 +215,8 @@ def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_du
         euclid = euclidean_path(a, iv, _move_of(arm, iv), arm.advance, normal)
     return Plan(
         arm=arm.name,
-        links=arm.size,
+        size=arm.size,
+        size_unit=arm.size_unit,
         metric=metric,
         start=a,
         goal=b,

@@ -133,4 +133,4 @@ def pip_from_generators(names: Sequence[str], less: Iterable[tuple[int, int]],
         pairs.add((min(p, q), max(p, q)))
     covers = transitive_reduction(n, succ, order)
     minimal = _minimal_pairs(n, covers, order, pairs)
-    return PIP(n, covers, minimal, labels=list(names), validate=False)
+    return PIP(n, covers, minimal, names=list(names), validate=False)

@@ -50,11 +50,11 @@ def _ideal_violation(pip: PIPView, s: frozenset[int]) -> str | None:
     for x in s:
         for y in pip.lower_covers(x):
             if y not in s:
-                return f"not an order ideal: it contains {pip.label(x)!r} but not {pip.label(y)!r} below it"
+                return f"not an order ideal: it contains {pip.name(x)!r} but not {pip.name(y)!r} below it"
     for x in s:
         for y in pip.inconsistent_partners(x):
             if y in s:
-                return f"not consistent: it contains the inconsistent pair {pip.label(x)!r}, {pip.label(y)!r}"
+                return f"not consistent: it contains the inconsistent pair {pip.name(x)!r}, {pip.name(y)!r}"
     return None
 
 
@@ -77,7 +77,7 @@ def consistent_ideal_problem(pip: PIPView, subset: Iterable[int]) -> str | None:
     """Why ``subset`` is not a consistent order ideal (``None`` if it is one).
 
     >>> from robot_pip_planner.poset.pip import PIP
-    >>> consistent_ideal_problem(PIP(2, [(0, 1)], labels="ab"), [1])
+    >>> consistent_ideal_problem(PIP(2, [(0, 1)], names="ab"), [1])
     "not an order ideal: it contains 'b' but not 'a' below it"
     """
     return _ideal_violation(pip, _as_set(pip, subset))

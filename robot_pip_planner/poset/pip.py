@@ -9,7 +9,7 @@ Sullivant) rooted CAT(0) cube complexes are exactly the complexes ``X(P)`` of PI
 Only the *cover relations* and the *minimal* inconsistent pairs are stored (as
 compressed adjacency arrays), never the whole order or all inconsistent pairs:
 both can be quadratically larger.  Elements are the integers ``0 .. len(P)-1``;
-each has a hashable *label* for people (``pip.label(i)``).
+each has a hashable *name* for people (``pip.name(i)``).
 
 Examples
 --------
@@ -17,7 +17,7 @@ Four elements: ``a < b``, ``a < c``, ``d`` alone; ``b`` and ``c`` are inconsiste
 and so (inherited upward) is nothing else.
 
 >>> P = PIP.from_relations("abcd", [("a", "b"), ("a", "c")], [("b", "c")])
->>> len(P), P.covers(), P.minimal_inconsistent_pairs_labels()
+>>> len(P), P.covers(), P.minimal_inconsistent_pairs_names()
 (4, [(0, 1), (0, 2)], [('b', 'c')])
 >>> P.is_inconsistent(P.index("b"), P.index("c")), P.is_inconsistent(P.index("b"), P.index("d"))
 (True, False)
@@ -52,12 +52,12 @@ class PIPView(Protocol):
         """Whether any pair is inconsistent."""
         ...
 
-    def label(self, i: int) -> Hashable:
-        """The label of element ``i``."""
+    def name(self, i: int) -> Hashable:
+        """The name of element ``i``."""
         ...
 
-    def index(self, label: Hashable) -> int:
-        """The element with this label."""
+    def index(self, name: Hashable) -> int:
+        """The element with this name."""
         ...
 
     def lower_covers(self, i: int) -> list[int]:
@@ -96,8 +96,8 @@ class PIP:
         The cover relations (Hasse diagram edges).
     inconsistent : array-like of (p, q)
         The *minimal* inconsistent pairs.
-    labels : sequence, optional
-        A hashable label per element (default: the integers themselves).
+    names : sequence, optional
+        A hashable name per element (default: the integers themselves).
     validate : bool
         Check the PIP axioms (acyclic, covers irredundant, no common upper bound
         of an inconsistent pair, listed pairs minimal).  Inconsistency is generated
@@ -106,8 +106,8 @@ class PIP:
 
     Examples
     --------
-    >>> P = PIP(3, [(0, 1), (0, 2)], [(1, 2)], labels="abc")
-    >>> P.label(1), P.upper_covers(0), P.inconsistent_partners(2)
+    >>> P = PIP(3, [(0, 1), (0, 2)], [(1, 2)], names="abc")
+    >>> P.name(1), P.upper_covers(0), P.inconsistent_partners(2)
     ('b', [1, 2], [1])
     >>> PIP(2, [(0, 1)], [(0, 1)])
     Traceback (most recent call last):
@@ -121,7 +121,7 @@ class PIP:
         covers: Iterable[tuple[int, int]] | np.ndarray = (),
         inconsistent: Iterable[tuple[int, int]] | np.ndarray = (),
         *,
-        labels: Sequence[Hashable] | None = None,
+        names: Sequence[Hashable] | None = None,
         validate: bool = True,
     ) -> None:
         n = int(num_elements)
@@ -139,12 +139,12 @@ class PIP:
             if bad.any():
                 row = arr[np.nonzero(bad.any(axis=1))[0][0]].tolist()
                 raise PIPAxiomError(f"{name} {tuple(row)} names an element outside 0..{n - 1}")
-        if labels is not None and len(labels) != n:
-            raise PIPAxiomError(f"{len(labels)} labels given for {n} elements")
+        if names is not None and len(names) != n:
+            raise PIPAxiomError(f"{len(names)} names given for {n} elements")
         self._n = n
         self._cov = cov
         self._inc = inc
-        self._labels = labels
+        self._names = names
         self._index: dict[Hashable, int] | None = None
         self._down_ptr, self._down = _csr(n, cov[:, 1], cov[:, 0])
         self._up_ptr, self._up = _csr(n, cov[:, 0], cov[:, 1])
@@ -170,20 +170,20 @@ class PIP:
     def __repr__(self) -> str:
         return f"PIP({self._n} elements, {len(self._cov)} covers, {len(self._inc)} minimal inconsistent pairs)"
 
-    def label(self, i: int) -> Hashable:
-        """The label of element ``i``."""
-        return i if self._labels is None else self._labels[i]
+    def name(self, i: int) -> Hashable:
+        """The name of element ``i``."""
+        return i if self._names is None else self._names[i]
 
     @property
-    def labels(self) -> Sequence[Hashable]:
-        """All labels, in element order."""
-        return range(self._n) if self._labels is None else self._labels
+    def names(self) -> Sequence[Hashable]:
+        """All names, in element order."""
+        return range(self._n) if self._names is None else self._names
 
-    def index(self, label: Hashable) -> int:
-        """The element with this label (a :class:`KeyError` if there is none)."""
+    def index(self, name: Hashable) -> int:
+        """The element with this name (a :class:`KeyError` if there is none)."""
         if self._index is None:
-            self._index = {lab: i for i, lab in enumerate(self.labels)}
-        return self._index[label]
+            self._index = {nm: i for i, nm in enumerate(self.names)}
+        return self._index[name]
 
     def lower_covers(self, i: int) -> list[int]:
         """Elements covered by ``i``."""
@@ -216,9 +216,9 @@ class PIP:
         """The minimal inconsistent pairs as an ``(m, 2)`` integer array (a copy)."""
         return self._inc.copy()
 
-    def minimal_inconsistent_pairs_labels(self) -> list[tuple[Hashable, Hashable]]:
-        """The minimal inconsistent pairs as pairs of labels."""
-        return [(self.label(p), self.label(q)) for p, q in self.minimal_inconsistent_pairs()]
+    def minimal_inconsistent_pairs_names(self) -> list[tuple[Hashable, Hashable]]:
+        """The minimal inconsistent pairs as pairs of names."""
+        return [(self.name(p), self.name(q)) for p, q in self.minimal_inconsistent_pairs()]
 
     @property
     def has_inconsistent_pairs(self) -> bool:
@@ -276,11 +276,11 @@ class PIP:
     # -------------------------------------------------------------- conversion
     def to_networkx(self) -> Any:
         """The Hasse diagram as a :class:`networkx.DiGraph` (edges lower -> upper)
-        with node attribute ``label`` and graph attribute ``inconsistent``."""
+        with node attribute ``name`` and graph attribute ``inconsistent``."""
         import networkx as nx
 
         g = nx.DiGraph(inconsistent=self.minimal_inconsistent_pairs())
-        g.add_nodes_from((i, {"label": self.label(i)}) for i in range(self._n))
+        g.add_nodes_from((i, {"name": self.name(i)}) for i in range(self._n))
         g.add_edges_from(self.covers())
         return g
 
@@ -299,15 +299,15 @@ class PIP:
         the offending elements (unknown element, cycle, inconsistency not inherited
         upward, common upper bound).
 
-        >>> PIP.from_relations("abc", [("a", "b"), ("a", "c")], [("b", "c")]).minimal_inconsistent_pairs_labels()
+        >>> PIP.from_relations("abc", [("a", "b"), ("a", "c")], [("b", "c")]).minimal_inconsistent_pairs_names()
         [('b', 'c')]
         >>> PIP.from_relations("abc", [("a", "b")], [("a", "c")])
         Traceback (most recent call last):
         ...
         robot_pip_planner.errors.PIPAxiomError: inconsistency is not inherited upward: a and c are inconsistent but b > a and c are not
         """
-        labels, covers, minimal = reduce_relations(elements, relations, inconsistent)
-        return cls(len(labels), covers, minimal, labels=labels)
+        names, covers, minimal = reduce_relations(elements, relations, inconsistent)
+        return cls(len(names), covers, minimal, names=names)
 
     # -------------------------------------------------------------- validation
     def _cycle_message(self, order: np.ndarray) -> str:
@@ -315,7 +315,7 @@ class PIP:
 
         rest = set(range(self._n)) - set(order.tolist())
         g = nx.DiGraph((a, b) for a, b in self.covers() if a in rest and b in rest)
-        cyc = [self.label(u) for u, _ in nx.find_cycle(g)]
+        cyc = [self.name(u) for u, _ in nx.find_cycle(g)]
         return f"the covers contain a cycle through elements {cyc}"
 
     def _validate(self) -> None:

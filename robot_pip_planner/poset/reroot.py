@@ -34,7 +34,7 @@ def reroot(pip: PIP, ideal: Iterable[int], *, validate: bool = False) -> PIP:
     """The PIP ``P_a`` of the vertex whose consistent ideal in ``pip`` is ``ideal``.
 
     Element ``p`` of the result is the element ``p'`` of the paper: the same index
-    and label.  The ideal is checked (an :class:`~robot_pip_planner.errors.InvalidInputError`
+    and name.  The ideal is checked (an :class:`~robot_pip_planner.errors.InvalidInputError`
     says why it is not a consistent order ideal).
     """
     ideal_set = check_consistent_ideal(pip, ideal)
@@ -55,7 +55,7 @@ def reroot(pip: PIP, ideal: Iterable[int], *, validate: bool = False) -> PIP:
     )
     a_i, b_i = in_i[inc[:, 0]], in_i[inc[:, 1]]
     new_inc = np.concatenate([inc[~a_i & ~b_i], cov[cross]])
-    return PIP(len(pip), new_covers, new_inc, labels=pip.labels, validate=validate)
+    return PIP(len(pip), new_covers, new_inc, names=pip.names, validate=validate)
 
 
 def _orient(inc: np.ndarray, in_i: np.ndarray) -> np.ndarray:

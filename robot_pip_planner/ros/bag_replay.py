@@ -36,8 +36,9 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from ..errors import InvalidInputError
+from ..models.base import format_vertical
 from .runtime import BackgroundNode, join_name
-from ..rosbag.session import RecordedCommand, RecordedState, Session, is_progress, label, load_session, state_from_msg
+from ..rosbag.session import RecordedCommand, RecordedState, Session, is_progress, load_session, state_from_msg
 
 __all__ = ["ReplayResult", "replay", "DEFAULT_ARM_WAIT", "REPLAY_COMMANDER", "replay_commander"]
 
@@ -419,4 +420,4 @@ def replay_commander(recorded: str) -> str:
 
 
 def _what(s: RecordedState) -> str:
-    return f"{s.arm} arm with {s.links} links in {s.word} {label(s.vertical)}"
+    return f"{s.arm} arm with {s.links} links in {s.word} {format_vertical(s.vertical)}"

@@ -2,12 +2,12 @@
 
 No rclpy here: the checks read the message's fields and raise :class:`Rejection` with
 the name of a ``CommandStatus`` code and a short reason (quoting at most
-:data:`~robot_pip_planner.models.labels.EXCERPT_CHARS` characters of the command).
+:data:`~robot_pip_planner.models.notation.EXCERPT_CHARS` characters of the command).
 
 * :func:`check_shape` bounds every string and array of the command before anything
   else reads it (:data:`MAX_COMMANDER_CHARS`; at most one move per link; a move names
   at most as many links as the arm has and its direction strings are bounded like a
-  state, :func:`~robot_pip_planner.models.labels.max_state_chars`).
+  state, :func:`~robot_pip_planner.models.notation.max_state_chars`).
 * :func:`check_duration`: finite, ``>= 0`` and ``<=`` the arm's ``max_command_duration``.
 * :class:`SequenceBook`: per commander, sequence numbers must strictly increase.
 
@@ -31,7 +31,7 @@ import math
 from collections import OrderedDict
 from typing import Any
 
-from ..models.labels import excerpt, max_state_chars
+from ..models.notation import excerpt, max_state_chars
 
 __all__ = [
     "MAX_COMMANDER_CHARS",

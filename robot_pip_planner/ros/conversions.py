@@ -139,7 +139,7 @@ def plan_to_trajectory(plan: Plan, joint_prefix: str, *, geometry: bool = True) 
     """
     if not geometry:
         return JointTrajectory()
-    traj = JointTrajectory(joint_names=joint_names(joint_prefix, plan.links))
+    traj = JointTrajectory(joint_names=joint_names(joint_prefix, plan.size))
     e = plan.euclidean
     if e is None:
         traj.points = [
@@ -194,8 +194,8 @@ def response_bytes(plan: Plan, joint_prefix: str, arm: object = None) -> int:
     links = int(course.moves.nl.sum()) if hasattr(course, "moves") else 2 * plan.num_moves
     steps += plan.num_moves * 20 + 4 * links  # per move: links, from and to (<= 2 letters each)
     points = len(plan.euclidean.times) if plan.euclidean is not None else n_steps + 1
-    names = 4 + sum(_cdr_string(len(joint_prefix) + len(str(i))) for i in range(1, plan.links + 1))
-    return fixed + steps + 16 + names + 4 + points * (8 * plan.links + 44)
+    names = 4 + sum(_cdr_string(len(joint_prefix) + len(str(i))) for i in range(1, plan.size + 1))
+    return fixed + steps + 16 + names + 4 + points * (8 * plan.size + 44)
 
 
 def response_too_large(plan: Plan, joint_prefix: str, max_mb: float, arm: object = None) -> str | None:

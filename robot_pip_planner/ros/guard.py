@@ -29,7 +29,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ..errors import InvalidInputError, PipPlannerError
-from ..models.labels import EXCERPT_CHARS, excerpt
+from ..models.notation import EXCERPT_CHARS, excerpt
 
 __all__ = ["QUOTE_LIMIT", "MESSAGE_LIMIT", "quote", "short", "bounded", "service", "callback"]
 
@@ -43,7 +43,7 @@ _QUOTED = re.compile(r"'([^'\n]{%d,})'" % (QUOTE_LIMIT + 1))
 
 
 def quote(text: str, limit: int = QUOTE_LIMIT) -> str:
-    """``text`` quoted as every message quotes input (:func:`~robot_pip_planner.models.labels.excerpt`)."""
+    """``text`` quoted as every message quotes input (:func:`~robot_pip_planner.models.notation.excerpt`)."""
     return excerpt(str(text), limit)
 
 

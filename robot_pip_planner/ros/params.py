@@ -15,7 +15,7 @@
                    names such as ``{a,b}`` (``root``: the empty ideal).  A malformed file
                    stops the node with ``error: parameter 'pip_file': ...`` (read-only).
 ``initial_state``  the state until the arm reports (planner) / the start state (sim arm);
-                   a word, a label such as ``{1,4,7,9}`` or ``home`` (read-only).  A
+                   a word, a vertical set such as ``{1,4,7,9}`` or ``home`` (read-only).  A
                    system's state of digits must be quoted as a string
                    (``initial_state:="'0011'"``), or it arrives as a number.
 """
@@ -71,7 +71,7 @@ def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 
                     "instead of arm/links/width; empty: the arm"))
     initial = _declare(node, "initial_state", "home", ParameterDescriptor(
         dynamic_typing=True, read_only=True,
-        description="Initial state: a direction word (E/N/S per link), a label like "
+        description="Initial state: a direction word (E/N/S per link), a vertical set like "
                     "'{1,4,7,9}', or 'home'"))
     pip_file = _declare(node, "pip_file", "", ParameterDescriptor(
         type=ParameterType.PARAMETER_STRING, read_only=True,

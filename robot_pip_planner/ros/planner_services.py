@@ -49,7 +49,7 @@ MAX_METRIC_CHARS = 32
 
 def state_chars_limit(links: int) -> int:
     """Longest state string a request may carry for an arm of ``links`` links: a
-    label ``{1, 2, ...}`` spends at most a few characters per link.
+    vertical set ``{1, 2, ...}`` spends at most a few characters per link.
 
     >>> state_chars_limit(2000)
     16032

@@ -53,7 +53,7 @@ from visualization_msgs.msg import MarkerArray
 from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
 
 from ..errors import PipPlannerError
-from ..models.labels import excerpt
+from ..models.notation import excerpt
 from ..models.urdf import arm_urdf
 from ._main import run_node
 from .guard import callback

@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, NamedTuple
 
-from ..models.base import format_label
+from ..models.base import format_vertical
 from .bagfile import BagError, BagMessage, read_bag
 from .typestore import INTERFACES
 
@@ -22,7 +22,6 @@ __all__ = [
     "RecordedStatus",
     "Session",
     "load_session",
-    "label",
     "is_progress",
 ]
 
@@ -34,8 +33,6 @@ COMMAND_STATUS = f"{INTERFACES}/msg/CommandStatus"
 COMMAND_SUFFIX = "/arm/move_command"
 
 
-#: The paper's label of a state: ``{1,4,7,9}``.
-label = format_label
 
 
 class RecordedCommand(NamedTuple):
@@ -69,7 +66,7 @@ class RecordedState(NamedTuple):
         return (self.arm, self.links, self.width, self.word, self.vertical)
 
     def describe(self) -> str:
-        return f"{self.word} {label(self.vertical)}"
+        return f"{self.word} {format_vertical(self.vertical)}"
 
 
 class RecordedStatus(NamedTuple):

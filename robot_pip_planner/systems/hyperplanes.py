@@ -170,8 +170,8 @@ def hyperplane_pip(cx: StateComplex) -> ExtractedPIP | Witness:
     if isinstance(order, Witness):
         return order
     covers, minimal, inc = order
-    gen_of, side_of, gate, labels = _crossings(cx, hyp, h, tree)
-    pip = PIP(h, np.argwhere(covers), np.argwhere(np.triu(minimal, 1)), labels=labels, validate=h <= 3000)
+    gen_of, side_of, gate, names = _crossings(cx, hyp, h, tree)
+    pip = PIP(h, np.argwhere(covers), np.argwhere(np.triu(minimal, 1)), names=names, validate=h <= 3000)
     why = _onto_witness(cx, phi, covers, inc)
     if why is not None:
         return why
@@ -254,7 +254,7 @@ def _halfspace_order(phi: Bools, h: int) -> tuple[Bools, Bools, Bools] | Witness
 def _crossings(cx: StateComplex, hyp: Ints, h: int,
                tree: Entries) -> tuple[Ints, npt.NDArray[np.int8], Ints, list[tuple[str, int]]]:
     """Generator, side and gate of every hyperplane (the gate: the state beyond it closest
-    to home, whose ideal is its down-set), and the labels ``(generator name, k)``."""
+    to home, whose ideal is its down-set), and the element names ``(generator name, k)``."""
     gen_of = np.zeros(h, dtype=np.int64)
     side_of = np.zeros(h, dtype=np.int8)
     gate = np.zeros(h, dtype=np.int64)
@@ -263,14 +263,14 @@ def _crossings(cx: StateComplex, hyp: Ints, h: int,
         gate[x] = int(cx.nbr[k])
         gen_of[x] = int(cx.gen[k])
         side_of[x] = int(cx.side[k])
-    names = cx.system.generators
-    labels: list[tuple[str, int]] = []
+    gens = cx.system.generators
+    names: list[tuple[str, int]] = []
     seen: dict[str, int] = {}
     for x in range(h):
-        nm = names[int(gen_of[x])].name
+        nm = gens[int(gen_of[x])].name
         seen[nm] = seen.get(nm, 0) + 1
-        labels.append((nm, seen[nm]))
-    return gen_of, side_of, gate, labels
+        names.append((nm, seen[nm]))
+    return gen_of, side_of, gate, names
 
 
 def _onto_witness(cx: StateComplex, phi: Bools, covers: Bools, inc: Bools) -> Witness | None:

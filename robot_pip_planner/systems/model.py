@@ -47,7 +47,7 @@ import numpy.typing as npt
 
 from ..errors import InvalidInputError, InvalidStateError, SystemDefinitionError
 from ..inputs import show
-from ..models.labels import check_state_length, excerpt
+from ..models.notation import check_state_length, excerpt
 from .spec import state_values_from_text
 
 __all__ = ["Generator", "ReconfigurableSystem", "SystemDefinitionError", "State", "StateSpec", "GuardSpec",
@@ -355,7 +355,7 @@ class ReconfigurableSystem:
 
     def check_state_text(self, text: object) -> None:
         """Raise :class:`InvalidStateError` unless ``text`` is a string short enough to
-        read: :func:`~robot_pip_planner.models.labels.max_state_chars` per vertex, counting
+        read: :func:`~robot_pip_planner.models.notation.max_state_chars` per vertex, counting
         the longest label and vertex name (the mapping form names vertices)."""
         if not isinstance(text, str):
             raise InvalidStateError(f"a state must be a string, got {type(text).__name__}")

@@ -27,11 +27,14 @@ MODELS = {
     "pip": (["--pip", "example_pip"], "{a,b,d,e}"),
     "snake": (["--arm", "snake", "--links", "3", "--width", "2", "--columns", "3"], "home"),
 }
-PLAN_KEYS = {"arm", "links", "width", "metric", "start", "goal", "num_moves", "num_steps", "duration",
+PLAN_KEYS = {"arm", "width", "metric", "start", "goal", "num_moves", "num_steps", "duration",
              "euclidean_length", "optimal_move_sequences", "steps", "states"}
-PIP_KEYS = {"arm", "links", "width", "root", "elements", "covers", "inconsistent_pairs"}
-COMPLEX_KEYS = {"arm", "links", "width", "f_vector", "euler_characteristic", "cat0", "witness", "pip_size",
+PIP_KEYS = {"arm", "width", "root", "elements", "covers", "inconsistent_pairs"}
+COMPLEX_KEYS = {"arm", "width", "f_vector", "euler_characteristic", "cat0", "witness", "pip_size",
                 "states"}
+#: The key of the model's size in JSON: an arm's links, a system's vertices, a PIP's
+#: elements (``complex --arm snake`` describes the snake by its links).
+SIZE_KEYS = {"system": "vertices", "pip": "elements", "snake": "vertices"}
 #: Models drawn without arm geometry (the ideal view, pictures only).
 NO_GEOMETRY = {"system", "pip", "snake"}
 
@@ -81,6 +84,8 @@ def test_every_command_and_output_mode(runner, tmp_path, model, command, mode):
             run = runner.run(_argv(model, command, mode, picture) + ["--json"])
         out = json.loads(run.stdout)
         keys = {"plan": PLAN_KEYS, "pip": PIP_KEYS, "complex": COMPLEX_KEYS, "geodesic": {"length"}}[command]
+        if command != "geodesic":
+            keys = keys | {"links" if (model, command) == ("snake", "complex") else SIZE_KEYS.get(model, "links")}
         assert keys <= set(out), keys - set(out)
         if command == "plan":
             assert len(out["states"]) == len(out["steps"]) + 1

@@ -32,7 +32,7 @@ def close(pts, expected, tol=1e-9):
         assert abs(x - ex) < tol and abs(y - ey) < tol, (pts, expected)
 
 
-def test_paper_states_are_what_the_labels_say():
+def test_paper_states_are_what_the_vertical_sets_say():
     assert make_arm("quadrant", 9).parse_state("{3,5,6,8}") == Q3568
     assert make_arm("strip", 9).parse_state("{1,4,7,9}") == S1479
 
@@ -52,7 +52,7 @@ def test_arm_points_home_and_errors():
         arm_points("EW")
 
 
-def test_particle_slots_are_the_labels():
+def test_particle_slots_are_the_vertical_sets():
     assert particle_slots(Q3568) == (3, 5, 6, 8)
     assert particle_slots(S1479) == (1, 4, 7, 9)
     assert [p.direction for p in particle_positions(S1479)] == ["N", "S", "N", "S"]

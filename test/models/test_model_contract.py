@@ -144,18 +144,18 @@ def _candidates(model: AnyModel, ideal: frozenset[int]) -> set[int]:
     out = set(ideal)
     for i in ideal:
         out.update(pip.upper_covers(i))
-    out.update(pip.index(lab) for lab in _minimal_labels(model))
+    out.update(pip.index(nm) for nm in _minimal_names(model))
     return out
 
 
-def _minimal_labels(model: AnyModel) -> list:
+def _minimal_names(model: AnyModel) -> list:
     """Labels of the minimal elements: the elements whose moves start at home."""
     home_ideal = model.ideal(model.home)
     out = []
     for m in model.moves_at(model.home):
         v = model.advance(model.home, [m])
         (i,) = model.ideal(v) - home_ideal
-        out.append(model.pip.label(i))
+        out.append(model.pip.name(i))
     return out
 
 
@@ -181,7 +181,7 @@ def test_pip_view_is_consistent(model):
     for w in sample_states(model):
         elements |= _candidates(model, model.ideal(w))
     for i in sorted(elements):
-        assert pip.index(pip.label(i)) == i
+        assert pip.index(pip.name(i)) == i
         for j in pip.lower_covers(i):
             assert i in pip.upper_covers(j)
         for j in pip.upper_covers(i):
@@ -202,7 +202,7 @@ def test_materialized_pip_agrees_with_the_view(model):
     whole = pip.materialize()
     assert len(whole) == pip.size
     for i in range(pip.size):
-        assert whole.label(i) == pip.label(i)
+        assert whole.name(i) == pip.name(i)
         assert sorted(whole.lower_covers(i)) == sorted(pip.lower_covers(i))
         assert sorted(whole.inconsistent_partners(i)) == sorted(pip.inconsistent_partners(i))
     for w in sample_states(model)[:5]:
@@ -223,7 +223,15 @@ def test_plans_replay(model, metric):
             w = model.apply(w, list(step))
             assert w == after
         assert w == b
-        assert (p.arm, p.links, p.width) == (model.name, model.size, model.width)
+        assert (p.arm, p.size, p.size_unit, p.width) == (model.name, model.size, model.size_unit, model.width)
+
+
+def test_json_names_the_size_by_its_unit(model):
+    head = plan(model, model.home, sample_states(model)[-1], "moves").to_json()
+    units = {"links", "vertices", "elements"}
+    assert model.size_unit in units and (model.size_unit == "links") == (model.geometry is not None)
+    assert list(head)[:2] == ["arm", model.size_unit] and head[model.size_unit] == model.size
+    assert not (units - {model.size_unit}) & set(head)
 
 
 def test_geometry_is_the_grid_or_none(model):

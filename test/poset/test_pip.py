@@ -25,7 +25,7 @@ from robot_pip_planner.poset.reroot import reroot
 
 def diamond_pip() -> PIP:
     """a < b, a < c, b < d; c and d inconsistent; e alone."""
-    return PIP(5, [(0, 1), (0, 2), (1, 3)], [(2, 3)], labels="abcde")
+    return PIP(5, [(0, 1), (0, 2), (1, 3)], [(2, 3)], names="abcde")
 
 
 # ------------------------------------------------------------------ axioms
@@ -51,7 +51,7 @@ def test_axiom_violations_are_named(args, match):
 def test_from_relations_reduces_and_checks_inheritance():
     P = PIP.from_relations("abcd", [("a", "b"), ("b", "c"), ("a", "c")], [("b", "d"), ("c", "d")])
     assert P.covers() == [(0, 1), (1, 2)]
-    assert P.minimal_inconsistent_pairs_labels() == [("b", "d")]
+    assert P.minimal_inconsistent_pairs_names() == [("b", "d")]
     with pytest.raises(PIPAxiomError, match="not inherited upward: b and d are inconsistent but c > b"):
         PIP.from_relations("abcd", [("a", "b"), ("b", "c")], [("b", "d")])
     with pytest.raises(PIPAxiomError, match="unknown element 'z'"):
@@ -67,7 +67,7 @@ def test_order_queries():
     assert P.leq(0, 3) and not P.leq(2, 3)
     assert P.is_inconsistent(2, 3) and not P.is_inconsistent(1, 2) and not P.is_inconsistent(4, 3)
     assert P.minimal_elements() == [0, 4]
-    assert P.label(4) == "e" and P.index("d") == 3
+    assert P.name(4) == "e" and P.index("d") == 3
     g = P.to_networkx()
     assert set(g.edges) == {(0, 1), (0, 2), (1, 3)} and g.graph["inconsistent"] == [(2, 3)]
 

@@ -69,7 +69,7 @@ def test_trajectory_and_steps_follow_the_plan(name, links, goal):
     assert [[move_from_msg(m) for m in s.moves] for s in steps] == [list(step) for step in p.steps]
 
 
-def test_arm_state_carries_the_label():
+def test_arm_state_carries_the_vertical_set():
     arm = make_arm("strip", 9)
     msg = arm_state_msg(arm, "NEESEENES", last_command=42)
     assert (msg.arm, msg.links, msg.width, msg.word, msg.last_command) == ("strip", 9, 1, "NEESEENES", 42)

@@ -61,7 +61,7 @@ def test_demo_with_another_arm_and_metric(tmp_path):
 def test_demo_rejects_bad_input_before_starting_ros():
     done = _demo("--goal", "{3,4}")
     assert done.returncode == 2
-    assert done.stderr.startswith("error: label positions 3 and 4 are adjacent")
+    assert done.stderr.startswith("error: vertical positions 3 and 4 are adjacent")
     assert "demo:" not in done.stdout
     done = _demo("--metric", "fastest")
     assert done.returncode == 2 and "unknown metric 'fastest'" in done.stderr

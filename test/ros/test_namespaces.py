@@ -44,7 +44,7 @@ def test_each_planner_plans_for_its_own_arm(ros, pairs):
     assert r1.goal == STRIP.parse_state("{1,4,7,9}") and len(r1.trajectory.joint_names) == 9
     assert r2.goal == QUADRANT.parse_state("{1,2,5}") and len(r2.trajectory.joint_names) == 5
     assert r2.num_moves == plan(QUADRANT, "home", "{1,2,5}").num_moves
-    # a strip label the quadrant cannot have
+    # a strip vertical set the quadrant cannot have
     bad = plan_request(ros, robot2, "ENENENENE")
     assert not bad.success and "has 9 links; this quadrant arm has 5" in bad.message
 

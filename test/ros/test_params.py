@@ -77,7 +77,7 @@ def _run(entry: str, *params: str) -> subprocess.CompletedProcess:
      "error: parameters 'arm'/'links'/'width': the strip arm with 9 links has width 1, not 3"),
     (("-p", "initial_state:=NNEEEEEEE"),
      "error: parameter 'initial_state': state 'NNEEEEEEE': link 2 leaves the grid"),
-    (("-p", "initial_state:='{3,4}'"), "error: parameter 'initial_state': label positions 3 and 4"),
+    (("-p", "initial_state:='{3,4}'"), "error: parameter 'initial_state': vertical positions 3 and 4"),
 ])
 def test_bad_parameters_stop_the_node_with_one_error_line(entry, params, message):
     done = _run(entry, *params)

@@ -98,8 +98,8 @@ def test_lazy_coral_pip_agrees_with_materialized():
     lazy, full = CoralPIP(11, 3), CoralPIP(11, 3).materialize()
     assert lazy.size == len(full)
     for i in range(len(full)):
-        assert lazy.label(i) == full.label(i)
+        assert lazy.name(i) == full.name(i)
         assert sorted(lazy.lower_covers(i)) == sorted(full.lower_covers(i))
         assert sorted(lazy.upper_covers(i)) == sorted(full.upper_covers(i))
         assert sorted(lazy.inconsistent_partners(i)) == sorted(full.inconsistent_partners(i))
-        assert lazy.index(lazy.label(i)) == i
+        assert lazy.index(lazy.name(i)) == i

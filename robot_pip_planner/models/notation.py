@@ -4,14 +4,14 @@ A state is written as
 
 * a *direction word* — one letter per link (which letters, the arm decides);
 * ``home`` (any case) or the empty string — the horizontal arm;
-* the paper's *label*: the positions of the vertical links as distinct, strictly
+* the *vertical set* (the paper labels a state by it): the positions of the vertical links as distinct, strictly
   increasing integers, ``{i,j,...}`` or ``i,j,...``, with optional spaces; ``{}`` is home.
 
 Everything else is an error: ``{,}``, ``,``, ``{1,4``, ``1,4}``, ``{1,4,}``, ``{4,1}``,
 ``{1,1}``.  The parser is a single left-to-right scan (linear time, no regular
 expression that could backtrack), the length of the text is bounded *before* it is
 read (:func:`max_state_chars`: :data:`MAX_STATE_CHARS_PER_LINK` characters per link),
-and a number is bounded in digits (:data:`MAX_LABEL_DIGITS`) before ``int`` sees it.
+and a number is bounded in digits (:data:`MAX_POSITION_DIGITS`) before ``int`` sees it.
 Error messages quote at most :data:`EXCERPT_CHARS` characters of the input
 (:func:`excerpt`, which every message that repeats user input uses).
 
@@ -21,47 +21,47 @@ Examples
 (1, 4, 7, 9)
 >>> read_state(" Home ", links=9), read_state("NEES", links=4)
 ((), 'NEES')
->>> format_label((1, 4, 7, 9))
+>>> format_vertical((1, 4, 7, 9))
 '{1,4,7,9}'
 >>> read_state("{4,1}", links=9)
 Traceback (most recent call last):
 ...
-robot_pip_planner.errors.InvalidStateError: state '{4,1}': label positions must increase, but 1 follows 4
+robot_pip_planner.errors.InvalidStateError: state '{4,1}': vertical positions must increase, but 1 follows 4
 """
 from __future__ import annotations
 
 from collections.abc import Callable
 
 from ..errors import InvalidStateError
-from .base import format_label  # the one writer of labels; read_label reads them
+from .base import format_vertical  # the one writer of vertical sets; read_vertical reads them
 
 __all__ = [
     "MAX_STATE_CHARS_PER_LINK",
     "MAX_STATE_SLACK_CHARS",
-    "MAX_LABEL_DIGITS",
+    "MAX_POSITION_DIGITS",
     "EXCERPT_CHARS",
     "excerpt",
     "max_state_chars",
     "check_state_length",
     "read_state",
-    "read_label",
-    "format_label",
+    "read_vertical",
+    "format_vertical",
 ]
 
-#: Characters a state may spend per link (a label entry like ``1999, `` needs six).
+#: Characters a state may spend per link (a vertical set entry like ``1999, `` needs six).
 MAX_STATE_CHARS_PER_LINK = 8
 
 #: Characters allowed on top of that for braces, padding and ``home``.
 MAX_STATE_SLACK_CHARS = 32
 
-#: Digits a label number may have (links are at most a few thousand).
-MAX_LABEL_DIGITS = 6
+#: Digits a position in a vertical set may have (links are at most a few thousand).
+MAX_POSITION_DIGITS = 6
 
 #: Characters of user input an error message quotes at most.
 EXCERPT_CHARS = 60
 
 _SPACES = " \t"
-_LABEL_START = "{},0123456789"
+_VERTICAL_START = "{},0123456789"
 
 
 def excerpt(text: object, limit: int = EXCERPT_CHARS) -> str:
@@ -106,7 +106,7 @@ def check_state_length(text: str, links: int, *, unit_chars: int = 1, noun: str 
 
 
 def read_state(text: object, links: int) -> tuple[int, ...] | str:
-    """Read state text: a label as a tuple of increasing positions (``()`` for home),
+    """Read state text: a vertical set as a tuple of increasing positions (``()`` for home),
     or a direction word as the stripped text, whose letters the arm then checks.
 
     >>> read_state("3,5", links=5), read_state("{}", links=5), read_state("eeNeS", links=5)
@@ -118,19 +118,19 @@ def read_state(text: object, links: int) -> tuple[int, ...] | str:
     s = text.strip()
     if not s or s.lower() == "home":
         return ()
-    if s[0] in _LABEL_START:
-        return read_label(s)
+    if s[0] in _VERTICAL_START:
+        return read_vertical(s)
     return s
 
 
-def read_label(s: str, quoted: str | None = None) -> tuple[int, ...]:
-    """Read a label ``{i,j,...}`` or ``i,j,...`` (no surrounding spaces) in one scan.
+def read_vertical(s: str, quoted: str | None = None) -> tuple[int, ...]:
+    """Read a vertical set ``{i,j,...}`` or ``i,j,...`` (no surrounding spaces) in one scan.
 
     ``quoted`` is the text the error messages quote (default ``s``).
 
-    >>> read_label("{ 2 , 5 }"), read_label("{ }")
+    >>> read_vertical("{ 2 , 5 }"), read_vertical("{ }")
     ((2, 5), ())
-    >>> read_label("{1,4,}")
+    >>> read_vertical("{1,4,}")
     Traceback (most recent call last):
     ...
     robot_pip_planner.errors.InvalidStateError: state '{1,4,}': expected a link number at character 6
@@ -149,12 +149,12 @@ def read_label(s: str, quoted: str | None = None) -> tuple[int, ...]:
             pos += 1
             break
         start = pos
-        while pos < n and "0" <= s[pos] <= "9" and pos - start <= MAX_LABEL_DIGITS:
+        while pos < n and "0" <= s[pos] <= "9" and pos - start <= MAX_POSITION_DIGITS:
             pos += 1
         if pos == start:
             raise fail(f"expected a link number at character {pos + 1}")
-        if pos - start > MAX_LABEL_DIGITS:
-            raise fail(f"a label number has more than {MAX_LABEL_DIGITS} digits")
+        if pos - start > MAX_POSITION_DIGITS:
+            raise fail(f"a position has more than {MAX_POSITION_DIGITS} digits")
         nums.append(_checked_increase(nums, int(s[start:pos]), fail))
         pos = _skip_spaces(s, pos)
         if pos < n and s[pos] == ",":
@@ -164,12 +164,12 @@ def read_label(s: str, quoted: str | None = None) -> tuple[int, ...]:
             if pos < n and s[pos] == "}":
                 pos += 1
                 break
-            raise fail("the label has no closing '}'" if pos == n else _unexpected(s, pos, "',' or '}'"))
+            raise fail("the vertical set has no closing '}'" if pos == n else _unexpected(s, pos, "',' or '}'"))
         break
     if pos < n:
         if s[pos] == "}" and not braced:
             raise fail(f"'}}' at character {pos + 1} closes no '{{'")
-        raise fail(_unexpected(s, pos, "the end of the label"))
+        raise fail(_unexpected(s, pos, "the end of the vertical set"))
     return tuple(nums)
 
 
@@ -181,9 +181,9 @@ def _skip_spaces(s: str, pos: int) -> int:
 
 def _checked_increase(nums: list[int], value: int, fail: Callable[[str], Exception]) -> int:
     if nums and value == nums[-1]:
-        raise fail(f"the label repeats a position ({value})")
+        raise fail(f"the vertical set repeats a position ({value})")
     if nums and value < nums[-1]:
-        raise fail(f"label positions must increase, but {value} follows {nums[-1]}")
+        raise fail(f"vertical positions must increase, but {value} follows {nums[-1]}")
     return value
 
 

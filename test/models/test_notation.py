@@ -8,15 +8,15 @@ import pytest
 
 from robot_pip_planner.errors import InvalidStateError
 from robot_pip_planner.models.arms import ARM_NAMES, MAX_LINKS, make_arm
-from robot_pip_planner.models.labels import (
+from robot_pip_planner.models.notation import (
     EXCERPT_CHARS,
-    MAX_LABEL_DIGITS,
+    MAX_POSITION_DIGITS,
     MAX_STATE_CHARS_PER_LINK,
     MAX_STATE_SLACK_CHARS,
     excerpt,
-    format_label,
+    format_vertical,
     max_state_chars,
-    read_label,
+    read_vertical,
     read_state,
 )
 from robot_pip_planner.systems.library import repellent_particles
@@ -52,20 +52,20 @@ def test_accepted_forms(text, expected):
         ("{,}", "expected a link number at character 2"),
         ("{ , }", "expected a link number at character 3"),
         (",", "expected a link number at character 1"),
-        ("{1,4", "the label has no closing '}'"),
+        ("{1,4", "the vertical set has no closing '}'"),
         ("1,4}", "'}' at character 4 closes no '{'"),
         ("}", "expected a link number at character 1"),
         ("{1,4,}", "expected a link number at character 6"),
         ("1,4,", "expected a link number at character 5"),
-        ("{4,1}", "label positions must increase, but 1 follows 4"),
-        ("{1,1}", r"the label repeats a position \(1\)"),
+        ("{4,1}", "vertical positions must increase, but 1 follows 4"),
+        ("{1,1}", r"the vertical set repeats a position \(1\)"),
         ("{1 4}", r"unexpected '4' at character 4 \(expected ',' or '}'\)"),
-        ("{1,4}}", r"unexpected '}' at character 6 \(expected the end of the label\)"),
+        ("{1,4}}", r"unexpected '}' at character 6 \(expected the end of the vertical set\)"),
         ("{{1}", "expected a link number at character 2"),
         ("1,-4", "expected a link number at character 3"),
         ("{1,٣}", "expected a link number at character 4"),  # only ASCII digits
-        ("{" + "9" * (MAX_LABEL_DIGITS + 1) + "}", f"more than {MAX_LABEL_DIGITS} digits"),
-        ("9" * 90, f"more than {MAX_LABEL_DIGITS} digits"),
+        ("{" + "9" * (MAX_POSITION_DIGITS + 1) + "}", f"more than {MAX_POSITION_DIGITS} digits"),
+        ("9" * 90, f"more than {MAX_POSITION_DIGITS} digits"),
     ],
 )
 def test_rejected_forms_say_why(text, why):
@@ -73,7 +73,7 @@ def test_rejected_forms_say_why(text, why):
         read_state(text, links=9)
 
 
-def test_every_arm_refuses_the_malformed_labels():
+def test_every_arm_refuses_the_malformed_vertical_sets():
     for name in ARM_NAMES:
         arm = make_arm(name, 9)
         for text in ("{,}", "{ , }", ",", "{1,4", "1,4}", "{1,4,}", "{4,1}", "{1,1}", "{" + "1" * 4300 + "}"):
@@ -81,13 +81,13 @@ def test_every_arm_refuses_the_malformed_labels():
                 arm.parse_state(text)
 
 
-def test_label_numbers_are_bounded_before_int():
+def test_positions_are_bounded_before_int():
     """A number of thousands of digits is refused by the grammar, not by int()'s limit."""
     arm = make_arm("quadrant", MAX_LINKS)
     with pytest.raises(InvalidStateError, match="more than 6 digits") as info:
         arm.parse_state("{" + "7" * 4300 + "}")
     assert "int" not in str(info.value)
-    assert len(str(MAX_LINKS)) <= MAX_LABEL_DIGITS  # every real position fits
+    assert len(str(MAX_LINKS)) <= MAX_POSITION_DIGITS  # every real position fits
 
 
 def test_length_is_bounded_per_link():
@@ -97,7 +97,7 @@ def test_length_is_bounded_per_link():
     assert arm.parse_state(longest) == arm.home
     with pytest.raises(InvalidStateError, match=r"state of 105 characters is too long: at most 104 for 9 links"):
         arm.parse_state(longest + " ")
-    # the longest real label of the largest quadrant arm fits easily
+    # the longest real vertical set of the largest quadrant arm fits easily
     big = make_arm("quadrant", MAX_LINKS)
     every = ", ".join(map(str, range(1, MAX_LINKS + 1)))
     assert big.parse_state("{ " + every + " }") == "N" * MAX_LINKS
@@ -184,7 +184,7 @@ def _random_text(rng: random.Random) -> str:
     return "".join(rng.choice(alphabet) for _ in range(rng.randrange(0, 16)))
 
 
-def _is_label(text: str) -> bool:
+def _is_vertical_set(text: str) -> bool:
     """An independent recogniser: the grammar written as a token check."""
     s = text.strip()
     if s.startswith("{") or s.endswith("}"):
@@ -194,7 +194,7 @@ def _is_label(text: str) -> bool:
         if not s:
             return True
     parts = [p.strip(" \t") for p in s.split(",")]
-    if not all(p and p.isascii() and p.isdigit() and len(p) <= MAX_LABEL_DIGITS for p in parts):
+    if not all(p and p.isascii() and p.isdigit() and len(p) <= MAX_POSITION_DIGITS for p in parts):
         return False
     nums = [int(p) for p in parts]
     return all(a < b for a, b in zip(nums, nums[1:]))
@@ -209,16 +209,16 @@ def test_fuzz_parse_agrees_with_an_independent_recogniser_and_round_trips():
         if not s or s.lower() == "home" or s[0] not in "{},0123456789":
             continue
         try:
-            got = read_label(s)
+            got = read_vertical(s)
         except InvalidStateError as exc:
-            assert not _is_label(text), text
+            assert not _is_vertical_set(text), text
             assert len(str(exc)) < 200
             continue
-        assert _is_label(text), text
+        assert _is_vertical_set(text), text
         accepted += 1
         assert list(got) == sorted(set(got))
-        assert read_label(format_label(got)) == got  # parse . format . parse = parse
-        assert format_label(read_label(format_label(got))) == format_label(got)
+        assert read_vertical(format_vertical(got)) == got  # parse . format . parse = parse
+        assert format_vertical(read_vertical(format_vertical(got))) == format_vertical(got)
     assert accepted > 500
 
 
@@ -227,7 +227,7 @@ def test_fuzz_format_then_parse_is_the_identity():
     for _ in range(2_000):
         n = rng.randrange(1, 40)
         pos = tuple(sorted(rng.sample(range(1, n + 1), rng.randrange(0, n + 1))))
-        text = format_label(pos)
+        text = format_vertical(pos)
         assert read_state(text, n) == pos
         spaced = "{ " + " , ".join(map(str, pos)) + " }"
         assert read_state(spaced, n) == pos
@@ -236,7 +236,7 @@ def test_fuzz_format_then_parse_is_the_identity():
 
 
 @pytest.mark.parametrize("name", ARM_NAMES)
-def test_every_state_round_trips_through_its_label_and_word(name):
+def test_every_state_round_trips_through_its_vertical_set_and_word(name):
     rng = random.Random(3)
     arm = make_arm(name, 12)
     for _ in range(300):
@@ -244,4 +244,4 @@ def test_every_state_round_trips_through_its_label_and_word(name):
         assert arm.parse_state(w) == w
         assert arm.parse_state(w.lower()) == w
         if arm.width == 1 or name == "quadrant":
-            assert arm.parse_state(format_label(arm.vertical(w))) == w
+            assert arm.parse_state(format_vertical(arm.vertical(w))) == w
