@@ -45,3 +45,24 @@ def test_functions_are_short():
 def test_body_lines_skips_the_docstring():
     (fn,) = ast.parse('def f():\n    """Doc."""\n    a = 1\n    return a\n').body
     assert isinstance(fn, ast.FunctionDef) and body_lines(fn) == 2
+
+
+#: Private names read on something else than ``self``/``cls`` that are public API: the
+#: namedtuple methods, argparse's subparsers type, and overrides calling ``super()``.
+PUBLIC_PRIVATES = {"_replace", "_asdict", "_fields", "_make", "_SubParsersAction"}
+
+
+def _reads_a_private(node: ast.AST) -> bool:
+    if not (isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__")):
+        return False
+    owner = node.value
+    if node.attr in PUBLIC_PRIVATES or isinstance(owner, ast.Call) and ast.unparse(owner.func) == "super":
+        return False
+    return not (isinstance(owner, ast.Name) and owner.id in ("self", "cls", "other"))
+
+
+def test_no_module_reads_another_objects_private_attributes():
+    found = [f"{p.relative_to(PACKAGE.parent)}:{node.lineno} {ast.unparse(node)}"
+             for p in PACKAGE.rglob("*.py") for node in ast.walk(ast.parse(p.read_text(), str(p)))
+             if _reads_a_private(node)]
+    assert not found, "private attributes read from outside their object: " + ", ".join(found)

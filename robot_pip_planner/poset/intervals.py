@@ -144,10 +144,8 @@ def _interval_arrays(pip: PIP, a: np.ndarray, b: np.ndarray) -> Interval:
     owners, targets = [], []
     # reversed order inside I_a: upper covers in I_a become lower covers; then, for a
     # move to do, its lower covers outside I_a and its inconsistent partners inside I_a
-    for pos, ptr, adj, keep_in_a in ((upos, pip._up_ptr, pip._up, True),
-                                     (dpos, pip._down_ptr, pip._down, False),
-                                     (dpos, pip._incp_ptr, pip._incp, True)):
-        which, tgt = gather(ptr, adj, ids[pos])
+    for pos, relation, keep_in_a in ((upos, "upper", True), (dpos, "lower", False), (dpos, "partners", True)):
+        which, tgt = gather(*pip.adjacency(relation), ids[pos])
         keep = in_a[tgt] == keep_in_a
         owners.append(pos[which[keep]])
         targets.append(tgt[keep])

@@ -185,6 +185,21 @@ class PIP:
             self._index = {nm: i for i, nm in enumerate(self.names)}
         return self._index[name]
 
+    def adjacency(self, relation: str) -> tuple[np.ndarray, np.ndarray]:
+        """The compressed arrays ``(ptr, adj)`` of ``relation`` (``"lower"`` covers,
+        ``"upper"`` covers or inconsistent ``"partners"``): element ``i``'s are
+        ``adj[ptr[i]:ptr[i + 1]]`` (the PIP's own arrays: do not modify them; see
+        :mod:`robot_pip_planner.poset.csr`).
+
+        >>> ptr, adj = PIP(3, [(0, 1), (0, 2)]).adjacency("upper")
+        >>> adj[ptr[0]:ptr[1]].tolist()
+        [1, 2]
+        """
+        arrays = {"lower": (self._down_ptr, self._down), "upper": (self._up_ptr, self._up),
+                  "partners": (self._incp_ptr, self._incp)}
+        ptr, adj = arrays[relation]
+        return ptr, adj
+
     def lower_covers(self, i: int) -> list[int]:
         """Elements covered by ``i``."""
         out: list[int] = self._down[self._down_ptr[i] : self._down_ptr[i + 1]].tolist()
