@@ -111,6 +111,7 @@ class Generator:
         self._check_guard(where)
 
     def _check_local_states(self, where: str) -> None:
+        """A name, a support without repeats, and local states of one label per cell."""
         if not isinstance(self.name, str) or not self.name:
             raise SystemDefinitionError(f"a generator needs a non-empty name, got {self.name!r}")
         if not self.cells:
@@ -125,6 +126,7 @@ class Generator:
                 )
 
     def _check_trace(self, where: str, changed: tuple[Hashable, ...]) -> None:
+        """A given trace lies in the cells and holds every cell where the local states differ."""
         for v in self.trace:
             if v not in self.cells:
                 raise SystemDefinitionError(f"{where}: trace vertex {_show(v)} is not in its support")
@@ -136,6 +138,7 @@ class Generator:
                 )
 
     def _check_guard(self, where: str) -> None:
+        """Guard vertices lie outside the cells, once each, and allow two labels or more."""
         for v, allowed in self.guard:
             if v in self.cells:
                 raise SystemDefinitionError(f"{where}: guard vertex {_show(v)} is also in its local states")
