@@ -1,4 +1,5 @@
-"""Size limits of the package: small modules, short functions (found with ast)."""
+"""Shape of the package (found with ast): small modules, short functions, no private
+attributes read across objects, errors from the one exception tree."""
 from __future__ import annotations
 
 import ast
@@ -66,3 +67,21 @@ def test_no_module_reads_another_objects_private_attributes():
              for p in PACKAGE.rglob("*.py") for node in ast.walk(ast.parse(p.read_text(), str(p)))
              if _reads_a_private(node)]
     assert not found, "private attributes read from outside their object: " + ", ".join(found)
+
+
+#: Built-in exceptions the package must not raise: its errors come from
+#: :mod:`robot_pip_planner.errors` (``AssertionError`` guards bugs, ``IndexError`` is the
+#: sequence protocol, ``NotImplementedError`` marks abstract methods).
+FOREIGN_ERRORS = {"ValueError", "TypeError", "RuntimeError", "KeyError", "LookupError", "ArithmeticError",
+                  "Exception"}
+
+
+def test_errors_come_from_the_exception_tree():
+    found = []
+    for p in PACKAGE.rglob("*.py"):
+        for node in ast.walk(ast.parse(p.read_text(), str(p))):
+            if isinstance(node, ast.Raise) and node.exc is not None:
+                exc = node.exc.func if isinstance(node.exc, ast.Call) else node.exc
+                if isinstance(exc, ast.Name) and exc.id in FOREIGN_ERRORS:
+                    found.append(f"{p.relative_to(PACKAGE.parent)}:{node.lineno} {exc.id}")
+    assert not found, "raise an error of robot_pip_planner.errors instead: " + ", ".join(found)

@@ -50,6 +50,7 @@ from typing import NamedTuple, Protocol
 
 import numpy as np
 
+from ..errors import IllegalMoveError, InvalidInputError
 from .base import vertical_positions
 
 __all__ = [
@@ -123,7 +124,7 @@ class ArmGeometry:
     def __post_init__(self) -> None:
         for what, v in (("links", self.links), ("width", self.width)):
             if v < 1:
-                raise ValueError(f"{what} must be a positive integer, got {v!r}")
+                raise InvalidInputError(f"{what} must be a positive integer, got {v!r}")
 
     @property
     def extent(self) -> tuple[int, int, int, int]:
@@ -139,7 +140,7 @@ def _step(d: str) -> tuple[int, int]:
     try:
         return STEP[d]
     except KeyError:
-        raise ValueError(f"{d!r} is not a direction (E, N or S)") from None
+        raise InvalidInputError(f"{d!r} is not a direction (E, N or S)") from None
 
 
 def arm_points(word: str) -> list[tuple[int, int]]:
@@ -174,11 +175,11 @@ def grid_extent(arm: HasGeometry | int, width: int | None = None) -> tuple[int, 
     """
     if isinstance(arm, int):
         if width is None:
-            raise ValueError("a grid needs a width (its height)")
+            raise InvalidInputError("a grid needs a width (its height)")
         return ArmGeometry(arm, width).extent
     geometry = arm.geometry
     if geometry is None:
-        raise ValueError(f"{arm!r} has no grid")
+        raise InvalidInputError(f"{arm!r} has no grid")
     return geometry.extent
 
 
@@ -186,15 +187,15 @@ def _fractions(moves: Sequence[_MoveLike], fraction: float | Sequence[float]) ->
     """One fraction per move: ``fraction`` itself, or its entries (one per move)."""
     if isinstance(fraction, (int, float, np.floating, np.integer)):
         if not 0.0 <= fraction <= 1.0:
-            raise ValueError(f"fraction must be between 0 and 1, got {fraction!r}")
+            raise InvalidInputError(f"fraction must be between 0 and 1, got {fraction!r}")
         out = [float(fraction)] * len(moves)
     else:
         out = [float(f) for f in fraction]
         if len(out) != len(moves):
-            raise ValueError(f"{len(out)} fractions for {len(moves)} moves")
+            raise InvalidInputError(f"{len(out)} fractions for {len(moves)} moves")
     for f in out:
         if not 0.0 <= f <= 1.0:
-            raise ValueError(f"fraction must be between 0 and 1, got {f!r}")
+            raise InvalidInputError(f"fraction must be between 0 and 1, got {f!r}")
     return out
 
 
@@ -214,7 +215,7 @@ def link_vectors(word: str, moves: Iterable[_MoveLike] = (), fraction: float | S
     for m, f in zip(moves, fracs):
         have = "".join(word[i - 1] for i in m.links if 1 <= i <= n)
         if have != m.from_dirs or len(m.to_dirs) != len(m.links):
-            raise ValueError(f"move {m} does not fit the state {word!r}")
+            raise IllegalMoveError(f"move {m} does not fit the state {word!r}")
         if len(m.links) == 2:
             i = m.links[0] - 1
             a = np.array(_step(m.from_dirs[0]), dtype=float)
@@ -229,12 +230,12 @@ def link_vectors(word: str, moves: Iterable[_MoveLike] = (), fraction: float | S
             b0, b1 = _step(m.to_dirs)
             cross = a0 * b1 - a1 * b0  # +1: counter-clockwise
             if cross == 0:
-                raise ValueError(f"move {m} is not a quarter turn")
+                raise IllegalMoveError(f"move {m} is not a quarter turn")
             t = cross * f * math.pi / 2
             c, s = math.cos(t), math.sin(t)
             vec[i] = (c * a0 - s * a1, s * a0 + c * a1)
         else:
-            raise ValueError(f"move {m} must change one or two links")
+            raise IllegalMoveError(f"move {m} must change one or two links")
     return vec
 
 

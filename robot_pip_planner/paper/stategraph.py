@@ -20,6 +20,7 @@ from itertools import combinations
 
 import networkx as nx
 
+from ..errors import InvalidInputError
 from ..models.arms import Arm
 
 __all__ = ["state_graph", "state_poset", "is_distributive_lattice", "join_irreducibles"]
@@ -37,7 +38,7 @@ def state_graph(arm: Arm, *, max_states: int = 200_000) -> nx.Graph:
             v = arm.advance(w, (m,))
             if v not in g:
                 if g.number_of_nodes() >= max_states:
-                    raise ValueError(f"more than {max_states} states")
+                    raise InvalidInputError(f"more than max_states = {max_states} states")
                 g.add_node(v)
                 stack.append(v)
             g.add_edge(w, v, move=m if w < v else m.inverse())

@@ -172,10 +172,8 @@ class ListCourse:
 class _View(Sequence[Any]):
     """A read-only sequence computed item by item from a course."""
 
-    def __init__(self, course: ArmCourse | ListCourse | None) -> None:
-        if course is None:
-            raise ValueError("a plan without its course has no steps")
-        self._course: ArmCourse | ListCourse = course
+    def __init__(self, course: ArmCourse | ListCourse) -> None:
+        self._course = course
 
     def _item(self, k: int) -> Any:
         raise NotImplementedError

@@ -71,12 +71,13 @@ class Plan:
     num_moves: int
     num_steps: int
     optimal_move_sequences: int | None
+    #: The plan's moves as arrays, read by :attr:`steps` and :attr:`states`.
+    course: ArmCourse | ListCourse = field(repr=False)
     euclidean_length: float | None = None
     #: The geodesic (metric ``euclidean`` only).
     euclidean: EuclideanPath | None = None
     #: The arm's grid (``None`` for a model without one).
     geometry: Geometry | None = None
-    course: ArmCourse | ListCourse | None = field(default=None, repr=False)
     #: What :attr:`size` counts (``links``, ``vertices``, ``elements``): its JSON key.
     size_unit: str = "links"
 
@@ -127,8 +128,6 @@ class Plan:
         """The JSON text of :meth:`to_json`, piece by piece (``states=False``: without
         the key ``states``); pieces join to the bytes ``json.dumps`` writes."""
         course = self.course
-        if course is None:
-            raise ValueError("a plan without its course has no steps")
         js = self.state_json or str
         head = ({"arm": self.arm, self.size_unit: self.size} | {k: getattr(self, k) for k in _HEAD_KEYS}
                 | {"start": js(self.start), "goal": js(self.goal)})

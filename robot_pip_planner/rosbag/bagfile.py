@@ -181,7 +181,7 @@ def _topic(c: Connection, count: int) -> BagTopic:
     carry the rosbag2 extension."""
     ext = c.ext
     if not isinstance(ext, ConnectionExtRosbag2):
-        raise TypeError(f"topic {c.topic} is not a rosbag2 connection")
+        raise BagError(f"topic {c.topic} is not a rosbag2 connection")
     return BagTopic(c.topic, c.msgtype, count, ext.serialization_format, tuple(ext.offered_qos_profiles))
 
 

@@ -95,7 +95,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ...errors import InvalidInputError
+from ...errors import InvalidInputError, NoPlanError
 from .certificate import flow_lower_bound, lower_bound
 from .problem import Problem, hasse_covers
 from .solver import EXACT, interior_point, polish
@@ -244,7 +244,7 @@ def geodesic(
         if length - lower <= EXACT * length:
             break
     if not candidates:  # pragma: no cover - the interior point always yields
-        raise RuntimeError("geodesic: the interior point method failed")
+        raise NoPlanError("geodesic: the interior point method failed")
     if not length - lower <= rtol * length:
         warnings.warn(
             f"geodesic: certified relative gap {(length - lower) / length:.2e} exceeds {rtol:.0e}",
