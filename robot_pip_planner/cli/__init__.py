@@ -13,6 +13,7 @@ import os
 import re
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 from ..errors import PipPlannerError
 from ..models.notation import EXCERPT_CHARS, excerpt
@@ -40,7 +41,7 @@ _LONG_QUOTE = re.compile("'([^']{%d,})'" % (EXCERPT_CHARS + 1))
 class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one ``error:`` line and exit status 2."""
 
-    def error(self, message: str) -> None:  # pragma: no cover - exercised via CLI tests
+    def error(self, message: str) -> NoReturn:  # pragma: no cover - exercised via CLI tests
         # argparse quotes the bad value whole: quote at most an excerpt of it, on one line
         message = _LONG_QUOTE.sub(lambda m: excerpt(m.group(1)), message).replace("\n", " ")
         self.exit(EXIT_USAGE, f"error: {message}\n")

@@ -16,10 +16,17 @@ import signal
 import sys
 import threading
 import time
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 from ..errors import InvalidInputError
 from .common import print_json
-from .progress import add_quiet_argument, progress_for
+from .progress import Progress, add_quiet_argument, progress_for
+
+if TYPE_CHECKING:
+    from rosbags.interfaces import Qos
+
+    from ..ros.bag_recorder import Recording
 
 __all__ = ["register"]
 
@@ -32,7 +39,7 @@ MAX_ARM_WAIT = 3600.0
 MAX_DURATION = 7 * 24 * 3600.0
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("bag", help="record, inspect and replay rosbag2 bags of the planner and the arm")
     bag = p.add_subparsers(dest="bag_command", required=True, metavar="{record,info,replay}",
                            parser_class=type(p))
@@ -109,7 +116,7 @@ def run_record(args: argparse.Namespace) -> int:
     return 0
 
 
-def _record_until(recording, stop: threading.Event, duration: float | None, progress) -> None:
+def _record_until(recording: Recording, stop: threading.Event, duration: float | None, progress: Progress) -> None:
     """Let ``recording`` run until ``stop`` is set or ``duration`` seconds pass, saying
     once when every topic has a publisher; ``progress`` shows the messages recorded."""
     t0 = time.monotonic()
@@ -126,10 +133,16 @@ def _record_until(recording, stop: threading.Event, duration: float | None, prog
 
 # --------------------------------------------------------------------------- info
 def _size(n: int) -> str:
+    """Bytes for people.
+
+    >>> _size(512), _size(1536), _size(3 * 1024**4)
+    ('512 B', '1.5 KiB', '3072.0 GiB')
+    """
+    x = float(n)
     for unit in ("B", "KiB", "MiB", "GiB"):
-        if n < 1024 or unit == "GiB":
-            return f"{n} {unit}" if unit == "B" else f"{n:.1f} {unit}"
-        n /= 1024
+        if x < 1024 or unit == "GiB":
+            return f"{n} {unit}" if unit == "B" else f"{x:.1f} {unit}"
+        x /= 1024
     raise AssertionError  # pragma: no cover
 
 
@@ -142,7 +155,7 @@ def _stamp(ns: int) -> str:
     return f"{t:%b %d %Y %H:%M:%S}.{(ns // 1_000_000) % 1000:03d} UTC ({exact})"
 
 
-def _qos_text(qos) -> str:
+def _qos_text(qos: Iterable[Qos]) -> str:
     return "/".join(sorted({f"{q.reliability.name.lower()}, {q.durability.name.lower()}" for q in qos})) or "-"
 
 

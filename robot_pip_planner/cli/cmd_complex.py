@@ -16,19 +16,23 @@ links.
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING, TypedDict
 
 from ..errors import InvalidInputError
 from ..models.counting import COUNTABLE_ARMS, count_complex
 from ..systems.cat0 import decide, extract_pip
 from ..systems.complex import MAX_SEARCH_PASSES, MAX_STATE_CELLS, explore
-from .common import SYSTEM_ARMS, add_arm_arguments, print_json, system_from_args
+from .common import SYSTEM_ARMS, add_arm_arguments, arm_system_from_args, print_json, system_from_args
 from .progress import Progress, add_quiet_argument, progress_for
+
+if TYPE_CHECKING:
+    from ..systems.model import ReconfigurableSystem
 
 #: Default bound on the number of states enumerated.
 DEFAULT_MAX_STATES = 300_000
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("complex", help="the state complex: f-vector, Euler characteristic, CAT(0) or not")
     add_arm_arguments(p, pip=True)
     p.add_argument("--max-states", type=int, default=DEFAULT_MAX_STATES,
@@ -42,8 +46,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def describe(system, max_states: int, progress: Progress | None = None) -> dict:
-    """The JSON object of ``complex`` for a system (its phases shown on ``progress``)."""
+class ComplexSummary(TypedDict):
+    """What ``complex`` finds, the last keys of its JSON object (after the model's)."""
+
+    f_vector: list[int]
+    euler_characteristic: int
+    cat0: bool
+    witness: str | None
+    witnesses: dict[str, str | None]
+    pip_size: int | None
+    states: int
+
+
+#: The title, the keys naming the model, and what ``complex`` finds.
+Described = tuple[str, dict[str, object], ComplexSummary]
+
+
+def describe(system: ReconfigurableSystem, max_states: int,
+             progress: Progress | None = None) -> ComplexSummary:
+    """What ``complex`` finds for a system (its phases shown on ``progress``)."""
     progress = progress or Progress("complex", quiet=True)
     x = explore(system, max_states=max_states, on_layer=lambda n: progress.count(n, what="states"))
     progress.show(f"{x.num_states} states; counting cubes", now=True)
@@ -64,15 +85,14 @@ def describe(system, max_states: int, progress: Progress | None = None) -> dict:
     }
 
 
-def describe_pip(args: argparse.Namespace) -> tuple[str, dict]:
-    """The title and the JSON object of ``complex --pip FILE``: ``X(P)`` enumerated."""
+def describe_pip(args: argparse.Namespace) -> Described:
+    """``complex --pip FILE``: ``X(P)`` enumerated."""
     from ..models.pip_file import load_pip_file
     from ..poset.cube_complex import cube_complex
 
     model = load_pip_file(args.pip)
     x = cube_complex(model.pip, limit=args.max_states)
-    return model.title, {
-        "arm": model.name, "pip": model.source, model.size_unit: model.size, "width": None,
+    return model.title, {"arm": model.name, "pip": model.source, model.size_unit: model.size, "width": None}, {
         "f_vector": list(x.f_vector), "euler_characteristic": x.euler_characteristic, "cat0": True,
         "witness": None, "witnesses": {"gromov": None, "hyperplanes": None},
         "pip_size": len(model.pip), "states": len(x.ideals),
@@ -82,12 +102,9 @@ def describe_pip(args: argparse.Namespace) -> tuple[str, dict]:
 def run(args: argparse.Namespace) -> int:
     if args.count:
         return run_count(args)
-    if args.pip:
-        what, out = describe_pip(args)
-    else:
-        what, out = describe_system(args)
+    what, model, out = describe_pip(args) if args.pip else describe_system(args)
     if args.json:
-        print_json(out)
+        print_json({**model, **out})
     else:
         pip = f", PIP of {out['pip_size']} elements" if out["pip_size"] is not None else ""
         print(f"{what}: {out['states']} states{pip}")
@@ -100,23 +117,25 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def describe_system(args: argparse.Namespace) -> tuple[str, dict]:
-    """The title and the JSON object of ``complex`` for an arm or a system."""
-    system = system_from_args(args)
-    out: dict = {}
+def describe_system(args: argparse.Namespace) -> Described:
+    """``complex`` for an arm or a system."""
+    out: dict[str, object] = {}
+    system: ReconfigurableSystem
     if args.system:
+        system = system_from_args(args)
         out.update(arm="system", system=system.name, vertices=len(system.vertices), width=None)
     else:
-        width = getattr(system, "width", None) or args.width
-        if args.arm == "quadrant":
-            width = args.links
-        elif args.arm == "snake":
+        if args.arm == "snake":
+            system = system_from_args(args)
             width = args.width or 1
             out["columns"] = args.columns or args.links
+        else:
+            arm = arm_system_from_args(args)
+            system, width = arm, arm.width
         out.update(arm=args.arm, links=args.links, width=width)
     with progress_for(args, "complex") as progress:
-        out.update(describe(system, args.max_states, progress))
-    return (f"system {system.name!r}" if args.system else f"{args.arm} arm, {args.links} links"), out
+        found = describe(system, args.max_states, progress)
+    return (f"system {system.name!r}" if args.system else f"{args.arm} arm, {args.links} links"), out, found
 
 
 def run_count(args: argparse.Namespace) -> int:

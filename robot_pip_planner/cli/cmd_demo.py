@@ -14,13 +14,22 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from types import FrameType
+from typing import TYPE_CHECKING, Any
 
+from ..models.arms import ARMS
 from ..models.base import AnyModel
+from ..models.notation import excerpt
 from ..errors import InvalidInputError
 from ..outputs import check_new_file, write_new_file
 from ..planning.planner import METRICS, check_metric
 from .common import add_arm_arguments, arm_from_args
+
+if TYPE_CHECKING:
+    from ..ros.bag_recorder import Recording
+    from ..ros.demo_client import DemoClient
 
 __all__ = ["register", "run", "DEFAULT_GOAL"]
 
@@ -34,7 +43,7 @@ EXIT_FAILED = 1
 DEFAULT_PICTURE = "demo_plan.png"
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("demo", help="run the planner node and a simulated arm and execute a plan")
     add_arm_arguments(p)
     p.add_argument("--start", default="home", help="the simulated arm's initial state (default: home)")
@@ -63,6 +72,9 @@ def run(args: argparse.Namespace) -> int:
     start = arm.parse_state(args.start)
     goal = arm.parse_state(args.goal)
     check_metric(args.metric)
+    if arm.geometry is None:  # the nodes run a system from its file only (ros/params.py)
+        raise InvalidInputError(f"the demo drives a simulated arm ({', '.join(ARMS)}), not the system "
+                                f"{excerpt(arm.name)}")
     if not args.move_duration > 0:
         raise InvalidInputError(f"--move-duration must be positive, got {args.move_duration}")
     if not args.time_scale >= 0:
@@ -91,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
         signal.signal(signal.SIGTERM, previous)
 
 
-def _interrupt(_signum, _frame) -> None:
+def _interrupt(_signum: int, _frame: FrameType | None) -> None:
     raise KeyboardInterrupt
 
 
@@ -103,9 +115,9 @@ class _Demo:
     def __init__(self, arm: AnyModel, start: str, goal: str, args: argparse.Namespace, ns: str,
                  logs: Path) -> None:
         self.arm, self.start, self.goal, self.args, self.ns, self.logs = arm, start, goal, args, ns, logs
-        self.procs: list[tuple[str, subprocess.Popen, Path]] = []
-        self.client = None
-        self.recording = None
+        self.procs: list[tuple[str, subprocess.Popen[bytes], Path]] = []
+        self.client: DemoClient | None = None
+        self.recording: Recording | None = None
 
     # ---------------------------------------------------------------- processes
     def _spawn(self, module: str, *params: str) -> None:
@@ -140,16 +152,17 @@ class _Demo:
 
     # ---------------------------------------------------------------------- run
     def run(self) -> int:
-        from ..ros.demo_client import DemoFailed  # ROS only when the demo runs
+        from ..ros.demo_client import DemoClient, DemoFailed  # ROS only when the demo runs
 
         a, arm = self.args, self.arm
         self._start_nodes()
         deadline = time.monotonic() + a.timeout
         try:
-            response = self._plan(deadline)
+            self.client = client = DemoClient(self.ns)
+            response = self._plan(client, deadline)
             t0 = time.monotonic()
-            result = self.client.execute(self.goal, a.metric, _feedback_printer(arm, list(response.steps)),
-                                         deadline, self._check_alive)
+            result = client.execute(self.goal, a.metric, _feedback_printer(arm, list(response.steps)),
+                                    deadline, self._check_alive)
             wall = time.monotonic() - t0
         except DemoFailed as exc:
             print(f"error: {exc}", file=sys.stderr)
@@ -177,23 +190,23 @@ class _Demo:
             from ..ros.bag_recorder import Recording
 
             self.recording = Recording(a.record, namespace=self.ns)
-        common = ["-p", f"arm:={arm.name}", "-p", f"links:={arm.links}"]
+        common = ["-p", f"arm:={arm.name}", "-p", f"links:={arm.size}"]
         if a.width is not None:
             common += ["-p", f"width:={a.width}"]
         self._spawn("robot_pip_planner.ros.sim_arm_node", *common,
                     "-p", f"initial_state:='{self.start}'", "-p", f"time_scale:={float(a.time_scale)}")
         self._spawn("robot_pip_planner.ros.planner_node", *common,
                     "-p", f"move_duration:={float(a.move_duration)}")
-        print(f"demo: {arm.name} arm, {arm.links} links; nodes {self.ns}/sim_arm and "
+        print(f"demo: {arm.name} arm, {arm.size} links; nodes {self.ns}/sim_arm and "
               f"{self.ns}/robot_pip_planner")
 
-    def _plan(self, deadline: float):
-        """Ask the planner for the plan, print it, and wait for the recorder."""
-        from ..ros.demo_client import DemoClient, DemoFailed
+    def _plan(self, client: DemoClient, deadline: float) -> Any:
+        """Ask the planner for the plan (its PlanPath response: the interface's messages
+        are untyped), print it, and wait for the recorder."""
+        from ..ros.demo_client import DemoFailed
 
         arm = self.arm
-        self.client = DemoClient(self.ns)
-        response = self.client.plan(self.goal, self.args.metric, deadline, self._check_alive)
+        response = client.plan(self.goal, self.args.metric, deadline, self._check_alive)
         if not response.success:
             raise DemoFailed(f"the planner refused: {response.message}")
         print(f"plan ({response.metric}): {response.start} {_described(arm, response.start)} -> "
@@ -205,9 +218,10 @@ class _Demo:
         return response
 
 
-def _feedback_printer(arm: AnyModel, planned: list):
-    """The action's feedback callback: one line per step the arm reports."""
-    def on_feedback(fb) -> None:
+def _feedback_printer(arm: AnyModel, planned: Sequence[Any]) -> Callable[[Any], None]:
+    """The action's feedback callback: one line per step the arm reports (``planned``:
+    the plan's PlanStep messages; they and the feedback are untyped interface messages)."""
+    def on_feedback(fb: Any) -> None:
         moves = ""
         if fb.num_steps == len(planned) and 1 <= fb.step <= len(planned) \
                 and planned[fb.step - 1].state == fb.state:

@@ -16,11 +16,15 @@ from __future__ import annotations
 import argparse
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING, TypedDict
 
 from ..errors import InvalidInputError
 from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_text, show
 from ..planning.geodesic import Geodesic, geodesic
 from .common import add_pip_argument, print_json
+
+if TYPE_CHECKING:
+    from ..models.pip_file import PipMove
 
 __all__ = ["register", "run", "load_poset", "geodesic_to_json", "format_geodesic"]
 
@@ -32,7 +36,7 @@ MAX_POSET_ELEMENTS = 1000
 MAX_POSET_COVERS = 5000
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "geodesic",
         help="exact Euclidean (CAT(0)) geodesic through the cube complex of a poset",
@@ -96,7 +100,7 @@ def load_poset(path: str | Path) -> tuple[list[str], list[tuple[int, int]]]:
     return names, covers
 
 
-def geodesic_to_json(g: Geodesic, names: list[str]) -> dict:
+def geodesic_to_json(g: Geodesic, names: list[str]) -> dict[str, object]:
     """The geodesic as the CLI's JSON object."""
     return {
         "elements": list(names),
@@ -132,7 +136,18 @@ def format_geodesic(g: Geodesic, names: list[str]) -> str:
     return "\n".join(lines)
 
 
-def pip_interval(path: str, start: str | None, goal: str | None) -> tuple[dict, list[str], list[tuple[int, int]]]:
+class IntervalAbout(TypedDict):
+    """What ``geodesic --pip`` says of the interval: the PIP file's title, the start
+    and goal states, the moves toggling ``B``, and the JSON keys for all that."""
+
+    title: str
+    start: str
+    goal: str
+    moves: list[PipMove]
+    json: dict[str, object]
+
+
+def pip_interval(path: str, start: str | None, goal: str | None) -> tuple[IntervalAbout, list[str], list[tuple[int, int]]]:
     """The interval ``B`` from ``start`` to ``goal`` in a PIP file: a description (title,
     start, goal, moves), the names of its elements and its covers as index pairs."""
     from ..models.pip_file import load_pip_file
@@ -142,7 +157,7 @@ def pip_interval(path: str, start: str | None, goal: str | None) -> tuple[dict, 
     a, b, iv = plan_interval(model, model.home if start is None else start, goal or model.home)
     moves = [model.describe_element(x) for x in iv.elements]
     moves = [m.inverse() if x in iv.undo else m for x, m in zip(iv.elements, moves)]
-    about = {"title": model.title, "start": a, "goal": b, "moves": moves,
+    about: IntervalAbout = {"title": model.title, "start": a, "goal": b, "moves": moves,
              "json": {"pip": model.source, "start": model.state_json(a), "goal": model.state_json(b),
                       "moves": [m.to_json() for m in moves]}}
     return about, [model.element_name(x) for x in iv.elements], iv.positional_covers()
@@ -153,7 +168,7 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidInputError("--start and --goal go with --pip")
     if args.pip is not None and args.goal is None:
         raise InvalidInputError("--pip needs --goal (and --start, default: root)")
-    about = None
+    about: IntervalAbout | None = None
     if args.pip is not None:
         about, names, covers = pip_interval(args.pip, args.start, args.goal)
     else:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any, TypedDict
 
 from ..errors import InvalidInputError
 from ..models.base import AnyModel, rooted_pip
@@ -14,7 +15,7 @@ from .progress import add_quiet_argument
 MAX_PIP_ELEMENTS = 200_000
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("pip", help="print the PIP (elements, covers, minimal inconsistent pairs)",
                        description=f"Print the PIP of an arm or system (at most {MAX_PIP_ELEMENTS} elements).")
     add_arm_arguments(p, pip=True)
@@ -33,33 +34,43 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def pip_description(arm: AnyModel, root: str | None) -> tuple[str, PIP, list[dict]]:
-    """The root's word, the (rerooted) PIP and each element's id, name, move (JSON)
-    and ``text`` (the move for people)."""
+class PipElement(TypedDict):
+    """One element of ``pip --json``: its id, name, move (JSON) and whether the root
+    undoes it."""
+
+    id: int
+    name: str
+    move: dict[str, Any]
+    undo: bool
+
+
+def pip_description(arm: AnyModel, root: str | None) -> tuple[str, PIP, list[PipElement], list[str]]:
+    """The root's word, the (rerooted) PIP, each element's id, name, move (JSON) and
+    whether it is undone, and each element's move for people."""
     word = arm.parse_state(root) if root is not None else arm.home
     ideal = arm.ideal(word)
     pip = rooted_pip(arm, word)
-    elements = []
+    elements: list[PipElement] = []
+    texts: list[str] = []
     for i in range(len(pip)):
         move = arm.describe_element(i)
         if i in ideal:
             move = move.inverse()
-        elements.append({"id": i, "name": arm.element_name(i), "move": move.to_json(), "undo": i in ideal,
-                         "text": str(move)})
-    return word, pip, elements
+        elements.append({"id": i, "name": arm.element_name(i), "move": move.to_json(), "undo": i in ideal})
+        texts.append(str(move))
+    return word, pip, elements, texts
 
 
 def run(args: argparse.Namespace) -> int:
     arm = arm_from_args(args)
-    if len(arm.pip) > MAX_PIP_ELEMENTS:  # (a lazy PIP knows its size without being built)
-        raise InvalidInputError(f"the PIP of {arm.name} of size {arm.size} has {len(arm.pip)} "
+    if arm.pip.size > MAX_PIP_ELEMENTS:  # (a lazy PIP knows its size without being built)
+        raise InvalidInputError(f"the PIP of {arm.name} of size {arm.size} has {arm.pip.size} "
                                 f"elements; at most MAX_PIP_ELEMENTS = {MAX_PIP_ELEMENTS} are printed or drawn")
     if args.render or args.goal:
         from .render import cli_render_pip  # matplotlib only when a picture is asked for
 
         cli_render_pip(arm, args.root, args.goal, args.render, force=args.force, quiet=args.quiet)
-    word, pip, elements = pip_description(arm, args.root)
-    texts = [e.pop("text") for e in elements]
+    word, pip, elements, texts = pip_description(arm, args.root)
     if args.json:
         print_json(
             {
@@ -98,7 +109,7 @@ def _dot_string(text: str) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def to_dot(pip: PIP, elements: list[dict], texts: list[str], title: str) -> str:
+def to_dot(pip: PIP, elements: list[PipElement], texts: list[str], title: str) -> str:
     """Graphviz source: solid cover edges upward, dotted minimal inconsistent pairs;
     ``texts`` are the elements' moves (tooltips)."""
     lines = ["digraph PIP {", f"  label={_dot_string(title)};", "  rankdir=BT;", "  node [shape=circle, fontsize=10];"]

@@ -15,7 +15,7 @@ from .common import add_arm_arguments, arm_from_args
 from .progress import add_quiet_argument
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("plan", help="plan an optimal motion between two states")
     add_arm_arguments(p, pip=True)
     p.add_argument("--start", default=None,
@@ -44,9 +44,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 VIEWS = ("arm", "pyramid")
 
 
-def _move_text(m, show: Callable[[str], str]) -> str:
-    """An arm's move with its directions written by ``show`` (other moves as they are)."""
-    return str(Move(m.links, show(m.from_dirs), show(m.to_dirs))) if isinstance(m, Move) else str(m)
+def _unfolded_move(m: Move) -> str:
+    """A strip arm's move with its directions unfolded as in the pyramid view.
+
+    >>> _unfolded_move(Move((3, 4), "SE", "ES"))
+    'links 3,4 NE->EN'
+    """
+    from ..paper.pyramid import unfold
+
+    return str(Move(m.links, unfold(m.from_dirs), unfold(m.to_dirs)))
 
 
 def _note(arm: AnyModel, view: str) -> str | None:
@@ -74,7 +80,8 @@ def run(args: argparse.Namespace) -> int:
         pieces = result.iter_json(states=args.states)
     else:
         pieces = plan_lines(result, states=args.states, title=arm.title, note=_note(arm, args.view),
-                            show=_shown(arm, args.view))
+                            show=_shown(arm, args.view),
+                            show_move=_unfolded_move if args.view == "pyramid" else None)
     write_pieces(pieces, "\n" if args.json else None)
     return 0
 
@@ -114,10 +121,12 @@ def format_plan(p: Plan, title: str | None = None) -> str:
 
 
 def plan_lines(p: Plan, *, states: bool = True, title: str | None = None,
-               show: Callable[[str], str] | None = None, note: str | None = None) -> Iterator[str]:
+               show: Callable[[str], str] | None = None, note: str | None = None,
+               show_move: Callable[[Move], str] | None = None) -> Iterator[str]:
     """The lines of :func:`format_plan`, one by one (``states=False``: no state words;
-    ``show``: how a state, and letter by letter an arm's move, is written; default: as is;
-    ``note``: a second header line)."""
+    ``show``: how a state is written; ``show_move``: how an arm's move is (with
+    ``show``'s :func:`~robot_pip_planner.paper.pyramid.unfold`: :func:`_unfolded_move`);
+    default: as they are; ``note``: a second header line)."""
     show = show or str
     count = "unknown (too many to count)" if p.optimal_move_sequences is None else str(p.optimal_move_sequences)
     yield (title or f"{p.arm} arm, {p.size} {p.size_unit}") + ("" if p.geometry is None else f" (width {p.geometry.width})") + f", metric {p.metric}"
@@ -130,7 +139,7 @@ def plan_lines(p: Plan, *, states: bool = True, title: str | None = None,
     yield f"  0  {next(words)}".rstrip()
     width = max(len(str(len(p.steps))), 3)
     for k, (step, state) in enumerate(zip(p.steps, words), 1):
-        moves = "; ".join(_move_text(m, show) for m in step)
+        moves = "; ".join(str(m) if show_move is None else show_move(m) for m in step)
         yield f"{k:>{width}}  {state}  {moves}" if states else f"{k:>{width}}  {moves}"
     if p.euclidean is not None:
         yield from p.euclidean.summary_lines()

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
 
 from ..errors import InvalidInputError
 from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_stream, read_text, show
@@ -24,12 +25,15 @@ from ..models.base import Move
 from ..systems.shorten import MAX_SHORTEN_MOVES, MAX_SHORTEN_WORK, shorten
 from .common import add_arm_arguments, arm_from_args, print_json
 
+if TYPE_CHECKING:
+    from ..models.system import SystemMove
+
 
 #: Longest ``from``, ``to`` or ``generator`` text of a move in a moves file.
 MAX_MOVE_CHARS = 1000
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("shorten", help="shorten a path of moves by local rewrites (no PIP needed)")
     add_arm_arguments(p)
     p.add_argument("--start", default=None, help="start state (default: the file's start, else home)")
@@ -39,7 +43,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def read_moves(text: str, *, where: str = "moves file") -> tuple[list[list], str | None]:
+def read_moves(text: str, *, where: str = "moves file") -> tuple[list[list[Move | SystemMove]], str | None]:
     """Steps and the start state (if the file names one) from a moves file's text."""
     data = load_json(text, where)
     start = None
@@ -52,14 +56,14 @@ def read_moves(text: str, *, where: str = "moves file") -> tuple[list[list], str
         data = data["steps"]
     if not isinstance(data, list):
         raise InvalidInputError(f"{where}: expected a list of moves or of steps")
-    steps = []
+    steps: list[list[Move | SystemMove]] = []
     for k, item in enumerate(data, 1):
         items = item if isinstance(item, list) else [item]
         steps.append([_move(x, f"{where}: step {k}") for x in items])
     return steps, start
 
 
-def _move(x: object, where: str):
+def _move(x: object, where: str) -> Move | SystemMove:
     if not isinstance(x, dict) or "from" not in x or "to" not in x:
         raise InvalidInputError(f"{where}: a move is {{\"links\": [...], \"from\": ..., \"to\": ...}} "
                                 f"or {{\"generator\": ..., \"from\": ..., \"to\": ...}}, got {show(x)}")

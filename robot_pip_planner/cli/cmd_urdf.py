@@ -14,7 +14,7 @@ from ..models.urdf import DEFAULT_FRAME, DEFAULT_JOINT_PREFIX, arm_urdf
 from .common import add_arm_arguments, arm_from_args
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("urdf", help="print a URDF robot model of the arm (links, joints, walls)")
     add_arm_arguments(p)
     p.add_argument("--joint-prefix", default=DEFAULT_JOINT_PREFIX,

@@ -51,7 +51,7 @@ class Progress:
     def __enter__(self) -> Progress:
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
     def show(self, text: str, *, now: bool = False) -> None:
@@ -123,5 +123,5 @@ def add_quiet_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def progress_for(args: argparse.Namespace, title: str) -> Progress:
-    """The progress line of a command, quiet with ``--quiet``."""
-    return Progress(title, quiet=bool(getattr(args, "quiet", False)))
+    """The progress line of a command, quiet with ``--quiet`` (:func:`add_quiet_argument`)."""
+    return Progress(title, quiet=bool(args.quiet))

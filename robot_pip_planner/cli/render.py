@@ -8,6 +8,8 @@ progress line on a terminal (:mod:`robot_pip_planner.cli.progress`) says what it
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
+from pathlib import Path
 
 from ..draw.render import render_pip, render_plan
 from ..draw.style import FIGURE_FORMATS, check_suffix
@@ -18,7 +20,7 @@ from ..planning.planner import Plan
 from .progress import Progress
 
 
-def _write(path: str, draw, force: bool, formats: tuple[str, ...], progress: Progress) -> None:
+def _write(path: str, draw: Callable[[Path], object], force: bool, formats: tuple[str, ...], progress: Progress) -> None:
     check_suffix(path, formats)
     check_new_file(path, force=force)
     with progress:

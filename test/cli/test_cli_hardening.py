@@ -131,6 +131,7 @@ def test_runaway_work_is_refused_up_front(cli, tmp_path):
     steps = [[{"links": [9], "from": "E", "to": "N"}], [{"links": [9], "from": "N", "to": "E"}]] * 50_000
     cli("shorten", "--moves", _file(tmp_path, "m.json", json.dumps(steps)), says="MAX_SHORTEN_MOVES")
     cli("pip", "--arm", "tunnel", "--links", "36", "--width", "3", says="MAX_PIP_ELEMENTS")
+    cli("pip", "--arm", "tunnel", "--links", "300", "--width", "5", says="MAX_PIP_ELEMENTS")  # size > sys.maxsize
     cli("plan", "--arm", "strip", "--links", "1000", "--goal", "{" + ",".join(map(str, range(1, 60, 2))) + "}",
         "--metric", "euclidean", says="MAX_EUCLIDEAN_MOVES")
 
@@ -154,6 +155,11 @@ def test_pictures_never_overwrite_nor_follow_symlinks(cli, tmp_path):
     cli("plan", "--goal", "{1}", "--render", str(tmp_path / "link.png"), "--force", status=0)
     assert target.read_text() == "someone else's" and not (tmp_path / "link.png").is_symlink()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["dangling.png", "link.png", "target.png"]
+
+
+def test_the_demo_refuses_a_system_before_ros_starts(cli):
+    for argv in (["--arm", "snake", "--links", "3"], ["--system", "hexagonal_robot"]):
+        cli("demo", *argv, "--goal", "home", "--picture", "", says="the demo drives a simulated arm")
 
 
 def test_a_bag_is_never_written_over_a_dangling_symlink(tmp_path):
