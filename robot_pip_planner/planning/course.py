@@ -18,6 +18,8 @@ Examples
 >>> c = ArmCourse("EEE", moves, np.array([0, 1, 2]))
 >>> c.state(2), list(c.iter_states()), c.step(1)
 ('ENE', ['EEE', 'EEN', 'ENE'], (Move(links=(2, 3), from_dirs='EN', to_dirs='NE'),))
+>>> c.links_moved()
+3
 >>> v = StatesView(c)
 >>> len(v), v[-1], v[:2], ("x",) + v
 (3, 'ENE', ('EEE', 'EEN'), ('x', 'EEE', 'EEN', 'ENE'))
@@ -64,6 +66,10 @@ class ArmCourse:
     @property
     def num_steps(self) -> int:
         return len(self.bounds) - 1
+
+    def links_moved(self) -> int | None:
+        """How many links the moves change, all moves counted."""
+        return int(self.moves.nl.sum())
 
     def step(self, k: int) -> tuple[Move, ...]:
         """The moves of step ``k`` (0-based)."""
@@ -141,6 +147,10 @@ class ListCourse:
     @property
     def num_steps(self) -> int:
         return len(self._steps)
+
+    def links_moved(self) -> None:
+        """Unknown: the moves are the model's objects (``None``)."""
+        return None
 
     def step(self, k: int) -> tuple[Any, ...]:
         return self._steps[k]

@@ -15,13 +15,26 @@ from rclpy.signals import SignalHandlerOptions
 from ..errors import PipPlannerError
 from .guard import short
 
-__all__ = ["run_node"]
+__all__ = ["ServedNode", "run_node"]
 
 #: Seconds between checks for a stop signal while spinning.
 POLL = 0.1
 
 
-def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None, *,
+class ServedNode(Node):
+    """A node :func:`run_node` serves: on a stop signal it calls :meth:`close`, then
+    spins on while :attr:`busy` (a second at most).  Both do nothing by default."""
+
+    def close(self) -> None:
+        """Wake whatever waits in the node's coroutines so that it can stop."""
+
+    @property
+    def busy(self) -> bool:
+        """Whether work woken by :meth:`close` is still finishing."""
+        return False
+
+
+def run_node(factory: Callable[[], ServedNode], args: Sequence[str] | None = None, *,
              executor: Callable[[], Executor] = SingleThreadedExecutor) -> int:
     """Spin the node ``factory()`` builds on ``executor()`` until SIGINT or SIGTERM;
     return the exit status.
@@ -34,8 +47,8 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None, *,
     planner spins a multi-threaded one so that sending a large response holds up
     nothing else.  The signals are handled
     here rather than by rclpy (whose handlers occasionally missed one): the executor
-    spins in short slices and stops at the next one after a signal.  A node's
-    ``close()`` method, if it has one, is called first so that waiting coroutines end.
+    spins in short slices and stops at the next one after a signal.  The node's
+    :meth:`~ServedNode.close` is called first so that waiting coroutines end.
 
     The nodes' callbacks catch their own errors (:mod:`robot_pip_planner.ros.guard`);
     an exception that still escapes one is logged and the node spins on.
@@ -45,7 +58,7 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None, *,
                signal_handler_options=SignalHandlerOptions.NO)
     previous = {sig: signal.signal(sig, lambda *_: stop.set())
                 for sig in (signal.SIGINT, signal.SIGTERM)}
-    node = None
+    node: ServedNode | None = None
     try:
         try:
             node = factory()
@@ -57,12 +70,10 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None, *,
         try:
             while not stop.is_set() and rclpy.ok():
                 _spin_once(spinner, node)
-            close = getattr(node, "close", None)
-            if close is not None:
-                close()  # let waiting coroutines finish their goals
-                deadline = time.monotonic() + 1.0
-                while time.monotonic() < deadline and rclpy.ok() and getattr(node, "busy", False):
-                    spinner.spin_once(timeout_sec=0.05)
+            node.close()  # let waiting coroutines finish their goals
+            deadline = time.monotonic() + 1.0
+            while time.monotonic() < deadline and rclpy.ok() and node.busy:
+                spinner.spin_once(timeout_sec=0.05)
         except KeyboardInterrupt:
             pass
         finally:

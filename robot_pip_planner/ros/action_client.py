@@ -11,31 +11,38 @@ spun by a background or multi-threaded executor.
 from __future__ import annotations
 
 import threading
+from typing import Any
 
 from rclpy.action import ActionClient
+from rclpy.task import Future
 
 __all__ = ["SafeActionClient"]
 
 
 class SafeActionClient(ActionClient):
-    """:class:`rclpy.action.ActionClient` with the send/receive race closed."""
+    """:class:`rclpy.action.ActionClient` with the send/receive race closed (its
+    methods are called by name, not through ``super()``, so that mypy knows them for
+    rclpy's, whose unannotated functions it lets typed code call)."""
 
-    def __init__(self, *args, **kwargs) -> None:
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
         self._request_lock = threading.RLock()
-        super().__init__(*args, **kwargs)
+        ActionClient.__init__(self, *args, **kwargs)
 
-    def take_data(self):
+    def take_data(self) -> Any:
         with self._request_lock:
-            return super().take_data()
+            return ActionClient.take_data(self)
 
-    def send_goal_async(self, *args, **kwargs):
+    def send_goal_async(self, *args: Any, **kwargs: Any) -> Future:
         with self._request_lock:
-            return super().send_goal_async(*args, **kwargs)
+            future: Future = ActionClient.send_goal_async(self, *args, **kwargs)
+        return future
 
-    def _cancel_goal_async(self, goal_handle):
+    def _cancel_goal_async(self, goal_handle: Any) -> Future:
         with self._request_lock:
-            return super()._cancel_goal_async(goal_handle)
+            future: Future = ActionClient._cancel_goal_async(self, goal_handle)
+        return future
 
-    def _get_result_async(self, goal_handle):
+    def _get_result_async(self, goal_handle: Any) -> Future:
         with self._request_lock:
-            return super()._get_result_async(goal_handle)
+            future: Future = ActionClient._get_result_async(self, goal_handle)
+        return future

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from typing import Any
 
 from rclpy.node import Node
 
@@ -43,8 +44,10 @@ class ArmWatch:
         self.lost_at: float | None = None  #: when the last live arm was lost
         self.changes = 0  #: liveliness changes seen
 
-    def on_liveliness(self, info) -> None:
-        """Liveliness-changed event of the planner's ``arm/state`` subscription."""
+    def on_liveliness(self, info: Any) -> None:
+        """Liveliness-changed event of the planner's ``arm/state`` subscription
+        (``info``: rclpy's ``QoSLivelinessChangedInfo``, counts ``alive_count`` and
+        ``not_alive_count``)."""
         was_alive = self.alive_count > 0
         self.alive_count = int(info.alive_count)
         self.not_alive_count = int(info.not_alive_count)
@@ -81,10 +84,14 @@ class ArmWatch:
                         if (i.node_namespace, i.node_name) in publishers)
         return max(0, listening - self.not_alive_count)
 
+    def no_arm(self) -> str:
+        """What :meth:`problem` says while no arm is alive."""
+        return f"no arm is alive on {self.state_topic}"
+
     def problem(self) -> str | None:
         """Why a goal cannot be executed now, or ``None``."""
         if self.alive_count == 0:
-            return f"no arm is alive on {self.state_topic}"
+            return self.no_arm()
         if self.alive_count > 1:
             return (f"{text_count(self.alive_count, 'arm')} publish {self.state_topic}; "
                     "expected exactly one")

@@ -11,14 +11,18 @@ to the output (see :class:`~robot_pip_planner.rosbag.bagfile.BagWriter`).
 """
 from __future__ import annotations
 
+import functools
 import queue
 import threading
 import time
 from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, NamedTuple
+from types import TracebackType
+from typing import Any, Literal, NamedTuple
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.topic_endpoint_info import TopicEndpointInfo
+from rosbags.interfaces import Qos
 
 from ..errors import InvalidInputError
 from ..rosbag.bagfile import BagWriter
@@ -26,6 +30,9 @@ from .runtime import BackgroundNode, join_name, message_class, to_bag_qos
 from ..rosbag.typestore import PACKAGE_TOPICS, package_typestore, typestore_for
 
 __all__ = ["Recording", "RecordingSummary", "default_topics"]
+
+#: The storages a bag is written in (:data:`~robot_pip_planner.rosbag.bagfile.STORAGES`).
+Storage = Literal["mcap", "sqlite3"]
 
 #: Depth of the recorder's subscriptions (it takes messages at once; this only absorbs bursts).
 DEPTH = 1000
@@ -67,8 +74,8 @@ class _BagThread:
     writes out of the callbacks.  The first error is kept and raised by :meth:`finish`.
     """
 
-    def __init__(self, output: str | Path, storage: str, typestore: Any) -> None:
-        self._queue: queue.SimpleQueue = queue.SimpleQueue()
+    def __init__(self, output: str | Path, storage: Storage, typestore: Any) -> None:
+        self._queue: queue.SimpleQueue[tuple[str, tuple[Any, ...]]] = queue.SimpleQueue()
         self._ready = threading.Event()
         self.error: BaseException | None = None
         self.path: Path | None = None
@@ -79,13 +86,13 @@ class _BagThread:
         if self.error is not None:
             raise self.error
 
-    def add_topic(self, topic: str, msgtype: str, qos: list) -> None:
+    def add_topic(self, topic: str, msgtype: str, qos: list[Qos]) -> None:
         self._queue.put(("add", (topic, msgtype, qos)))
 
     def write(self, topic: str, stamp: int, data: bytes) -> None:
         self._queue.put(("write", (topic, stamp, data)))
 
-    def _run(self, output: str | Path, storage: str, typestore: Any) -> None:
+    def _run(self, output: str | Path, storage: Storage, typestore: Any) -> None:
         try:
             writer = BagWriter(output, storage=storage, typestore=typestore)
         except BaseException as exc:  # handed to the constructor's caller
@@ -114,13 +121,18 @@ class _BagThread:
                 self.error = exc
         writer.abort()
 
-    def finish(self, *, keep: bool = True) -> Path | None:
-        """Write everything handed so far, then close (``keep``) or discard the bag."""
-        self._queue.put(("close" if keep else "abort", ()))
+    def finish(self) -> Path:
+        """Write everything handed so far, then close the bag; its path."""
+        self._queue.put(("close", ()))
         self._thread.join()
-        if keep and self.error is not None:
+        if self.error is not None or self.path is None:
             raise InvalidInputError(f"recording failed, bag discarded: {self.error}") from self.error
         return self.path
+
+    def discard(self) -> None:
+        """Stop writing and discard the bag."""
+        self._queue.put(("abort", ()))
+        self._thread.join()
 
 
 class Recording:
@@ -132,7 +144,7 @@ class Recording:
     """
 
     def __init__(self, output: str | Path, *, topics: Iterable[str] | None = None,
-                 namespace: str = "", storage: str = "mcap",
+                 namespace: str = "", storage: Storage = "mcap",
                  node_name: str = "bag_recorder") -> None:
         names = default_topics(namespace) if topics is None else [join_name(namespace, t) for t in topics]
         if not names:
@@ -156,7 +168,7 @@ class Recording:
         try:
             self._ros = BackgroundNode(node_name)
         except BaseException:
-            self._bag.finish(keep=False)
+            self._bag.discard()
             raise
         node = self._ros.node
         self.topics = list(dict.fromkeys(names))
@@ -175,9 +187,9 @@ class Recording:
         self._types[topic] = msgtype
         if qos.durability == DurabilityPolicy.TRANSIENT_LOCAL:
             self._latched.add(topic)
+        # (data, info): rclpy passes the message info to a callback of two parameters
         self._subs[topic] = self._ros.node.create_subscription(
-            cls, topic, lambda data, info, topic=topic: self._on_message(topic, data, info),
-            qos, raw=True)
+            cls, topic, functools.partial(self._on_message, topic), qos, raw=True)
 
     def _discover(self) -> None:
         with self._lock:
@@ -200,7 +212,7 @@ class Recording:
                 self._failed[topic] = str(exc)
                 self._ros.node.get_logger().error(f"not recording {topic}: {exc}")
 
-    def _on_message(self, topic: str, data: bytes, info: dict) -> None:
+    def _on_message(self, topic: str, data: bytes, info: dict[str, Any]) -> None:
         stamp = info.get("received_timestamp") or time.time_ns()
         with self._lock:
             if self._closed:
@@ -286,12 +298,13 @@ class Recording:
         with self._lock:
             self._closed = True
         self._ros.close()
-        self._bag.finish(keep=False)
+        self._bag.discard()
 
     def __enter__(self) -> Recording:
         return self
 
-    def __exit__(self, exc_type, exc, tb) -> None:
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
         if exc_type is None:
             self.stop()
         else:
@@ -305,7 +318,7 @@ def _qos(*, latched: bool, reliable: bool = True) -> QoSProfile:
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
 
-def _adapted_qos(infos: list) -> QoSProfile:
+def _adapted_qos(infos: list[TopicEndpointInfo]) -> QoSProfile:
     """A profile compatible with every publisher (as ``ros2 bag record`` picks one):
     transient-local only if all publishers are, reliable only if all are."""
     profiles = [i.qos_profile for i in infos]

@@ -285,7 +285,7 @@ class _Replay:
             final = self.live.states[-1] if self.live.states else None
         sent = self.accepted + self.rejected + self.unanswered
         summary = f"replayed {sent} of {len(self.session.commands)} commands"
-        if sent > 1:
+        if sent > 1 and self.first_sent is not None and self.last_sent is not None:
             cmds = self.session.commands
             recorded = (cmds[sent - 1].timestamp - cmds[0].timestamp) / 1e9
             summary += (f" over {self.last_sent - self.first_sent:.2f} s (recorded over "
@@ -313,7 +313,8 @@ class _Replay:
         for i, cmd in enumerate(s.commands):
             self.progress(i, len(s.commands))
             if previous is not None:  # the arm answers one command before the next goes out
-                live.wait(lambda seq=previous.sequence: seq in live.statuses, self._answer_timeout(previous))
+                seq = previous.sequence
+                live.wait(lambda: seq in live.statuses, self._answer_timeout(previous))
             due = t0 + (cmd.timestamp - t_bag0) / 1e9 / self.rate
             delay = due - time.monotonic()
             if delay > 0:
@@ -351,7 +352,7 @@ class _Replay:
             previous = cmd
         self.progress(len(s.commands), len(s.commands))
 
-    def _answer_timeout(self, cmd) -> float:
+    def _answer_timeout(self, cmd: RecordedCommand) -> float:
         return 2.0 * max(0.0, cmd.duration) + ANSWER_MARGIN
 
     # ------------------------------------------------------------------ checking

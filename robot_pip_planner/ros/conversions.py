@@ -171,11 +171,11 @@ def _cdr_string(length: int) -> int:
     return (4 + length + 1 + 3) // 4 * 4
 
 
-def response_bytes(plan: Plan, joint_prefix: str, arm: object = None) -> int:
+def response_bytes(plan: Plan, joint_prefix: str, arm: Model[Any] | None = None) -> int:
     """The size (bytes) of the serialized PlanPath response for ``plan``, from its
     counts alone (no message is built): an upper bound, exceeding the true size by at
     most the alignment padding and the length of the message text.  ``arm``: the system
-    of a plan without geometry (its moves' cells).
+    of a plan without geometry (its moves' cells; a :class:`ValueError` without it).
 
     >>> from robot_pip_planner.models.arms import make_arm
     >>> from robot_pip_planner.planning.planner import plan
@@ -187,18 +187,20 @@ def response_bytes(plan: Plan, joint_prefix: str, arm: object = None) -> int:
     n_steps = len(plan.steps)
     steps = 4 + n_steps * (4 + word)
     if plan.geometry is None:
+        if arm is None:
+            raise ValueError("the size of a plan without geometry needs its system")
         moves = [arm.encode_move(m) for step in plan.steps for m in step]
         return fixed + steps + sum(4 + 4 * len(m.links) + _cdr_string(len(m.from_dirs)) + _cdr_string(len(m.to_dirs))
                                    for m in moves)
-    course = plan.course
-    links = int(course.moves.nl.sum()) if hasattr(course, "moves") else 2 * plan.num_moves
+    counted = None if plan.course is None else plan.course.links_moved()
+    links = 2 * plan.num_moves if counted is None else counted  # an arm's move: one or two links
     steps += plan.num_moves * 20 + 4 * links  # per move: links, from and to (<= 2 letters each)
     points = len(plan.euclidean.times) if plan.euclidean is not None else n_steps + 1
     names = 4 + sum(_cdr_string(len(joint_prefix) + len(str(i))) for i in range(1, plan.size + 1))
     return fixed + steps + 16 + names + 4 + points * (8 * plan.size + 44)
 
 
-def response_too_large(plan: Plan, joint_prefix: str, max_mb: float, arm: object = None) -> str | None:
+def response_too_large(plan: Plan, joint_prefix: str, max_mb: float, arm: Model[Any] | None = None) -> str | None:
     """Why the PlanPath response for ``plan`` is not sent (more than ``max_mb`` MB),
     or ``None`` if it fits."""
     size = response_bytes(plan, joint_prefix, arm)

@@ -10,8 +10,13 @@ from __future__ import annotations
 
 import threading
 import time
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 from ..errors import PipPlannerError
+
+if TYPE_CHECKING:  # rclpy is imported when a client starts
+    from rclpy.task import Future
 
 __all__ = ["DemoClient", "DemoFailed"]
 
@@ -65,7 +70,9 @@ class DemoClient:
         self.context.try_shutdown()
 
     @staticmethod
-    def _wait(future, seconds: float, what: str, check) -> object:
+    def _wait(future: Future, seconds: float, what: str, check: Callable[[], None]) -> Any:
+        """``future``'s result (a response: the message classes are untyped), or a
+        :class:`TimeoutError` naming ``what`` after ``seconds``; ``check()`` meanwhile."""
         done = threading.Event()
         future.add_done_callback(lambda _f: done.set())
         end = time.monotonic() + seconds
@@ -75,7 +82,8 @@ class DemoClient:
                 raise TimeoutError(what)
         return future.result()
 
-    def plan(self, goal: str, metric: str, deadline: float, check):
+    def plan(self, goal: str, metric: str, deadline: float, check: Callable[[], None]) -> Any:
+        """The planner's PlanPath response for ``goal`` from the arm's state."""
         from robot_pip_planner_interfaces.srv import PlanPath
 
         while not self.plan_client.wait_for_service(timeout_sec=0.2):
@@ -98,7 +106,9 @@ class DemoClient:
                 raise DemoFailed(f"the planner does not hear the arm: {response.message}")
             time.sleep(0.05)
 
-    def execute(self, goal: str, metric: str, on_feedback, deadline: float, check):
+    def execute(self, goal: str, metric: str, on_feedback: Callable[[Any], None], deadline: float,
+                check: Callable[[], None]) -> Any:
+        """Execute ``goal``: the ExecutePlan result (``on_feedback`` gets each step's feedback)."""
         from robot_pip_planner_interfaces.action import ExecutePlan
 
         while not self.action.wait_for_server(timeout_sec=0.2):

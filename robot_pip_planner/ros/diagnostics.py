@@ -29,9 +29,13 @@ from __future__ import annotations
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.callback_groups import CallbackGroup
+from rclpy.node import Node
 
+from ..models.base import AnyModel
 from .guard import callback, short
 
 __all__ = ["DIAGNOSTICS_TOPIC", "DIAGNOSTICS_PERIOD", "DIAGNOSTICS_DEPTH", "ArmCounters",
@@ -53,7 +57,7 @@ def _status(name: str, hardware_id: str, level: bytes, message: str,
                             values=[KeyValue(key=k, value=str(v)) for k, v in pairs.items()])
 
 
-def hardware_id(model) -> str:
+def hardware_id(model: AnyModel) -> str:
     """What a node's status says it is about: the arm, or the reconfigurable system.
 
     >>> from robot_pip_planner.models.arms import make_arm
@@ -180,14 +184,14 @@ class DiagnosticsPublisher:
     """Publishes ``status()`` on :data:`DIAGNOSTICS_TOPIC` every :data:`DIAGNOSTICS_PERIOD`
     seconds from ``node``'s executor (in ``callback_group``)."""
 
-    def __init__(self, node, status: Callable[[], DiagnosticStatus], *,
-                 period: float = DIAGNOSTICS_PERIOD, callback_group=None) -> None:
+    def __init__(self, node: Node, status: Callable[[], DiagnosticStatus], *,
+                 period: float = DIAGNOSTICS_PERIOD, callback_group: CallbackGroup | None = None) -> None:
         self._node = node
         self._build = status
         self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, DIAGNOSTICS_DEPTH)
         node.create_timer(period, self._publish, callback_group=callback_group)
 
-    def get_logger(self):
+    def get_logger(self) -> Any:
         """The node's logger (for :func:`~robot_pip_planner.ros.guard.callback`)."""
         return self._node.get_logger()
 

@@ -26,12 +26,15 @@ import functools
 import inspect
 import re
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Protocol, TypeVar, cast
 
 from ..errors import InvalidInputError, PipPlannerError
 from ..models.notation import EXCERPT_CHARS, excerpt
 
 __all__ = ["QUOTE_LIMIT", "MESSAGE_LIMIT", "quote", "short", "bounded", "service", "callback"]
+
+#: A decorated method (the decorators keep its signature).
+_F = TypeVar("_F", bound=Callable[..., Any])
 
 #: Characters of an input a message quotes at most.
 QUOTE_LIMIT = EXCERPT_CHARS
@@ -64,14 +67,20 @@ def bounded(field: str, text: str, limit: int) -> str:
     return text
 
 
-def _report(node: Any, what: str, exc: BaseException) -> str:
+class _Logging(Protocol):
+    """What the decorated methods' ``self`` is: a node, or something with its logger."""
+
+    def get_logger(self) -> Any: ...
+
+
+def _report(node: _Logging, what: str, exc: BaseException) -> str:
     """Log an unexpected exception once; return the short message for the client."""
     text = short(f"{type(exc).__name__}: {exc}")
     node.get_logger().error(f"{what} failed: {text}")
     return f"internal error: {text}"
 
 
-def _failed(node: Any, what: str, response: Any, exc: Exception) -> Any:
+def _failed(node: _Logging, what: str, response: Any, exc: Exception) -> Any:
     """``response`` answering ``success: false`` for ``exc``."""
     response.success = False
     if isinstance(exc, PipPlannerError):
@@ -86,44 +95,44 @@ def _passed(result: Any) -> Any:
     return result
 
 
-def service(what: str) -> Callable:
+def service(what: str) -> Callable[[_F], _F]:
     """Decorator of a node method ``(self, request, response)`` serving ``what``:
     an escaping exception becomes ``success: false`` with a short message; every
     message is passed through :func:`short`."""
 
-    def wrap(method: Callable) -> Callable:
+    def wrap(method: _F) -> _F:
         if inspect.iscoroutinefunction(method):
             @functools.wraps(method)
-            async def guarded_async(self, request, response):
+            async def guarded_async(self: _Logging, request: Any, response: Any) -> Any:
                 try:
                     return _passed(await method(self, request, response))
                 except Exception as exc:  # noqa: BLE001 - the node must keep serving
                     return _failed(self, what, response, exc)
-            return guarded_async
+            return cast(_F, guarded_async)
 
         @functools.wraps(method)
-        def guarded(self, request, response):
+        def guarded(self: _Logging, request: Any, response: Any) -> Any:
             try:
                 return _passed(method(self, request, response))
             except Exception as exc:  # noqa: BLE001 - the node must keep serving
                 return _failed(self, what, response, exc)
-        return guarded
+        return cast(_F, guarded)
 
     return wrap
 
 
-def callback(what: str) -> Callable:
+def callback(what: str) -> Callable[[_F], _F]:
     """Decorator of a node method called by a subscription, timer or event: an
     escaping exception is logged once and the message dropped."""
 
-    def wrap(method: Callable) -> Callable:
+    def wrap(method: _F) -> _F:
         @functools.wraps(method)
-        def guarded(self, *args):
+        def guarded(self: _Logging, *args: Any) -> Any:
             try:
                 return method(self, *args)
             except Exception as exc:  # noqa: BLE001 - the node must keep running
                 _report(self, what, exc)
                 return None
-        return guarded
+        return cast(_F, guarded)
 
     return wrap

@@ -22,8 +22,8 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ..models.geometry import (JOINT_DIAMETER, LINK_WIDTH, UNIT, HasGeometry, arm_points, grid_extent,
-                               grid_lines, grid_walls, interpolated_points)
+from ..models.base import Geometry, Move
+from ..models.geometry import JOINT_DIAMETER, LINK_WIDTH, UNIT, arm_points, grid_lines, grid_walls, interpolated_points
 
 __all__ = ["link_points", "arm_markers", "GRID_LINE_WIDTH"]
 
@@ -38,16 +38,17 @@ def _point(x: float, y: float, scale: float) -> Point:
     return Point(x=float(x) * scale, y=float(y) * scale, z=0.0)
 
 
-def arm_markers(word: str, width: int | HasGeometry, *, frame_id: str, stamp: Time, ns: str = "arm",
-                scale: float = UNIT, moves: Sequence = (),
+def arm_markers(word: str, geometry: Geometry, *, frame_id: str, stamp: Time, ns: str = "arm",
+                scale: float = UNIT, moves: Sequence[Move] = (),
                 fraction: float | Sequence[float] = 0.0) -> MarkerArray:
     """The arm (line strip + joint spheres), its grid and its walls (flat rectangles).
 
-    ``width`` is the grid's height (the grid is ``len(word) x width``) or an arm
-    (:func:`~robot_pip_planner.models.geometry.grid_extent` of it).  ``moves`` done to
+    ``geometry`` is the arm's (:attr:`Model.geometry <robot_pip_planner.models.base.Model.geometry>`,
+    or an :class:`~robot_pip_planner.models.geometry.ArmGeometry`): the grid is its
+    :attr:`~robot_pip_planner.models.geometry.ArmGeometry.extent`.  ``moves`` done to
     ``fraction`` (one number, or one per move) draw the arm in motion.
     """
-    extent = grid_extent(len(word), width) if isinstance(width, int) else grid_extent(width)
+    extent = geometry.extent
     pts = interpolated_points(word, moves, fraction) if moves else arm_points(word)
     arm = _marker(ns, 0, Marker.LINE_STRIP, LINK_WIDTH * scale, (0.1, 0.4, 0.9, 1.0),
                   [_point(x, y, scale) for x, y in pts])

@@ -16,12 +16,14 @@ import threading
 from collections import deque
 from collections.abc import Callable
 from concurrent.futures import Future as ThreadFuture, ThreadPoolExecutor
-from typing import Any
+from typing import Any, TypeVar
 
 from rclpy.node import Node
 from rclpy.task import Future
 
 __all__ = ["Offload", "WORKER_NICE"]
+
+_T = TypeVar("_T")
 
 #: Niceness added to the worker threads (Linux schedules threads separately): the
 #: executor's threads, which answer quick requests, go first when the CPU is short.
@@ -45,20 +47,21 @@ class Offload:
         self._pool = ThreadPoolExecutor(max_workers=workers, initializer=_lower_priority,
                                         initargs=(nice,),
                                         thread_name_prefix=f"{node.get_name()}-worker")
-        self._finished: deque[tuple[Future, ThreadFuture]] = deque()
+        self._finished: deque[tuple[Future, ThreadFuture[Any]]] = deque()
         self._lock = threading.Lock()
         self._guard = node.create_guard_condition(self._deliver, callback_group=callback_group)
         self.running = 0  #: calls submitted and not yet delivered
 
-    async def run(self, function: Callable, *args: Any) -> Any:
+    async def run(self, function: Callable[..., _T], *args: Any) -> _T:
         """``function(*args)`` in a worker thread; its result, or its exception raised."""
         future = Future()
         self.running += 1
         self._pool.submit(function, *args).add_done_callback(
             lambda done: self._finish(future, done))
-        return await future
+        result: _T = await future  # what _deliver set: function's result
+        return result
 
-    def _finish(self, future: Future, done: ThreadFuture) -> None:
+    def _finish(self, future: Future, done: ThreadFuture[Any]) -> None:
         # worker thread: hand over to the executor thread
         with self._lock:
             self._finished.append((future, done))

@@ -110,7 +110,7 @@ def _pip_model(path: str) -> AnyModel:
         raise ParameterError(f"parameter 'pip_file': {exc}") from None
 
 
-def _system_arm(path: str):
+def _system_arm(path: str) -> AnyModel:
     """The system of ``system_file`` with its PIP built (so that a non-CAT(0) system
     fails here, at start-up)."""
     from ..models.system import load_system_arm

@@ -55,13 +55,16 @@ import threading
 import time
 from collections import OrderedDict
 from collections.abc import Callable, Sequence
+from typing import Any
 
+from diagnostic_msgs.msg import DiagnosticStatus
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, ParameterType, SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.action.server import ServerGoalHandle
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import MultiThreadedExecutor
-from rclpy.node import Node
+from rclpy.parameter import Parameter
 
 from robot_pip_planner_interfaces.action import ExecutePlan
 from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
@@ -69,7 +72,7 @@ from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
 from ..errors import PipPlannerError
 from ..poset.pip import PIP
-from ._main import run_node
+from ._main import ServedNode, run_node
 from .arm_watch import ArmWatch
 from .command_rules import is_rejection
 from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, move_to_msg
@@ -98,10 +101,10 @@ SWITCH_INTERVAL = 0.001
 #: Worker threads computing plans; more plans at once queue.
 PLAN_WORKERS = 4
 
-class PlannerNode(PlanningServices, Node):
+class PlannerNode(PlanningServices, ServedNode):
     """Plans with the core and drives the arm through ``arm/move_command``."""
 
-    def __init__(self, **kwargs) -> None:
+    def __init__(self, **kwargs: Any) -> None:
         super().__init__("robot_pip_planner", **kwargs)
         self.arm, initial = declare_arm(self)
         self._declare_parameters()
@@ -189,7 +192,7 @@ class PlannerNode(PlanningServices, Node):
         DiagnosticsPublisher(self, self._diagnostics, callback_group=group)
 
     # ------------------------------------------------------------------ parameters
-    def _on_set_parameters(self, params: Sequence) -> SetParametersResult:
+    def _on_set_parameters(self, params: Sequence[Parameter]) -> SetParametersResult:
         for p in params:
             if p.name == "joint_prefix" and not p.value:
                 return SetParametersResult(successful=False, reason="joint_prefix must not be empty")
@@ -243,7 +246,7 @@ class PlannerNode(PlanningServices, Node):
 
     # -------------------------------------------------------------- arm tracking
     @callback("liveliness event")
-    def _on_liveliness(self, info) -> None:
+    def _on_liveliness(self, info: Any) -> None:
         self._watch.on_liveliness(info)
         self._notify()
 
@@ -286,24 +289,19 @@ class PlannerNode(PlanningServices, Node):
         msg.header.stamp = self.get_clock().now().to_msg()
         self._state_pub.publish(msg)
 
-    def _diagnostics(self):
+    def _diagnostics(self) -> DiagnosticStatus:
         """The planner's status on ``/diagnostics`` (:mod:`robot_pip_planner.ros.diagnostics`)."""
         age = time.monotonic() - self._report_time if self._arm_reported else None
         return planner_status(self.get_fully_qualified_name(), hardware_id(self.arm),
                               arm_topic=self._watch.state_topic, arm_alive=self._watch.alive,
                               report_age=age, counters=self._counters)
 
-    @property
-    def current_state(self) -> str:
-        """The planner's view of the arm's state."""
-        return self._word
-
     # ------------------------------------------------------------------ execution
     def _on_goal(self, _request: ExecutePlan.Goal) -> GoalResponse:
         # Every goal is accepted; one that cannot run is aborted with the reason.
         return GoalResponse.ACCEPT
 
-    async def _execute(self, goal_handle) -> ExecutePlan.Result:
+    async def _execute(self, goal_handle: ServerGoalHandle) -> ExecutePlan.Result:
         if self._busy:
             return self._finish(goal_handle, False, "another goal is executing", "abort")
         self._busy = True
@@ -318,7 +316,7 @@ class PlannerNode(PlanningServices, Node):
         finally:
             self._busy = False
 
-    def _finish(self, goal_handle, success: bool, message: str,
+    def _finish(self, goal_handle: ServerGoalHandle, success: bool, message: str,
                 how: str = "succeed") -> ExecutePlan.Result:
         """End the goal (``how``: succeed, abort, canceled), log and build its result."""
         message = short(message)
@@ -343,7 +341,7 @@ class PlannerNode(PlanningServices, Node):
             await self._wait(lambda: self._watch.alive, self._arm_lost_timeout + 2 * WAIT_TICK)
         return self._watch.problem()
 
-    async def _run_goal(self, goal_handle) -> ExecutePlan.Result:
+    async def _run_goal(self, goal_handle: ServerGoalHandle) -> ExecutePlan.Result:
         request = goal_handle.request
 
         def finish(success: bool, message: str, how: str = "succeed") -> ExecutePlan.Result:
@@ -352,7 +350,7 @@ class PlannerNode(PlanningServices, Node):
         metric = self._metric(request.metric)
         goal = self.arm.parse_state(self._state("goal", request.goal))
         if not self._watch.alive:  # at once: no waiting for an arm that is not there
-            return finish(False, self._watch.problem(), "abort")
+            return finish(False, self._watch.no_arm(), "abort")
         if not await self._wait(lambda: self._arm_reported, self._step_timeout):
             topic = self.resolve_topic_name("arm/state")
             return finish(False, f"no state from the arm on {topic} within "
@@ -391,7 +389,7 @@ class PlannerNode(PlanningServices, Node):
                 return finish(False, f"{failure}; giving up after {replans - 1} replans", "abort")
             self.get_logger().warning(f"{failure}; replanning from {self.current_state}")
 
-    async def _do_step(self, before: str, step, after: str, duration: float) -> str | None:
+    async def _do_step(self, before: str, step: Sequence[Any], after: str, duration: float) -> str | None:
         """Send one step and wait for the arm; return why it failed, or ``None``."""
         # A command published before the arm's subscription matched would be lost.
         if not await self._wait(lambda: self._command_pub.get_subscription_count() > 0,

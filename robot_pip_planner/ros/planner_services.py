@@ -12,7 +12,11 @@ request delays no other.  Errors become ``success: false`` (:func:`~robot_pip_pl
 from __future__ import annotations
 
 import math
+import threading
 import time
+from collections import OrderedDict
+
+from rclpy.node import Node
 
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
@@ -20,9 +24,12 @@ from ..errors import InvalidInputError, PipPlannerError
 from ..models.arms import QuadrantArm, StripArm
 from ..poset.pip import PIP
 from ..planning.planner import Plan, check_metric, plan
-from ..models.base import rooted_pip
+from ..models.base import AnyModel, rooted_pip, vertical_positions
+from .arm_watch import ArmWatch
 from .conversions import move_to_msg, plan_to_trajectory, response_too_large, steps_to_msgs
+from .diagnostics import PlannerCounters
 from .guard import bounded, quote, service
+from .offload import Offload
 
 __all__ = ["PlanningServices", "DEFAULT_METRIC", "GET_PIP_LIMIT", "MAX_METRIC_CHARS",
            "PIP_CACHE_SIZE", "state_chars_limit", "moves_bound", "small_plan"]
@@ -57,7 +64,7 @@ def state_chars_limit(links: int) -> int:
     return 8 * links + 32
 
 
-def moves_bound(arm, start: str, goal: str) -> int | None:
+def moves_bound(arm: AnyModel, start: str, goal: str) -> int | None:
     """An upper bound of the moves of a plan from ``start`` to ``goal`` (any notation),
     when it is cheap to tell: for the quadrant and strip arms a state's ideal has
     ``n + 1 - a`` elements per vertical link at position ``a``, and the plan moves across
@@ -74,10 +81,10 @@ def moves_bound(arm, start: str, goal: str) -> int | None:
     except PipPlannerError:
         return None
     n = arm.size
-    return sum(n + 1 - a for w in words for a in arm.vertical(w))
+    return sum(n + 1 - a for w in words for a in vertical_positions(w))
 
 
-def small_plan(arm, start: str, goal: str) -> bool:
+def small_plan(arm: AnyModel, start: str, goal: str) -> bool:
     """Whether a plan is small enough (at most :data:`INLINE_MOVES` moves, or an arm of
     at most :data:`INLINE_LINKS` links) to compute without a worker."""
     if arm.size <= INLINE_LINKS:
@@ -87,11 +94,27 @@ def small_plan(arm, start: str, goal: str) -> bool:
 
 
 
-class PlanningServices:
-    """``~/plan`` and ``~/get_pip`` of the planner node (which provides ``arm``,
-    ``current_state``, ``_offload``, ``_watch``, ``_word``, ``_arm_reported``,
-    ``_report_time``, ``_counters``, ``_pips``, ``_pips_lock``, ``_state_limit``, ``_move_duration``,
-    ``_joint_prefix``)."""
+class PlanningServices(Node):
+    """``~/plan`` and ``~/get_pip`` of the planner node, which sets the attributes
+    declared here."""
+
+    arm: AnyModel
+    _offload: Offload
+    _watch: ArmWatch
+    _word: str  #: the planner's view of the arm's state
+    _arm_reported: bool
+    _report_time: float
+    _counters: PlannerCounters
+    _pips: OrderedDict[str, PIP]  #: rerooted PIPs, by root
+    _pips_lock: threading.Lock
+    _state_limit: int
+    _move_duration: float
+    _joint_prefix: str
+
+    @property
+    def current_state(self) -> str:
+        """The planner's view of the arm's state."""
+        return self._word
 
     # ------------------------------------------------------------------- planning
     def _metric(self, text: str) -> str:

@@ -37,7 +37,8 @@ class BackgroundNode:
         self._closing = False
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
-        self._thread = threading.Thread(target=self._spin, name=f"{name}-spin", daemon=True)
+        self._thread: threading.Thread | None = threading.Thread(target=self._spin, name=f"{name}-spin",
+                                                                 daemon=True)
         self._thread.start()
 
     def _spin(self) -> None:

@@ -42,10 +42,13 @@ import threading
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
-from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.node import Node
+from diagnostic_msgs.msg import DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.parameter import Parameter
+from rclpy.publisher import Publisher
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
@@ -55,7 +58,7 @@ from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveComman
 from ..errors import PipPlannerError
 from ..models.notation import excerpt
 from ..models.urdf import arm_urdf
-from ._main import run_node
+from ._main import ServedNode, run_node
 from .guard import callback
 from .command_rules import (DEFAULT_MAX_COMMAND_DURATION, MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS, Rejection,
                             SequenceBook, check_duration, check_shape)
@@ -82,10 +85,10 @@ class _Motion:
     duration: float
 
 
-class SimArmNode(Node):
+class SimArmNode(ServedNode):
     """A simulated arm that validates and applies :class:`MoveCommand` messages."""
 
-    def __init__(self, **kwargs) -> None:
+    def __init__(self, **kwargs: Any) -> None:
         super().__init__("sim_arm", **kwargs)
         self.arm, self._word = declare_arm(self)
         #: Joints and a grid (an arm of direction words), or none (a system).
@@ -117,7 +120,9 @@ class SimArmNode(Node):
         self._state_pub = self.create_publisher(ArmState, "arm/state", ARM_STATE_QOS)
         self.create_timer(ARM_ASSERT_PERIOD, self._assert_alive, callback_group=group)
         self._status_pub = self.create_publisher(CommandStatus, "arm/command_status", COMMAND_QOS)
-        self._joint_pub = self._marker_pub = self._description_pub = None
+        self._joint_pub: Publisher | None = None
+        self._marker_pub: Publisher | None = None
+        self._description_pub: Publisher | None = None
         if self._geometry:
             self._joint_pub = self.create_publisher(JointState, "joint_states", 10)
             self._marker_pub = self.create_publisher(MarkerArray, "arm/markers", STATE_QOS)
@@ -153,7 +158,7 @@ class SimArmNode(Node):
                                    "arm/markers or robot_description")
 
     # ------------------------------------------------------------------ parameters
-    def _on_set_parameters(self, params: Sequence) -> SetParametersResult:
+    def _on_set_parameters(self, params: Sequence[Parameter]) -> SetParametersResult:
         for p in params:
             if p.name == "state_file":
                 return SetParametersResult(successful=False, reason="state_file is read at start only")
@@ -299,13 +304,14 @@ class SimArmNode(Node):
         msg.header.stamp = now
         msg.header.frame_id = self._frame_id
         self._state_pub.publish(msg)
-        if not self._geometry:
+        geometry = self.arm.geometry
+        if geometry is None or self._marker_pub is None:  # a system: no joints, no grid
             return
-        self._marker_pub.publish(arm_markers(self._word, self.arm, frame_id=self._frame_id,
+        self._marker_pub.publish(arm_markers(self._word, geometry, frame_id=self._frame_id,
                                              stamp=now))
         self._publish_joints_locked()
 
-    def _diagnostics(self):
+    def _diagnostics(self) -> DiagnosticStatus:
         """The arm's status on ``/diagnostics`` (:mod:`robot_pip_planner.ros.diagnostics`)."""
         with self._lock:
             return arm_status(self.get_fully_qualified_name(), hardware_id(self.arm),
@@ -322,6 +328,8 @@ class SimArmNode(Node):
                                         throttle_duration_sec=5.0)
 
     def _publish_joints_locked(self) -> None:
+        if self._joint_pub is None:  # a system: no joints
+            return
         positions = joint_angles(self._word)
         motion = self._motion
         if motion is not None:

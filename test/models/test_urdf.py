@@ -106,7 +106,7 @@ def test_markers_and_model_draw_the_same_walls():
     boxes = sorted(box([c.origin.xyz[0] + s * c.geometry.size[0] / 2 for s in (-1, 1)],
                        [c.origin.xyz[1] + s * c.geometry.size[1] / 2 for s in (-1, 1)])
                    for c in model(arm).link_map["walls"].visuals)
-    walls = arm_markers(arm.home, arm, frame_id="world", stamp=Time()).markers[3]
+    walls = arm_markers(arm.home, arm.geometry, frame_id="world", stamp=Time()).markers[3]
     pts = [(p.x, p.y) for p in walls.points]
     rects = sorted(box([x for x, _ in pts[k:k + 6]], [y for _, y in pts[k:k + 6]])
                    for k in range(0, len(pts), 6))

@@ -8,6 +8,7 @@ import pytest
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.errors import InvalidInputError
 from robot_pip_planner.models.base import Move
+from robot_pip_planner.models.geometry import ArmGeometry
 from robot_pip_planner.planning.planner import plan
 from robot_pip_planner.ros.conversions import (arm_state_msg, duration_msg, joint_angles,
                                                move_from_msg, move_to_msg, plan_to_trajectory,
@@ -82,7 +83,7 @@ def test_markers_draw_the_arm_inside_its_grid():
     word = "NEESEENES"
     assert link_points(word)[-1] == (5, 0)
     assert all(0 <= y <= 1 for _x, y in link_points(word))
-    markers = arm_markers(word, 1, frame_id="world", stamp=Time(sec=1)).markers
+    markers = arm_markers(word, ArmGeometry(len(word), 1), frame_id="world", stamp=Time(sec=1)).markers
     assert [m.id for m in markers] == [0, 1, 2, 3]
     assert len(markers[0].points) == len(word) + 1
     assert all(m.header.frame_id == "world" for m in markers)
@@ -143,13 +144,13 @@ def test_markers_use_the_shared_geometry():
 
     arm = make_arm("quadrant", 4)
     word = "ENEN"
-    markers = arm_markers(word, arm, frame_id="map", stamp=Time()).markers
+    markers = arm_markers(word, arm.geometry, frame_id="map", stamp=Time()).markers
     assert [(round(q.x / 0.1), round(q.y / 0.1)) for q in markers[0].points] == arm_points(word)
     xmin, xmax, ymin, ymax = grid_extent(arm)
     grid = markers[2].points
     assert len(grid) == 2 * ((xmax - xmin + 1) + (ymax - ymin + 1))
     assert max(q.y for q in grid) == pytest.approx(0.1 * ymax)
     move = Move((4,), "N", "E")
-    moving = arm_markers(word, arm, frame_id="map", stamp=Time(), moves=[move], fraction=0.5).markers
+    moving = arm_markers(word, arm.geometry, frame_id="map", stamp=Time(), moves=[move], fraction=0.5).markers
     expected = [c for xy in interpolated_points(word, [move], 0.5) for c in xy]
     assert [c / 0.1 for q in moving[0].points for c in (q.x, q.y)] == pytest.approx(expected)
