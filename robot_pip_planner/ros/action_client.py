@@ -20,29 +20,29 @@ __all__ = ["SafeActionClient"]
 
 
 class SafeActionClient(ActionClient):
-    """:class:`rclpy.action.ActionClient` with the send/receive race closed (its
-    methods are called by name, not through ``super()``, so that mypy knows them for
-    rclpy's, whose unannotated functions it lets typed code call)."""
+    """:class:`rclpy.action.ActionClient` with the send/receive race closed.  (Its
+    methods are unannotated; mypy lets typed code call rclpy's, but not through
+    ``super()``, hence the ``type: ignore`` below.)"""
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         self._request_lock = threading.RLock()
-        ActionClient.__init__(self, *args, **kwargs)
+        super().__init__(*args, **kwargs)  # type: ignore[no-untyped-call]  # rclpy's, unannotated
 
     def take_data(self) -> Any:
         with self._request_lock:
-            return ActionClient.take_data(self)
+            return super().take_data()  # type: ignore[no-untyped-call]  # rclpy's, unannotated
 
     def send_goal_async(self, *args: Any, **kwargs: Any) -> Future:
         with self._request_lock:
-            future: Future = ActionClient.send_goal_async(self, *args, **kwargs)
+            future: Future = super().send_goal_async(*args, **kwargs)  # type: ignore[no-untyped-call]  # rclpy's
         return future
 
     def _cancel_goal_async(self, goal_handle: Any) -> Future:
         with self._request_lock:
-            future: Future = ActionClient._cancel_goal_async(self, goal_handle)
+            future: Future = super()._cancel_goal_async(goal_handle)  # type: ignore[no-untyped-call]  # rclpy's
         return future
 
     def _get_result_async(self, goal_handle: Any) -> Future:
         with self._request_lock:
-            future: Future = ActionClient._get_result_async(self, goal_handle)
+            future: Future = super()._get_result_async(goal_handle)  # type: ignore[no-untyped-call]  # rclpy's
         return future
