@@ -171,15 +171,16 @@ def _cdr_string(length: int) -> int:
     return (4 + length + 1 + 3) // 4 * 4
 
 
-def response_bytes(plan: Plan, joint_prefix: str, arm: Model[Any] | None = None) -> int:
+def response_bytes(plan: Plan, joint_prefix: str, arm: Model[Any]) -> int:
     """The size (bytes) of the serialized PlanPath response for ``plan``, from its
     counts alone (no message is built): an upper bound, exceeding the true size by at
-    most the alignment padding and the length of the message text.  ``arm``: the system
-    of a plan without geometry (its moves' cells; a :class:`ValueError` without it).
+    most the alignment padding and the length of the message text.  ``arm``: the
+    plan's model (a system's moves are counted by their cells).
 
     >>> from robot_pip_planner.models.arms import make_arm
     >>> from robot_pip_planner.planning.planner import plan
-    >>> response_bytes(plan(make_arm("strip", links=9), "home", "{1,4,7,9}"), "joint")
+    >>> arm = make_arm("strip", links=9)
+    >>> response_bytes(plan(arm, "home", "{1,4,7,9}"), "joint", arm)
     2436
     """
     word = _cdr_string(len(plan.start))
@@ -187,12 +188,10 @@ def response_bytes(plan: Plan, joint_prefix: str, arm: Model[Any] | None = None)
     n_steps = len(plan.steps)
     steps = 4 + n_steps * (4 + word)
     if plan.geometry is None:
-        if arm is None:
-            raise ValueError("the size of a plan without geometry needs its system")
         moves = [arm.encode_move(m) for step in plan.steps for m in step]
         return fixed + steps + sum(4 + 4 * len(m.links) + _cdr_string(len(m.from_dirs)) + _cdr_string(len(m.to_dirs))
                                    for m in moves)
-    counted = None if plan.course is None else plan.course.links_moved()
+    counted = plan.course.links_moved()
     links = 2 * plan.num_moves if counted is None else counted  # an arm's move: one or two links
     steps += plan.num_moves * 20 + 4 * links  # per move: links, from and to (<= 2 letters each)
     points = len(plan.euclidean.times) if plan.euclidean is not None else n_steps + 1
@@ -200,7 +199,7 @@ def response_bytes(plan: Plan, joint_prefix: str, arm: Model[Any] | None = None)
     return fixed + steps + 16 + names + 4 + points * (8 * plan.size + 44)
 
 
-def response_too_large(plan: Plan, joint_prefix: str, max_mb: float, arm: Model[Any] | None = None) -> str | None:
+def response_too_large(plan: Plan, joint_prefix: str, max_mb: float, arm: Model[Any]) -> str | None:
     """Why the PlanPath response for ``plan`` is not sent (more than ``max_mb`` MB),
     or ``None`` if it fits."""
     size = response_bytes(plan, joint_prefix, arm)
