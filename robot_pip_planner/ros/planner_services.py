@@ -1,4 +1,4 @@
-"""The planner node's services ``~/plan`` and ``~/get_pip`` (a mixin of
+"""The planner node's services ``~/plan`` and ``~/get_pip`` (a base class of
 :class:`~robot_pip_planner.ros.planner_node.PlannerNode`).
 
 Each request's strings are bounded before parsing (:func:`state_chars_limit`,
