@@ -127,13 +127,16 @@ class RosClient:
         received.subscription = self.node.create_subscription(msg_type, topic, received.append, qos)
         return received
 
-    def call(self, srv_type: Any, name: str, request: Any, timeout: float = 10.0) -> Any:
-        """Call a service (waiting for it first) and return the response."""
+    def call(self, srv_type: Any, name: str, request: Any, timeout: float = 10.0, attempts: int = 1) -> Any:
+        """Call a service (waiting for it first) and return the response.
+
+        ``attempts > 1``: for a server that has only just started and an idempotent
+        request.  Such a server may answer before it has discovered this client's reply
+        reader, and that answer is lost: the request is sent again after ``timeout``."""
         client = self._client(srv_type, name)
-        if not client.wait_for_service(timeout_sec=timeout):
-            raise TimeoutError(f"service {name} not available after {timeout} s")
-        future = client.call_async(request)
-        return wait_future(future, timeout)
+        if not client.wait_for_service(timeout_sec=timeout * attempts):
+            raise TimeoutError(f"service {name} not available after {timeout * attempts} s")
+        return retried(lambda: wait_future(client.call_async(request), timeout), attempts)
 
     def _client(self, srv_type: Any, name: str) -> Any:
         cache = self.__dict__.setdefault("_clients", {})
@@ -141,6 +144,25 @@ class RosClient:
         if key not in cache:
             cache[key] = self.node.create_client(srv_type, name)
         return cache[key]
+
+
+def retried(attempt: Callable[[], Any], attempts: int) -> Any:
+    """``attempt()``, called again (at most ``attempts`` times in all) while it raises
+    :class:`TimeoutError`."""
+    for k in range(attempts):
+        try:
+            return attempt()
+        except TimeoutError:
+            if k == attempts - 1:
+                raise
+    raise ValueError("attempts must be at least 1")
+
+
+def first_execution(ros: RosClient, pair: Pair, goal: str, attempts: int = 6, timeout: float = 5.0) -> Execution:
+    """A goal sent to a just-started planner: sent again while its goal response is lost
+    (see :meth:`RosClient.call`); only for goals whose repetition changes nothing."""
+    assert action_client(ros, pair).wait_for_server(timeout_sec=20.0), pair.logs()
+    return retried(lambda: Execution(ros, pair, goal, timeout=timeout), attempts)
 
 
 def wait_future(future: Any, timeout: float = 10.0) -> Any:
@@ -263,19 +285,26 @@ def plan_request(ros: RosClient, pair: Pair, goal: str, start: str = "", metric:
                     PlanPath.Request(start=start, goal=goal, metric=metric))
 
 
+def action_client(ros: RosClient, pair: Pair) -> Any:
+    """The test node's client of the pair's ``~/execute`` action (one per name)."""
+    from robot_pip_planner.ros.action_client import SafeActionClient
+    from robot_pip_planner_interfaces.action import ExecutePlan
+
+    cache = ros.__dict__.setdefault("_action_clients", {})
+    name = pair.planner_name("execute")
+    if name not in cache:
+        cache[name] = SafeActionClient(ros.node, ExecutePlan, name)
+    return cache[name]
+
+
 class Execution:
     """A goal sent to a pair's ``~/execute`` action, with its feedback."""
 
     def __init__(self, ros: RosClient, pair: Pair, goal: str, metric: str = "",
                  timeout: float = 15.0) -> None:
-        from robot_pip_planner.ros.action_client import SafeActionClient
         from robot_pip_planner_interfaces.action import ExecutePlan
 
-        cache = ros.__dict__.setdefault("_action_clients", {})
-        name = pair.planner_name("execute")
-        if name not in cache:
-            cache[name] = SafeActionClient(ros.node, ExecutePlan, name)
-        client = cache[name]
+        client = action_client(ros, pair)
         assert client.wait_for_server(timeout_sec=timeout), pair.logs()
         self.feedback: list[Any] = []
         self.handle = wait_future(

@@ -177,6 +177,12 @@ class Model(Protocol[M]):
         """The state of a consistent order ideal (inverse of :meth:`ideal`)."""
         ...
 
+    def rank_if_cheap(self, word: str) -> int | None:
+        """The rank of state ``word`` in the poset of states (``def:posetR``): its
+        distance from home, ``len(ideal(word))``, when it can be told in time linear in
+        :attr:`size` without building the ideal; ``None`` when it cannot."""
+        ...
+
     def moves_at(self, word: str) -> list[M]:
         """Every single legal move in state ``word``."""
         ...

@@ -326,6 +326,17 @@ class Arm:
         """Direction of the ``k``-th vertical link (particle ``k``)."""
         return "N"
 
+    def rank_if_cheap(self, word: str) -> int | None:
+        """``len(ideal(word))`` from the vertical set alone: particle ``k`` at slot ``a``
+        has made ``n + 1 - a`` moves.
+
+        >>> from robot_pip_planner.models.arms import make_arm
+        >>> make_arm("strip", 9).rank_if_cheap("NEESEENES")
+        19
+        """
+        n = self.links
+        return sum(n + 1 - a for a in self.vertical(word))
+
     def ideal(self, word: str) -> frozenset[int]:
         """The consistent order ideal of ``P`` of state ``word`` (Propositions
         ``prop:bijQ``, ``prop:bijS``): particle ``k`` at slot ``a`` has made

@@ -278,6 +278,10 @@ class PipModel:
             return False
         return True
 
+    def rank_if_cheap(self, word: str) -> int | None:
+        """Not told without the ideal."""
+        return None
+
     def ideal(self, word: str) -> frozenset[int]:
         return self._elements(word)
 

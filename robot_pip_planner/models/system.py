@@ -157,6 +157,10 @@ class SystemArm:
     def check_word(self, word: str) -> None:
         self._index(word)
 
+    def rank_if_cheap(self, word: str) -> int | None:
+        """Not told without the ideal."""
+        return None
+
     def ideal(self, word: str) -> frozenset[int]:
         """The consistent order ideal of a state."""
         return self.extracted.ideal(self._index(word))

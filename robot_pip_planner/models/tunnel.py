@@ -339,6 +339,10 @@ class TunnelArm(Arm):
             prev = d
         return out
 
+    def rank_if_cheap(self, word: str) -> int | None:
+        """Not cheap: the coral PIP's ideals are counted element by element."""
+        return None
+
     def ideal(self, word: str) -> frozenset[int]:
         self.check_word(word)
         coral = self.coral

@@ -21,10 +21,9 @@ from rclpy.node import Node
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
 from ..errors import InvalidInputError, PipPlannerError
-from ..models.arms import QuadrantArm, StripArm
 from ..poset.pip import PIP
 from ..planning.planner import Plan, check_metric, plan
-from ..models.base import AnyModel, rooted_pip, vertical_positions
+from ..models.base import AnyModel, rooted_pip
 from .arm_watch import ArmWatch
 from .conversions import move_to_msg, plan_to_trajectory, response_too_large, steps_to_msgs
 from .diagnostics import PlannerCounters
@@ -66,22 +65,19 @@ def state_chars_limit(links: int) -> int:
 
 def moves_bound(arm: AnyModel, start: str, goal: str) -> int | None:
     """An upper bound of the moves of a plan from ``start`` to ``goal`` (any notation),
-    when it is cheap to tell: for the quadrant and strip arms a state's ideal has
-    ``n + 1 - a`` elements per vertical link at position ``a``, and the plan moves across
-    ``|I(start) ^ I(goal)|`` of them.  ``None`` for other arms and unreadable states.
+    when it is cheap to tell: the plan moves across ``|I(start) ^ I(goal)|`` elements,
+    at most the sum of the two states' ranks (:meth:`~robot_pip_planner.models.base.Model.rank_if_cheap`).
+    ``None`` for models whose ranks are not cheap and for unreadable states.
 
     >>> from robot_pip_planner.models.arms import make_arm
     >>> moves_bound(make_arm("strip", 9), "home", "{1,4,7,9}")
     19
     """
-    if type(arm) not in (QuadrantArm, StripArm):
-        return None
     try:
-        words = [arm.parse_state(start), arm.parse_state(goal)]
+        a, b = arm.rank_if_cheap(arm.parse_state(start)), arm.rank_if_cheap(arm.parse_state(goal))
     except PipPlannerError:
         return None
-    n = arm.size
-    return sum(n + 1 - a for w in words for a in vertical_positions(w))
+    return None if a is None or b is None else a + b
 
 
 def small_plan(arm: AnyModel, start: str, goal: str) -> bool:

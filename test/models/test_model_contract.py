@@ -226,6 +226,12 @@ def test_plans_replay(model, metric):
         assert (p.arm, p.size, p.size_unit, p.width) == (model.name, model.size, model.size_unit, model.width)
 
 
+def test_a_cheap_rank_is_the_size_of_the_ideal(model):
+    ranks = {w: model.rank_if_cheap(w) for w in sample_states(model)}
+    assert all(r is None or r == len(model.ideal(w)) for w, r in ranks.items())
+    assert (None in ranks.values()) == (model.name not in ("quadrant", "strip")), ranks
+
+
 def test_json_names_the_size_by_its_unit(model):
     head = plan(model, model.home, sample_states(model)[-1], "moves").to_json()
     units = {"links", "vertices", "elements"}

@@ -8,7 +8,7 @@ import time
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.planning.planner import plan
-from ros_support import Execution, Pair, plan_request, start_pair, wait_planner_follows, wait_until
+from ros_support import Execution, Pair, first_execution, plan_request, start_pair, wait_planner_follows, wait_until
 
 ARM = make_arm("strip", links=9)
 GOAL = "{1,4,7,9}"
@@ -94,7 +94,7 @@ def test_an_arm_started_10_s_after_the_planner_is_used(ros, node_processes):
     planner = node_processes("planner_node", "--ros-args", "-r", "__ns:=/fault_late",
                              "-p", "move_duration:=0.02")
     pair = Pair("/fault_late", planner, planner)
-    refused = _aborted(Execution(ros, pair, GOAL, timeout=20), timeout=5)
+    refused = _aborted(first_execution(ros, pair, GOAL), timeout=5)  # no arm: nothing changes
     assert refused.message == "no arm is alive on /fault_late/arm/state"
     assert "assumed" in plan_request(ros, pair, GOAL).message
     time.sleep(10.0)

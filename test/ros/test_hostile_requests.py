@@ -8,7 +8,7 @@ import random
 import pytest
 
 from robot_pip_planner.ros.guard import MESSAGE_LIMIT, QUOTE_LIMIT
-from ros_support import Execution, plan_request
+from ros_support import Execution, first_execution, plan_request
 
 HUGE = 100_000
 
@@ -74,7 +74,7 @@ def test_plan_before_any_arm_says_the_start_is_assumed(ros, node_processes):
     planner = node_processes("planner_node", "--ros-args", "-r", "__ns:=/alone",
                              "-p", "initial_state:='{2,5}'")
     response = ros.call(PlanPath, "/alone/robot_pip_planner/plan",
-                        PlanPath.Request(goal="home"), timeout=20)
+                        PlanPath.Request(goal="home"), timeout=5, attempts=6)
     assert response.success, planner.output()
     assert response.start == "ENEESEEEE"
     assert "start ENEESEEEE assumed: no state from the arm on /alone/arm/state yet" in response.message
@@ -89,15 +89,7 @@ def test_a_goal_with_no_arm_alive_fails_at_once_with_the_reason(ros, node_proces
 
     planner = node_processes("planner_node", "--ros-args", "-r", "__ns:=/armless")
     pair = Pair("/armless", planner, planner)
-    # A server that has only just appeared may not yet have discovered this client, and
-    # then its goal response is lost: send again (a goal without an arm changes nothing).
-    for attempt in range(6):
-        try:
-            run = Execution(ros, pair, "{2,5}", timeout=5)
-            break
-        except TimeoutError:
-            if attempt == 5:
-                raise
-    status, result = run.result(timeout=5)
+    # a goal without an arm changes nothing: it may be sent again
+    status, result = first_execution(ros, pair, "{2,5}").result(timeout=5)
     assert status == GoalStatus.STATUS_ABORTED and not result.success
     assert result.message == "no arm is alive on /armless/arm/state"
