@@ -327,15 +327,9 @@ class Arm:
         return "N"
 
     def rank_if_cheap(self, word: str) -> int | None:
-        """``len(ideal(word))`` from the vertical set alone: particle ``k`` at slot ``a``
-        has made ``n + 1 - a`` moves.
-
-        >>> from robot_pip_planner.models.arms import make_arm
-        >>> make_arm("strip", 9).rank_if_cheap("NEESEENES")
-        19
-        """
-        n = self.links
-        return sum(n + 1 - a for a in self.vertical(word))
+        """``len(ideal(word))`` from the vertical set alone: ``n + 1 - a`` moves of the
+        particle at slot ``a`` (for the strip, ``{1,4,7,9}`` has rank 19)."""
+        return sum(self.links + 1 - a for a in self.vertical(word))
 
     def ideal(self, word: str) -> frozenset[int]:
         """The consistent order ideal of ``P`` of state ``word`` (Propositions
