@@ -14,15 +14,16 @@ from __future__ import annotations
 import bisect
 from collections.abc import Callable
 from pathlib import Path
-from typing import NamedTuple
+from typing import NamedTuple, Protocol
 
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from ..errors import InvalidInputError
 from ..models.base import Move
-from ..models.geometry import grid_extent
+from ..planning.euclidean import EuclideanPath
 from ..planning.planner import Plan
-from .artist import StateArtist, panel_frame, plan_header
+from .artist import StateArtist, panel_frame, plan_geometry, plan_header
 from .style import MAX_GIF_FRAMES, MAX_GIF_STEPS, is_tall, new_figure
 
 
@@ -40,6 +41,15 @@ class GifFrame(NamedTuple):
     fraction: float
     duration_ms: int
     time: float = 0.0
+
+
+class _PixelCanvas(Protocol):
+    """What an animation reads of its canvas (matplotlib's Agg canvas, whose methods are
+    not annotated): drawing the figure and the RGBA pixels drawn."""
+
+    def draw(self) -> None: ...
+
+    def buffer_rgba(self) -> memoryview: ...
 
 
 def _durations(total_ms: float, count: int) -> list[int]:
@@ -60,8 +70,9 @@ def gif_frames(p: Plan, *, fps: float = 10.0, max_frames: int = MAX_GIF_FRAMES,
     runs faster than one per ``move_duration``): ``length * move_duration`` seconds in
     evenly spaced frames.
     """
-    if _geodesic(p):
-        return _geodesic_frames(p, fps=fps, max_frames=max_frames, hold_ms=hold_ms)
+    e = _geodesic(p)
+    if e is not None:
+        return _geodesic_frames(p, e, fps=fps, max_frames=max_frames, hold_ms=hold_ms)
     k = len(p.steps)
     if k > MAX_GIF_STEPS:
         raise InvalidInputError(f"{k} steps are too many to animate (at most {MAX_GIF_STEPS}); draw a PNG instead")
@@ -78,13 +89,13 @@ def gif_frames(p: Plan, *, fps: float = 10.0, max_frames: int = MAX_GIF_FRAMES,
     return frames
 
 
-def _geodesic(p: Plan) -> bool:
+def _geodesic(p: Plan) -> EuclideanPath | None:
+    """The geodesic the animation of ``p`` follows, if any (a path of at least one piece)."""
     e = p.euclidean
-    return e is not None and len(e.times) >= 2
+    return e if e is not None and len(e.times) >= 2 else None
 
 
-def _geodesic_frames(p: Plan, *, fps: float, max_frames: int, hold_ms: int) -> list[GifFrame]:
-    e = p.euclidean
+def _geodesic_frames(p: Plan, e: EuclideanPath, *, fps: float, max_frames: int, hold_ms: int) -> list[GifFrame]:
     times = e.times
     total_s = e.length * p.move_duration
     count = max(1, min(max_frames, round(fps * total_s)))
@@ -103,8 +114,8 @@ def _geodesic_frames(p: Plan, *, fps: float, max_frames: int, hold_ms: int) -> l
 
 def _pose(p: Plan, fm: GifFrame) -> tuple[str, list[Move], list[float], str]:
     """The state, the moves under way with their fractions, and a caption for a frame."""
-    if _geodesic(p):
-        e = p.euclidean
+    e = _geodesic(p)
+    if e is not None:
         k, w = fm.step, fm.fraction
         tau = (1 - w) * e.times[k] + w * e.times[k + 1]
         under_way = [(m, f) for m, f, before in zip(e.moves, e.progress_at(tau), e.progress(k))
@@ -133,7 +144,7 @@ def write_gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_fr
     from PIL import Image
 
     frames = gif_frames(p, fps=fps, max_frames=max_frames)
-    extent = grid_extent(p)
+    extent = plan_geometry(p).extent
     fr = panel_frame(extent)
     square = is_tall(extent)
     panel_w = min(8.0, max(4.5, 0.4 * p.size + 1.5)) if square else min(12.0, max(5.5, 0.45 * p.size + 1.0))
@@ -147,7 +158,7 @@ def write_gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_fr
     status = fig.text(0.2 / width, 1 - 0.38 / height, "", ha="left", va="top", fontsize=8.5)
     ax = fig.add_axes((0.2 / width, 0.2 / height, panel_w / width, panel_h / height))
     art = StateArtist(ax, extent, p.size)
-    canvas = fig.canvas
+    canvas: _PixelCanvas = FigureCanvasAgg(fig)
     images = []
     for count, fm in enumerate(frames, 1):
         word, moves, fractions, caption = _pose(p, fm)

@@ -13,13 +13,15 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.collections import EllipseCollection, LineCollection
 from matplotlib.patches import Rectangle
+from matplotlib.text import Annotation
 
-from ..models.base import Move
+from ..errors import InvalidInputError
+from ..models.base import Geometry, Move
 from ..models.geometry import (
     arm_points,
-    grid_extent,
     interpolated_points,
     moving_links,
     particle_hop,
@@ -32,6 +34,7 @@ from .style import (
     GRID_COLOR,
     MOVE_COLOR,
     PARTICLE_COLORS,
+    Extent,
     ellipsize,
     vertical_text,
 )
@@ -49,15 +52,17 @@ class PanelFrame(NamedTuple):
     top: float  # top of the grid
 
 
-def panel_frame(extent: tuple[int, int, int, int]) -> PanelFrame:
+def panel_frame(extent: Extent) -> PanelFrame:
     x0, x1, y0, y1 = extent
     board_y = y0 - 1.9
     return PanelFrame(x0 - 0.6, x1 + 1.4, board_y - 0.75, y1 + 0.35, board_y, y1)
 
 
-def points_per_unit(ax) -> float:
-    fig = ax.figure
-    width_in = ax.get_position().width * fig.get_figwidth()
+def points_per_unit(ax: Axes) -> float:
+    fig = ax.get_figure(root=True)
+    if fig is None:
+        raise ValueError("the axes is in no figure")
+    width_in: float = ax.get_position().width * fig.get_figwidth()
     lo, hi = ax.get_xlim()
     return width_in * 72.0 / (hi - lo)
 
@@ -65,7 +70,7 @@ def points_per_unit(ax) -> float:
 class StateArtist:
     """Draws a state of an arm into an axes and can redraw it part-way through a step."""
 
-    def __init__(self, ax, extent: tuple[int, int, int, int], links: int, *, slot_numbers: bool = True) -> None:
+    def __init__(self, ax: Axes, extent: Extent, links: int, *, slot_numbers: bool = True) -> None:
         self.ax = ax
         self.links = links
         self.frame = fr = panel_frame(extent)
@@ -109,7 +114,7 @@ class StateArtist:
         self.particles = EllipseCollection([], [], [], units="xy", offsets=np.zeros((0, 2)),
                                            offset_transform=ax.transData, zorder=5, gid="particles")
         ax.add_collection(self.particles)
-        self.hops: list = []
+        self.hops: list[Annotation] = []
         self.outside = EllipseCollection([], [], [], units="xy", offsets=np.zeros((0, 2)),
                                          offset_transform=ax.transData, facecolors="none",
                                          edgecolors=MOVE_COLOR, linestyles="dashed", zorder=4)
@@ -140,8 +145,8 @@ class StateArtist:
         self.particles.set_widths(np.full(n, 0.78))
         self.particles.set_heights(np.full(n, 0.78))
         self.particles.set_angles(np.zeros(n))
-        self.particles.set_facecolors([PARTICLE_COLORS.get(p.direction, ARM_COLOR) for p in parts])
-        self.particles.set_edgecolors(["white"] * n)
+        self.particles.set_facecolor([PARTICLE_COLORS.get(p.direction, ARM_COLOR) for p in parts])
+        self.particles.set_edgecolor(["white"] * n)
         self.particles.stale = True
         for h in self.hops:
             h.remove()
@@ -167,8 +172,16 @@ class StateArtist:
                 self.hops.append(arrow)
 
 
+def plan_geometry(p: Plan) -> Geometry:
+    """The arm geometry of ``p``; an :class:`InvalidInputError` for a plan of a model
+    without one (a system)."""
+    if p.geometry is None:
+        raise InvalidInputError(f"cannot draw a plan of {p.arm!r}: it has no arm geometry to draw")
+    return p.geometry
+
+
 def plan_header(p: Plan) -> tuple[str, str]:
-    x0, x1, y0, y1 = grid_extent(p)
+    x0, x1, y0, y1 = plan_geometry(p).extent
     line1 = (f"{p.arm} arm, {p.size} links in a {y1 - y0} \u00d7 {x1 - x0} grid   \u2014   "
              f"metric: {p.metric}")
     line2 = (f"{ellipsize(vertical_text(p.start), 60)}  \u2192  {ellipsize(vertical_text(p.goal), 60)}:   "

@@ -19,12 +19,14 @@ from __future__ import annotations
 
 import math
 
+from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
 from ..models.base import AnyModel
 from ..planning.planner import Plan
+from ..poset.pip import PIP
 from .pip_figure import hasse_layout
 from .style import ARM_COLOR, BORDER_COLOR, GRID_COLOR, INCONSISTENT_COLOR, MOVE_COLOR, ellipsize, new_figure
 
@@ -84,7 +86,8 @@ def ideal_plan_figure(p: Plan, model: AnyModel) -> Figure:
     return fig
 
 
-def _draw_ideal(ax, model: AnyModel, pip, pos, ideal: frozenset[int], moving: frozenset[int]) -> None:
+def _draw_ideal(ax: Axes, model: AnyModel, pip: PIP, pos: dict[int, tuple[float, float]], ideal: frozenset[int],
+                moving: frozenset[int]) -> None:
     ax.add_collection(LineCollection([[pos[a], pos[b]] for a, b in pip.covers()], colors=GRID_COLOR,
                                      linewidths=1.0, zorder=1))
     ax.add_collection(LineCollection([[pos[a], pos[b]] for a, b in pip.minimal_inconsistent_pairs()],

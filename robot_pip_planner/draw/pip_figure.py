@@ -13,6 +13,9 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
+from matplotlib.artist import Artist
+from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
@@ -87,17 +90,20 @@ def _node_text(arm: AnyModel, i: int) -> str:
     return ellipsize(arm.element_name(i).strip("()"), 7)
 
 
-def _ranks(pip) -> dict[int, int]:
+def _ranks(pip: PIP) -> dict[int, int]:
     layers = longest_chain_layers(range(len(pip)), lambda x: pip.lower_covers(x))
     return {x: r for r, layer in enumerate(layers) for x in layer}
 
 
-def _curve(a, b, bend: float = 0.18, samples: int = 16) -> np.ndarray:
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    d = b - a
-    ctrl = (a + b) / 2 + bend * np.array([-d[1], d[0]])
+def _curve(a: tuple[float, float], b: tuple[float, float], bend: float = 0.18,
+           samples: int = 16) -> npt.NDArray[np.float64]:
+    """``samples`` points of a bent curve from ``a`` to ``b`` (a quadratic Bezier curve)."""
+    p, q = np.asarray(a, float), np.asarray(b, float)
+    d = q - p
+    ctrl = (p + q) / 2 + bend * np.array([-d[1], d[0]])
     t = np.linspace(0, 1, samples)[:, None]
-    return (1 - t) ** 2 * a + 2 * (1 - t) * t * ctrl + t ** 2 * b
+    curve: npt.NDArray[np.float64] = (1 - t) ** 2 * p + 2 * (1 - t) * t * ctrl + t ** 2 * q
+    return curve
 
 
 @dataclass
@@ -163,7 +169,7 @@ def _diagram(arm: AnyModel, root: str | None, goal: str | None) -> _Diagram:
     return d
 
 
-def _axes(d: _Diagram):
+def _axes(d: _Diagram) -> tuple[Figure, Axes, float, float]:
     """The figure, its one axes, the figure's width and the space above the axes (inches)."""
     xlo, xhi, ylo, yhi = d.box
     ux, uy = d.unit
@@ -192,14 +198,14 @@ def _draw_title(fig: Figure, d: _Diagram, width: float, height: float) -> None:
     sub = (f"{d.n} elements, {len(d.pip.covers())} covers, {len(d.pip.minimal_inconsistent_pairs())} "
            "minimal inconsistent pairs")
     if d.goal is not None:
-        goal = ellipsize(vertical_text(d.goal) if d.arm.geometry else d.arm.describe_state(d.goal), 40)
+        goal = ellipsize(vertical_text(d.goal) if d.arm.geometry is not None else d.arm.describe_state(d.goal), 40)
         sub += (f"\nB = the ideal of the goal {goal}: {len(d.B)} moves in "
                 f"{len(d.steps)} step{'s' if len(d.steps) != 1 else ''} of the normal cube path")
     fig.text(0.2 / width, 1 - 0.12 / height, title, ha="left", va="top", fontsize=11, weight="bold")
     fig.text(0.2 / width, 1 - 0.4 / height, sub, ha="left", va="top", fontsize=8.5, linespacing=1.4)
 
 
-def _draw_relations(ax, d: _Diagram) -> None:
+def _draw_relations(ax: Axes, d: _Diagram) -> None:
     """The step bands, the covers (inside and outside B) and the minimal inconsistent pairs."""
     for s in range(len(d.steps)):
         ax.axhspan(s - 0.5, s + 0.5, color="#ebfbee" if s % 2 == 0 else "#d3f9d8", zorder=0, lw=0)
@@ -228,7 +234,7 @@ def _colours(d: _Diagram, i: int) -> tuple[str, str]:
     return ("#f3d9fa" if i in undo else "white"), (UNDO_COLOR if i in undo else "#343a40")
 
 
-def _draw_elements(ax, d: _Diagram) -> None:
+def _draw_elements(ax: Axes, d: _Diagram) -> None:
     n, (ux, uy) = d.n, d.unit
     face, edge = zip(*(_colours(d, i) for i in range(n))) if n else ((), ())
     pts = np.array([d.pos[i] for i in range(n)]).reshape(n, 2)
@@ -243,7 +249,7 @@ def _draw_elements(ax, d: _Diagram) -> None:
                     va="center", color=color, zorder=4)
 
 
-def _annotate_axes(ax, d: _Diagram) -> None:
+def _annotate_axes(ax: Axes, d: _Diagram) -> None:
     particles = _slots(d.arm, d.n) is not None
     ax.set_xlabel("slot the move brings its particle to (labels k,t: particle k's t-th move)" if particles
                   else "elements of each rank, ordered by their lower covers", fontsize=8)
@@ -259,7 +265,7 @@ def _annotate_axes(ax, d: _Diagram) -> None:
 
 
 def _draw_legend(fig: Figure, d: _Diagram, width: float, height: float, top: float) -> None:
-    handles = [Line2D([], [], color="#343a40", lw=1.2, label="cover (lower < upper)")]
+    handles: list[Artist] = [Line2D([], [], color="#343a40", lw=1.2, label="cover (lower < upper)")]
     if d.pip.minimal_inconsistent_pairs():
         handles.append(Line2D([], [], color=INCONSISTENT_COLOR, lw=1.4, ls=(0, (1, 1.6)),
                               label="minimal inconsistent pair"))

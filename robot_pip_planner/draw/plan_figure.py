@@ -11,6 +11,7 @@ True
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -19,14 +20,16 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Rectangle
 
 from ..errors import InvalidInputError
-from ..models.geometry import arm_points, grid_extent
+from ..models.base import Move
+from ..models.geometry import arm_points
 from ..planning.planner import Plan
-from .artist import StateArtist, panel_frame, plan_header
+from .artist import StateArtist, panel_frame, plan_geometry, plan_header
 from .pyramid_panel import draw_pyramid, pyramid_height
 from .style import (
     ARM_COLOR,
     BORDER_COLOR,
     FIG_MAX_HEIGHT,
+    Extent,
     FIG_MAX_WIDTH,
     MAX_PANEL_LINKS,
     MAX_PANELS,
@@ -50,19 +53,16 @@ def plan_figure(p: Plan, *, compact: bool | None = None, pyramid: bool = False) 
     (:mod:`~robot_pip_planner.draw.pyramid_panel`); in the compact view an extra row of
     two axes, the start's and the goal's.  A plan of a model without geometry (a system)
     is an :class:`InvalidInputError`."""
-    if p.geometry is None:
-        raise InvalidInputError(f"cannot draw a plan of {p.arm!r}: it has no arm geometry to draw")
+    extent = plan_geometry(p).extent
     if pyramid and p.arm != "strip":
         raise InvalidInputError(f"the pyramid view unfolds the strip arm into the pyramid, not the {p.arm[:60]} "
                                 "arm (Proposition prop:model2)")
     if compact is None:
         compact = len(p.states) > MAX_PANELS or p.size > MAX_PANEL_LINKS
-    return _compact_figure(p, pyramid) if compact else _panels_figure(p, pyramid)
+    return _compact_figure(p, extent, pyramid) if compact else _panels_figure(p, extent, pyramid)
 
 
-
-
-def _panel_width(p: Plan, extent) -> tuple[float, float]:
+def _panel_width(p: Plan, extent: Extent) -> tuple[float, float]:
     """Preferred and smallest panel width (inches)."""
     if is_tall(extent):
         return min(4.2, max(2.4, 0.28 * p.size + 1.2)), 2.4
@@ -84,7 +84,7 @@ class _Layout(NamedTuple):
 _TITLE_H, _GAP_W, _GAP_H, _MARGIN, _HEADER_H, _LEGEND_H = 0.28, 0.22, 0.12, 0.25, 0.62, 0.3
 
 
-def _panels_layout(p: Plan, extent, pyramid: bool) -> _Layout:
+def _panels_layout(p: Plan, extent: Extent, pyramid: bool) -> _Layout:
     """Shrink the panels (down to the smallest width) until the figure is at most
     :data:`FIG_MAX_HEIGHT` high."""
     fr = panel_frame(extent)
@@ -105,15 +105,14 @@ def _panels_layout(p: Plan, extent, pyramid: bool) -> _Layout:
     return _Layout(panel_w, panel_h, pyr_h, cols, rows, width, height)
 
 
-def _panel_title(p: Plan, k: int, step, title_chars: int) -> str:
+def _panel_title(p: Plan, k: int, step: Sequence[Move], title_chars: int) -> str:
     word = p.states[k]
     what = "start" if k == 0 else "goal" if k == len(p.states) - 1 else f"after step {k}"
     nxt = f"   \u2192 {len(step)} move{'s' if len(step) != 1 else ''}" if step else ""
     return f"{k}: {what}  " + ellipsize(vertical_text(word), title_chars - len(what) - len(nxt)) + nxt
 
 
-def _panels_figure(p: Plan, pyramid: bool = False) -> Figure:
-    extent = grid_extent(p)
+def _panels_figure(p: Plan, extent: Extent, pyramid: bool = False) -> Figure:
     lay = _panels_layout(p, extent, pyramid)
     width, height = lay.width, lay.height
     fig = new_figure(width, height)
@@ -156,8 +155,8 @@ def _plan_legend(fig: Figure, x: float, y: float, p: Plan) -> None:
                fontsize=8, handlelength=2.0, columnspacing=1.4, borderaxespad=0, borderpad=0)
 
 
-def _compact_figure(p: Plan, pyramid: bool = False) -> Figure:
-    square = is_tall(grid_extent(p))
+def _compact_figure(p: Plan, extent: Extent, pyramid: bool = False) -> Figure:
+    square = is_tall(extent)
     width = 14.0
     arm_h = 5.0 if square else 2.9  # side by side (square grids) or one above the other
     board_h = 5.5
@@ -169,7 +168,7 @@ def _compact_figure(p: Plan, pyramid: bool = False) -> Figure:
              weight="bold")
     fig.text(0.25 / width, 1 - 0.4 / height, line2, ha="left", va="top", fontsize=9.5)
     for j, (word, name) in enumerate([(p.start, "start"), (p.goal, "goal")]):
-        _compact_arm(fig, p, j, word, name, arm_h)
+        _compact_arm(fig, p, extent, j, word, name, arm_h)
         if pyramid:  # the row between the arms (top-aligned) and the board (bottom-aligned)
             box = (0.4 + j * 6.9, 0.95 + arm_h + 0.55 + pyr_h - 0.2, 6.4, pyr_h - 0.5)
             pax = fig.add_axes((box[0] / width, 1 - box[1] / height, box[2] / width, box[3] / height),
@@ -180,10 +179,10 @@ def _compact_figure(p: Plan, pyramid: bool = False) -> Figure:
     return fig
 
 
-def _compact_arm(fig: Figure, p: Plan, j: int, word: str, name: str, arm_h: float) -> None:
+def _compact_arm(fig: Figure, p: Plan, extent: Extent, j: int, word: str, name: str, arm_h: float) -> None:
     """The start (``j = 0``) or goal arm of the compact view, in its grid."""
     width, height = fig.get_figwidth(), fig.get_figheight()
-    x0, x1, y0, y1 = extent = grid_extent(p)
+    x0, x1, y0, y1 = extent
     square = is_tall(extent)
     top = 0.95
     if square:

@@ -14,6 +14,7 @@ Examples
 """
 from __future__ import annotations
 
+from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.patches import Polygon
 
@@ -52,7 +53,7 @@ def _outline(n: int) -> list[tuple[int, int]]:
     return left + right[::-1]
 
 
-def draw_pyramid(ax, word: str, n: int, *, color: str = ARM_COLOR, lattice: bool = True,
+def draw_pyramid(ax: Axes, word: str, n: int, *, color: str = ARM_COLOR, lattice: bool = True,
                  ls: str = "-", legend: str | None = None) -> None:
     """Draw ``Pyr_n`` (with its lattice) and the F-path of ``word`` into ``ax``; the
     path is the line with gid ``"fpath"`` (in the legend as ``legend``, if given)."""

@@ -15,8 +15,10 @@ from ..errors import InvalidInputError
 from ..models.base import format_vertical, vertical_positions
 
 try:
+    from matplotlib.artist import Artist
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
+    from matplotlib.ticker import MaxNLocator
 except ImportError as exc:  # pragma: no cover - matplotlib is in requirements.txt
     raise ImportError("drawing pictures needs matplotlib (pip install matplotlib)") from exc
 
@@ -45,6 +47,10 @@ UNDO_COLOR = "#9c36b5"
 INCONSISTENT_COLOR = "#e03131"
 FIG_MAX_WIDTH = 17.0  # inches
 FIG_MAX_HEIGHT = 20.0
+
+#: The grid of an arm, ``(xmin, xmax, ymin, ymax)`` (:attr:`Geometry.extent
+#: <robot_pip_planner.models.base.Geometry.extent>`).
+Extent = tuple[int, int, int, int]
 
 
 # ---------------------------------------------------------------- files
@@ -84,15 +90,15 @@ def ellipsize(text: str, limit: int) -> str:
     return text if len(text) <= limit else text[: max(1, limit - 1)] + "\u2026"
 
 
-def is_tall(extent) -> bool:
+def is_tall(extent: Extent) -> bool:
     """Whether the grid is about as high as long (the quadrant) rather than a strip."""
     x0, x1, y0, y1 = extent
     return y1 - y0 > 2 and 2 * (y1 - y0) >= x1 - x0
 
 
-def legend_columns(handles, width_in: float, fontsize: float) -> int:
+def legend_columns(handles: Sequence[Artist], width_in: float, fontsize: float) -> int:
     """As many columns as fit in ``width_in`` (a rough estimate of the text widths)."""
-    item = [0.55 + len(h.get_label()) * fontsize * 0.55 / 72 for h in handles]
+    item = [0.55 + len(str(h.get_label())) * fontsize * 0.55 / 72 for h in handles]
     for rows in range(1, len(handles) + 1):
         cols = math.ceil(len(handles) / rows)
         widest = sum(max(item[c::cols]) for c in range(cols))
@@ -101,8 +107,7 @@ def legend_columns(handles, width_in: float, fontsize: float) -> int:
     return 1
 
 
-def int_locator():
-    from matplotlib.ticker import MaxNLocator
-
+def int_locator() -> MaxNLocator:
+    """Ticks at integers only (at most 12 intervals)."""
     return MaxNLocator(integer=True, nbins=12)
 
