@@ -61,7 +61,7 @@ def panel_frame(extent: Extent) -> PanelFrame:
 def points_per_unit(ax: Axes) -> float:
     fig = ax.get_figure(root=True)
     if fig is None:
-        raise ValueError("the axes is in no figure")
+        raise InvalidInputError("the axes is in no figure")
     width_in: float = ax.get_position().width * fig.get_figwidth()
     lo, hi = ax.get_xlim()
     return width_in * 72.0 / (hi - lo)
