@@ -153,6 +153,7 @@ def write_gif(p: Plan, path: Path, *, fps: float = 10.0, dpi: float = 80, max_fr
     head = 0.75
     width, height = panel_w + 0.4, panel_h + head + 0.2
     fig = new_figure(width, height)
+    fig.set_dpi(dpi)
     line1, _ = plan_header(p)
     fig.text(0.2 / width, 1 - 0.08 / height, line1, ha="left", va="top", fontsize=9, weight="bold")
     status = fig.text(0.2 / width, 1 - 0.38 / height, "", ha="left", va="top", fontsize=8.5)

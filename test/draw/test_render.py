@@ -114,6 +114,9 @@ def test_gif_animation(tmp_path):
         assert im.info.get("loop") == 0
         im.seek(1)
         assert im.info["duration"] == expected[1].duration_ms
+        small = im.size
+    with Image.open(render.render_plan(p, tmp_path / "big.gif", fps=6, dpi=60)) as big:
+        assert all(abs(b - 2 * s) <= 1 for s, b in zip(small, big.size)), (small, big.size)
 
 
 def test_geodesic_animation_is_continuous(tmp_path):
