@@ -115,15 +115,11 @@ def write_pieces(pieces: Iterable[str], end: str | None) -> None:
     out.flush()
 
 
-def format_plan(p: Plan, title: str | None = None) -> str:
-    """The plan as text for people (``title``: the model's, default: an arm's)."""
-    return "\n".join(plan_lines(p, title=title))
-
-
 def plan_lines(p: Plan, *, states: bool = True, title: str | None = None,
                show: Callable[[str], str] | None = None, note: str | None = None,
                show_move: Callable[[Move], str] | None = None) -> Iterator[str]:
-    """The lines of :func:`format_plan`, one by one (``states=False``: no state words;
+    """The plan as text for people, line by line (``title``: the model's, default: an
+    arm's; ``states=False``: no state words;
     ``show``: how a state is written; ``show_move``: how an arm's move is (with
     ``show``'s :func:`~robot_pip_planner.paper.pyramid.unfold`: :func:`_unfolded_move`);
     default: as they are; ``note``: a second header line)."""
