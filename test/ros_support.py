@@ -91,34 +91,18 @@ class Received(list):
 
 
 class RosClient:
-    """An rclpy context and node in the test process, spun in a background thread."""
+    """An rclpy context and node in the test process, spun in a background thread
+    (a :class:`~robot_pip_planner.ros.runtime.BackgroundNode`; rclpy is imported here,
+    so that the tests without ROS can import this module)."""
 
     def __init__(self, name: str = "test_client") -> None:
-        import rclpy
-        from rclpy.context import Context
-        from rclpy.executors import MultiThreadedExecutor
+        from robot_pip_planner.ros.runtime import BackgroundNode
 
-        self.context = Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node(name, context=self.context)
-        self.executor = MultiThreadedExecutor(num_threads=4, context=self.context)
-        self.executor.add_node(self.node)
-        self._thread = threading.Thread(target=self._spin, daemon=True)
-        self._thread.start()
-
-    def _spin(self) -> None:
-        from rclpy.executors import ExternalShutdownException
-
-        try:
-            self.executor.spin()
-        except (ExternalShutdownException, Exception):  # pragma: no cover - shutdown race
-            pass
+        self._ros = BackgroundNode(name, threads=4)
+        self.node = self._ros.node
 
     def close(self) -> None:
-        self.executor.shutdown(timeout_sec=2.0)
-        self._thread.join(timeout=2.0)
-        self.node.destroy_node()
-        self.context.try_shutdown()
+        self._ros.close()
 
     # -- helpers ---------------------------------------------------------------------
     def collect(self, msg_type: Any, topic: str, qos: Any = 10) -> Received:

@@ -38,36 +38,19 @@ class DemoClient:
     """An rclpy node of the demo, spun in a background thread."""
 
     def __init__(self, ns: str) -> None:
-        import rclpy
-        from rclpy.context import Context
-        from rclpy.executors import MultiThreadedExecutor
-
         from robot_pip_planner_interfaces.action import ExecutePlan
         from robot_pip_planner_interfaces.srv import PlanPath
 
-        from ..ros.action_client import SafeActionClient
+        from .action_client import SafeActionClient
+        from .runtime import BackgroundNode
 
-        self.context = Context()
-        rclpy.init(args=[], context=self.context)
-        self.node = rclpy.create_node("pip_demo", namespace=ns, context=self.context)
+        self.ros = BackgroundNode("pip_demo", namespace=ns, threads=2)
+        self.node = self.ros.node
         self.plan_client = self.node.create_client(PlanPath, "robot_pip_planner/plan")
         self.action = SafeActionClient(self.node, ExecutePlan, "robot_pip_planner/execute")
-        self.executor = MultiThreadedExecutor(num_threads=2, context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self._spin, daemon=True)
-        self.thread.start()
-
-    def _spin(self) -> None:
-        try:
-            self.executor.spin()
-        except Exception:  # noqa: BLE001 - shutdown races end the thread
-            pass
 
     def close(self) -> None:
-        self.executor.shutdown(timeout_sec=2.0)
-        self.thread.join(timeout=2.0)
-        self.node.destroy_node()
-        self.context.try_shutdown()
+        self.ros.close()
 
     @staticmethod
     def _wait(future: Future, seconds: float, what: str, check: Callable[[], None]) -> Any:

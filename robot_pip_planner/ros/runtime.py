@@ -1,5 +1,6 @@
-"""rclpy helpers shared by the recorder and the replay: a node spun in a background
-thread, message classes by type name, and QoS conversions to ``rosbags``."""
+"""rclpy helpers: a node spun in a background thread (the recorder, the replay, the
+demo's client and the tests' client), message classes by type name, and QoS
+conversions to ``rosbags``."""
 from __future__ import annotations
 
 import importlib
@@ -8,7 +9,7 @@ from typing import Any
 
 import rclpy
 from rclpy.context import Context
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import Executor, ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.signals import SignalHandlerOptions
@@ -21,21 +22,23 @@ __all__ = ["BackgroundNode", "message_class", "to_bag_qos", "join_name"]
 
 
 class BackgroundNode:
-    """An rclpy node in a context of its own, spun by a single-threaded executor in a
-    daemon thread.  Signals are left to the caller (rclpy installs no handlers)."""
+    """An rclpy node in a context of its own (in ``namespace``, if given), spun in a
+    daemon thread by an executor of ``threads`` threads (one: a single-threaded
+    executor).  Signals are left to the caller (rclpy installs no handlers)."""
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, *, namespace: str | None = None, threads: int = 1) -> None:
         self.context = Context()
         rclpy.init(args=[], context=self.context, signal_handler_options=SignalHandlerOptions.NO)
         try:
-            self.node: Node = rclpy.create_node(name, context=self.context,
+            self.node: Node = rclpy.create_node(name, namespace=namespace, context=self.context,
                                                 start_parameter_services=False)
         except BaseException:
             self.context.try_shutdown()
             raise
         self.error: Exception | None = None  #: what stopped the executor, if not close()
         self._closing = False
-        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor: Executor = (SingleThreadedExecutor(context=self.context) if threads == 1
+                                   else MultiThreadedExecutor(num_threads=threads, context=self.context))
         self.executor.add_node(self.node)
         self._thread: threading.Thread | None = threading.Thread(target=self._spin, name=f"{name}-spin",
                                                                  daemon=True)
