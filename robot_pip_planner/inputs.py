@@ -15,10 +15,9 @@ digits, or expand YAML aliases.  Every refusal is an
     at most :data:`MAX_NUMBER_DIGITS` digits, no ``NaN``/``Infinity``/``1e400``.
 ``load_yaml(text, where)``
     YAML with the same bounds, at most :data:`MAX_YAML_NODES` nodes and no aliases.
-``show(value)``
-    a short excerpt (:data:`~robot_pip_planner.models.notation.EXCERPT_CHARS` characters) of
-    a parsed value for an error message (strings as
-    :func:`~robot_pip_planner.models.notation.excerpt` quotes them).
+``show_path(path)``
+    a file name quoted for an error message (:func:`~robot_pip_planner.text.excerpt`,
+    at most :data:`PATH_EXCERPT_CHARS` characters).
 
 Examples
 --------
@@ -32,8 +31,8 @@ robot_pip_planner.errors.InvalidInputError: moves: nested deeper than MAX_NESTIN
 Traceback (most recent call last):
 ...
 robot_pip_planner.errors.InvalidInputError: system.yaml: YAML aliases (*x) are not allowed (line 2, column 4)
->>> show(list(range(1000)))
-'[0, 1, 2, 3, 4, 5, ...]'
+>>> show_path("/tmp/" + "x" * 300)[-20:]
+'... (305 characters)'
 """
 from __future__ import annotations
 
@@ -41,28 +40,25 @@ import json
 import math
 import os
 import re
-import reprlib
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from .errors import InvalidInputError
-from .models.notation import EXCERPT_CHARS, excerpt
+from .text import EXCERPT_CHARS, excerpt
 
 __all__ = [
     "MAX_INPUT_BYTES",
     "MAX_NESTING",
     "MAX_NUMBER_DIGITS",
     "MAX_YAML_NODES",
-    "EXCERPT_CHARS",
     "PATH_EXCERPT_CHARS",
     "check_path",
     "read_text",
     "read_stream",
     "load_json",
     "load_yaml",
-    "show",
     "show_path",
 ]
 
@@ -80,22 +76,9 @@ PATH_EXCERPT_CHARS = 200
 _STRINGS = re.compile(r'"(?:[^"\\]|\\.)*"', re.DOTALL)
 _BRACKETS = re.compile(r"[^\[\]{}]+")
 _YAML_NUMBER = re.compile(r"[-+]?(?:0x[0-9a-fA-F_]+|0b[01_]+|[0-9][0-9_:.]*(?:[eE][-+]?[0-9]+)?)")
-_REPR = reprlib.Repr()
-_REPR.maxstring = _REPR.maxother = 40
-_REPR.maxlevel = 3
-
-
-def show(value: Any, limit: int = EXCERPT_CHARS) -> str:
-    """``repr(value)`` cut to at most ``limit`` characters (never building the whole
-    repr of a large value)."""
-    if isinstance(value, str):
-        return excerpt(value, limit)
-    return _cut(_REPR.repr(value), limit)
-
-
 def show_path(path: str) -> str:
     """A file name for a message: quoted, at most :data:`PATH_EXCERPT_CHARS` characters."""
-    return show(path, PATH_EXCERPT_CHARS)
+    return excerpt(path, PATH_EXCERPT_CHARS)
 
 
 def _cut(text: str, limit: int = EXCERPT_CHARS) -> str:
@@ -183,7 +166,7 @@ def _json_float(where: str) -> Callable[[str], float]:
                                     f"MAX_NUMBER_DIGITS = {MAX_NUMBER_DIGITS}")
         x = float(text)
         if not math.isfinite(x):
-            raise InvalidInputError(f"{where}: the number {show(text)} is out of range")
+            raise InvalidInputError(f"{where}: the number {excerpt(text)} is out of range")
         return x
     return parse
 

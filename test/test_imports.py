@@ -73,3 +73,72 @@ def test_only_the_ros_package_imports_rclpy():
 def test_the_graph_sees_function_level_imports():
     g = graph()
     assert g.has_edge(f"{NAME}.cli.cmd_plan", f"{NAME}.cli.render")  # imported inside run()
+
+
+#: The package's parts, lowest layer first: a part may import only parts before it
+#: (and itself).  The README's layer table lists the same order.
+LAYERS: tuple[tuple[str, ...], ...] = (
+    ("errors",),
+    ("text",),
+    ("inputs", "outputs"),
+    ("poset",),
+    ("models",),
+    ("systems",),
+    ("planning",),
+    ("paper",),
+    ("draw",),
+    ("rosbag",),
+    ("app",),
+    ("ros",),
+    ("cli",),
+    ("__main__",),
+)
+
+
+def part_of(module: str) -> str:
+    """The top-level part of the package a module belongs to (``robot_pip_planner``
+    itself is its own part)."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else parts[0]
+
+
+def layer_of(part: str) -> int:
+    for k, parts in enumerate(LAYERS):
+        if part in parts:
+            return k
+    raise AssertionError(f"part {part!r} is in no layer of LAYERS")
+
+
+def layer_violations() -> list[str]:
+    """Imports from a part into a part of a higher layer (or of the same layer but
+    another part, except ``inputs`` -> ``outputs`` order: outputs may use inputs)."""
+    g = graph()
+    mods = modules()
+    bad = []
+    for a, b in g.edges:
+        if a not in mods or b not in mods or a == NAME or b == NAME:
+            continue
+        pa, pb = part_of(a), part_of(b)
+        if pa == pb:
+            continue
+        la, lb = layer_of(pa), layer_of(pb)
+        if lb > la or (lb == la and (pa, pb) != ("outputs", "inputs")):
+            bad.append(f"{a} -> {b}")
+    return sorted(bad)
+
+
+def test_every_part_is_in_a_layer():
+    parts = {part_of(m) for m in modules() if m != NAME}
+    assert parts and all(layer_of(part) >= 0 for part in parts)
+
+
+def test_the_parts_import_in_one_direction():
+    bad = layer_violations()
+    assert not bad, "imports against the layer order: " + "; ".join(bad[:20])
+
+
+def test_the_layer_test_sees_function_level_imports():
+    # cli imports ros inside functions only (so that plans never load rclpy)
+    g = graph()
+    assert any(part_of(a) == "cli" and part_of(b) == "ros" for a, b in g.edges)
+    assert layer_of("cli") > layer_of("ros")

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from typing import NoReturn
 
 from ..errors import PipPlannerError
-from ..models.notation import EXCERPT_CHARS, excerpt
+from ..text import EXCERPT_CHARS, excerpt
 
 __all__ = ["main", "build_parser", "EXIT_USAGE"]
 

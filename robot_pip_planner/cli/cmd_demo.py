@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..models.arms import ARMS
 from ..models.base import AnyModel
-from ..models.notation import excerpt
+from ..text import excerpt
 from ..errors import InvalidInputError
 from ..outputs import check_new_file, write_new_file
 from ..planning.planner import METRICS, check_metric

@@ -19,7 +19,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, TypedDict
 
 from ..errors import InvalidInputError
-from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_text, show
+from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_text
+from ..text import excerpt
 from ..planning.geodesic import Geodesic, geodesic
 from .common import add_pip_argument, print_json
 
@@ -65,7 +66,7 @@ def load_poset(path: str | Path) -> tuple[list[str], list[tuple[int, int]]]:
         raise InvalidInputError(f"{where}: expected a JSON object with keys 'elements' and 'covers'")
     unknown = sorted(set(data) - set(_KEYS))
     if unknown:
-        raise InvalidInputError(f"{where}: unknown key {show(unknown[0])} (expected 'elements' and 'covers')")
+        raise InvalidInputError(f"{where}: unknown key {excerpt(unknown[0])} (expected 'elements' and 'covers')")
     if "elements" not in data:
         raise InvalidInputError(f"{where}: missing key 'elements'")
     elements = data["elements"]
@@ -77,9 +78,9 @@ def load_poset(path: str | Path) -> tuple[list[str], list[tuple[int, int]]]:
     index: dict[str, int] = {}
     for k, name in enumerate(elements):
         if not isinstance(name, str):
-            raise InvalidInputError(f"{where}: element #{k} must be a string name, got {show(name)}")
+            raise InvalidInputError(f"{where}: element #{k} must be a string name, got {excerpt(name)}")
         if name in index:
-            raise InvalidInputError(f"{where}: element {show(name)} is listed twice")
+            raise InvalidInputError(f"{where}: element {excerpt(name)} is listed twice")
         index[name] = len(names)
         names.append(name)
     covers_data = data.get("covers", [])
@@ -90,11 +91,11 @@ def load_poset(path: str | Path) -> tuple[list[str], list[tuple[int, int]]]:
     covers: list[tuple[int, int]] = []
     for k, pair in enumerate(covers_data):
         if not isinstance(pair, list) or len(pair) != 2:
-            raise InvalidInputError(f"{where}: cover #{k} must be a pair [lower, upper], got {show(pair)}")
+            raise InvalidInputError(f"{where}: cover #{k} must be a pair [lower, upper], got {excerpt(pair)}")
         ends = []
         for name in pair:
             if not isinstance(name, str) or name not in index:
-                raise InvalidInputError(f"{where}: cover #{k} {show(pair)}: unknown element {show(name)}")
+                raise InvalidInputError(f"{where}: cover #{k} {excerpt(pair)}: unknown element {excerpt(name)}")
             ends.append(index[name])
         covers.append((ends[0], ends[1]))
     return names, covers

@@ -20,13 +20,14 @@ import sys
 from typing import TYPE_CHECKING
 
 from ..errors import InvalidInputError
-from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_stream, read_text, show
+from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_stream, read_text
+from ..text import excerpt
 from ..models.base import Move
 from ..systems.shorten import MAX_SHORTEN_MOVES, MAX_SHORTEN_WORK, shorten
 from .common import add_arm_arguments, arm_from_args, print_json
 
 if TYPE_CHECKING:
-    from ..models.system import SystemMove
+    from ..systems.system_model import SystemMove
 
 
 #: Longest ``from``, ``to`` or ``generator`` text of a move in a moves file.
@@ -52,7 +53,7 @@ def read_moves(text: str, *, where: str = "moves file") -> tuple[list[list[Move 
             raise InvalidInputError(f"{where}: a JSON object must be a plan with 'steps'")
         start = data.get("start")
         if start is not None and not isinstance(start, str):
-            raise InvalidInputError(f"{where}: 'start' must be a state written as a string, got {show(start)}")
+            raise InvalidInputError(f"{where}: 'start' must be a state written as a string, got {excerpt(start)}")
         data = data["steps"]
     if not isinstance(data, list):
         raise InvalidInputError(f"{where}: expected a list of moves or of steps")
@@ -66,25 +67,25 @@ def read_moves(text: str, *, where: str = "moves file") -> tuple[list[list[Move 
 def _move(x: object, where: str) -> Move | SystemMove:
     if not isinstance(x, dict) or "from" not in x or "to" not in x:
         raise InvalidInputError(f"{where}: a move is {{\"links\": [...], \"from\": ..., \"to\": ...}} "
-                                f"or {{\"generator\": ..., \"from\": ..., \"to\": ...}}, got {show(x)}")
+                                f"or {{\"generator\": ..., \"from\": ..., \"to\": ...}}, got {excerpt(x)}")
     if not all(isinstance(x[key], str) for key in ("from", "to")):
-        raise InvalidInputError(f"{where}: 'from' and 'to' of a move are strings, got {show(x)}")
+        raise InvalidInputError(f"{where}: 'from' and 'to' of a move are strings, got {excerpt(x)}")
     if any(isinstance(x.get(key), str) and len(x[key]) > MAX_MOVE_CHARS for key in ("from", "to", "generator")):
         raise InvalidInputError(f"{where}: a move's 'from', 'to' or 'generator' has more than "
                                 f"MAX_MOVE_CHARS = {MAX_MOVE_CHARS} characters")
     if "generator" in x:
-        from ..models.system import SystemMove
+        from ..systems.system_model import SystemMove
 
         if not isinstance(x["generator"], str):
-            raise InvalidInputError(f"{where}: 'generator' is a generator's name, got {show(x)}")
+            raise InvalidInputError(f"{where}: 'generator' is a generator's name, got {excerpt(x)}")
         return SystemMove(x["generator"], x["from"], x["to"])
     if "links" not in x:
-        raise InvalidInputError(f"{where}: move {show(x)} names neither links nor a generator")
+        raise InvalidInputError(f"{where}: move {excerpt(x)} names neither links nor a generator")
     links = x["links"]
     if not isinstance(links, list) or not all(isinstance(i, int) and not isinstance(i, bool) for i in links):
-        raise InvalidInputError(f"{where}: 'links' of a move is a list of integers, got {show(links)}")
+        raise InvalidInputError(f"{where}: 'links' of a move is a list of integers, got {excerpt(links)}")
     if len(links) > 2:
-        raise InvalidInputError(f"{where}: a move names one link or two consecutive links, got {show(links)}")
+        raise InvalidInputError(f"{where}: a move names one link or two consecutive links, got {excerpt(links)}")
     return Move(tuple(links), x["from"], x["to"])
 
 

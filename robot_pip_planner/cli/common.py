@@ -52,7 +52,7 @@ def add_pip_argument(parser: _ActionsContainer, required: bool = False) -> None:
 
 def arm_from_args(args: argparse.Namespace) -> AnyModel:
     """The arm the options of :func:`add_arm_arguments` name (errors are
-    :class:`InvalidInputError`); a :class:`~robot_pip_planner.models.system.SystemArm`
+    :class:`InvalidInputError`); a :class:`~robot_pip_planner.systems.system_model.SystemModel`
     for ``--system`` and the snake, a :class:`~robot_pip_planner.models.pip_file.PipModel`
     for ``--pip``."""
     if args.pip:
@@ -63,9 +63,9 @@ def arm_from_args(args: argparse.Namespace) -> AnyModel:
         return load_pip_file(args.pip)
     _check_arm_name(args)
     if args.system or args.arm in SYSTEM_ARMS:
-        from ..models.system import SystemArm
+        from ..systems.system_model import SystemModel
 
-        return SystemArm(system_from_args(args))
+        return SystemModel(system_from_args(args))
     return make_arm(args.arm, args.links, args.width)
 
 
@@ -78,11 +78,11 @@ def _check_arm_name(args: argparse.Namespace) -> None:
 def system_from_args(args: argparse.Namespace) -> ReconfigurableSystem:
     """The reconfigurable system the options name: ``--system FILE``, the snake, or an
     arm as a system (:func:`arm_system_from_args`)."""
-    from ..models.system import load_system_arm
+    from ..systems.system_model import load_system_model
     from ..systems.library import snake
 
     if args.system:
-        return load_system_arm(args.system).system
+        return load_system_model(args.system).system
     if args.arm == "snake":
         return snake(args.links, args.width or 1, args.columns or args.links)
     return arm_system_from_args(args)

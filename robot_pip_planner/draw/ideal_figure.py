@@ -8,10 +8,10 @@ ringed in orange.  Up to :data:`MAX_IDEAL_PANELS` states and
 
 Examples
 --------
->>> from robot_pip_planner.models.system import load_system_arm
+>>> from robot_pip_planner.systems.system_model import load_system_model
 >>> from robot_pip_planner.planning.planner import plan
->>> p = plan(load_system_arm("hexagonal_robot"), "home", "000000110000011100000000")
->>> model = load_system_arm("hexagonal_robot")
+>>> p = plan(load_system_model("hexagonal_robot"), "home", "000000110000011100000000")
+>>> model = load_system_model("hexagonal_robot")
 >>> len(ideal_plan_figure(p, model).axes) == p.num_steps + 1
 True
 """

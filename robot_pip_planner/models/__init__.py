@@ -1,4 +1,5 @@
-"""What the planner plans on: the robots of the paper and any CAT(0) system.
+"""What the planner plans on: the robots of the paper and any PIP (a CAT(0) system is a
+model too: :class:`robot_pip_planner.systems.system_model.SystemModel`).
 
 ``base``      the declared interface: the :class:`Model` and PIP-view protocols, the
               :class:`Move` of an arm, vertical sets (positions and their notation)
@@ -7,7 +8,6 @@
 ``tunnel``    the arm in a tunnel of width w and its lazy coral PIP
 ``geometry``  plane geometry of an arm: joints, grid, partial moves, particles, sizes, walls
 ``urdf``      the arm as a URDF robot model (links, joints, walls)
-``system``    planning on any CAT(0) reconfigurable system
 ``pip_file``  planning on any PIP, read from a JSON or YAML file
 ``counting``  exact f-vectors of the arms' state complexes, without listing states
 """

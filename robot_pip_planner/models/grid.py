@@ -30,7 +30,8 @@ from ..poset.intervals import Interval, interval
 from ..poset.pip import PIP, PIPView
 from .base import Move, format_vertical, vertical_positions
 from .geometry import HEIGHT, ArmGeometry
-from .notation import excerpt, read_state
+from .notation import read_state
+from ..text import excerpt
 from .moves import MoveArrays
 
 __all__ = ["Arm", "ALIASES", "alternating_word"]

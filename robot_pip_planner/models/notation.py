@@ -12,8 +12,9 @@ Everything else is an error: ``{,}``, ``,``, ``{1,4``, ``1,4}``, ``{1,4,}``, ``{
 expression that could backtrack), the length of the text is bounded *before* it is
 read (:func:`max_state_chars`: :data:`MAX_STATE_CHARS_PER_LINK` characters per link),
 and a number is bounded in digits (:data:`MAX_POSITION_DIGITS`) before ``int`` sees it.
-Error messages quote at most :data:`EXCERPT_CHARS` characters of the input
-(:func:`excerpt`, which every message that repeats user input uses).
+Error messages quote at most :data:`~robot_pip_planner.text.EXCERPT_CHARS` characters of
+the input (:func:`~robot_pip_planner.text.excerpt`, which every message that repeats user
+input uses).
 
 Examples
 --------
@@ -33,14 +34,13 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from ..errors import InvalidStateError
+from ..text import excerpt
 from .base import format_vertical  # the one writer of vertical sets; read_vertical reads them
 
 __all__ = [
     "MAX_STATE_CHARS_PER_LINK",
     "MAX_STATE_SLACK_CHARS",
     "MAX_POSITION_DIGITS",
-    "EXCERPT_CHARS",
-    "excerpt",
     "max_state_chars",
     "check_state_length",
     "read_state",
@@ -57,29 +57,9 @@ MAX_STATE_SLACK_CHARS = 32
 #: Digits a position in a vertical set may have (links are at most a few thousand).
 MAX_POSITION_DIGITS = 6
 
-#: Characters of user input an error message quotes at most.
-EXCERPT_CHARS = 60
-
 _SPACES = " \t"
 _VERTICAL_START = "{},0123456789"
 
-
-def excerpt(text: object, limit: int = EXCERPT_CHARS) -> str:
-    """``text`` quoted for an error message: its ``repr`` if it has at most ``limit``
-    characters, else the ``repr`` of its first ``limit`` characters and its length.
-    Anything else than a string is shown by its (shortened) ``repr``.
-
-    >>> excerpt("{1,4}"), excerpt(5)
-    ("'{1,4}'", '5')
-    >>> excerpt("N" * 1000, limit=5)
-    "'NNNNN'... (1000 characters)"
-    """
-    if not isinstance(text, str):
-        shown = repr(text)
-        return shown if len(shown) <= limit else f"{shown[:limit]}... ({len(shown)} characters)"
-    if len(text) <= limit:
-        return repr(text)
-    return f"{text[:limit]!r}... ({len(text)} characters)"
 
 
 def max_state_chars(links: int, unit_chars: int = 1) -> int:

@@ -49,7 +49,7 @@ from ..errors import InvalidInputError
 from .arms import make_arm
 from .base import AnyModel, Geometry
 from .geometry import (HEIGHT, JOINT_DIAMETER, LINK_WIDTH, STEP, UNIT, WALL_HEIGHT, direction_angle, grid_walls)
-from .notation import excerpt
+from ..text import excerpt
 
 __all__ = ["arm_urdf", "joint_limits", "robot_name", "params_file_urdf", "SIM_ARM_NODE",
            "JOINT_EFFORT", "JOINT_VELOCITY", "BASE_DIAMETER", "DEFAULT_FRAME", "DEFAULT_JOINT_PREFIX"]

@@ -6,7 +6,7 @@ course (:class:`ArmCourse`) keeps the moves as :class:`~robot_pip_planner.models
 and the letters they write, so a state is computed when asked for — one by
 :meth:`ArmCourse.state` in ``O(n log |B|)``, all of them in order by
 :meth:`ArmCourse.iter_states` at the cost of writing them — and a :class:`Move`
-exists only while someone holds it.  Other systems (a :class:`~robot_pip_planner.models.system.SystemArm`,
+exists only while someone holds it.  Other systems (a :class:`~robot_pip_planner.systems.system_model.SystemModel`,
 whose states are small explicit complexes) use :class:`ListCourse`.
 
 Examples

@@ -13,7 +13,7 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from ..errors import PipPlannerError
-from .guard import short
+from ..text import bounded_message
 
 __all__ = ["ServedNode", "run_node"]
 
@@ -93,4 +93,4 @@ def _spin_once(executor: Executor, node: Node) -> None:
         executor.spin_once(timeout_sec=POLL)
     except Exception as exc:  # noqa: BLE001 - a node must outlive any one callback
         if rclpy.ok():
-            node.get_logger().error(f"callback failed: {short(f'{type(exc).__name__}: {exc}')}")
+            node.get_logger().error(f"callback failed: {bounded_message(f'{type(exc).__name__}: {exc}')}")

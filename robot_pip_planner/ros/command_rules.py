@@ -31,7 +31,8 @@ import math
 from collections import OrderedDict
 from typing import Any
 
-from ..models.notation import excerpt, max_state_chars
+from ..models.notation import max_state_chars
+from ..text import excerpt
 
 __all__ = [
     "MAX_COMMANDER_CHARS",

@@ -6,7 +6,7 @@ Link directions map to absolute angles ``E = 0``, ``N = +pi/2``, ``S = -pi/2``; 
 the direction of a link is ``atan2`` of its vector in the plane, computed from
 :func:`robot_pip_planner.models.geometry.interpolated_points` (:func:`point_joint_angles`).
 
-Reconfigurable systems (a :class:`~robot_pip_planner.systems.SystemArm`, the
+Reconfigurable systems (a :class:`~robot_pip_planner.systems.SystemModel`, the
 planner's ``system_file``) have states that are words of labels, not directions, and
 no arm geometry: their trajectories carry no joints and no points, ``ArmState.width``
 is 0 and ``ArmState.vertical`` is empty.  A system's move travels in a ``Move``

@@ -36,7 +36,8 @@ from rclpy.callback_groups import CallbackGroup
 from rclpy.node import Node
 
 from ..models.base import AnyModel
-from .guard import callback, short
+from ..text import bounded_message
+from .guard import callback
 
 __all__ = ["DIAGNOSTICS_TOPIC", "DIAGNOSTICS_PERIOD", "DIAGNOSTICS_DEPTH", "ArmCounters",
            "PlannerCounters", "arm_status", "hardware_id", "planner_status", "values", "DiagnosticsPublisher"]
@@ -53,7 +54,7 @@ DIAGNOSTICS_DEPTH = 10
 
 def _status(name: str, hardware_id: str, level: bytes, message: str,
             pairs: dict[str, object]) -> DiagnosticStatus:
-    return DiagnosticStatus(level=level, name=name, hardware_id=hardware_id, message=short(message),
+    return DiagnosticStatus(level=level, name=name, hardware_id=hardware_id, message=bounded_message(message),
                             values=[KeyValue(key=k, value=str(v)) for k, v in pairs.items()])
 
 
@@ -115,7 +116,7 @@ def arm_status(name: str, hardware_id: str, *, state: str, busy: bool,
     return _status(name, hardware_id, level, message, {
         "state": state, "activity": activity, "commands accepted": counters.accepted,
         "commands rejected": counters.rejected, "last command": last,
-        "last command result": short(result)})
+        "last command result": bounded_message(result)})
 
 
 @dataclass

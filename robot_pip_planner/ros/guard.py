@@ -7,16 +7,8 @@ ends the node.  :func:`service` turns any exception of a service callback (plain
 :class:`~robot_pip_planner.errors.PipPlannerError` (bad input) gives its own message, any
 other exception ``internal error: ...`` and one log line.  :func:`callback` does the same
 for subscriptions, timers and events (log, drop).  Messages never grow with the input:
-:func:`quote` shows at most :data:`QUOTE_LIMIT` characters of a string, and
-:func:`short` cuts every quoted run longer than that and the whole message at
-:data:`MESSAGE_LIMIT` characters.
+every message passes through :func:`~robot_pip_planner.text.bounded_message`.
 
->>> quote("E" * 1000)
-"'EEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEEE'... (1000 characters)"
->>> short("state 'X' is bad")
-"state 'X' is bad"
->>> len(short("word '" + "N" * 5000 + "' has 5000 links")) < 120
-True
 >>> bounded("goal", "home", 8)
 'home'
 """
@@ -24,46 +16,22 @@ from __future__ import annotations
 
 import functools
 import inspect
-import re
 from collections.abc import Callable
 from typing import Any, Protocol, TypeVar, cast
 
 from ..errors import InvalidInputError, PipPlannerError
-from ..models.notation import EXCERPT_CHARS, excerpt
+from ..text import bounded_message, excerpt
 
-__all__ = ["QUOTE_LIMIT", "MESSAGE_LIMIT", "quote", "short", "bounded", "service", "callback"]
+__all__ = ["bounded", "service", "callback"]
 
 #: A decorated method (the decorators keep its signature).
 _F = TypeVar("_F", bound=Callable[..., Any])
-
-#: Characters of an input a message quotes at most.
-QUOTE_LIMIT = EXCERPT_CHARS
-
-#: Characters of a response or result message at most.
-MESSAGE_LIMIT = 300
-
-_QUOTED = re.compile(r"'([^'\n]{%d,})'" % (QUOTE_LIMIT + 1))
-
-
-def quote(text: str, limit: int = QUOTE_LIMIT) -> str:
-    """``text`` quoted as every message quotes input (:func:`~robot_pip_planner.models.notation.excerpt`)."""
-    return excerpt(str(text), limit)
-
-
-def short(message: str) -> str:
-    """``message`` with every quoted run longer than :data:`QUOTE_LIMIT` cut and the
-    whole at most :data:`MESSAGE_LIMIT` characters."""
-    message = _QUOTED.sub(lambda m: quote(m.group(1)), str(message))
-    if len(message) > MESSAGE_LIMIT:
-        message = message[:MESSAGE_LIMIT - 3] + "..."
-    return message
-
 
 def bounded(field: str, text: str, limit: int) -> str:
     """``text`` if it has at most ``limit`` characters, else an
     :class:`~robot_pip_planner.errors.InvalidInputError` naming ``field``."""
     if len(text) > limit:
-        raise InvalidInputError(f"{field} {quote(text)} is too long (at most {limit} characters)")
+        raise InvalidInputError(f"{field} {excerpt(text)} is too long (at most {limit} characters)")
     return text
 
 
@@ -75,7 +43,7 @@ class _Logging(Protocol):
 
 def _report(node: _Logging, what: str, exc: BaseException) -> str:
     """Log an unexpected exception once; return the short message for the client."""
-    text = short(f"{type(exc).__name__}: {exc}")
+    text = bounded_message(f"{type(exc).__name__}: {exc}")
     node.get_logger().error(f"{what} failed: {text}")
     return f"internal error: {text}"
 
@@ -84,14 +52,14 @@ def _failed(node: _Logging, what: str, response: Any, exc: Exception) -> Any:
     """``response`` answering ``success: false`` for ``exc``."""
     response.success = False
     if isinstance(exc, PipPlannerError):
-        response.message = short(str(exc))
+        response.message = bounded_message(str(exc))
     else:
         response.message = _report(node, what, exc)
     return response
 
 
 def _passed(result: Any) -> Any:
-    result.message = short(result.message)
+    result.message = bounded_message(result.message)
     return result
 
 

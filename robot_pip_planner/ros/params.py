@@ -49,7 +49,7 @@ def _declare(node: Node, name: str, default: Any, descriptor: ParameterDescripto
 
 def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 9) -> tuple[AnyModel, str]:
     """Declare ``arm``, ``links``, ``width``, ``system_file``, ``pip_file`` and ``initial_state``;
-    build the arm (a :class:`~robot_pip_planner.systems.SystemArm`, with its PIP
+    build the arm (a :class:`~robot_pip_planner.systems.SystemModel`, with its PIP
     built, if ``system_file`` is set).
 
     Returns the arm and the canonical initial state.  Raises :class:`ParameterError`
@@ -113,10 +113,10 @@ def _pip_model(path: str) -> AnyModel:
 def _system_arm(path: str) -> AnyModel:
     """The system of ``system_file`` with its PIP built (so that a non-CAT(0) system
     fails here, at start-up)."""
-    from ..models.system import load_system_arm
+    from ..systems.system_model import load_system_model
 
     try:
-        arm = load_system_arm(path)
+        arm = load_system_model(path)
         arm.pip  # noqa: B018 - explore, decide CAT(0), extract the PIP
     except PipPlannerError as exc:
         raise ParameterError(f"parameter 'system_file': {exc}") from None

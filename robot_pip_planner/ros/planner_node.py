@@ -77,7 +77,8 @@ from .arm_watch import ArmWatch
 from .command_rules import is_rejection
 from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, move_to_msg
 from .diagnostics import DiagnosticsPublisher, PlannerCounters, hardware_id, planner_status
-from .guard import callback, quote, short
+from ..text import bounded_message, excerpt
+from .guard import callback
 from .offload import Offload
 from .params import ParameterError, declare_arm, declare_float, declare_string
 from .planner_services import (DEFAULT_METRIC, GET_PIP_LIMIT, MAX_METRIC_CHARS, PlanningServices,
@@ -254,7 +255,7 @@ class PlannerNode(PlanningServices, ServedNode):
     def _on_arm_state(self, msg: ArmState) -> None:
         if msg.arm != self.arm.name or msg.links != self.arm.size or not self.arm.is_legal(msg.word):
             self.get_logger().error(
-                f"ignoring state {quote(msg.word)} of a {quote(msg.arm)} arm with {msg.links} links: "
+                f"ignoring state {excerpt(msg.word)} of a {excerpt(msg.arm)} arm with {msg.links} links: "
                 f"this planner is for a {self.arm.name} arm with {self.arm.size} links",
                 throttle_duration_sec=5.0)
             return
@@ -310,7 +311,7 @@ class PlannerNode(PlanningServices, ServedNode):
         except PipPlannerError as exc:
             return self._finish(goal_handle, False, str(exc), "abort")
         except Exception as exc:  # noqa: BLE001 - never leave a goal hanging
-            text = short(f"{type(exc).__name__}: {exc}")
+            text = bounded_message(f"{type(exc).__name__}: {exc}")
             self.get_logger().error(f"execute failed: {text}")
             return self._finish(goal_handle, False, f"internal error: {text}", "abort")
         finally:
@@ -319,11 +320,11 @@ class PlannerNode(PlanningServices, ServedNode):
     def _finish(self, goal_handle: ServerGoalHandle, success: bool, message: str,
                 how: str = "succeed") -> ExecutePlan.Result:
         """End the goal (``how``: succeed, abort, canceled), log and build its result."""
-        message = short(message)
+        message = bounded_message(message)
         if goal_handle.is_active:
             getattr(goal_handle, how)()
         self._counters.goal_ended(how)
-        goal = quote(goal_handle.request.goal)
+        goal = excerpt(goal_handle.request.goal)
         # (rclpy wants one severity per logging call site)
         if success:
             self.get_logger().info(f"goal {goal}: {message}")

@@ -27,7 +27,8 @@ from ..models.base import AnyModel, rooted_pip
 from .arm_watch import ArmWatch
 from .conversions import move_to_msg, plan_to_trajectory, response_too_large, steps_to_msgs
 from .diagnostics import PlannerCounters
-from .guard import bounded, quote, service
+from ..text import excerpt
+from .guard import bounded, service
 from .offload import Offload
 
 __all__ = ["PlanningServices", "DEFAULT_METRIC", "GET_PIP_LIMIT", "MAX_METRIC_CHARS",
@@ -115,7 +116,7 @@ class PlanningServices(Node):
     # ------------------------------------------------------------------- planning
     def _metric(self, text: str) -> str:
         metric = bounded("metric", text, MAX_METRIC_CHARS).strip().lower() or DEFAULT_METRIC
-        return check_metric(metric, shown=quote(text))
+        return check_metric(metric, shown=excerpt(text))
 
     def _state(self, field: str, text: str) -> str:
         """A request's state string, bounded (parsing is the core's)."""

@@ -28,7 +28,7 @@ resumes from it and rewrites it after every completed command, see
 :mod:`robot_pip_planner.ros.state_file`).
 
 With ``system_file`` the node simulates a reconfigurable system: it checks commands
-with the system's :meth:`~robot_pip_planner.systems.SystemArm.apply` (moves decoded as
+with the system's :meth:`~robot_pip_planner.systems.SystemModel.apply` (moves decoded as
 in :mod:`robot_pip_planner.ros.conversions`), its states are the system's words of
 labels (``ArmState.arm`` is the system's name, ``links`` its number of vertices,
 ``width`` 0, ``vertical`` empty), and as a system has no arm geometry it publishes no
@@ -56,7 +56,7 @@ from visualization_msgs.msg import MarkerArray
 from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
 
 from ..errors import PipPlannerError
-from ..models.notation import excerpt
+from ..text import bounded_message, excerpt
 from ..models.urdf import arm_urdf
 from ._main import ServedNode, run_node
 from .guard import callback
@@ -248,7 +248,7 @@ class SimArmNode(ServedNode):
         try:
             return self.arm.apply(self._word, [move_from_msg(m, self.arm) for m in msg.moves])
         except PipPlannerError as exc:
-            raise Rejection("REJECTED_ILLEGAL_MOVE", _short(str(exc))) from None
+            raise Rejection("REJECTED_ILLEGAL_MOVE", bounded_message(str(exc), MAX_STATUS_CHARS)) from None
 
     def _finish(self, msg: MoveCommand, target: str) -> None:
         with self._lock:
@@ -291,7 +291,7 @@ class SimArmNode(ServedNode):
 
     def _status(self, msg: MoveCommand, code: int, message: str) -> None:
         commander = msg.commander if len(msg.commander) <= MAX_COMMANDER_CHARS else ""
-        accepted, message = code in (CommandStatus.ACCEPTED, CommandStatus.DONE), _short(message)
+        accepted, message = code in (CommandStatus.ACCEPTED, CommandStatus.DONE), bounded_message(message, MAX_STATUS_CHARS)
         if code != CommandStatus.ACCEPTED:  # count each command once, by its final answer
             self._counters.record(int(msg.sequence), accepted, message)
         self._status_pub.publish(CommandStatus(
@@ -340,10 +340,6 @@ class SimArmNode(ServedNode):
         msg.header.stamp = self.get_clock().now().to_msg()
         self._joint_pub.publish(msg)
 
-
-def _short(message: str) -> str:
-    """A status message of at most :data:`MAX_STATUS_CHARS` characters."""
-    return message if len(message) <= MAX_STATUS_CHARS else message[: MAX_STATUS_CHARS - 3] + "..."
 
 
 def main(args: Sequence[str] | None = None) -> int:

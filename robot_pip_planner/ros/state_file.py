@@ -31,7 +31,8 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidInputError
-from ..models.notation import EXCERPT_CHARS, excerpt, max_state_chars
+from ..models.notation import max_state_chars
+from ..text import EXCERPT_CHARS, excerpt
 
 __all__ = ["FORMAT", "MAX_STATE_FILE_BYTES", "StateFileError", "save_state", "load_state"]
 

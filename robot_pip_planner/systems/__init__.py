@@ -9,8 +9,8 @@ Modules, one topic each:
 ``cat0``      Gromov's test, the hyperplane/PIP test, PIP extraction
 ``shorten``   Abrams--Ghrist path shortening
 ``library``   the shipped systems
+``system_model``  a CAT(0) system as a model the planner plans on (:class:`~.system_model.SystemModel`)
 
-Planning on a CAT(0) system is :class:`robot_pip_planner.models.system.SystemArm`.
 Nothing here imports ROS.
 """
 from .cat0 import (

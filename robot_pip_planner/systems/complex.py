@@ -32,7 +32,8 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import InvalidInputError, InvalidStateError
-from ..inputs import show
+
+from ..text import excerpt
 from .model import CompiledGenerators, ReconfigurableSystem, State, SystemDefinitionError
 from .rows import Key, RowPacker, Rows
 
@@ -273,7 +274,7 @@ class _StateBudget:
 
     def _fail(self, what: str) -> None:
         raise StateLimitError(
-            f"the state complex of {show(self.system.name)} has more than {what}; "
+            f"the state complex of {excerpt(self.system.name)} has more than {what}; "
             "raise the limit (--max-states) or choose a smaller system")
 
     def layer(self) -> None:

@@ -37,7 +37,7 @@ from typing import TypeAlias
 from ..errors import InvalidInputError, InvalidStateError
 from ..models.base import Move
 from ..models.geometry import HEIGHT
-from ..models.notation import excerpt
+from ..text import excerpt
 from .model import Generator, ReconfigurableSystem, State
 from .yaml_io import example_path, load_system
 

@@ -46,8 +46,9 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import InvalidInputError, InvalidStateError, SystemDefinitionError
-from ..inputs import show
-from ..models.notation import check_state_length, excerpt
+
+from ..text import excerpt
+from ..models.notation import check_state_length
 from .spec import state_values_from_text
 
 __all__ = ["Generator", "ReconfigurableSystem", "SystemDefinitionError", "State", "StateSpec", "GuardSpec",
@@ -66,7 +67,7 @@ MAX_GENERATORS = 10_000
 
 
 def _show(x: Hashable) -> str:
-    return show(x)
+    return excerpt(x)
 
 
 @dataclass(frozen=True, init=False)
@@ -387,7 +388,7 @@ class ReconfigurableSystem:
         are disjoint always commute, so only pairs sharing a vertex are checked."""
         gens = self.generators
         if len(gens) > MAX_GENERATORS:
-            raise SystemDefinitionError(f"system {show(self.name)}: {len(gens)} generators; at most "
+            raise SystemDefinitionError(f"system {excerpt(self.name)}: {len(gens)} generators; at most "
                                         f"MAX_GENERATORS = {MAX_GENERATORS}")
         com = np.ones((len(gens), len(gens)), dtype=bool)
         np.fill_diagonal(com, False)

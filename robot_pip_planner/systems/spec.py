@@ -17,7 +17,8 @@ from collections.abc import Hashable, Sequence
 from typing import Any
 
 from ..errors import InvalidInputError, InvalidStateError, SystemDefinitionError
-from ..inputs import load_yaml, show
+from ..inputs import load_yaml
+from ..text import excerpt
 
 __all__ = ["vertex", "labels_list", "state_values", "state_values_from_text", "MAX_NAME_CHARS",
            "MAX_STATE_SPEC_CHARS"]
@@ -35,13 +36,13 @@ def _err(where: str, msg: str) -> SystemDefinitionError:
 def vertex(x: Any, where: str) -> Hashable:
     if isinstance(x, list):
         if not x or not all(isinstance(c, int) and not isinstance(c, bool) for c in x):
-            raise _err(where, f"a point vertex must be a non-empty list of integers, got {show(x)}")
+            raise _err(where, f"a point vertex must be a non-empty list of integers, got {excerpt(x)}")
         return tuple(x)
     if isinstance(x, str) and len(x) > MAX_NAME_CHARS:
         raise _err(where, f"a vertex name of {len(x)} characters; at most MAX_NAME_CHARS = {MAX_NAME_CHARS}")
     if isinstance(x, (str, int)) and not isinstance(x, bool):
         return x
-    raise _err(where, f"a vertex must be a name, a number or a list of integers, got {show(x)}")
+    raise _err(where, f"a vertex must be a name, a number or a list of integers, got {excerpt(x)}")
 
 
 def labels_list(x: Any, n: int, labels: dict[str, Hashable], where: str) -> list[Hashable]:
@@ -54,14 +55,14 @@ def labels_list(x: Any, n: int, labels: dict[str, Hashable], where: str) -> list
     elif n == 1 and isinstance(x, (str, int)) and str(x) in labels:
         vals = [x]
     elif isinstance(x, str):
-        raise _err(where, f"the word {show(x)} does not give one label for each of the {n} vertices")
+        raise _err(where, f"the word {excerpt(x)} does not give one label for each of the {n} vertices")
     else:
-        raise _err(where, f"expected a list of {n} labels, got {show(x)}")
+        raise _err(where, f"expected a list of {n} labels, got {excerpt(x)}")
     out = []
     for v in vals:
         key = str(v)
         if key not in labels:
-            raise _err(where, f"{show(v)} is not one of the labels {show(list(labels.values()))}")
+            raise _err(where, f"{excerpt(v)} is not one of the labels {excerpt(list(labels.values()))}")
         out.append(labels[key])
     return out
 
@@ -90,20 +91,20 @@ def state_values(spec: Any, vertices: Sequence[Hashable], labels: dict[str, Hash
             raise _err(where, "a state mapping needs 'default' and optionally 'where' (label -> list of vertices)")
         default = spec["default"]
         if str(default) not in labels:
-            raise _err(where, f"default label {show(default)} is not one of {show(list(labels.values()))}")
+            raise _err(where, f"default label {excerpt(default)} is not one of {excerpt(list(labels.values()))}")
         vals = {v: labels[str(default)] for v in vertices}
         where_spec = spec.get("where") or {}
         if not isinstance(where_spec, dict):
             raise _err(where, "'where' must map labels to lists of vertices")
         for lab, vs in where_spec.items():
             if str(lab) not in labels:
-                raise _err(where, f"{show(lab)} is not one of the labels {show(list(labels.values()))}")
+                raise _err(where, f"{excerpt(lab)} is not one of the labels {excerpt(list(labels.values()))}")
             if not isinstance(vs, list):
                 raise _err(where, f"'where: {lab}' must be a list of vertices")
             for x in vs:
                 v = vertex(x, where)
                 if v not in vals:
-                    raise _err(where, f"{show(x)} is not a vertex")
+                    raise _err(where, f"{excerpt(x)} is not a vertex")
                 vals[v] = labels[str(lab)]
         return [vals[v] for v in vertices]
     return labels_list(spec, len(vertices), labels, where)

@@ -65,7 +65,8 @@ from pathlib import Path
 from typing import Any, TypeAlias
 
 from ..errors import InvalidInputError, SystemDefinitionError
-from ..inputs import load_yaml, read_text, show, show_path
+from ..inputs import load_yaml, read_text, show_path
+from ..text import excerpt
 from .model import Generator, ReconfigurableSystem
 from .spec import MAX_NAME_CHARS, labels_list, state_values, vertex
 
@@ -125,13 +126,13 @@ def _err(where: str, msg: str) -> SystemDefinitionError:
 def _vertices(spec: Any, where: str) -> Sequence[Hashable]:
     if isinstance(spec, dict):
         if set(spec) != {"grid"}:
-            raise _err(where, f"'vertices' as a mapping takes only the key 'grid', got {show(sorted(map(str, spec)))}")
+            raise _err(where, f"'vertices' as a mapping takes only the key 'grid', got {excerpt(sorted(map(str, spec)))}")
         box = spec["grid"]
         if not isinstance(box, list) or not box or not all(
             isinstance(r, list) and len(r) == 2 and all(isinstance(c, int) and not isinstance(c, bool) for c in r)
             and r[0] <= r[1] for r in box
         ):
-            raise _err(where, f"'grid' must be a list of [low, high] integer ranges, got {show(box)}")
+            raise _err(where, f"'grid' must be a list of [low, high] integer ranges, got {excerpt(box)}")
         _check_vertex_count(math.prod(hi - lo + 1 for lo, hi in box), where)
         return _order_grid(box)
     if not isinstance(spec, list) or not spec:
@@ -229,7 +230,7 @@ def _generators(gs: Any, gw: str, labels: dict[str, Hashable], grid: list[Point]
         raise _err(gw, "a generator must be a mapping with keys name, cells, from, to")
     _check_name(gs.get("name"), "a generator name", gw)
     if isinstance(gs.get("name"), str):
-        gw += f" ({show(gs['name'])})"
+        gw += f" ({excerpt(gs['name'])})"
     bad = set(map(str, gs)) - _GEN_KEYS
     if bad:
         raise _err(gw, f"unknown key(s) {sorted(bad)}; a generator has {sorted(_GEN_KEYS)}")
@@ -259,7 +260,7 @@ def _offsets(cells: list[Hashable], dim: int, gw: str, what: str = "the cells ar
     out: list[Point] = []
     for c in cells:
         if not isinstance(c, tuple) or len(c) != dim:
-            raise _err(gw, f"on {dim}-dimensional point vertices {what} [dx, ...] of length {dim}, got {show(c)}")
+            raise _err(gw, f"on {dim}-dimensional point vertices {what} [dx, ...] of length {dim}, got {excerpt(c)}")
         out.append(c)
     return out
 
@@ -272,7 +273,7 @@ def _guard(gs: dict[str, Any], gw: str, labels: dict[str, Hashable]) -> _Guard:
         allowed: list[Hashable] = []
         for a in gd["allowed"]:
             if str(a) not in labels:
-                raise _err(gw, f"guard[{j}]: {show(a)} is not one of the labels {show(list(labels.values()))}")
+                raise _err(gw, f"guard[{j}]: {excerpt(a)} is not one of the labels {excerpt(list(labels.values()))}")
             allowed.append(labels[str(a)])
         guard.append((vertex(gd["at"], gw), allowed))
     return guard

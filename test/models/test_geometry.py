@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from robot_pip_planner.models.system import load_system_arm
+from robot_pip_planner.systems.system_model import load_system_model
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.geometry import (
@@ -69,7 +69,7 @@ def test_grid_extent():
     with pytest.raises(ValueError, match="links"):
         grid_extent(0, 1)
     with pytest.raises(ValueError, match="has no grid"):
-        grid_extent(load_system_arm("hexagonal_robot"))
+        grid_extent(load_system_model("hexagonal_robot"))
 
 
 @pytest.mark.parametrize("name,n", [("quadrant", 4), ("strip", 6)])

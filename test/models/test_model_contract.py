@@ -18,7 +18,7 @@ from robot_pip_planner.errors import IllegalMoveError, InvalidInputError
 from robot_pip_planner.models.arms import ARM_NAMES, ARMS, make_arm
 from robot_pip_planner.models.base import AnyModel, Model, rooted_pip
 from robot_pip_planner.models.pip_file import pip_file_data, pip_model_from_data
-from robot_pip_planner.models.system import load_system_arm
+from robot_pip_planner.systems.system_model import load_system_model
 from robot_pip_planner.models.tunnel import MATERIALIZE_LIMIT
 from robot_pip_planner.planning.planner import METRICS, plan
 from robot_pip_planner.poset.ideals import is_consistent_ideal
@@ -33,7 +33,7 @@ def _factories() -> list[tuple[str, Callable[[], AnyModel]]]:
         (name, lambda name=name: make_arm(name, 5, 2 if name == "tunnel" else None)) for name in ARM_NAMES
     ]
     out.append(("tunnel-lazy", lambda: make_arm("tunnel", 40, 3)))
-    out.append(("system-yaml", lambda: load_system_arm("hexagonal_robot")))
+    out.append(("system-yaml", lambda: load_system_model("hexagonal_robot")))
     out.append(("pip-file", _pip_file_model))
     return out
 

@@ -9,18 +9,17 @@ import pytest
 from robot_pip_planner.errors import InvalidStateError
 from robot_pip_planner.models.arms import ARM_NAMES, MAX_LINKS, make_arm
 from robot_pip_planner.models.notation import (
-    EXCERPT_CHARS,
     MAX_POSITION_DIGITS,
     MAX_STATE_CHARS_PER_LINK,
     MAX_STATE_SLACK_CHARS,
-    excerpt,
     format_vertical,
     max_state_chars,
     read_vertical,
     read_state,
 )
 from robot_pip_planner.systems.library import repellent_particles
-from robot_pip_planner.models.system import SystemArm
+from robot_pip_planner.text import EXCERPT_CHARS, excerpt
+from robot_pip_planner.systems.system_model import SystemModel
 
 
 @pytest.mark.parametrize(
@@ -121,7 +120,7 @@ def test_adversarial_100_kB_is_refused_by_its_length(body):
             make_arm(name, 9).parse_state(body)
         assert len(str(info.value)) < 200
     with pytest.raises(InvalidStateError, match="too long"):
-        SystemArm(repellent_particles(5)).parse_state(body)
+        SystemModel(repellent_particles(5)).parse_state(body)
 
 
 def test_the_whole_scan_is_linear_up_to_the_limit():

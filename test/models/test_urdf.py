@@ -115,9 +115,9 @@ def test_markers_and_model_draw_the_same_walls():
 
 def test_a_system_has_no_urdf():
     from robot_pip_planner.errors import InvalidInputError
-    from robot_pip_planner.models.system import load_system_arm
+    from robot_pip_planner.systems.system_model import load_system_model
 
     with pytest.raises(InvalidInputError, match="reconfigurable system without arm geometry"):
-        arm_urdf(load_system_arm("hexagonal_robot"))
+        arm_urdf(load_system_model("hexagonal_robot"))
     with pytest.raises(InvalidInputError, match="joint prefix must be a non-empty name"):
         arm_urdf(make_arm("strip", 3), joint_prefix="a b")

@@ -10,7 +10,7 @@ import pytest
 
 from oracles.reference import reference_arm
 from robot_pip_planner.models.arms import make_arm
-from robot_pip_planner.models.system import SystemArm
+from robot_pip_planner.systems.system_model import SystemModel
 from robot_pip_planner.planning import course as course_module
 from robot_pip_planner.planning.planner import METRICS, plan
 from robot_pip_planner.poset import intervals
@@ -95,7 +95,7 @@ def test_streamed_json_in_chunks(monkeypatch):
 
 
 def test_a_system_plans_with_objects():
-    arm = SystemArm(repellent_particles(6))
+    arm = SystemModel(repellent_particles(6))
     for a, b in [("home", "101010"), ("010101", "100100")]:
         p = plan(arm, a, b, "moves")
         assert list(p.states) == _checked_states(arm, p) and p.states[-1] == p.goal

@@ -119,9 +119,9 @@ def test_euclidean_trajectory_interpolates_partial_moves():
 
 
 def test_a_system_has_no_trajectory_and_its_moves_round_trip():
-    from robot_pip_planner.models.system import load_system_arm
+    from robot_pip_planner.systems.system_model import load_system_model
 
-    arm = load_system_arm("hexagonal_robot")
+    arm = load_system_model("hexagonal_robot")
     p = plan(arm, "home", "000000110000011100000000", "euclidean")
     traj = plan_to_trajectory(p, "j", geometry=False)
     assert list(traj.joint_names) == [] and list(traj.points) == []

@@ -11,7 +11,7 @@ import pytest
 
 from fuzz_inputs import metric_text, state_text
 from oracles.reference import reference_arm
-from robot_pip_planner.ros.guard import MESSAGE_LIMIT
+from robot_pip_planner.text import MESSAGE_CHARS
 from ros_support import start_pair, wait_future
 
 SEED = 20261216
@@ -53,7 +53,7 @@ def _replay(response) -> None:
 
 
 def _check_failure(response) -> None:
-    assert response.message and len(response.message) <= MESSAGE_LIMIT
+    assert response.message and len(response.message) <= MESSAGE_CHARS
     assert "internal error" not in response.message, response.message
 
 

@@ -7,7 +7,7 @@ import random
 
 import pytest
 
-from robot_pip_planner.ros.guard import MESSAGE_LIMIT, QUOTE_LIMIT
+from robot_pip_planner.text import EXCERPT_CHARS, MESSAGE_CHARS
 from ros_support import Execution, first_execution, plan_request
 
 HUGE = 100_000
@@ -62,8 +62,8 @@ def test_a_100_kB_input_gives_a_short_message(ros, strip_pair, field):
         assert not response.success
         message = response.message
     assert "too long" in message, message
-    assert len(message) <= MESSAGE_LIMIT
-    assert _longest_quote(message, text) <= QUOTE_LIMIT
+    assert len(message) <= MESSAGE_CHARS
+    assert _longest_quote(message, text) <= EXCERPT_CHARS
     strip_pair.check_alive()
 
 

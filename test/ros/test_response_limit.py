@@ -8,7 +8,7 @@ import pytest
 
 from ros_support import Execution, plan_request, start_pair
 from robot_pip_planner.models.arms import make_arm
-from robot_pip_planner.models.system import load_system_arm
+from robot_pip_planner.systems.system_model import load_system_model
 from robot_pip_planner.planning.planner import plan
 from robot_pip_planner.ros.conversions import (DEFAULT_MAX_RESPONSE_MB, plan_to_trajectory, response_bytes,
                                                steps_to_msgs)
@@ -39,7 +39,7 @@ def test_the_estimate_bounds_the_serialized_response_closely(name, n, w, metric)
 
 
 def test_the_estimate_of_a_system_plan():
-    arm = load_system_arm("hexagonal_robot")
+    arm = load_system_model("hexagonal_robot")
     p = plan(arm, "home", "000000110000011100000000", "moves")
     real = _serialized_size(p, arm, "joint")
     assert real <= response_bytes(p, "joint", arm) <= 1.1 * real + 512

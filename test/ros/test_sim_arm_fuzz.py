@@ -16,7 +16,8 @@ import random
 import time
 
 from oracles.reference import reference_arm
-from robot_pip_planner.models.notation import EXCERPT_CHARS, max_state_chars
+from robot_pip_planner.models.notation import max_state_chars
+from robot_pip_planner.text import EXCERPT_CHARS
 from robot_pip_planner.ros.command_rules import MAX_COMMANDER_CHARS
 from ros_support import wait_until
 

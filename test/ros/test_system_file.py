@@ -6,10 +6,10 @@ import subprocess
 import pytest
 
 from robot_pip_planner.planning.planner import plan
-from robot_pip_planner.models.system import load_system_arm
+from robot_pip_planner.systems.system_model import load_system_model
 from ros_support import BIN_DIR, Execution, plan_request, start_pair, wait_until
 
-SYSTEM = load_system_arm("hexagonal_robot")
+SYSTEM = load_system_model("hexagonal_robot")
 GOAL = "000000110000011100000000"
 
 #: A system whose state complex is a cycle of three edges: not simply connected.

@@ -10,7 +10,7 @@ from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.errors import IllegalMoveError
 from robot_pip_planner.models.base import Move
 from robot_pip_planner.planning.planner import plan
-from robot_pip_planner.models.system import SystemArm
+from robot_pip_planner.systems.system_model import SystemModel
 from robot_pip_planner.systems import hexagonal_robot, repellent_particles, shorten
 from robot_pip_planner.systems.shorten import complex_loop_rewrites_to_nothing
 
@@ -29,8 +29,8 @@ ARMS = [
     pytest.param(lambda: make_arm("strip", 9), id="strip9"),
     pytest.param(lambda: make_arm("tunnel", 8, 2), id="tunnel8w2"),
     pytest.param(lambda: make_arm("tunnel", 9, 3), id="tunnel9w3"),
-    pytest.param(lambda: SystemArm(hexagonal_robot()), id="hexagonal"),
-    pytest.param(lambda: SystemArm(repellent_particles(7)), id="repellent7"),
+    pytest.param(lambda: SystemModel(hexagonal_robot()), id="hexagonal"),
+    pytest.param(lambda: SystemModel(repellent_particles(7)), id="repellent7"),
 ]
 
 

@@ -1,23 +1,23 @@
 """Planning on any CAT(0) reconfigurable system: an adapter with the arm interface.
 
-:class:`SystemArm` wraps a :class:`~robot_pip_planner.systems.model.ReconfigurableSystem`:
+:class:`SystemModel` wraps a :class:`~robot_pip_planner.systems.model.ReconfigurableSystem`:
 it builds the explicit state complex, extracts the PIP rooted at the home state
 (:func:`~robot_pip_planner.systems.cat0.extract_pip`) and offers what
 :func:`robot_pip_planner.planning.planner.plan` and the CLI use (``parse_state``, ``ideal``,
 ``state``, ``describe_element``, ``advance``, ``pip``, ``moves_at``, ``apply``, ``home``,
 ``name``, ``size``, ``width``, ``geometry``: the
 :class:`~robot_pip_planner.models.base.Model` protocol).  A move is a :class:`SystemMove`: a generator and the
-local states it switches between.  :func:`load_system_arm` reads a YAML file.
+local states it switches between.  :func:`load_system_model` reads a YAML file.
 
 Examples
 --------
 >>> from robot_pip_planner.planning.planner import plan
 >>> from robot_pip_planner.systems.library import repellent_particles
->>> arm = SystemArm(repellent_particles(5))
+>>> arm = SystemModel(repellent_particles(5))
 >>> p = plan(arm, "home", "10101")
 >>> p.num_moves, p.num_steps, str(p.steps[0][0])
 (9, 7, 'enter 5: 00->01')
->>> SystemArm(repellent_particles(5)).parse_state("11000")
+>>> SystemModel(repellent_particles(5)).parse_state("11000")
 Traceback (most recent call last):
 ...
 robot_pip_planner.errors.InvalidStateError: state 11000 is not reachable from the home state of 'repellent particles on 5 slots'
@@ -33,17 +33,17 @@ import numpy as np
 
 from ..errors import IllegalMoveError, InvalidInputError
 from ..inputs import check_path
-from ..systems.cat0 import ExtractedPIP, extract_pip
+from .cat0 import ExtractedPIP, extract_pip
 from ..poset.intervals import Interval, interval
 from ..poset.pip import PIP
-from .base import Move
-from .notation import excerpt
-from .geometry import ArmGeometry
-from ..systems.complex import DEFAULT_MAX_STATES, StateComplex, explore
-from ..systems.model import Generator, ReconfigurableSystem
-from ..systems.yaml_io import example_path, load_system
+from ..models.base import Move
+from ..text import excerpt
+from ..models.geometry import ArmGeometry
+from .complex import DEFAULT_MAX_STATES, StateComplex, explore
+from .model import Generator, ReconfigurableSystem
+from .yaml_io import example_path, load_system
 
-__all__ = ["SystemMove", "SystemArm", "load_system_arm"]
+__all__ = ["SystemMove", "SystemModel", "load_system_model"]
 
 
 class SystemMove(NamedTuple):
@@ -68,7 +68,7 @@ class SystemMove(NamedTuple):
         return f"{self.generator}: {self.from_state}->{self.to_state}"
 
 
-class SystemArm:
+class SystemModel:
     """A reconfigurable system seen as an arm by the planner (see the module docstring)."""
 
     def __init__(self, system: ReconfigurableSystem, *, max_states: int = DEFAULT_MAX_STATES) -> None:
@@ -84,7 +84,7 @@ class SystemArm:
         self.geometry: ArmGeometry | None = None
 
     def __repr__(self) -> str:
-        return f"SystemArm({self.system.name!r})"
+        return f"SystemModel({self.system.name!r})"
 
     # ---------------------------------------------------------- complex
     @cached_property
@@ -116,7 +116,7 @@ class SystemArm:
         common at home, by label (``all 0`` when none).
 
         >>> from robot_pip_planner.systems.library import repellent_particles
-        >>> SystemArm(repellent_particles(5)).describe_state("10100")
+        >>> SystemModel(repellent_particles(5)).describe_state("10100")
         '1 at 1 3'
         """
         state = self.system.parse_state(word)
@@ -290,10 +290,10 @@ def _vertex_text(v: object) -> str:
     return str(v)
 
 
-def load_system_arm(path: str | os.PathLike[str], *, max_states: int = DEFAULT_MAX_STATES) -> SystemArm:
-    """A :class:`SystemArm` for the system in a YAML file (or a shipped example's name,
+def load_system_model(path: str | os.PathLike[str], *, max_states: int = DEFAULT_MAX_STATES) -> SystemModel:
+    """A :class:`SystemModel` for the system in a YAML file (or a shipped example's name,
     e.g. ``"hexagonal_robot"``).  The complex and the PIP are built on first use."""
     p = check_path(path, "system file")
     if not os.path.exists(p) and "/" not in p and example_path(p).exists():
         p = os.fspath(example_path(p))
-    return SystemArm(load_system(p), max_states=max_states)
+    return SystemModel(load_system(p), max_states=max_states)
