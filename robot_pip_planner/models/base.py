@@ -40,9 +40,10 @@ from typing import Any, Protocol, TypeVar
 from ..poset.pip import PIP, PIPView
 from ..poset.intervals import Interval
 from ..poset.reroot import reroot
-from .moves import Move, MoveArrays
+from .moves import Move, MoveArrays, MoveTable
 
-__all__ = ["Move", "MoveArrays", "ModelMove", "Model", "Geometry", "AnyModel", "PIPView", "vertical_positions", "format_vertical", "rooted_pip"]
+__all__ = ["Move", "MoveArrays", "MoveTable", "ModelMove", "Model", "Geometry", "AnyModel", "PIPView",
+           "vertical_positions", "format_vertical", "rooted_pip"]
 
 
 def vertical_positions(word: str) -> tuple[int, ...]:
@@ -145,8 +146,16 @@ class Model(Protocol[M]):
         """The arm's plane geometry (joints, grid), or ``None`` for a model without one."""
         ...
 
+    @property
+    def max_state_chars(self) -> int:
+        """The longest state text :meth:`parse_state` accepts: longer text is refused
+        with :class:`InvalidStateError` before it is read (an arm's:
+        :func:`~robot_pip_planner.models.notation.max_state_chars` of its links)."""
+        ...
+
     def parse_state(self, text: str) -> str:
-        """A state in any accepted notation, as its word; :class:`InvalidStateError` if none."""
+        """A state in any accepted notation, as its word; :class:`InvalidStateError` if
+        none (at most :attr:`max_state_chars` characters)."""
         ...
 
     def is_legal(self, word: str) -> bool:
@@ -214,9 +223,10 @@ class Model(Protocol[M]):
         ``prop:reroot``): the ideal of ``b`` in the PIP rerooted at ``a``."""
         ...
 
-    def move_arrays(self, iv: Interval) -> MoveArrays | None:
-        """The moves adding the elements of ``iv`` as arrays, in ``iv``'s order, or
-        ``None`` for a model whose moves are not arm moves."""
+    def move_arrays(self, iv: Interval) -> MoveTable | None:
+        """The moves adding the elements of ``iv`` as arrays, in ``iv``'s order (an arm's
+        :class:`MoveArrays`, a PIP file's toggles), or ``None`` for a model that plans
+        with move objects (a system)."""
         ...
 
     def encode_move(self, move: M) -> Move:

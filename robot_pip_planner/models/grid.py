@@ -19,7 +19,7 @@ import itertools
 import random
 from bisect import bisect_right
 from collections.abc import Iterable, Sequence
-from typing import Any, cast
+from typing import Any, Final, cast
 from functools import cached_property
 
 import numpy as np
@@ -30,7 +30,7 @@ from ..poset.intervals import Interval, interval
 from ..poset.pip import PIP, PIPView
 from .base import Move, format_vertical, vertical_positions
 from .geometry import HEIGHT, ArmGeometry
-from .notation import excerpt, read_state
+from .notation import excerpt, max_state_chars, read_state
 from .moves import MoveArrays
 
 __all__ = ["Arm", "ALIASES", "alternating_word"]
@@ -74,6 +74,8 @@ class Arm:
     def __init__(self, links: int, width: int) -> None:
         self.links = links
         self.width = width
+        #: The longest state text :meth:`parse_state` reads (:func:`.notation.max_state_chars`).
+        self.max_state_chars: Final = max_state_chars(links)
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(links={self.links}, width={self.width})"

@@ -128,6 +128,12 @@ class SystemArm:
                 groups.setdefault(a, []).append(_vertex_text(v))
         return "; ".join(f"{a} at {' '.join(vs)}" for a, vs in groups.items()) or f"all {default}"
 
+    @property
+    def max_state_chars(self) -> int:
+        """The longest state text :meth:`parse_state` reads: the system's
+        (:attr:`~robot_pip_planner.systems.model.ReconfigurableSystem.max_state_chars`)."""
+        return self.system.max_state_chars
+
     def parse_state(self, text: str) -> str:
         """A state in the system's notation (a word, comma-separated labels, ``home`` or a
         ``{default, where}`` mapping), checked to be reachable; returned as text."""

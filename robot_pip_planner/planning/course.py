@@ -1,12 +1,15 @@
 """The moves of a plan held as arrays, and lazy views of its steps and states.
 
 A plan performs the elements of ``B`` in the order of a linear extension, cut into
-steps at ``bounds``: step ``k`` is moves ``bounds[k] .. bounds[k+1]-1``.  An arm's
-course (:class:`ArmCourse`) keeps the moves as :class:`~robot_pip_planner.models.base.MoveArrays`
-and the letters they write, so a state is computed when asked for — one by
-:meth:`ArmCourse.state` in ``O(n log |B|)``, all of them in order by
-:meth:`ArmCourse.iter_states` at the cost of writing them — and a :class:`Move`
-exists only while someone holds it.  Other systems (a :class:`~robot_pip_planner.models.system.SystemArm`,
+steps at ``bounds``: step ``k`` is moves ``bounds[k] .. bounds[k+1]-1``.  An
+:class:`ArrayCourse` keeps the moves as a model's
+:class:`~robot_pip_planner.models.moves.MoveTable` (an arm's
+:class:`~robot_pip_planner.models.moves.MoveArrays`, a PIP file's
+:class:`~robot_pip_planner.models.pip_moves.ToggleArrays`) and the letters they write
+into the letter word of a state, so a state is computed when asked for — one by
+:meth:`ArrayCourse.state` in ``O(n log |B|)``, all of them in order by
+:meth:`ArrayCourse.iter_states` at the cost of writing them — and a move object exists
+only while someone holds it.  Other systems (a :class:`~robot_pip_planner.models.system.SystemArm`,
 whose states are small explicit complexes) use :class:`ListCourse`.
 
 Examples
@@ -15,7 +18,7 @@ Examples
 >>> from robot_pip_planner.models.moves import MoveArrays
 >>> import numpy as np
 >>> moves = MoveArrays.of([Move((3,), "E", "N"), Move((2, 3), "EN", "NE")])
->>> c = ArmCourse("EEE", moves, np.array([0, 1, 2]))
+>>> c = ArrayCourse("EEE", moves, np.array([0, 1, 2]))
 >>> c.state(2), list(c.iter_states()), c.step(1)
 ('ENE', ['EEE', 'EEN', 'ENE'], (Move(links=(2, 3), from_dirs='EN', to_dirs='NE'),))
 >>> c.links_moved()
@@ -28,38 +31,33 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Iterator, Sequence
+from itertools import pairwise
 from typing import Any
 
 import numpy as np
 
-from ..models.moves import Move, MoveArrays
+from ..models.moves import MoveTable
 
-__all__ = ["ArmCourse", "ListCourse", "StepsView", "StatesView"]
+__all__ = ["ArmCourse", "ArrayCourse", "ListCourse", "StatesView", "StepsView"]
 
 #: Up to this many moves ahead a state is reached by applying moves to the last one
 #: computed; farther, by the index of last writes.
 SEQUENTIAL_MOVES = 4096
 
 
-class ArmCourse:
-    """An arm's plan: start word, moves in order (as arrays), step bounds."""
+class ArrayCourse:
+    """A plan of a model whose moves come as arrays: start state, moves in order (a
+    :class:`~robot_pip_planner.models.moves.MoveTable`), step bounds."""
 
-    def __init__(self, start: str, moves: MoveArrays, bounds: np.ndarray) -> None:
+    def __init__(self, start: str, moves: MoveTable, bounds: np.ndarray) -> None:
         self.start = start
         self.moves = moves
         self.bounds = np.asarray(bounds, dtype=np.int64)
-        self._start = np.frombuffer(start.encode("ascii"), dtype=np.uint8).copy()
-        nl = moves.nl.astype(np.int64)
-        self._wbound = np.concatenate([[0], np.cumsum(nl)])
-        total = int(self._wbound[-1])
-        self._wpos = np.empty(total, dtype=np.int64)
-        self._wlet = np.empty(total, dtype=np.uint8)
-        first = self._wbound[:-1]
-        self._wpos[first] = moves.link - 1
-        self._wlet[first] = moves.to[:, 0]
-        two = nl == 2
-        self._wpos[first[two] + 1] = moves.link[two]
-        self._wlet[first[two] + 1] = moves.to[two, 1]
+        self._start = moves.word_of(start)
+        writes = moves.writes()
+        self._wbound = np.concatenate([[0], np.cumsum(writes.per_move)]).astype(np.int64)
+        self._wpos = writes.pos
+        self._wlet = writes.letter
         self._index: np.ndarray | None = None
         self._cursor: tuple[int, bytearray] = (0, bytearray(self._start.tobytes()))
 
@@ -68,14 +66,15 @@ class ArmCourse:
         return len(self.bounds) - 1
 
     def links_moved(self) -> int | None:
-        """How many links the moves change, all moves counted."""
-        return int(self.moves.nl.sum())
+        """How many letters the moves write, all moves counted: the links an arm's
+        moves change (one per toggle of a PIP file)."""
+        return len(self._wpos)
 
-    def step(self, k: int) -> tuple[Move, ...]:
+    def step(self, k: int) -> tuple[Any, ...]:
         """The moves of step ``k`` (0-based)."""
         return tuple(self.moves.move(j) for j in range(int(self.bounds[k]), int(self.bounds[k + 1])))
 
-    def iter_steps(self) -> Iterator[tuple[Move, ...]]:
+    def iter_steps(self) -> Iterator[tuple[Any, ...]]:
         return (self.step(k) for k in range(self.num_steps))
 
     def state(self, k: int) -> str:
@@ -89,10 +88,10 @@ class ArmCourse:
         else:
             word = self._state_by_index(target)
         self._cursor = (target, word)
-        return word.decode("ascii")
+        return self.moves.state_of(word)
 
     def _state_by_index(self, target: int) -> bytearray:
-        """The word after the first ``target`` writes: for each link its last write before."""
+        """The word after the first ``target`` writes: for each position its last write before."""
         total = len(self._wpos)
         if self._index is None:
             self._index = np.sort(self._wpos * (total + 1) + np.arange(total))
@@ -106,31 +105,35 @@ class ArmCourse:
         return bytearray(word.tobytes())
 
     def iter_states(self) -> Iterator[str]:
-        """Every state, in order (each word built once)."""
+        """Every state, in order (each built once)."""
         word = bytearray(self._start.tobytes())
-        yield word.decode("ascii")
+        text = self.moves.state_of
+        yield text(word)
         wb = self._wbound[self.bounds].tolist()
         pos, let = self._wpos.tolist(), self._wlet.tolist()
         for k in range(self.num_steps):
             for j in range(wb[k], wb[k + 1]):
                 word[pos[j]] = let[j]
-            yield word.decode("ascii")
+            yield text(word)
 
     def iter_step_json(self) -> Iterator[str]:
         """Each step as the JSON text of its list of moves."""
-        m = self.moves
-        key = (m.link * 2 + m.nl - 1) * 2**32 + (m.frm[:, 0].astype(np.int64) << 24) + \
-            (m.frm[:, 1].astype(np.int64) << 16) + (m.to[:, 0].astype(np.int64) << 8) + m.to[:, 1]
-        uniq, first, inverse = np.unique(key, return_index=True, return_inverse=True)
-        frag = [json.dumps(m.move(int(j)).to_json()) for j in first.tolist()]
+        _, first, inverse = np.unique(self.moves.keys(), return_index=True, return_inverse=True)
+        frag = [json.dumps(self.moves.move(int(j)).to_json()) for j in first.tolist()]
         texts = [frag[i] for i in inverse.ravel().tolist()]
         b = self.bounds.tolist()
         for k in range(self.num_steps):
             yield "[" + ", ".join(texts[b[k]:b[k + 1]]) + "]"
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, ArmCourse) and self.start == other.start and all(
-            np.array_equal(x, y) for x, y in zip((*self.moves, self.bounds), (*other.moves, other.bounds)))
+        """Equal start, step bounds and moves (by their keys, of the same kind)."""
+        return (isinstance(other, ArrayCourse) and type(self.moves) is type(other.moves)
+                and self.start == other.start and np.array_equal(self.bounds, other.bounds)
+                and np.array_equal(self.moves.keys(), other.moves.keys()))
+
+
+#: The name of :class:`ArrayCourse` when only arms had one.
+ArmCourse = ArrayCourse
 
 
 class ListCourse:
@@ -140,7 +143,7 @@ class ListCourse:
                  advance: Callable[[str, Sequence[Any]], str]) -> None:
         b = np.asarray(bounds, dtype=np.int64).tolist()
         self.start = start
-        self._steps = [tuple(moves[i:j]) for i, j in zip(b, b[1:])]
+        self._steps = [tuple(moves[i:j]) for i, j in pairwise(b)]
         self._advance = advance
         self._states: list[str] | None = None
 
@@ -182,7 +185,7 @@ class ListCourse:
 class _View(Sequence[Any]):
     """A read-only sequence computed item by item from a course."""
 
-    def __init__(self, course: ArmCourse | ListCourse) -> None:
+    def __init__(self, course: ArrayCourse | ListCourse) -> None:
         self._course = course
 
     def _item(self, k: int) -> Any:
@@ -198,7 +201,7 @@ class _View(Sequence[Any]):
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Sequence) or isinstance(other, str) or len(other) != len(self):
             return NotImplemented if not isinstance(other, Sequence) else False
-        return all(x == y for x, y in zip(self, other))
+        return all(x == y for x, y in zip(self, other, strict=True))
 
     __hash__ = None  # type: ignore[assignment]
 

@@ -30,7 +30,7 @@ import numpy as np
 from ..errors import InvalidInputError
 from .csr import from_pairs, gather
 
-__all__ = ["kahn_rounds", "kahn_layers", "longest_chain_layers", "topological_order", "find_cycle",
+__all__ = ["kahn_rounds", "kahn_layers", "NARROW_ROUND", "longest_chain_layers", "topological_order", "find_cycle",
            "transitive_reduction", "UnionFind"]
 
 
@@ -39,6 +39,10 @@ def kahn_rounds(low_ptr: np.ndarray, low: np.ndarray) -> list[np.ndarray]:
     ``low[low_ptr[v]:low_ptr[v+1]]``: round ``k`` (increasing positions) holds the
     positions whose longest chain from a minimal element has ``k + 1`` elements.  On a
     cycle the rounds stop early (the positions on or above it are in none).
+
+    A round is a few array operations; a round of at most :data:`NARROW_ROUND`
+    positions (a chain: one) is walked element by element instead, so that a deep
+    poset costs ``O(m + covers)`` and not a fixed array overhead per round.
 
     >>> [r.tolist() for r in kahn_rounds(np.array([0, 0, 1, 1]), np.array([0]))]
     [[0, 2], [1]]
@@ -50,8 +54,13 @@ def kahn_rounds(low_ptr: np.ndarray, low: np.ndarray) -> list[np.ndarray]:
     indeg = indeg.copy()
     frontier = np.flatnonzero(indeg == 0)
     rounds = []
+    lists: tuple[list[int], list[int]] | None = None
     while len(frontier):
         rounds.append(frontier)
+        if len(frontier) <= NARROW_ROUND:
+            lists = lists or (up_ptr.tolist(), up.tolist())
+            frontier = _narrow_round(frontier, indeg, *lists)
+            continue
         _, succ = gather(up_ptr, up, frontier)
         if not len(succ):
             break
@@ -59,6 +68,22 @@ def kahn_rounds(low_ptr: np.ndarray, low: np.ndarray) -> list[np.ndarray]:
         indeg[cand] -= hits
         frontier = cand[indeg[cand] == 0]
     return rounds
+
+
+#: Rounds of Kahn's algorithm up to this many positions are walked element by element.
+NARROW_ROUND = 16
+
+
+def _narrow_round(frontier: np.ndarray, indeg: np.ndarray, up_ptr: list[int], up: list[int]) -> np.ndarray:
+    """The next round after ``frontier``, lowering ``indeg`` one cover at a time."""
+    nxt = []
+    for v in frontier.tolist():
+        for w in up[up_ptr[v]:up_ptr[v + 1]]:
+            indeg[w] -= 1
+            if indeg[w] == 0:
+                nxt.append(w)
+    nxt.sort()
+    return np.array(nxt, dtype=np.int64)
 
 
 def kahn_layers(low_ptr: np.ndarray, low: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

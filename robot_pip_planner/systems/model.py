@@ -47,7 +47,7 @@ import numpy.typing as npt
 
 from ..errors import InvalidInputError, InvalidStateError, SystemDefinitionError
 from ..inputs import show
-from ..models.notation import check_state_length, excerpt
+from ..models.notation import check_state_length, excerpt, max_state_chars
 from .spec import state_values_from_text
 
 __all__ = ["Generator", "ReconfigurableSystem", "SystemDefinitionError", "State", "StateSpec", "GuardSpec",
@@ -356,14 +356,24 @@ class ReconfigurableSystem:
             out.append(by_str[p])
         return self.state_from(out, what=f"state {excerpt(text)}")
 
+    @cached_property
+    def state_unit_chars(self) -> int:
+        """Characters a state may spend per vertex in each of its ``max_state_chars``
+        (:func:`~robot_pip_planner.models.notation.max_state_chars`): the longest label
+        and vertex name (the mapping form names vertices)."""
+        return max(len(str(a)) for a in self.labels) + max(len(str(v)) for v in self.vertices)
+
+    @property
+    def max_state_chars(self) -> int:
+        """The longest state text :meth:`parse_state` reads."""
+        return max_state_chars(len(self.vertices), self.state_unit_chars)
+
     def check_state_text(self, text: object) -> None:
-        """Raise :class:`InvalidStateError` unless ``text`` is a string short enough to
-        read: :func:`~robot_pip_planner.models.notation.max_state_chars` per vertex, counting
-        the longest label and vertex name (the mapping form names vertices)."""
+        """Raise :class:`InvalidStateError` unless ``text`` is a string of at most
+        :attr:`max_state_chars` characters."""
         if not isinstance(text, str):
             raise InvalidStateError(f"a state must be a string, got {type(text).__name__}")
-        unit = max(len(str(a)) for a in self.labels) + max(len(str(v)) for v in self.vertices)
-        check_state_length(text, len(self.vertices), unit_chars=unit, noun="vertices")
+        check_state_length(text, len(self.vertices), unit_chars=self.state_unit_chars, noun="vertices")
 
     # ------------------------------------------------------------ compiled
     @cached_property
