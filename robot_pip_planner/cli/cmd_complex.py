@@ -86,16 +86,16 @@ def describe(system: ReconfigurableSystem, max_states: int,
 
 
 def describe_pip(args: argparse.Namespace) -> Described:
-    """``complex --pip FILE``: ``X(P)`` enumerated."""
+    """``complex --pip FILE``: ``X(P)`` enumerated (its vertices counted, not stored)."""
     from ..models.pip_file import load_pip_file
-    from ..poset.cube_complex import cube_complex
+    from ..poset.face_counts import face_counts
 
     model = load_pip_file(args.pip)
-    x = cube_complex(model.pip, limit=args.max_states)
+    x = face_counts(model.pip, limit=args.max_states)
     return model.title, {"arm": model.name, "pip": model.source, model.size_unit: model.size, "width": None}, {
         "f_vector": list(x.f_vector), "euler_characteristic": x.euler_characteristic, "cat0": True,
         "witness": None, "witnesses": {"gromov": None, "hyperplanes": None},
-        "pip_size": len(model.pip), "states": len(x.ideals),
+        "pip_size": len(model.pip), "states": x.states,
     }
 
 
