@@ -11,6 +11,8 @@ a pair inconsistent with itself, included).
 The order is reduced by :func:`~robot_pip_planner.poset.order.transitive_reduction`;
 down-sets and up-sets are Python-int bitsets, so the cost is the number of relations
 and pairs times ``n / 64`` machine words, and the memory ``n**2 / 8`` bytes per table.
+:func:`random_pip` draws random generators of a valid PIP of any size, and
+:func:`greedy_ideal` a far vertex of its ``X(P)`` (for tests and benchmarks).
 
 Examples
 --------
@@ -28,13 +30,14 @@ robot_pip_planner.errors.PIPAxiomError: elements a and b are inconsistent but ha
 """
 from __future__ import annotations
 
+import random
 from collections.abc import Iterable, Sequence
 
 from ..errors import PIPAxiomError
 from .order import find_cycle, topological_order, transitive_reduction
 from .pip import PIP
 
-__all__ = ["pip_from_generators", "quote_names", "NAMES_QUOTE_LIMIT"]
+__all__ = ["NAMES_QUOTE_LIMIT", "PAIR_TRIES", "greedy_ideal", "pip_from_generators", "quote_names", "random_pip"]
 
 #: Most characters of element names an error message quotes.
 NAMES_QUOTE_LIMIT = 60
@@ -134,3 +137,54 @@ def pip_from_generators(names: Sequence[str], less: Iterable[tuple[int, int]],
     covers = transitive_reduction(n, succ, order)
     minimal = _minimal_pairs(n, covers, order, pairs)
     return PIP(n, covers, minimal, names=list(names), validate=False)
+
+
+#: :func:`random_pip` draws at most this many candidate pairs per inconsistent pair asked for.
+PAIR_TRIES = 20
+
+
+def random_pip(rng: random.Random, n: int, *, relations: float = 1.5, window: int = 0, pairs: int = 0) -> PIP:
+    """A random PIP on the elements ``0 .. n-1``, named ``e0, e1, ...``: along a random
+    linear order, each element gets about ``relations`` relations ``x < y`` from random
+    elements ``x`` before it (among the ``window`` just before it if ``window > 0``: a
+    deep, narrow order), and up to ``pairs`` inconsistent pairs are drawn among the
+    pairs with no common upper bound (at most :data:`PAIR_TRIES` candidates each).
+
+    >>> P = random_pip(random.Random(3), 200, relations=1.2, window=10, pairs=5)
+    >>> len(P), len(P.minimal_inconsistent_pairs()) > 0, P.name(7)
+    (200, True, 'e7')
+    """
+    perm = list(range(n))
+    rng.shuffle(perm)
+    whole, part = int(relations), relations - int(relations)
+    less = []
+    for k in range(1, n):
+        low = max(0, k - window) if window > 0 else 0
+        for _ in range(whole + (rng.random() < part)):
+            less.append((perm[rng.randrange(low, k)], perm[k]))
+    succ: list[list[int]] = [[] for _ in range(n)]
+    for a, b in less:
+        succ[a].append(b)
+    up = _up_sets(perm, succ)
+    found: set[tuple[int, int]] = set()
+    for _ in range(PAIR_TRIES * pairs if n > 1 else 0):
+        p, q = sorted(rng.sample(range(n), 2))
+        if not up[p] & up[q]:
+            found.add((p, q))
+            if len(found) == pairs:
+                break
+    return pip_from_generators([f"e{i}" for i in range(n)], less, sorted(found))
+
+
+def greedy_ideal(pip: PIP) -> list[int]:
+    """A maximal consistent order ideal of ``pip``, sorted: the elements of a linear
+    extension, each taken if its lower covers are and no inconsistent partner is.
+
+    >>> greedy_ideal(PIP(4, [(0, 1)], [(1, 2)]))
+    [0, 2, 3]
+    """
+    taken = [False] * len(pip)
+    for x in pip.topological_order().tolist():
+        taken[x] = all(taken[y] for y in pip.lower_covers(x)) and not any(
+            taken[q] for q in pip.inconsistent_partners(x))
+    return [x for x, t in enumerate(taken) if t]

@@ -1,8 +1,9 @@
 """The laws of the Model and PIPView protocols, checked on every model.
 
 One suite (as geomstats checks every manifold with the same property tests) runs over
-every registered arm (small PIPs), the arm in a tunnel with a lazy coral PIP, and a
-reconfigurable system read from YAML.  Each law is stated by the protocol's docstrings
+every registered arm (small PIPs), the arm in a tunnel with a lazy coral PIP, a
+reconfigurable system read from YAML, and PIP files (with short names, and with names
+of 40 and 100 characters).  Each law is stated by the protocol's docstrings
 in :mod:`robot_pip_planner.models.base` and :mod:`robot_pip_planner.poset.pip`.
 """
 from __future__ import annotations
@@ -14,7 +15,7 @@ from collections.abc import Callable
 
 import pytest
 
-from robot_pip_planner.errors import IllegalMoveError, InvalidInputError
+from robot_pip_planner.errors import IllegalMoveError, InvalidInputError, InvalidStateError
 from robot_pip_planner.models.arms import ARM_NAMES, ARMS, make_arm
 from robot_pip_planner.models.base import AnyModel, Model, rooted_pip
 from robot_pip_planner.models.pip_file import pip_file_data, pip_model_from_data
@@ -35,14 +36,23 @@ def _factories() -> list[tuple[str, Callable[[], AnyModel]]]:
     out.append(("tunnel-lazy", lambda: make_arm("tunnel", 40, 3)))
     out.append(("system-yaml", lambda: load_system_arm("hexagonal_robot")))
     out.append(("pip-file", _pip_file_model))
+    out += [(f"pip-file-{n}", lambda n=n: _pip_file_model(n)) for n in LONG_NAMES]
     return out
 
 
-def _pip_file_model() -> AnyModel:
-    """A PIP file's model: the strip arm's PIP rerooted at {2,4} (inconsistent pairs too)."""
+#: Lengths of the long element names of the PIP files checked.
+LONG_NAMES = (40, 100)
+
+
+def _pip_file_model(name_chars: int | None = None) -> AnyModel:
+    """A PIP file's model: the strip arm's PIP rerooted at {2,4} (inconsistent pairs
+    too), its elements named ``(k,t)`` or, with ``name_chars``, ``(k,t)---...`` of that
+    many characters."""
     arm = make_arm("strip", 6)
     pip = rooted_pip(arm, arm.parse_state("{2,4}"))
     names = [arm.element_name(i) for i in range(len(pip))]
+    if name_chars:
+        names = [name.ljust(name_chars, "-") for name in names]
     return pip_model_from_data(pip_file_data(pip, names), "strip6.json")
 
 
@@ -104,6 +114,42 @@ def test_states_parse_as_themselves_and_round_trip_through_ideals(model):
         assert isinstance(model.describe_state(w), str)
         ideal = model.ideal(w)
         assert model.state(ideal) == w
+
+
+def _spelled_out(model: AnyModel, word: str) -> str:
+    """A long way to write ``word``: a PIP file's state with a space after each comma."""
+    return "{" + ", ".join(model.state_json(word)) + "}" if model.name == "pip" else word
+
+
+def test_the_longest_state_text_is_read_and_one_character_more_is_refused(model):
+    limit = model.max_state_chars
+    assert isinstance(limit, int) and limit >= len(model.home)
+    for w in sample_states(model)[:8]:
+        text = _spelled_out(model, w)
+        assert len(text) <= limit
+        padded = " " * ((limit - len(text)) // 2) + text
+        padded += " " * (limit - len(padded))
+        assert len(padded) == limit and model.parse_state(padded) == w
+        with pytest.raises(InvalidStateError):
+            model.parse_state(padded + " ")
+    with pytest.raises(InvalidStateError):
+        model.parse_state(model.home + "x" * limit)
+
+
+@pytest.mark.parametrize("name_chars", LONG_NAMES)
+def test_the_whole_ideal_of_long_names_at_the_limit(name_chars):
+    """A chain and an antichain of names of ``name_chars`` characters: the whole ideal,
+    spelled out with ", " and padded with spaces to exactly the limit, is read."""
+    names = [f"n{i}".ljust(name_chars, "x") for i in range(30)]
+    for less in ([[a, b] for a, b in itertools.pairwise(names)], []):
+        model = pip_model_from_data({"elements": names, "less": less})
+        text = "{" + ", ".join(names) + "}"
+        padded = text.ljust(model.max_state_chars)
+        assert model.parse_state(padded) == model.parse_state(text) == "{" + ",".join(sorted(names)) + "}"
+        with pytest.raises(InvalidStateError, match="longer than any state"):
+            model.parse_state(padded + " ")
+        p = plan(model, "root", padded, "steps")
+        assert p.num_moves == len(names) and p.goal == model.parse_state(text)
 
 
 def test_every_move_applied_then_undone(model):

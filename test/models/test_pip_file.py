@@ -1,21 +1,31 @@
-"""PIP files: random PIPs against a brute force written here from the definitions, round
-trips of the arms' PIPs, and every axiom violation and bad state as one error."""
+"""PIP files: random PIPs against a brute force written here from the definitions, plans
+from arrays against the element-by-element construction, round trips of the arms' PIPs,
+``complex --pip`` against the enumerated X(P), and every axiom violation and bad state
+as one error."""
 from __future__ import annotations
 
 import itertools
 import json
 import random
+import subprocess
+import sys
+
+import numpy as np
 import pytest
 import yaml
 from oracles.search import bfs, reachable
 
-from robot_pip_planner.inputs import MAX_INPUT_BYTES
 from robot_pip_planner.errors import IllegalMoveError, InvalidInputError, InvalidStateError, PIPAxiomError
+from robot_pip_planner.inputs import MAX_INPUT_BYTES
 from robot_pip_planner.models import pip_file as pf
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.base import rooted_pip
-from robot_pip_planner.planning.planner import plan
+from robot_pip_planner.planning.course import ListCourse
+from robot_pip_planner.planning.planner import METRICS, plan
+from robot_pip_planner.poset import generate
+from robot_pip_planner.poset.cube_complex import cube_complex
 from robot_pip_planner.poset.generate import NAMES_QUOTE_LIMIT
+from robot_pip_planner.poset.intervals import normal_cube_path
 
 #: Random PIPs checked on all pairs of their states.
 RANDOM_PIPS = 220
@@ -128,7 +138,7 @@ def test_random_pips_against_brute_force(tmp_path):
                 assert (p.num_moves, p.num_steps) == (moves_dist[b], steps_dist[b])
                 masks = [as_mask(model, w) for w in p.states]
                 assert masks[0] == a and masks[-1] == b
-                assert all(v in cubes[u] for u, v in zip(masks, masks[1:]))
+                assert all(v in cubes[u] for u, v in itertools.pairwise(masks))
                 state = p.states[0]
                 for step in p.steps:  # each step is legal as simultaneous moves
                     state = model.apply(state, list(step))
@@ -137,7 +147,7 @@ def test_random_pips_against_brute_force(tmp_path):
                 if pairs_checked % 7 == 0:
                     q = plan(model, as_state(names, a), as_state(names, b), "moves")
                     q_masks = [as_mask(model, w) for w in q.states]
-                    assert len(q.steps) == moves_dist[b] and all(v in toggles[u] for u, v in zip(q_masks, q_masks[1:]))
+                    assert len(q.steps) == moves_dist[b] and all(v in toggles[u] for u, v in itertools.pairwise(q_masks))
     assert pairs_checked > 5000
 
 
@@ -145,6 +155,117 @@ def _all_ideals(model: pf.PipModel):
     """Every consistent ideal, found by the model's own moves (breadth-first from the root)."""
     seen = reachable(model.home, lambda w: [model.advance(w, [m]) for m in model.moves_at(w)])
     return [model.ideal(w) for w in seen]
+
+
+# ------------------------------------------------ plans from arrays
+#: Random PIPs (of :func:`generate.random_pip`) whose plans are checked per metric.
+ARRAY_PIPS = 12
+#: Pairs of states planned on each.
+ARRAY_PAIRS = 4
+
+
+def random_walk(model: pf.PipModel, rng: random.Random, steps: int) -> str:
+    """The state after ``steps`` random toggles from the root."""
+    w = model.home
+    for _ in range(steps):
+        w = model.advance(w, [rng.choice(model.moves_at(w))])
+    return w
+
+
+def reference_steps(model: pf.PipModel, iv, metric: str) -> list[list[pf.PipMove]]:
+    """The plan's steps element by element: the normal cube path of ``B`` (one move a
+    step for ``moves``), each element's move undone if it leaves the start's ideal."""
+    layers = normal_cube_path(iv)
+    if metric == "moves":
+        layers = [[x] for layer in layers for x in layer]
+    return [[model.describe_element(x).inverse() if x in iv.undo else model.describe_element(x) for x in layer]
+            for layer in layers]
+
+
+def reference_states(start: list[str], steps: list[list[pf.PipMove]]) -> list[str]:
+    """The states after each step, from sets of names (the notation written here)."""
+    members, out = set(start), []
+    for step in [[], *steps]:
+        for m in step:
+            (members.add if m.to_side == "in" else members.remove)(m.element)
+        out.append("{" + ",".join(sorted(members)) + "}")
+    return out
+
+
+def check_plan_from_arrays(model: pf.PipModel, a: str, b: str, metric: str) -> None:
+    """The plan equals the reference, step by step and state by state, replays with
+    the checked ``apply``, and writes the same JSON as the old element-by-element course."""
+    p = plan(model, a, b, metric)
+    steps = reference_steps(model, model.interval_between(a, b), metric)
+    states = reference_states(model.state_json(a), steps)
+    assert [list(step) for step in p.steps] == steps
+    assert list(p.states) == states and p.states[-1] == p.goal == model.parse_state(b)
+    for k in random.Random(len(states)).sample(range(len(states)), min(len(states), 5)):
+        assert p.state(k) == states[k]
+    w = a
+    for step, after in zip(p.steps, states[1:], strict=True):
+        w = model.apply(w, list(step))
+        assert w == after
+    old = ListCourse(p.start, [m for step in steps for m in step], np.cumsum([0] + [len(s) for s in steps]),
+                     model.advance)
+    assert list(old.iter_states()) == states and list(old.iter_step_json()) == list(p.course.iter_step_json())
+    assert "".join(p.iter_json()) == json.dumps(p.to_json())
+    assert p.to_json()["states"] == [sorted(model.state_json(w)) for w in states]
+
+
+@pytest.mark.parametrize("metric", METRICS)
+def test_plans_from_arrays_equal_the_element_by_element_ones(tmp_path, metric):
+    rng = random.Random(f"arrays {metric}")
+    for k in range(ARRAY_PIPS):
+        if k % 2:
+            names, less, pairs = random_pip(rng)
+            model = model_of(names, less, pairs, tmp_path, "json")
+        else:
+            n = rng.randint(20, 150)
+            pip = generate.random_pip(rng, n, relations=rng.uniform(0.5, 2.0), window=rng.choice([0, 5, 30]),
+                                      pairs=rng.randint(0, n // 5))
+            model = pf.PipModel(pip, [str(x) for x in pip.names], "random.json")
+        for _ in range(ARRAY_PAIRS):
+            a, b = (random_walk(model, rng, rng.randrange(2 * model.size + 1)) for _ in range(2))
+            check_plan_from_arrays(model, a, b, metric)
+        far = model.state(generate.greedy_ideal(model.pip))
+        check_plan_from_arrays(model, model.home, far, metric)
+
+
+def test_a_long_chain_and_a_wide_antichain_plan_from_arrays():
+    chain = pf.pip_model_from_data({"elements": [f"c{i:05d}" for i in range(5000)],
+                                    "less": [[f"c{i:05d}", f"c{i + 1:05d}"] for i in range(4999)]})
+    whole = "{" + ",".join(chain.names) + "}"
+    p = plan(chain, "root", whole, "steps")
+    assert (p.num_moves, p.num_steps, p.optimal_move_sequences) == (5000, 5000, None)
+    for k in (4999, 17, 2500, 0, 5000):
+        assert p.state(k) == "{" + ",".join(chain.names[:k]) + "}"
+    back = plan(chain, whole, "{c00000}", "moves")
+    assert [str(m) for m in back.steps[0]] == ["c04999 in->out"] and back.states[-1] == "{c00000}"
+    anti = pf.pip_model_from_data({"elements": [f"a{i}" for i in range(3000)]})
+    q = plan(anti, "root", "{" + ",".join(anti.names) + "}", "moves")
+    assert q.num_steps == 1 and len(q.steps) == 3000 and [str(m) for m in q.steps[7]] == ["a7 out->in"]
+    assert q.states[1500] == "{" + ",".join(sorted(anti.names[:1500])) + "}"
+
+
+# ------------------------------------------------------------------ complex
+def cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "robot_pip_planner", *args], capture_output=True, text=True, timeout=120)
+
+
+def test_complex_counts_x_of_p(tmp_path):
+    rng = random.Random(5)
+    for k in range(6):
+        pip = generate.random_pip(rng, rng.randint(8, 16), relations=rng.uniform(0.5, 1.5), pairs=rng.randint(0, 4))
+        path = tmp_path / f"r{k}.json"
+        path.write_text(json.dumps(pf.pip_file_data(pip, [str(x) for x in pip.names])))
+        r = cli("complex", "--pip", str(path), "--json")
+        assert r.returncode == 0, r.stderr
+        out, x = json.loads(r.stdout), cube_complex(pip)
+        assert (out["states"], tuple(out["f_vector"]), out["euler_characteristic"]) == (len(x.ideals), x.f_vector, 1)
+        refused = cli("complex", "--pip", str(path), "--max-states", str(len(x.ideals) - 1))
+        assert refused.returncode == 2 and refused.stderr.startswith("error: ") and refused.stderr.count("\n") == 1
+        assert f"more than {len(x.ideals) - 1} vertices" in refused.stderr
 
 
 # ------------------------------------------------------------- round trips
@@ -291,6 +412,20 @@ def test_bad_states(tmp_path, text, words):
     with pytest.raises(InvalidStateError) as exc:
         load(tmp_path, EXAMPLE).parse_state(text)
     assert all(w in str(exc.value) for w in words) and len(str(exc.value)) < 200
+
+
+@pytest.mark.parametrize("goal,says", [
+    ("{a,b", "state '{a,b': unbalanced brace: the '{' at character 1 has no closing '}'"),
+    ("a,b}", "state 'a,b}': unbalanced brace: the '}' at character 4 closes no '{'"),
+    ("  {a,b", "the '{' at character 3 has no closing '}'"),
+    ("{a,{b}", "unbalanced brace: the '{' at character 4 is inside the state"),
+    ("}", "the '}' at character 1 closes no '{'"),
+])
+def test_an_unbalanced_brace_is_one_error_line_saying_so(goal, says):
+    r = cli("plan", "--pip", "example_pip", "--goal", goal)
+    assert r.returncode == 2 and r.stdout == ""
+    assert r.stderr.count("\n") == 1 and r.stderr.startswith("error: ") and says in r.stderr, r.stderr
+    assert "unknown element" not in r.stderr
 
 
 def test_moves_apply_and_json(tmp_path):
