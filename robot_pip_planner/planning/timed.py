@@ -1,0 +1,155 @@
+"""A least-time plan of a model: the moves of ``B``, their durations and the earliest-start
+schedule (:mod:`robot_pip_planner.planning.schedule`), tied back to the model's moves.
+
+:func:`plan_least_time` is what a front end calls: two states in any notation, a
+:class:`~robot_pip_planner.planning.durations.Durations` (default: every move
+``move_duration`` seconds), and it returns a :class:`TimedPlan` with every move's start
+and end, the least time, a critical chain and the time of the same plan executed step by
+step.  :meth:`TimedPlan.at` tells where the motion is at any instant (the state of the
+moves done, and the moves in progress with their fractions), for an executor or a
+picture.
+
+Examples
+--------
+>>> from robot_pip_planner.models.arms import make_arm
+>>> from robot_pip_planner.planning.duration_forms import parse_durations
+>>> arm = make_arm("strip", links=9)
+>>> tp = plan_least_time(arm, "home", "{1,4,7,9}", parse_durations("linear:2..1*kind:corner=1,flip=0.5"))
+>>> s = tp.schedule
+>>> s.num_moves, s.num_steps, round(s.length, 4), round(s.step_by_step_time, 4), round(s.gain, 3)
+(19, 10, 13.0, 13.5, 1.038)
+>>> tp.schedule_json()[0]
+{'links': [9], 'from': 'E', 'to': 'N', 'start': 0.0, 'end': 0.5}
+>>> word, running = tp.at(3.0)
+>>> word, [(str(m), round(f, 3)) for m, f in running]
+('EEEEEENEE', [('links 6,7 EN->NE', 0.091), ('links 9 E->S', 0.25)])
+>>> tp.summary_lines()[0]
+'least time 13 s (a critical chain of 9 moves); step by step 13.5 s (10 steps, each as long as its slowest move): 1.04x'
+"""
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..models.base import AnyModel, ModelMove
+from ..models.moves import MoveArrays
+from ..poset.intervals import Interval
+from .durations import Durations, move_durations, uniform_durations
+from .planner import ScheduledMove, plan_interval
+from .schedule import Schedule, least_time_schedule
+
+__all__ = ["TimedPlan", "plan_least_time", "timed_plan"]
+
+#: Moves gathered into one piece of JSON text by :meth:`TimedPlan.iter_schedule_json`.
+JSON_CHUNK_MOVES = 4096
+
+
+@dataclass(frozen=True, eq=False)
+class TimedPlan:
+    """A plan from ``start`` to ``goal`` (words) of the model titled ``title``, with the
+    earliest-start :attr:`schedule` of its moves (indexed by the positions of
+    :attr:`interval`); :meth:`move` gives the model's move at a position, from the start's
+    side (an undone element as its inverse)."""
+
+    title: str
+    start: str
+    goal: str
+    durations: Durations
+    interval: Interval
+    schedule: Schedule
+    #: The moves by position: arrays for an arm, the model's move objects otherwise.
+    moves: MoveArrays | Sequence[ModelMove]
+    model: AnyModel
+
+    def move(self, p: int) -> Any:
+        """The move at position ``p``."""
+        if isinstance(self.moves, MoveArrays):
+            return self.moves.move(p)
+        return self.moves[p]
+
+    def scheduled_moves(self) -> Iterator[ScheduledMove]:
+        """Every move with its interval of time, in order of start."""
+        s = self.schedule
+        for p in s.by_start().tolist():
+            yield ScheduledMove(self.move(p), float(s.starts[p]), float(s.ends[p]))
+
+    def schedule_json(self) -> list[dict[str, Any]]:
+        """Every move as ``{..the move's JSON.., "start", "end"}`` in order of start (the
+        keys of the Euclidean metric's ``schedule``)."""
+        return [{**m.move.to_json(), "start": m.start, "end": m.end} for m in self.scheduled_moves()]
+
+    def iter_schedule_json(self) -> Iterator[str]:
+        """The JSON text of :meth:`schedule_json`, piece by piece (for plans of millions of
+        moves); the pieces join to what ``json.dumps`` writes."""
+        yield "["
+        buf: list[str] = []
+        sep = ""
+        for m in self.scheduled_moves():
+            buf.append(json.dumps({**m.move.to_json(), "start": m.start, "end": m.end}, allow_nan=False))
+            if len(buf) == JSON_CHUNK_MOVES:
+                yield sep + ", ".join(buf)
+                buf, sep = [], ", "
+        if buf:
+            yield sep + ", ".join(buf)
+        yield "]"
+
+    def critical_indices(self) -> list[int]:
+        """The critical chain as indices into :meth:`schedule_json` (bottom to top)."""
+        where = np.empty(self.schedule.num_moves, dtype=np.int64)
+        where[self.schedule.by_start()] = np.arange(self.schedule.num_moves)
+        out: list[int] = where[self.schedule.critical_chain].tolist()
+        return out
+
+    def summary_json(self) -> dict[str, Any]:
+        """The schedule's figures: ``durations`` (text form), ``least_time``,
+        ``step_by_step_time``, ``gain`` and ``critical_chain`` (indices into the schedule)."""
+        s = self.schedule
+        return {"durations": str(self.durations), "least_time": s.length, "step_by_step_time": s.step_by_step_time,
+                "gain": s.gain, "critical_chain": self.critical_indices()}
+
+    def at(self, t: float) -> tuple[str, list[tuple[Any, float]]]:
+        """The motion at time ``t``: the state with the moves ended by ``t`` applied, and the
+        moves in progress with the fraction of each done (``O(|B|)`` per call)."""
+        s = self.schedule
+        done = s.done(t)
+        done = done[np.argsort(s.ends[done], kind="stable")]  # in order of end: respects B
+        word = self.model.advance(self.start, [self.move(p) for p in done.tolist()])
+        running = [(self.move(p), float((t - s.starts[p]) / s.durations[p])) for p in s.in_progress(t).tolist()]
+        return word, running
+
+    def summary_lines(self) -> list[str]:
+        """Text lines for people: the least time against step by step."""
+        s = self.schedule
+        return [f"least time {s.length:.6g} s (a critical chain of {len(s.critical_chain)} moves); step by step "
+                f"{s.step_by_step_time:.6g} s ({s.num_steps} steps, each as long as its slowest move): {s.gain:.3g}x"]
+
+
+def _moves(model: AnyModel, iv: Interval) -> MoveArrays | list[ModelMove]:
+    """The moves by position of ``iv``, from the start's side."""
+    arrays: MoveArrays | None = model.move_arrays(iv)
+    if arrays is not None:
+        return arrays.inverted(iv.undo_mask)
+    undo = iv.undo_mask.tolist()
+    return [m.inverse() if u else m for m, u in zip((model.describe_element(x) for x in iv.elements), undo, strict=True)]
+
+
+def timed_plan(model: AnyModel, start: str, goal: str, iv: Interval, durations: Durations, *,
+               layers: tuple[np.ndarray, np.ndarray] | None = None) -> TimedPlan:
+    """The :class:`TimedPlan` of ``iv``, the interval between the words ``start`` and
+    ``goal`` of ``model`` (``layers``: its normal cube path if already computed)."""
+    seconds = move_durations(model, iv, durations)
+    return TimedPlan(title=model.title, start=start, goal=goal, durations=durations, interval=iv,
+                     schedule=least_time_schedule(iv, seconds, layers=layers), moves=_moves(model, iv), model=model)
+
+
+def plan_least_time(model: AnyModel, start: str, goal: str, durations: Durations | None = None, *,
+                    move_duration: float = 1.0) -> TimedPlan:
+    """The least-time plan of ``model`` from ``start`` to ``goal`` (any notation the model
+    parses) with ``durations`` (default: every move ``move_duration`` seconds)."""
+    d = uniform_durations(move_duration) if durations is None else durations
+    a, b, iv = plan_interval(model, start, goal)
+    return timed_plan(model, a, b, iv, d)
