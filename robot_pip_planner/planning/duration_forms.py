@@ -90,20 +90,20 @@ Fail = Callable[[str], InvalidInputError]
 _T = TypeVar("_T")
 
 
-def _seconds(value: float, fail: Fail) -> float:
+def _seconds(value: float, fail: Fail, shown: str | None = None) -> float:
     if not (math.isfinite(value) and MIN_MOVE_SECONDS <= value <= MAX_MOVE_SECONDS):
-        raise fail(f"{value:g} s is out of range: every number must be in MIN_MOVE_SECONDS..MAX_MOVE_SECONDS = "
-                   f"{MIN_MOVE_SECONDS:g}..{MAX_MOVE_SECONDS:g} s")
+        raise fail(f"{shown or format(value, 'g')} s is out of range: every number must be in "
+                   f"MIN_MOVE_SECONDS..MAX_MOVE_SECONDS = {MIN_MOVE_SECONDS:g}..{MAX_MOVE_SECONDS:g} s")
     return value
 
 
 def _number(text: str, fail: Fail) -> float:
     s = text.strip()
-    if len(s) > MAX_NUMBER_CHARS:
-        raise fail(f"a number of {len(s)} characters; at most MAX_NUMBER_CHARS = {MAX_NUMBER_CHARS}")
     if not _NUMBER.fullmatch(s):
         raise fail(f"{excerpt(s, 30)} is not a number of seconds (write it like 2, 0.5 or 1e-3)")
-    return _seconds(float(s), fail)
+    if len(s) > MAX_NUMBER_CHARS:
+        raise fail(f"a number of {len(s)} characters; at most MAX_NUMBER_CHARS = {MAX_NUMBER_CHARS}")
+    return _seconds(float(s), fail, s)
 
 
 def _count(items: list[_T], fail: Fail) -> list[_T]:

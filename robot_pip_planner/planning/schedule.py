@@ -201,12 +201,13 @@ def least_time_schedule(iv: Interval, durations: np.ndarray, *,
     step_of = np.repeat(np.arange(len(bounds) - 1, dtype=np.int64), np.diff(bounds))
     starts = np.empty(len(d))
     ends = np.empty(len(d))
-    if len(d) and np.all(d == d[0]):  # the normal cube path's own times, k * d
-        starts[order] = step_of * d[0]
-        ends[order] = (step_of + 1) * d[0]
-    elif len(d):
-        starts[order] = _earliest_starts(iv, d, order, bounds)
-        ends[:] = starts + d
+    with np.errstate(over="ignore"):  # an overflow is refused below
+        if len(d) and np.all(d == d[0]):  # the normal cube path's own times, k * d
+            starts[order] = step_of * d[0]
+            ends[order] = (step_of + 1) * d[0]
+        elif len(d):
+            starts[order] = _earliest_starts(iv, d, order, bounds)
+            ends[:] = starts + d
     length = float(ends.max()) if len(d) else 0.0
     if not math.isfinite(length):
         raise InvalidInputError(f"the schedule of {len(d)} moves takes longer than any number of seconds")
