@@ -9,17 +9,17 @@ import pytest
 PIL = pytest.importorskip("PIL")
 pytest.importorskip("matplotlib")
 
-from matplotlib.colors import to_hex  # noqa: E402
-from PIL import Image  # noqa: E402
+from matplotlib.colors import to_hex
+from PIL import Image
 
-from robot_pip_planner.draw import schedule_figure as gantt  # noqa: E402
-from robot_pip_planner.errors import InvalidInputError  # noqa: E402
-from robot_pip_planner.models.arms import make_arm  # noqa: E402
-from robot_pip_planner.models.pip_file import load_pip_file  # noqa: E402
-from robot_pip_planner.models.system import SystemArm  # noqa: E402
-from robot_pip_planner.planning.duration_forms import parse_durations  # noqa: E402
-from robot_pip_planner.planning.timed import plan_least_time  # noqa: E402
-from robot_pip_planner.systems.library import hopping_particles  # noqa: E402
+from robot_pip_planner.draw import schedule_figure as gantt
+from robot_pip_planner.errors import InvalidInputError
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.models.pip_file import load_pip_file
+from robot_pip_planner.models.system import SystemArm
+from robot_pip_planner.planning.duration_forms import parse_durations
+from robot_pip_planner.planning.timed import plan_least_time
+from robot_pip_planner.systems.library import hopping_particles
 
 DPI = 40
 
@@ -114,14 +114,14 @@ def test_render_writes_safely(strip_plan, tmp_path):
     with Image.open(out) as im:
         assert im.format == "PNG" and abs(im.size[0] - size[0]) <= 1 and abs(im.size[1] - size[1]) <= 1
         assert (np.asarray(im.convert("L")) < 200).mean() > 0.01
-    with pytest.raises(InvalidInputError, match="exists already \\(give --force to replace it\\)"):
+    with pytest.raises(InvalidInputError, match=r"exists already \(give --force to replace it\)"):
         gantt.render_schedule(strip_plan, out, dpi=DPI)
     target = tmp_path / "elsewhere.png"
     target.write_bytes(b"keep")
     (tmp_path / "link.png").symlink_to(target)
     gantt.render_schedule(strip_plan, tmp_path / "link.png", dpi=DPI, force=True)
     assert target.read_bytes() == b"keep" and not (tmp_path / "link.png").is_symlink()
-    with pytest.raises(InvalidInputError, match="must end in .png, .svg, .pdf"):
+    with pytest.raises(InvalidInputError, match=r"must end in \.png, \.svg, \.pdf"):
         gantt.render_schedule(strip_plan, tmp_path / "gantt.gif")
     gantt.render_schedule(strip_plan, tmp_path / "gantt.svg")
     assert (tmp_path / "gantt.svg").read_text().lstrip().startswith("<?xml")
