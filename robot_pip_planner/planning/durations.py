@@ -253,13 +253,13 @@ def uniform_durations(seconds: float) -> Durations:
     return Durations((Seconds(float(seconds)),))
 
 
-def move_durations(model: AnyModel, iv: Interval, durations: Durations) -> np.ndarray:
-    """The seconds of every element of ``iv`` (by position), the moves from ``model``'s
-    side; see the module docstring.  An :class:`InvalidInputError` if the model cannot
-    take the model's terms (a per-link rule for a PIP file, names not in the model, a
-    list of another length than the arm's links)."""
+def move_durations(model: AnyModel, iv: Interval, durations: Durations, *,
+                   arrays: MoveArrays | None = None) -> np.ndarray:
+    """The seconds of every element of ``iv`` (by position); see the module docstring.
+    ``arrays``: ``model.move_arrays(iv)`` if already computed.  An
+    :class:`InvalidInputError` if the model cannot take the terms (a per-link rule for a
+    PIP file, names not in the model, a list of another length than the arm's links)."""
     out = np.ones(len(iv), dtype=np.float64)
-    arrays: MoveArrays | None = None
     for t in durations.terms:
         if isinstance(t, Seconds):
             out *= t.value

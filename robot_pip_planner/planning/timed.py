@@ -128,9 +128,9 @@ class TimedPlan:
                 f"{s.step_by_step_time:.6g} s ({s.num_steps} steps, each as long as its slowest move): {s.gain:.3g}x"]
 
 
-def _moves(model: AnyModel, iv: Interval) -> MoveArrays | list[ModelMove]:
-    """The moves by position of ``iv``, from the start's side."""
-    arrays: MoveArrays | None = model.move_arrays(iv)
+def _moves(model: AnyModel, iv: Interval, arrays: MoveArrays | None) -> MoveArrays | list[ModelMove]:
+    """The moves by position of ``iv``, from the start's side (``arrays``: the model's
+    move arrays of ``iv``, or ``None`` for a model without)."""
     if arrays is not None:
         return arrays.inverted(iv.undo_mask)
     undo = iv.undo_mask.tolist()
@@ -141,9 +141,11 @@ def timed_plan(model: AnyModel, start: str, goal: str, iv: Interval, durations: 
                layers: tuple[np.ndarray, np.ndarray] | None = None) -> TimedPlan:
     """The :class:`TimedPlan` of ``iv``, the interval between the words ``start`` and
     ``goal`` of ``model`` (``layers``: its normal cube path if already computed)."""
-    seconds = move_durations(model, iv, durations)
+    arrays: MoveArrays | None = model.move_arrays(iv)
+    seconds = move_durations(model, iv, durations, arrays=arrays)
     return TimedPlan(title=model.title, start=start, goal=goal, durations=durations, interval=iv,
-                     schedule=least_time_schedule(iv, seconds, layers=layers), moves=_moves(model, iv), model=model)
+                     schedule=least_time_schedule(iv, seconds, layers=layers), moves=_moves(model, iv, arrays),
+                     model=model)
 
 
 def plan_least_time(model: AnyModel, start: str, goal: str, durations: Durations | None = None, *,
