@@ -51,8 +51,8 @@ from typing import Literal, TypeVar
 
 from ..errors import InvalidInputError
 from ..inputs import load_json, load_yaml, read_text, show_path
-from ..models.notation import excerpt
 from ..models.pip_file import split_names
+from ..text import excerpt
 from .durations import (
     MAX_MOVE_SECONDS,
     MIN_MOVE_SECONDS,

@@ -46,8 +46,8 @@ import numpy as np
 from ..errors import InvalidInputError
 from ..models.base import AnyModel
 from ..models.moves import MoveArrays
-from ..models.notation import excerpt
 from ..poset.intervals import Interval
+from ..text import excerpt
 
 __all__ = [
     "MAX_MOVE_SECONDS",

@@ -16,10 +16,10 @@ from robot_pip_planner.draw import schedule_figure as gantt
 from robot_pip_planner.errors import InvalidInputError
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.pip_file import load_pip_file
-from robot_pip_planner.models.system import SystemArm
 from robot_pip_planner.planning.duration_forms import parse_durations
 from robot_pip_planner.planning.timed import plan_least_time
 from robot_pip_planner.systems.library import hopping_particles
+from robot_pip_planner.systems.system_model import SystemModel
 
 DPI = 40
 
@@ -63,7 +63,7 @@ def test_rows_of_models_without_links():
     assert rows.noun == "element" and sorted(rows.labels) == ["b", "c", "d", "e"] and rows.span.tolist() == [1] * 4
     assert rows.labels[-1] == "d"  # rows in order of start: d starts last, when b ends
     assert rows.kind[tp.interval.elements.index(pip.pip.index("c"))] == 1  # c is removed
-    system = plan_least_time(SystemArm(hopping_particles(4)), "0000", "1111", parse_durations("generator:enter 4=1,2"))
+    system = plan_least_time(SystemModel(hopping_particles(4)), "0000", "1111", parse_durations("generator:enter 4=1,2"))
     fig = gantt.schedule_figure(system)
     assert len(collection(axes(fig, "gantt"), "bars").get_paths()) == system.schedule.num_moves
 

@@ -13,7 +13,6 @@ from oracles.reference import reference_arm
 from robot_pip_planner.errors import InvalidInputError
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.pip_file import load_pip_file
-from robot_pip_planner.models.system import SystemArm
 from robot_pip_planner.planning import duration_forms as forms
 from robot_pip_planner.planning.duration_forms import durations_from_json, load_durations, parse_durations
 from robot_pip_planner.planning.durations import (
@@ -29,6 +28,7 @@ from robot_pip_planner.planning.durations import (
 )
 from robot_pip_planner.planning.timed import plan_least_time
 from robot_pip_planner.systems.library import hopping_particles
+from robot_pip_planner.systems.system_model import SystemModel
 
 #: text -> its canonical form.
 GOOD = {
@@ -206,7 +206,7 @@ def test_names_of_pip_elements_and_system_generators():
     got = {m.move.element: m.end - m.start for m in tp.scheduled_moves()}
     assert got == {"b": 2.0, "c": 0.5, "d": 0.25, "e": 0.25}
     assert tp.schedule.length == 2.25  # b (2 s) below d (0.25 s); c and e alongside
-    system = SystemArm(hopping_particles(3))
+    system = SystemModel(hopping_particles(3))
     tp = plan_least_time(system, "000", "111", parse_durations("generator:enter 3=1,hop 2-3=2,hop 1-2=3"))
     seconds = {"enter 3": 1.0, "hop 2-3": 2.0, "hop 1-2": 3.0}
     assert all(m.end - m.start == seconds[m.move.generator] for m in tp.scheduled_moves())
