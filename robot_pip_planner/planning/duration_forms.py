@@ -162,7 +162,7 @@ def _named(key: str, args: str, fail: Fail) -> ByName:
             raise fail(f"{'an empty' if not name else 'a repeated'} {key} name in {excerpt(entry, 30)}")
         else:
             table[name] = _number(value, fail)
-    return ByName(_name_key(key), table, default)
+    return ByName.of(_name_key(key), table, default)
 
 
 def _checked(d: Durations, fail: Fail) -> Durations:
@@ -243,7 +243,7 @@ def durations_from_json(data: object, where: str = "durations") -> Durations:
         if extra:
             raise fail(f"{named[0]} stands alone (with default), not with {excerpt(extra[0], 30)}")
         default = None if "default" not in data else _json_seconds(data["default"], fail)
-        term = ByName(_name_key(named[0]), _json_table(data[named[0]], fail), default)
+        term = ByName.of(_name_key(named[0]), _json_table(data[named[0]], fail), default)
         return _checked(Durations((term,)), fail)
     return _checked(Durations(tuple(_json_term(k, v, fail) for k, v in data.items())), fail)
 

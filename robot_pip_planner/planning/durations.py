@@ -39,6 +39,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
@@ -183,19 +184,29 @@ class ByKind:
 @dataclass(frozen=True)
 class ByName:
     """Moves by the name their JSON gives under ``key`` (``element``: a PIP file's,
-    ``generator``: a system's): ``table[name]`` seconds, ``default`` for the others
-    (``None``: every move must be named)."""
+    ``generator``: a system's): ``entries`` pairs names with seconds, ``default`` is for
+    the others (``None``: every move must be named).  :meth:`of` builds one from a mapping."""
 
     key: Literal["element", "generator"]
-    table: Mapping[str, float]
+    entries: tuple[tuple[str, float], ...]
     default: float | None = None
+
+    @classmethod
+    def of(cls, key: Literal["element", "generator"], table: Mapping[str, float],
+           default: float | None = None) -> ByName:
+        return cls(key, tuple(table.items()), default)
+
+    @cached_property
+    def table(self) -> dict[str, float]:
+        """``name -> seconds``."""
+        return dict(self.entries)
 
     def extremes(self) -> tuple[float, float]:
         values = [*self.table.values(), *([] if self.default is None else [self.default])]
         return min(values), max(values)
 
     def text(self) -> str:
-        entries = [f"{name}={_text(v)}" for name, v in self.table.items()]
+        entries = [f"{name}={_text(v)}" for name, v in self.entries]
         return f"{self.key}:" + ",".join(entries + ([] if self.default is None else [_text(self.default)]))
 
     def to_json(self) -> dict[str, Any]:

@@ -126,3 +126,13 @@ def test_render_writes_safely(strip_plan, tmp_path):
     gantt.render_schedule(strip_plan, tmp_path / "gantt.svg")
     assert (tmp_path / "gantt.svg").read_text().lstrip().startswith("<?xml")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["elsewhere.png", "gantt.png", "gantt.svg", "link.png"]
+
+
+def test_small_charts_label_their_bars(monkeypatch, strip_plan):
+    s = strip_plan.schedule
+    texts = [t.get_text() for t in axes(gantt.schedule_figure(strip_plan), "gantt").texts]
+    wide = [p for p in range(s.num_moves) if s.durations[p] >= s.step_by_step_time / 25]  # the end flips are not
+    assert sorted(texts) == sorted(f"{m.from_dirs}\u2192{m.to_dirs}" for m in map(strip_plan.move, wide))
+    assert "EN\u2192NE" in texts and len(wide) == 15  # of 19 moves
+    monkeypatch.setattr(gantt, "LABELLED_BARS", strip_plan.schedule.num_moves - 1)
+    assert not axes(gantt.schedule_figure(strip_plan), "gantt").texts

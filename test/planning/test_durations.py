@@ -99,7 +99,9 @@ def test_the_terms_and_their_forms():
     d = parse_durations("0.5*links:3,2*linear:2..1*kind:corner=1,flip=0.25")
     assert d.terms == (Seconds(0.5), PerLink((3.0, 2.0)), Linear(2.0, 1.0), ByKind(1.0, 0.25))
     assert d.extremes() == (0.5 * 2 * 1 * 0.25, 0.5 * 3 * 2 * 1) and d.uniform is None
-    assert parse_durations("element:(1,2)=3,1").terms == (ByName("element", {"(1,2)": 3.0}, 1.0),)
+    named = parse_durations("element:(1,2)=3,1")
+    assert named.terms == (ByName.of("element", {"(1,2)": 3.0}, 1.0),) and named.terms[0].table == {"(1,2)": 3.0}
+    assert len({named, parse_durations("element:(1,2)=3, 1"), d, parse_durations(str(d))}) == 2  # hashable
     assert parse_durations("2*0.5").uniform == 1.0 and uniform_durations(3).uniform == 3.0
     for bad in (0, -1.0, float("nan"), float("inf"), True, "1"):
         with pytest.raises(InvalidInputError, match="move duration must be a positive number"):
