@@ -6,4 +6,5 @@
 ``animation``    GIF animations of plans
 ``pip_figure``   Hasse diagrams of PIPs, rerooted, with the ideal of a goal
 ``render``       the entry points :func:`render_plan` and :func:`render_pip`
+``schedule_figure``  the Gantt chart of a least-time schedule, :func:`render_schedule`
 """
