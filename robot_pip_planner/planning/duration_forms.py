@@ -51,7 +51,7 @@ from typing import Literal, TypeVar
 
 from ..errors import InvalidInputError
 from ..inputs import load_json, load_yaml, read_text, show_path
-from ..models.pip_file import split_names
+from ..models.pip_notation import split_names
 from ..text import excerpt
 from .durations import (
     MAX_MOVE_SECONDS,

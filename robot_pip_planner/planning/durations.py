@@ -284,8 +284,8 @@ def move_durations(model: AnyModel, iv: Interval, durations: Durations, *,
 
 
 def _arm_moves(model: AnyModel, iv: Interval, term: PerLink | Linear | ByKind) -> MoveArrays:
-    arrays: MoveArrays | None = model.move_arrays(iv)
-    if arrays is None:
+    arrays = model.move_arrays(iv)
+    if not isinstance(arrays, MoveArrays):  # a PIP file's toggles, or a system's move objects
         raise InvalidInputError(f"durations {excerpt(term.text(), 40)} need an arm's links, and the moves of "
                                 f"{model.title} have none: give one number, or durations by "
                                 f"{' or '.join(NAME_KEYS)}")

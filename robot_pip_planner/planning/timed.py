@@ -29,14 +29,14 @@ Examples
 from __future__ import annotations
 
 import json
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from ..models.base import AnyModel, ModelMove
-from ..models.moves import MoveArrays
+from ..models.moves import MoveArrays, MoveTable
 from ..poset.intervals import Interval
 from .durations import Durations, move_durations, uniform_durations
 from .planner import ScheduledMove, plan_interval
@@ -62,14 +62,14 @@ class TimedPlan:
     interval: Interval
     schedule: Schedule
     #: The moves by position: arrays for an arm, the model's move objects otherwise.
-    moves: MoveArrays | Sequence[ModelMove]
+    moves: MoveTable | list[ModelMove]
     model: AnyModel
 
     def move(self, p: int) -> Any:
         """The move at position ``p``."""
-        if isinstance(self.moves, MoveArrays):
-            return self.moves.move(p)
-        return self.moves[p]
+        if isinstance(self.moves, list):  # (arrays are NamedTuples: not tested as sequences)
+            return self.moves[p]
+        return self.moves.move(p)
 
     def scheduled_moves(self) -> Iterator[ScheduledMove]:
         """Every move with its interval of time, in order of start."""
@@ -128,7 +128,7 @@ class TimedPlan:
                 f"{s.step_by_step_time:.6g} s ({s.num_steps} steps, each as long as its slowest move): {s.gain:.3g}x"]
 
 
-def _moves(model: AnyModel, iv: Interval, arrays: MoveArrays | None) -> MoveArrays | list[ModelMove]:
+def _moves(model: AnyModel, iv: Interval, arrays: MoveTable | None) -> MoveTable | list[ModelMove]:
     """The moves by position of ``iv``, from the start's side (``arrays``: the model's
     move arrays of ``iv``, or ``None`` for a model without)."""
     if arrays is not None:
@@ -141,8 +141,8 @@ def timed_plan(model: AnyModel, start: str, goal: str, iv: Interval, durations: 
                layers: tuple[np.ndarray, np.ndarray] | None = None) -> TimedPlan:
     """The :class:`TimedPlan` of ``iv``, the interval between the words ``start`` and
     ``goal`` of ``model`` (``layers``: its normal cube path if already computed)."""
-    arrays: MoveArrays | None = model.move_arrays(iv)
-    seconds = move_durations(model, iv, durations, arrays=arrays)
+    arrays = model.move_arrays(iv)
+    seconds = move_durations(model, iv, durations, arrays=arrays if isinstance(arrays, MoveArrays) else None)
     return TimedPlan(title=model.title, start=start, goal=goal, durations=durations, interval=iv,
                      schedule=least_time_schedule(iv, seconds, layers=layers), moves=_moves(model, iv, arrays),
                      model=model)
