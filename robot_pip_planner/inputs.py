@@ -177,12 +177,23 @@ def _json_constant(where: str) -> Callable[[str], None]:
     return parse
 
 
+def _json_object(where: str) -> Callable[[list[tuple[str, Any]]], dict[str, Any]]:
+    def build(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key, value in pairs:
+            if key in out:
+                raise InvalidInputError(f"{where}: the key {excerpt(key)} appears twice in one object")
+            out[key] = value
+        return out
+    return build
+
+
 def load_json(text: str, where: str) -> Any:
     """Parse JSON text from an input (see the module docstring)."""
     _check_nesting(text, where)
     try:
         return json.loads(text, parse_int=_json_int(where), parse_float=_json_float(where),
-                          parse_constant=_json_constant(where))
+                          parse_constant=_json_constant(where), object_pairs_hook=_json_object(where))
     except json.JSONDecodeError as exc:
         raise InvalidInputError(
             f"{where}: not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})") from None
@@ -195,13 +206,49 @@ def _yaml_error(exc: Exception, where: str) -> InvalidInputError:
     return InvalidInputError(f"{where}: not valid YAML{at}: {_cut(problem)}")
 
 
+class _YamlKeys:
+    """Follows the mappings of a YAML event stream and refuses a key that a mapping
+    already has (PyYAML would keep the last one silently)."""
+
+    def __init__(self, where: str) -> None:
+        self.where = where
+        #: per open collection: ``None`` for a sequence, else the keys seen and whether
+        #: the next node is a key
+        self.frames: list[tuple[set[str], list[bool]] | None] = []
+
+    def see(self, event: Any) -> None:
+        import yaml
+
+        top = self.frames[-1] if self.frames else None
+        is_node = isinstance(event, (yaml.ScalarEvent, yaml.MappingStartEvent, yaml.SequenceStartEvent,
+                                     yaml.AliasEvent))
+        if top is not None and is_node:
+            seen, next_is_key = top
+            if next_is_key[0] and isinstance(event, yaml.ScalarEvent):
+                key = event.value
+                if key in seen:
+                    m = event.start_mark
+                    raise InvalidInputError(f"{self.where}: the key {excerpt(event.value)} appears twice in one "
+                                            f"mapping (line {m.line + 1}, column {m.column + 1})")
+                seen.add(key)
+            next_is_key[0] = not next_is_key[0]
+        if isinstance(event, yaml.MappingStartEvent):
+            self.frames.append((set(), [True]))
+        elif isinstance(event, yaml.SequenceStartEvent):
+            self.frames.append(None)
+        elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            self.frames.pop()
+
+
 def _check_yaml_events(text: str, where: str, loader: type) -> None:
     """Walk the YAML events (no recursion, nothing constructed): bound the nesting, the
-    number of nodes and the length of numbers, and refuse aliases."""
+    number of nodes and the length of numbers, refuse aliases and repeated keys."""
     import yaml
 
     depth = nodes = 0
+    keys = _YamlKeys(where)
     for event in yaml.parse(text, Loader=loader):
+        keys.see(event)
         if isinstance(event, yaml.AliasEvent):
             m = event.start_mark
             raise InvalidInputError(f"{where}: YAML aliases (*{_cut(event.anchor)}) are not allowed "

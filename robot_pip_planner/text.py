@@ -22,6 +22,9 @@ Examples
 "state 'X' is bad"
 >>> len(bounded_message("word '" + "N" * 5000 + "' has 5000 links")) < 120
 True
+>>> text = "state 'NZQ': 'Z' at link 2 is not a direction (allowed: E, N; or a vertical set, or 'home')"
+>>> bounded_message(text) == text
+True
 """
 from __future__ import annotations
 
@@ -41,7 +44,9 @@ _REPR = reprlib.Repr()
 _REPR.maxstring = _REPR.maxother = 40
 _REPR.maxlevel = 3
 
-_QUOTED = re.compile(r"'([^'\n]{%d,})'" % (EXCERPT_CHARS + 1))
+#: A quoted run: opened after a space or bracket (not by the closing quote of a shorter
+#: one, as in ``'Z' at ... 'home'``) and closed before a space or punctuation.
+_QUOTED = re.compile(r"(?<![\w'])'([^'\n]{%d,})'(?![\w'])" % (EXCERPT_CHARS + 1))
 
 
 def excerpt(value: Any, limit: int = EXCERPT_CHARS) -> str:

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from typing import NoReturn
 
 from ..errors import PipPlannerError
-from ..text import EXCERPT_CHARS, excerpt
+from ..text import EXCERPT_CHARS, bounded_message, excerpt
 
 __all__ = ["main", "build_parser", "EXIT_USAGE"]
 
@@ -69,7 +69,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.func(args) or 0)
     except PipPlannerError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        print(f"error: {bounded_message(str(exc))}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         return 130

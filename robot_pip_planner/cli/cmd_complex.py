@@ -22,7 +22,8 @@ from ..errors import InvalidInputError
 from ..models.counting import COUNTABLE_ARMS, count_complex
 from ..systems.cat0 import decide, extract_pip
 from ..systems.complex import MAX_SEARCH_PASSES, MAX_STATE_CELLS, explore
-from .common import SYSTEM_ARMS, add_arm_arguments, arm_system_from_args, print_json, system_from_args
+from ..app.model_options import SYSTEM_ONLY_ARMS
+from .common import add_model_arguments, arm_system_from_args, print_json, system_from_args
 from .progress import Progress, add_quiet_argument, progress_for
 
 if TYPE_CHECKING:
@@ -34,7 +35,7 @@ DEFAULT_MAX_STATES = 300_000
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("complex", help="the state complex: f-vector, Euler characteristic, CAT(0) or not")
-    add_arm_arguments(p, pip=True)
+    add_model_arguments(p, pip=True)
     p.add_argument("--max-states", type=int, default=DEFAULT_MAX_STATES,
                    help=f"refuse to enumerate more states than this (default: {DEFAULT_MAX_STATES}); memory "
                         f"bounds it further to MAX_STATE_CELLS = {MAX_STATE_CELLS} labels (states x vertices), "
@@ -140,7 +141,7 @@ def describe_system(args: argparse.Namespace) -> Described:
 
 def run_count(args: argparse.Namespace) -> int:
     """``complex --count``: the exact f-vector of a built-in CAT(0) arm."""
-    if args.system or args.pip or args.arm in SYSTEM_ARMS:  # other arms: count_complex says what it counts
+    if args.system or args.pip or args.arm in SYSTEM_ONLY_ARMS:  # other arms: count_complex says what it counts
         what = "a --system file" if args.system else "a --pip file" if args.pip else f"the {args.arm} arm"
         raise InvalidInputError(
             f"--count counts only the arms {', '.join(COUNTABLE_ARMS)}, not {what}; leave out --count to enumerate"

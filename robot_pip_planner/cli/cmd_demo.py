@@ -20,12 +20,12 @@ from types import FrameType
 from typing import TYPE_CHECKING, Any
 
 from ..models.arms import ARMS
-from ..models.base import AnyModel
+from ..models.base import AnyModel, Feature
 from ..text import excerpt
 from ..errors import InvalidInputError
 from ..outputs import check_new_file, write_new_file
 from ..planning.planner import METRICS, check_metric
-from .common import add_arm_arguments, arm_from_args
+from .common import add_model_arguments, model_from_args
 
 if TYPE_CHECKING:
     from ..ros.bag_recorder import Recording
@@ -45,7 +45,7 @@ DEFAULT_PICTURE = "demo_plan.png"
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("demo", help="run the planner node and a simulated arm and execute a plan")
-    add_arm_arguments(p)
+    add_model_arguments(p)
     p.add_argument("--start", default="home", help="the simulated arm's initial state (default: home)")
     p.add_argument("--goal", default=DEFAULT_GOAL, help=f"goal state (default: {DEFAULT_GOAL})")
     p.add_argument("--metric", default="steps", help=f"what to minimise: {' | '.join(METRICS)} (default: steps)")
@@ -68,11 +68,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     # Check everything with the core first: bad input fails fast, before any ROS.
-    arm = arm_from_args(args)
+    arm = model_from_args(args)
     start = arm.parse_state(args.start)
     goal = arm.parse_state(args.goal)
     check_metric(args.metric)
-    if arm.geometry is None:  # the nodes run a system from its file only (ros/params.py)
+    if Feature.JOINTS not in arm.features:  # the demo drives a simulated arm with joints
         raise InvalidInputError(f"the demo drives a simulated arm ({', '.join(ARMS)}), not the system "
                                 f"{excerpt(arm.name)}")
     if not args.move_duration > 0:

@@ -4,21 +4,17 @@ from __future__ import annotations
 import argparse
 from typing import Any, TypedDict
 
-from ..errors import InvalidInputError
-from ..models.base import AnyModel, rooted_pip
+from ..app.requests import MAX_DESCRIBED_ELEMENTS, RootedPip, check_describable, describe_rooted_pip
+from ..models.base import AnyModel, Feature
 from ..poset.pip import PIP
-from .common import add_arm_arguments, arm_from_args, print_json
+from .common import add_model_arguments, model_from_args, print_json
 from .progress import add_quiet_argument
-
-
-#: Most elements of a PIP that ``pip`` prints or draws.
-MAX_PIP_ELEMENTS = 200_000
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("pip", help="print the PIP (elements, covers, minimal inconsistent pairs)",
-                       description=f"Print the PIP of an arm or system (at most {MAX_PIP_ELEMENTS} elements).")
-    add_arm_arguments(p, pip=True)
+                       description=f"Print the PIP of an arm or system (at most {MAX_DESCRIBED_ELEMENTS} elements).")
+    add_model_arguments(p, pip=True)
     p.add_argument("--root", default=None, help="reroot at this state (default: home)")
     p.add_argument("--render", metavar="FILE", default=None,
                    help="also draw the Hasse diagram (.png, .svg, .pdf): solid covers, dotted minimal inconsistent "
@@ -44,59 +40,45 @@ class PipElement(TypedDict):
     undo: bool
 
 
-def pip_description(arm: AnyModel, root: str | None) -> tuple[str, PIP, list[PipElement], list[str]]:
-    """The root's word, the (rerooted) PIP, each element's id, name, move (JSON) and
-    whether it is undone, and each element's move for people."""
-    word = arm.parse_state(root) if root is not None else arm.home
-    ideal = arm.ideal(word)
-    pip = rooted_pip(arm, word)
-    elements: list[PipElement] = []
-    texts: list[str] = []
-    for i in range(len(pip)):
-        move = arm.describe_element(i)
-        if i in ideal:
-            move = move.inverse()
-        elements.append({"id": i, "name": arm.element_name(i), "move": move.to_json(), "undo": i in ideal})
-        texts.append(str(move))
-    return word, pip, elements, texts
+def pip_elements(d: RootedPip, model: AnyModel) -> list[PipElement]:
+    """Each element of the described PIP as ``pip --json`` writes it."""
+    return [{"id": i, "name": d.names[i], "move": m.to_json(), "undo": d.undone[i]} for i, m in enumerate(d.moves)]
 
 
 def run(args: argparse.Namespace) -> int:
-    arm = arm_from_args(args)
-    if arm.pip.size > MAX_PIP_ELEMENTS:  # (a lazy PIP knows its size without being built)
-        raise InvalidInputError(f"the PIP of {arm.name} of size {arm.size} has {arm.pip.size} "
-                                f"elements; at most MAX_PIP_ELEMENTS = {MAX_PIP_ELEMENTS} are printed or drawn")
+    model = model_from_args(args)
+    check_describable(model)  # (before drawing too)
     if args.render or args.goal:
         from .render import cli_render_pip  # matplotlib only when a picture is asked for
 
-        cli_render_pip(arm, args.root, args.goal, args.render, force=args.force, quiet=args.quiet)
-    word, pip, elements, texts = pip_description(arm, args.root)
+        cli_render_pip(model, args.root, args.goal, args.render, force=args.force, quiet=args.quiet)
+    d = describe_rooted_pip(model, args.root)
+    elements = pip_elements(d, model)
+    texts = [str(m) for m in d.moves]
+    grid = Feature.GRID in model.features
     if args.json:
         print_json(
             {
-                "arm": arm.name,
-                arm.size_unit: arm.size,
-                "width": arm.width,
-                "root": word,
+                "arm": model.name,
+                model.size_unit: model.size,
+                "width": model.width,
+                "root": d.root,
                 "elements": elements,
-                "covers": [list(c) for c in pip.covers()],
-                "inconsistent_pairs": [list(c) for c in pip.minimal_inconsistent_pairs()],
+                "covers": [list(c) for c in d.covers],
+                "inconsistent_pairs": [list(c) for c in d.pairs],
             }
         )
     elif args.dot:
-        title = arm.title if arm.geometry is None else f"{arm.name} n={arm.size}"
-        print(to_dot(pip, elements, texts, title=f"{title} rooted at {word}"))
+        title = f"{model.name} n={model.size}" if grid else model.title
+        print(to_dot(d.pip, elements, texts, title=f"{title} rooted at {d.root}"))
     else:
-        what = (f"{arm.title}, PIP rooted at {arm.describe_state(word)}" if arm.geometry is None
-                else f"PIP of the {arm.name} arm with {arm.size} links, rooted at {word}")
-        print(f"{what}: "
-              f"{len(pip)} elements, {len(pip.covers())} covers, "
-              f"{len(pip.minimal_inconsistent_pairs())} minimal inconsistent pairs")
-        for e, text in zip(elements, texts):
+        what = (f"PIP of the {model.name} arm with {model.size} links, rooted at {d.root}" if grid
+                else f"{model.title}, PIP rooted at {model.describe_state(d.root)}")
+        print(f"{what}: {len(d.pip)} elements, {len(d.covers)} covers, {len(d.pairs)} minimal inconsistent pairs")
+        for e, text in zip(elements, texts, strict=True):
             print(f"  {e['id']:>4} {e['name']:>9}  {text}")
-        print("covers (lower < upper): " + ", ".join(f"{a}<{b}" for a, b in pip.covers()))
-        pairs = pip.minimal_inconsistent_pairs()
-        print("minimal inconsistent pairs: " + (", ".join(f"{a}~{b}" for a, b in pairs) or "none"))
+        print("covers (lower < upper): " + ", ".join(f"{a}<{b}" for a, b in d.covers))
+        print("minimal inconsistent pairs: " + (", ".join(f"{a}~{b}" for a, b in d.pairs) or "none"))
     return 0
 
 

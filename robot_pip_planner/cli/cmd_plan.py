@@ -3,21 +3,22 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import math
 import sys
 from collections.abc import Callable, Iterable, Iterator
 
 from ..errors import InvalidInputError
-from ..models.base import AnyModel, Move
+from ..text import excerpt
+from ..app.requests import PlanRequest, plan_request
+from ..models.base import AnyModel, Feature, Move
 from ..planning.euclidean import MAX_EUCLIDEAN_MOVES
-from ..planning.planner import METRICS, Plan, plan
-from .common import add_arm_arguments, arm_from_args
+from ..planning.planner import METRICS, Plan
+from .common import add_model_arguments, model_from_args
 from .progress import add_quiet_argument
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("plan", help="plan an optimal motion between two states")
-    add_arm_arguments(p, pip=True)
+    add_model_arguments(p, pip=True)
     p.add_argument("--start", default=None,
                    help="start state: word, vertical set like {1,4} or 'home'; a PIP's: names like {a,b} or 'root' "
                         "(default: home, the root)")
@@ -63,24 +64,21 @@ def _note(arm: AnyModel, view: str) -> str | None:
 
 
 def run(args: argparse.Namespace) -> int:
-    arm = arm_from_args(args)
+    model = model_from_args(args)
     if args.view == "pyramid":
-        _shown(arm, args.view)  # refuse other arms before planning
-    start = arm.home if args.start is None else args.start
-    result = plan(arm, start, args.goal, args.metric, move_duration=args.move_duration)
-    if not math.isfinite(result.duration):
-        raise InvalidInputError(f"the plan's duration, {result.num_steps} steps of {args.move_duration:g} s, "
-                                "is out of range: choose a smaller --move-duration")
+        _shown(model, args.view)  # refuse other arms before planning
+    request = PlanRequest(goal=args.goal, start=args.start, metric=args.metric, move_duration=args.move_duration)
+    result = plan_request(model, request, current=model.home)
     if args.render:
         from .render import cli_render_plan  # matplotlib only when a picture is asked for
 
-        cli_render_plan(result, args.render, force=args.force, quiet=args.quiet, model=arm,
+        cli_render_plan(result, args.render, force=args.force, quiet=args.quiet, model=model,
                         pyramid=args.view == "pyramid")
     if args.json:
         pieces = result.iter_json(states=args.states)
     else:
-        pieces = plan_lines(result, states=args.states, title=arm.title, note=_note(arm, args.view),
-                            show=_shown(arm, args.view),
+        pieces = plan_lines(result, states=args.states, title=model.title, note=_note(model, args.view),
+                            show=_shown(model, args.view),
                             show_move=_unfolded_move if args.view == "pyramid" else None)
     write_pieces(pieces, "\n" if args.json else None)
     return 0
@@ -89,16 +87,17 @@ def run(args: argparse.Namespace) -> int:
 def _shown(arm: AnyModel, view: str = "arm") -> Callable[[str], str] | None:
     """How the text output writes a state: an arm's as its word, other models' in their
     readable form (:meth:`~robot_pip_planner.models.base.Model.describe_state`); with
-    ``view == "pyramid"`` a strip state as the F-path it unfolds to
-    (:func:`~robot_pip_planner.paper.pyramid.unfold`, Proposition ``prop:model2``)."""
+    ``view == "pyramid"`` a state of an arm in a strip (a grid of width 1: SR_n) as the
+    F-path it unfolds to (:func:`~robot_pip_planner.paper.pyramid.unfold`, Proposition
+    ``prop:model2``)."""
     if view == "pyramid":
-        if arm.name != "strip":
-            raise InvalidInputError(f"--view pyramid unfolds the strip arm into the pyramid, not the {arm.name[:60]} "
-                                    "arm (Proposition prop:model2)")
+        if Feature.GRID not in arm.features or arm.width != 1:
+            raise InvalidInputError(f"--view pyramid unfolds the strip arm into the pyramid, not the "
+                                    f"{excerpt(arm.title)} (Proposition prop:model2)")
         from ..paper.pyramid import unfold
 
         return unfold
-    return arm.describe_state if arm.geometry is None else None
+    return None if Feature.GRID in arm.features else arm.describe_state
 
 
 def write_pieces(pieces: Iterable[str], end: str | None) -> None:
@@ -125,7 +124,8 @@ def plan_lines(p: Plan, *, states: bool = True, title: str | None = None,
     default: as they are; ``note``: a second header line)."""
     show = show or str
     count = "unknown (too many to count)" if p.optimal_move_sequences is None else str(p.optimal_move_sequences)
-    yield (title or f"{p.arm} arm, {p.size} {p.size_unit}") + ("" if p.geometry is None else f" (width {p.geometry.width})") + f", metric {p.metric}"
+    grid = f" (width {p.width})" if Feature.GRID in p.features else ""
+    yield (title or f"{p.model_name} arm, {p.size} {p.size_unit}") + grid + f", metric {p.metric}"
     if note:
         yield note
     yield f"start {show(p.start)}  ->  goal {show(p.goal)}"

@@ -24,7 +24,7 @@ from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_stream, read_te
 from ..text import excerpt
 from ..models.base import Move
 from ..systems.shorten import MAX_SHORTEN_MOVES, MAX_SHORTEN_WORK, shorten
-from .common import add_arm_arguments, arm_from_args, print_json
+from .common import add_model_arguments, model_from_args, print_json
 
 if TYPE_CHECKING:
     from ..systems.system_model import SystemMove
@@ -36,7 +36,7 @@ MAX_MOVE_CHARS = 1000
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("shorten", help="shorten a path of moves by local rewrites (no PIP needed)")
-    add_arm_arguments(p)
+    add_model_arguments(p)
     p.add_argument("--start", default=None, help="start state (default: the file's start, else home)")
     p.add_argument("--moves", required=True, metavar="FILE", help="JSON file of moves or steps ('-': stdin); at most "
                         f"{MAX_SHORTEN_MOVES} moves, {MAX_SHORTEN_WORK} moves x links (letters), {MAX_INPUT_BYTES} bytes")
@@ -90,7 +90,7 @@ def _move(x: object, where: str) -> Move | SystemMove:
 
 
 def run(args: argparse.Namespace) -> int:
-    arm = arm_from_args(args)
+    arm = model_from_args(args)
     if args.moves == "-":
         where = "moves from stdin"
         text = read_stream(sys.stdin.buffer, where)

@@ -11,12 +11,12 @@ import argparse
 import sys
 
 from ..models.urdf import DEFAULT_FRAME, DEFAULT_JOINT_PREFIX, arm_urdf
-from .common import add_arm_arguments, arm_from_args
+from .common import add_model_arguments, model_from_args
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("urdf", help="print a URDF robot model of the arm (links, joints, walls)")
-    add_arm_arguments(p)
+    add_model_arguments(p)
     p.add_argument("--joint-prefix", default=DEFAULT_JOINT_PREFIX,
                    help=f"joints are <prefix>1..n, as in joint_states (default: {DEFAULT_JOINT_PREFIX})")
     p.add_argument("--frame", default=DEFAULT_FRAME,
@@ -25,6 +25,6 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    text = arm_urdf(arm_from_args(args), joint_prefix=args.joint_prefix, frame=args.frame)
+    text = arm_urdf(model_from_args(args), joint_prefix=args.joint_prefix, frame=args.frame)
     sys.stdout.write(text)
     return 0

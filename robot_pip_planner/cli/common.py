@@ -6,8 +6,9 @@ import json
 import sys
 from typing import TYPE_CHECKING
 
+from ..app.model_options import ARM_KINDS, ModelOptions, build_arm_system, build_model, build_system
 from ..errors import InvalidInputError
-from ..models.arms import ARMS, MAX_LINKS, make_arm
+from ..models.arms import MAX_LINKS
 from ..models.base import AnyModel
 
 if TYPE_CHECKING:
@@ -16,19 +17,16 @@ if TYPE_CHECKING:
     from ..systems.library import ArmSystem
     from ..systems.model import ReconfigurableSystem
 
-__all__ = ["add_arm_arguments", "arm_from_args", "system_from_args", "arm_system_from_args",
-           "print_json", "SYSTEM_ARMS"]
-
-#: Arms that exist only as reconfigurable systems (no closed-form PIP).
-SYSTEM_ARMS: tuple[str, ...] = ("snake",)
+__all__ = ["add_model_arguments", "model_options", "model_from_args", "system_from_args", "arm_system_from_args",
+           "print_json"]
 
 
-def add_arm_arguments(parser: argparse.ArgumentParser, *, pip: bool = False) -> None:
+def add_model_arguments(parser: argparse.ArgumentParser, *, pip: bool = False) -> None:
     """Add ``--arm``, ``--links``, ``--width``, ``--columns`` and ``--system`` (and
-    ``--pip`` if ``pip``; without it ``args.pip`` is ``None``, so :func:`arm_from_args`
+    ``--pip`` if ``pip``; without it ``args.pip`` is ``None``, so :func:`model_from_args`
     reads the same attributes for every command)."""
     parser.add_argument("--arm", default="strip",
-                        help=f"which arm: {', '.join(tuple(ARMS) + SYSTEM_ARMS)} (default: strip)")
+                        help=f"which arm: {', '.join(ARM_KINDS)} (default: strip)")
     parser.add_argument("--links", type=int, default=9, help=f"number of links n, 1..{MAX_LINKS} (default: 9)")
     parser.add_argument("--width", type=int, default=None,
                         help="grid height, where the arm takes one (tunnel: default 2; snake: rows)")
@@ -50,51 +48,29 @@ def add_pip_argument(parser: _ActionsContainer, required: bool = False) -> None:
                              "like {a,b} (root: the empty ideal)")
 
 
-def arm_from_args(args: argparse.Namespace) -> AnyModel:
-    """The arm the options of :func:`add_arm_arguments` name (errors are
-    :class:`InvalidInputError`); a :class:`~robot_pip_planner.systems.system_model.SystemModel`
-    for ``--system`` and the snake, a :class:`~robot_pip_planner.models.pip_file.PipModel`
-    for ``--pip``."""
-    if args.pip:
-        from ..models.pip_file import load_pip_file
-
-        if args.system:
-            raise InvalidInputError("give --pip or --system, not both")
-        return load_pip_file(args.pip)
-    _check_arm_name(args)
-    if args.system or args.arm in SYSTEM_ARMS:
-        from ..systems.system_model import SystemModel
-
-        return SystemModel(system_from_args(args))
-    return make_arm(args.arm, args.links, args.width)
+def model_options(args: argparse.Namespace) -> ModelOptions:
+    """The options of :func:`add_model_arguments` as the application layer's
+    :class:`~robot_pip_planner.app.model_options.ModelOptions`."""
+    return ModelOptions(arm=args.arm, links=args.links, width=args.width, columns=args.columns,
+                        system=args.system, pip=args.pip)
 
 
-def _check_arm_name(args: argparse.Namespace) -> None:
-    """Refuse an ``--arm`` that is neither a registered arm nor a system-only one."""
-    if not args.system and args.arm not in ARMS and args.arm not in SYSTEM_ARMS:
-        raise InvalidInputError(f"unknown arm {args.arm!r} (choose from: {', '.join(tuple(ARMS) + SYSTEM_ARMS)})")
+def model_from_args(args: argparse.Namespace) -> AnyModel:
+    """The model the options of :func:`add_model_arguments` name (an arm, a system as a
+    :class:`~robot_pip_planner.systems.system_model.SystemModel`, a PIP file's model;
+    errors are :class:`InvalidInputError`)."""
+    return build_model(model_options(args))
 
 
 def system_from_args(args: argparse.Namespace) -> ReconfigurableSystem:
     """The reconfigurable system the options name: ``--system FILE``, the snake, or an
-    arm as a system (:func:`arm_system_from_args`)."""
-    from ..systems.system_model import load_system_model
-    from ..systems.library import snake
-
-    if args.system:
-        return load_system_model(args.system).system
-    if args.arm == "snake":
-        return snake(args.links, args.width or 1, args.columns or args.links)
-    return arm_system_from_args(args)
+    arm as a system."""
+    return build_system(model_options(args))
 
 
 def arm_system_from_args(args: argparse.Namespace) -> ArmSystem:
     """The arm ``--arm`` names (quadrant, strip, tunnel) as a reconfigurable system."""
-    from ..systems.library import arm_system
-
-    _check_arm_name(args)
-    make_arm(args.arm, args.links, args.width)  # same checks and messages as the arms
-    return arm_system(args.arm, args.links, args.width)
+    return build_arm_system(model_options(args))
 
 
 def print_json(obj: object) -> None:

@@ -19,7 +19,7 @@ from matplotlib.patches import Rectangle
 from matplotlib.text import Annotation
 
 from ..errors import InvalidInputError
-from ..models.base import Geometry, Move
+from ..models.base import Feature, Geometry, Move
 from ..models.geometry import (
     arm_points,
     interpolated_points,
@@ -175,14 +175,14 @@ class StateArtist:
 def plan_geometry(p: Plan) -> Geometry:
     """The arm geometry of ``p``; an :class:`InvalidInputError` for a plan of a model
     without one (a system)."""
-    if p.geometry is None:
-        raise InvalidInputError(f"cannot draw a plan of {p.arm!r}: it has no arm geometry to draw")
+    if p.geometry is None or Feature.GRID not in p.features:
+        raise InvalidInputError(f"cannot draw a plan of {p.model_name!r}: it has no arm geometry to draw")
     return p.geometry
 
 
 def plan_header(p: Plan) -> tuple[str, str]:
     x0, x1, y0, y1 = plan_geometry(p).extent
-    line1 = (f"{p.arm} arm, {p.size} links in a {y1 - y0} \u00d7 {x1 - x0} grid   \u2014   "
+    line1 = (f"{p.model_name} arm, {p.size} links in a {y1 - y0} \u00d7 {x1 - x0} grid   \u2014   "
              f"metric: {p.metric}")
     line2 = (f"{ellipsize(vertical_text(p.start), 60)}  \u2192  {ellipsize(vertical_text(p.goal), 60)}:   "
              f"{p.num_moves} moves in {p.num_steps} steps, {p.duration:g} s")

@@ -22,14 +22,14 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from ..errors import InvalidInputError
-from ..models.base import AnyModel, rooted_pip
+from ..models.base import AnyModel, Feature, rooted_pip
 from ..poset.ideals import longest_chain_layers
 from ..poset.intervals import interval, normal_cube_path
 from ..poset.pip import PIP
 from .style import (
     DO_COLOR,
     INCONSISTENT_COLOR,
-    MAX_PIP_ELEMENTS,
+    MAX_DIAGRAM_ELEMENTS,
     UNDO_COLOR,
     ellipsize,
     int_locator,
@@ -132,8 +132,8 @@ def pip_figure(arm: AnyModel, root: str | None = None, goal: str | None = None) 
     one axes.  With ``goal`` the ideal ``B`` of the goal is highlighted (green: moves
     to do, purple: moves of the root undone) and the bands mark the steps of the
     normal cube path."""
-    if arm.pip.size > MAX_PIP_ELEMENTS:
-        raise InvalidInputError(f"the PIP has {arm.pip.size} elements; the diagram draws at most {MAX_PIP_ELEMENTS}")
+    if arm.pip.size > MAX_DIAGRAM_ELEMENTS:
+        raise InvalidInputError(f"the PIP has {arm.pip.size} elements; the diagram draws at most {MAX_DIAGRAM_ELEMENTS}")
     d = _diagram(arm, root, goal)
     fig, ax, width, top = _axes(d)
     _draw_title(fig, d, width, fig.get_figheight())
@@ -190,7 +190,7 @@ def _axes(d: _Diagram) -> tuple[Figure, Axes, float, float]:
 
 
 def _draw_title(fig: Figure, d: _Diagram, width: float, height: float) -> None:
-    if d.arm.geometry is None:
+    if Feature.GRID not in d.arm.features:
         title = f"PIP of {ellipsize(d.arm.title, 60)}, rooted at {ellipsize(d.arm.describe_state(d.root), 30)}"
     else:
         rooted = "home (all links E)" if not d.root_ideal else ellipsize(vertical_text(d.root), 50)
@@ -198,7 +198,7 @@ def _draw_title(fig: Figure, d: _Diagram, width: float, height: float) -> None:
     sub = (f"{d.n} elements, {len(d.pip.covers())} covers, {len(d.pip.minimal_inconsistent_pairs())} "
            "minimal inconsistent pairs")
     if d.goal is not None:
-        goal = ellipsize(vertical_text(d.goal) if d.arm.geometry is not None else d.arm.describe_state(d.goal), 40)
+        goal = ellipsize(vertical_text(d.goal) if Feature.GRID in d.arm.features else d.arm.describe_state(d.goal), 40)
         sub += (f"\nB = the ideal of the goal {goal}: {len(d.B)} moves in "
                 f"{len(d.steps)} step{'s' if len(d.steps) != 1 else ''} of the normal cube path")
     fig.text(0.2 / width, 1 - 0.12 / height, title, ha="left", va="top", fontsize=11, weight="bold")

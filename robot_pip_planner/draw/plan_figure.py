@@ -53,9 +53,10 @@ def plan_figure(p: Plan, *, compact: bool | None = None, pyramid: bool = False) 
     (:mod:`~robot_pip_planner.draw.pyramid_panel`); in the compact view an extra row of
     two axes, the start's and the goal's.  A plan of a model without geometry (a system)
     is an :class:`InvalidInputError`."""
-    extent = plan_geometry(p).extent
-    if pyramid and p.arm != "strip":
-        raise InvalidInputError(f"the pyramid view unfolds the strip arm into the pyramid, not the {p.arm[:60]} "
+    geometry = plan_geometry(p)
+    extent = geometry.extent
+    if pyramid and geometry.width != 1:
+        raise InvalidInputError(f"the pyramid view unfolds the strip arm into the pyramid, not the {p.model_name[:60]} "
                                 "arm (Proposition prop:model2)")
     if compact is None:
         compact = len(p.states) > MAX_PANELS or p.size > MAX_PANEL_LINKS
@@ -139,15 +140,20 @@ def _panels_figure(p: Plan, extent: Extent, pyramid: bool = False) -> Figure:
     return fig
 
 
+def _points_down(p: Plan) -> bool:
+    """Whether the plan's arm may turn a link down (S), so that particles come in two kinds."""
+    return "S" in plan_geometry(p).directions
+
+
 def _plan_legend(fig: Figure, x: float, y: float, p: Plan) -> None:
     handles = [
         Line2D([], [], color=ARM_COLOR, lw=4, label="arm (black square: base)"),
         Line2D([], [], color=MOVE_COLOR, lw=4, label="moves in the next step"),
         Line2D([], [], color=MOVE_COLOR, lw=1.2, ls=(0, (2, 1.5)), label="where they go"),
         Line2D([], [], ls="none", marker="o", ms=7, mfc=PARTICLE_COLORS["N"], mec="white",
-               label="particle: link up (N)" if p.arm != "quadrant" else "particle: vertical link"),
+               label="particle: link up (N)" if _points_down(p) else "particle: vertical link"),
     ]
-    if p.arm != "quadrant":
+    if _points_down(p):
         handles.append(Line2D([], [], ls="none", marker="o", ms=7, mfc=PARTICLE_COLORS["S"], mec="white",
                               label="particle: link down (S)"))
     fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(x, y),
@@ -228,6 +234,6 @@ def _compact_board(fig: Figure, p: Plan, board_h: float) -> None:
     ax.xaxis.set_major_locator(int_locator())
     ax.yaxis.set_major_locator(int_locator())
     extra = "" if stride == 1 else f", every {stride}th state"
-    colours = "blue: link up, red: link down" if p.arm != "quadrant" else "blue: vertical link"
+    colours = "blue: link up, red: link down" if _points_down(p) else "blue: vertical link"
     ax.set_title(f"particles on the board over the plan (a row per state; {colours}{extra})",
                  fontsize=8.5, loc="left")

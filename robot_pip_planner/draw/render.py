@@ -38,7 +38,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..errors import InvalidInputError
-from ..models.base import AnyModel
+from ..models.base import AnyModel, Feature
 from ..planning.planner import Plan
 from .animation import GifFrame, gif_frames, write_gif
 from .pip_figure import pip_figure
@@ -73,9 +73,9 @@ def render_plan(plan: Plan, path: str | Path, *, dpi: float | None = None, fps: 
     suffix = check_suffix(path, FIGURE_FORMATS + (".gif",))
     if path.parent and not path.parent.exists():
         raise InvalidInputError(f"cannot write {str(path)!r}: the folder {str(path.parent)!r} does not exist")
-    if plan.geometry is None:
+    if Feature.GRID not in plan.features:
         if suffix == ".gif" or model is None:
-            raise InvalidInputError(f"cannot animate a plan of {plan.arm[:60]!r}: it has no arm geometry; "
+            raise InvalidInputError(f"cannot animate a plan of {plan.model_name[:60]!r}: it has no arm geometry; "
                                     "draw its ideal view into a picture (.png, .svg, .pdf)")
         from .ideal_figure import ideal_plan_figure
 

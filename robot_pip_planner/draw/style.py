@@ -33,7 +33,7 @@ MAX_GIF_FRAMES = 400
 #: Most steps an animation shows.
 MAX_GIF_STEPS = 2000
 #: Most elements a Hasse diagram draws.
-MAX_PIP_ELEMENTS = 20000
+MAX_DIAGRAM_ELEMENTS = 20000
 #: File name endings of still pictures (``.gif`` is the animation).
 FIGURE_FORMATS = (".png", ".svg", ".pdf")
 

@@ -4,6 +4,7 @@ model too: :class:`robot_pip_planner.systems.system_model.SystemModel`).
 ``base``      the declared interface: the :class:`Model` and PIP-view protocols, the
               :class:`Move` of an arm, vertical sets (positions and their notation)
 ``grid``      what every arm of unit links in a grid shares (:class:`~.grid.Arm`)
+``particle_arm``  arms whose PIP is a stack of particle chains (:class:`~.particle_arm.ParticleArm`)
 ``arms``      the quadrant and strip arms (QR_n, SR_n) and the registry of arms
 ``tunnel``    the arm in a tunnel of width w and its lazy coral PIP
 ``geometry``  plane geometry of an arm: joints, grid, partial moves, particles, sizes, walls

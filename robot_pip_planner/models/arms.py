@@ -43,6 +43,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from .grid import ALIASES, Arm, alternating_word
+from .particle_arm import ParticleArm
 from .tunnel import TunnelArm
 
 __all__ = ["Arm", "QuadrantArm", "StripArm", "ARMS", "ARM_NAMES", "make_arm", "MAX_LINKS", "ALIASES",
@@ -52,11 +53,12 @@ __all__ = ["Arm", "QuadrantArm", "StripArm", "ARMS", "ARM_NAMES", "make_arm", "M
 MAX_LINKS = 2000
 
 
-class QuadrantArm(Arm):
+class QuadrantArm(ParticleArm):
     """``QR_n``: the positive arm in an ``n x n`` grid (links face N or E)."""
 
     name = "quadrant"
     alphabet = "EN"
+    paper_symbol = "QR"
 
     @classmethod
     def own_width(cls, links: int) -> int:
@@ -83,11 +85,12 @@ class QuadrantArm(Arm):
         return (t + k - 2, k - 1)
 
 
-class StripArm(Arm):
+class StripArm(ParticleArm):
     """``SR_n``: the arm in a ``1 x n`` strip (links face E, N or S)."""
 
     name = "strip"
     alphabet = "ENS"
+    paper_symbol = "SR"
     particle_gap = 2
 
     @classmethod

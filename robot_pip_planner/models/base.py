@@ -34,16 +34,19 @@ Move(links=(3, 4), from_dirs='EN', to_dirs='NE')
 """
 from __future__ import annotations
 
+import enum
 from collections.abc import Iterable, Sequence
 from typing import Any, Protocol, TypeVar
 
+from ..errors import InvalidInputError
 from ..poset.pip import PIP, PIPView
+from ..text import excerpt
 from ..poset.intervals import Interval
 from ..poset.reroot import reroot
-from .moves import Move, MoveArrays, MoveTable
+from .moves import Move, MoveArrays, MoveTable, WireMove
 
-__all__ = ["Move", "MoveArrays", "MoveTable", "ModelMove", "Model", "Geometry", "AnyModel", "PIPView",
-           "vertical_positions", "format_vertical", "rooted_pip"]
+__all__ = ["Move", "MoveArrays", "MoveTable", "WireMove", "ModelMove", "Model", "Feature", "Geometry", "AnyModel",
+           "PIPView", "vertical_positions", "format_vertical", "require_geometry", "rooted_pip"]
 
 
 def vertical_positions(word: str) -> tuple[int, ...]:
@@ -65,6 +68,23 @@ def format_vertical(positions: Iterable[int]) -> str:
     return "{" + ",".join(map(str, positions)) + "}"
 
 
+class Feature(enum.Flag):
+    """What a model can do besides planning (:attr:`Model.features`): consumers ask
+    for the feature they need, never whether a model is an arm.
+
+    >>> Feature.JOINTS in Feature.GRID | Feature.JOINTS, Feature.GRID in Feature.NONE
+    (True, False)
+    """
+
+    NONE = 0
+    #: Unit links in a plane grid with walls (:attr:`Model.geometry`): states written as
+    #: direction words and vertical sets, the arm's pictures, markers and particle view,
+    #: a grid's width in ``ArmState``.
+    GRID = enum.auto()
+    #: Joints: a URDF robot model, ``joint_states`` and joint trajectories.
+    JOINTS = enum.auto()
+
+
 class Geometry(Protocol):
     """An arm's plane geometry (:class:`~robot_pip_planner.models.geometry.ArmGeometry`):
     ``links`` unit links in a grid ``width`` high."""
@@ -74,6 +94,9 @@ class Geometry(Protocol):
 
     @property
     def width(self) -> int: ...
+
+    @property
+    def directions(self) -> str: ...
 
     @property
     def extent(self) -> tuple[int, int, int, int]: ...
@@ -142,8 +165,14 @@ class Model(Protocol[M]):
         ...
 
     @property
+    def features(self) -> Feature:
+        """What the model can do besides planning (:class:`Feature`)."""
+        ...
+
+    @property
     def geometry(self) -> Geometry | None:
-        """The arm's plane geometry (joints, grid), or ``None`` for a model without one."""
+        """The arm's plane geometry (joints, grid): present exactly when
+        :attr:`features` has :attr:`Feature.GRID` (use :func:`require_geometry`)."""
         ...
 
     @property
@@ -229,18 +258,33 @@ class Model(Protocol[M]):
         with move objects (a system)."""
         ...
 
-    def encode_move(self, move: M) -> Move:
-        """The move as links (1-based positions of the letters it changes) and the
-        letters there before and after: how a move travels in a ROS message."""
+    def encode_move(self, move: M) -> WireMove:
+        """The move's wire form: the 1-based positions of the letters it changes and the
+        letters there before and after (how a move travels in messages and bags)."""
         ...
 
-    def decode_move(self, move: Move) -> M:
+    def decode_move(self, move: WireMove) -> M:
         """Inverse of :meth:`encode_move` (:class:`IllegalMoveError` if no move matches)."""
         ...
 
 
 #: A model with any move type (what consumers take).
 AnyModel = Model[Any]
+
+
+def require_geometry(model: AnyModel, what: str) -> Geometry:
+    """The plane geometry of ``model``, which ``what`` needs; an
+    :class:`~robot_pip_planner.errors.InvalidInputError` for a model without one.
+
+    >>> from robot_pip_planner.models.arms import make_arm
+    >>> require_geometry(make_arm("strip", 3), "a picture").extent
+    (0, 3, 0, 1)
+    """
+    geometry = model.geometry
+    if geometry is None or Feature.GRID not in model.features:
+        raise InvalidInputError(f"{excerpt(model.title)} has no arm geometry (no joints, no grid): "
+                                f"{what} needs one")
+    return geometry
 
 
 def rooted_pip(model: AnyModel, word: str) -> PIP:

@@ -120,6 +120,8 @@ class ArmGeometry:
 
     links: int
     width: int
+    #: The directions a link may face (``EN`` in the quadrant, ``ENS`` in a strip or tunnel).
+    directions: str = "ENS"
 
     def __post_init__(self) -> None:
         for what, v in (("links", self.links), ("width", self.width)):

@@ -28,7 +28,7 @@ from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 
-__all__ = ["Move", "MoveArrays", "MoveTable", "Writes"]
+__all__ = ["Move", "MoveArrays", "MoveTable", "WireMove", "Writes"]
 
 
 class Move(NamedTuple):
@@ -173,3 +173,20 @@ class MoveArrays(NamedTuple):
     def state_of(self, word: bytes | bytearray) -> str:
         """The direction word itself."""
         return bytes(word).decode("ascii")
+
+
+class WireMove(NamedTuple):
+    """A model's move as it travels in messages and bags (the one wire encoding,
+    :meth:`Model.encode_move <robot_pip_planner.models.base.Model.encode_move>`): the
+    1-based ``positions`` of the letters of a state word it changes, and the letters there
+    ``before`` and ``after``.  An arm's move: its links and their directions; a system's:
+    its generator's cells and their local states; a PIP file's: the element's position in
+    the file and ``out``/``in``.
+
+    >>> WireMove((3, 4), "NE", "EN").positions
+    (3, 4)
+    """
+
+    positions: tuple[int, ...]
+    before: str
+    after: str

@@ -51,14 +51,14 @@ from .pip_moves import PipMove
 from .pip_notation import EMPTY_IDEAL_NAMES, MAX_NAME_CHARS, name_problem
 
 __all__ = [
-    "EMPTY_IDEAL_NAMES", "MAX_NAME_CHARS", "MAX_PIP_ELEMENTS", "PipModel", "PipMove",
+    "EMPTY_IDEAL_NAMES", "MAX_NAME_CHARS", "MAX_FILE_ELEMENTS", "PipModel", "PipMove",
     "load_pip_file", "pip_file_data", "pip_model_from_data",
 ]
 
 #: Directory of the shipped PIP files.
 DATA_DIR = Path(__file__).with_name("data")
 #: Most elements a PIP file may list.
-MAX_PIP_ELEMENTS = 10_000
+MAX_FILE_ELEMENTS = 10_000
 _KEYS = ("elements", "less", "inconsistent")
 
 
@@ -92,8 +92,8 @@ def _names(data: dict[str, Any]) -> list[str]:
     elements = data.get("elements")
     if not isinstance(elements, list):
         raise PIPAxiomError("'elements' must be a list of names")
-    if len(elements) > MAX_PIP_ELEMENTS:
-        raise PIPAxiomError(f"{len(elements)} elements; at most {MAX_PIP_ELEMENTS} are allowed")
+    if len(elements) > MAX_FILE_ELEMENTS:
+        raise PIPAxiomError(f"{len(elements)} elements; at most {MAX_FILE_ELEMENTS} are allowed")
     seen: set[str] = set()
     for k, name in enumerate(elements):
         why = name_problem(name)

@@ -33,7 +33,9 @@ from ..errors import IllegalMoveError, InvalidInputError, InvalidStateError
 from ..poset.generate import quote_names
 from ..poset.intervals import Interval, interval
 from ..poset.pip import PIP
-from .moves import Move
+from ..text import excerpt
+from .base import Feature
+from .moves import WireMove
 from .pip_moves import IN, OUT, PipMove, ToggleArrays
 from .pip_notation import PipNotation
 
@@ -54,6 +56,8 @@ class PipModel:
         self.size_unit = "elements"
         self.width = None
         self.geometry = None
+        #: A PIP file has no grid and no joints.
+        self.features = Feature.NONE
 
     def __repr__(self) -> str:
         return f"PipModel({self.source!r}, {len(self.names)} elements)"
@@ -181,21 +185,21 @@ class PipModel:
         return [PipMove(names[i], IN, OUT) if mask[i] else PipMove(names[i], OUT, IN)
                 for i in np.flatnonzero(movable).tolist()]
 
-    def encode_move(self, move: PipMove) -> Move:
+    def encode_move(self, move: PipMove) -> WireMove:
         """The move as the 1-based position of its element and the sides ``out``/``in``.
 
         >>> m = PipModel(PIP(2, names="ab"), "ab")
-        >>> m.encode_move(PipMove("b", "out", "in")), m.decode_move(Move((2,), "out", "in"))
-        (Move(links=(2,), from_dirs='out', to_dirs='in'), PipMove(element='b', from_side='out', to_side='in'))
+        >>> m.encode_move(PipMove("b", "out", "in")), m.decode_move(WireMove((2,), "out", "in"))
+        (WireMove(positions=(2,), before='out', after='in'), PipMove(element='b', from_side='out', to_side='in'))
         """
-        return Move((self._element(move) + 1,), move.from_side, move.to_side)
+        return WireMove((self._element(move) + 1,), move.from_side, move.to_side)
 
-    def decode_move(self, move: Move) -> PipMove:
-        if len(move.links) != 1 or not 1 <= move.links[0] <= len(self.names) or {
-                move.from_dirs, move.to_dirs} != {IN, OUT}:
-            raise IllegalMoveError(f"{str(move)[:60]!r} toggles no element of this PIP "
+    def decode_move(self, move: WireMove) -> PipMove:
+        if len(move.positions) != 1 or not 1 <= move.positions[0] <= len(self.names) or {
+                move.before, move.after} != {IN, OUT}:
+            raise IllegalMoveError(f"{excerpt(str(tuple(move)))} toggles no element of this PIP "
                                    f"(links [i], i in 1..{len(self.names)}, from/to 'out', 'in')")
-        return PipMove(self.names[move.links[0] - 1], move.from_dirs, move.to_dirs)
+        return PipMove(self.names[move.positions[0] - 1], move.before, move.after)
 
     def _element(self, m: object) -> int:
         index = self.notation.index

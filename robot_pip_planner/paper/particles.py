@@ -23,7 +23,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import NamedTuple
 
-from ..models.arms import Arm
+from ..models.particle_arm import ParticleArm
 from ..errors import IllegalMoveError
 from ..models.base import Move
 from ..models.geometry import particle_hop
@@ -79,22 +79,23 @@ class ParticleBoard:
         return frozenset(s)
 
 
-def board_of(arm: Arm) -> ParticleBoard:
-    """The particle board equivalent to ``arm`` (repellent for the strip)."""
-    return ParticleBoard(arm.links, repellent=arm.name == "strip")
+def board_of(arm: ParticleArm) -> ParticleBoard:
+    """The particle board equivalent to ``arm`` (repellent when its particles keep a gap
+    of 2, as the strip's do)."""
+    return ParticleBoard(arm.links, repellent=arm.particle_gap == 2)
 
 
-def to_particles(arm: Arm, word: str) -> frozenset[int]:
+def to_particles(arm: ParticleArm, word: str) -> frozenset[int]:
     """Occupied slots of the state ``word``: its vertical links."""
     return frozenset(arm.vertical(word))
 
 
-def from_particles(arm: Arm, slots: Iterable[int]) -> str:
+def from_particles(arm: ParticleArm, slots: Iterable[int]) -> str:
     """The arm state whose vertical links are at ``slots``."""
     return arm.from_vertical(sorted(slots))
 
 
-def particle_move(arm: Arm, word: str, move: Move) -> ParticleMove:
+def particle_move(arm: ParticleArm, word: str, move: Move) -> ParticleMove:
     """What the arm move ``move`` does on the particle board (``None``: off the board)."""
     n = arm.links
     src, dst = particle_hop(move, n)

@@ -34,7 +34,7 @@ import numpy as np
 from ..errors import InvalidInputError
 from .course import ArmCourse, ListCourse, StatesView, StepsView
 from .euclidean import EuclideanPath, euclidean_path
-from ..models.base import AnyModel, Geometry, Move
+from ..models.base import AnyModel, Feature, Geometry, Move
 from ..poset.intervals import Interval, count_linear_extensions, cube_path_arrays, normal_cube_path
 
 __all__ = ["Plan", "ScheduledMove", "plan", "plan_interval", "check_metric", "METRICS"]
@@ -60,7 +60,8 @@ class Plan:
     ``len`` and iteration never build the whole list; :meth:`state` computes one state.
     """
 
-    arm: str
+    #: The model's :attr:`~robot_pip_planner.models.base.Model.name` (the ``arm`` of the JSON).
+    model_name: str
     #: The model's :attr:`~robot_pip_planner.models.base.Model.size`: letters of a state
     #: word, counted in :attr:`size_unit`.
     size: int
@@ -80,11 +81,10 @@ class Plan:
     geometry: Geometry | None = None
     #: What :attr:`size` counts (``links``, ``vertices``, ``elements``): its JSON key.
     size_unit: str = "links"
-
-    @property
-    def width(self) -> int | None:
-        """The height of the arm's grid (``None`` without a grid)."""
-        return None if self.geometry is None else self.geometry.width
+    #: The model's :attr:`~robot_pip_planner.models.base.Model.width` (``None``: no grid).
+    width: int | None = None
+    #: What the model can do besides planning.
+    features: Feature = Feature.NONE
     #: A state as JSON (the model's ``state_json``; default: the state's text).
     state_json: Callable[[str], object] | None = field(default=None, repr=False, compare=False)
 
@@ -129,7 +129,7 @@ class Plan:
         the key ``states``); pieces join to the bytes ``json.dumps`` writes."""
         course = self.course
         js = self.state_json or str
-        head = ({"arm": self.arm, self.size_unit: self.size} | {k: getattr(self, k) for k in _HEAD_KEYS}
+        head = ({"arm": self.model_name, self.size_unit: self.size} | {k: getattr(self, k) for k in _HEAD_KEYS}
                 | {"start": js(self.start), "goal": js(self.goal)})
         yield json.dumps(head, allow_nan=False)[:-1] + ', "steps": ['
         yield from _joined(course.iter_step_json())
@@ -213,7 +213,7 @@ def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_du
         normal = normal_cube_path(iv)
         euclid = euclidean_path(a, iv, _move_of(arm, iv), arm.advance, normal)
     return Plan(
-        arm=arm.name,
+        model_name=arm.name,
         size=arm.size,
         size_unit=arm.size_unit,
         metric=metric,
@@ -226,6 +226,8 @@ def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_du
         euclidean_length=None if euclid is None else euclid.length,
         euclidean=euclid,
         geometry=arm.geometry,
+        width=arm.width,
+        features=arm.features,
         course=course,
         state_json=arm.state_json,
     )

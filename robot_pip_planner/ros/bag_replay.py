@@ -35,10 +35,14 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, NamedTuple
 
+from ..app.commander import Delivery, answer_timeout, deliver
+from ..app.protocol import Code, Command
+from ..app.tracker import ArmTracker
 from ..errors import InvalidInputError
 from ..models.base import format_vertical
+from ..models.moves import WireMove
 from .runtime import BackgroundNode, join_name
-from ..rosbag.session import RecordedCommand, RecordedState, Session, is_progress, load_session, state_from_msg
+from ..rosbag.session import RecordedCommand, RecordedState, Session, load_session, state_from_msg
 
 __all__ = ["ReplayResult", "replay", "DEFAULT_ARM_WAIT", "REPLAY_COMMANDER", "replay_commander"]
 
@@ -81,57 +85,42 @@ class _Stop(Exception):
 
 
 class _Live:
-    """The replay's node: publishes commands, follows the arm's states and statuses."""
+    """The replay's node: the command protocol's ROS link to the arm (its commands go
+    out and are answered through :func:`~robot_pip_planner.app.commander.deliver`, as the
+    planner's), and every state the arm reports, in order."""
 
     def __init__(self, command_topic: str, state_topic: str, status_topic: str) -> None:
-        from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
+        from .arm_link import RosArmLink
+        from .qos import STATE_QOS
 
-        from .qos import COMMAND_QOS, STATE_QOS
-
-        self.cond = threading.Condition()
         self.states: list[RecordedState] = []
-        self.statuses: dict[int, Any] = {}
+        self.lock = threading.Lock()  # the states are appended in the node's thread
+        self.tracker = ArmTracker("", accepts=lambda who: who.startswith(REPLAY_COMMANDER))
         self.ros = BackgroundNode("bag_replay")
-        node = self.ros.node
+        self.link = RosArmLink(self.ros.node, [self.tracker], state_qos=STATE_QOS, accept=self._record,
+                               topics=(command_topic, state_topic, status_topic))
         self.command_topic, self.state_topic = command_topic, state_topic
-        self.publisher = node.create_publisher(MoveCommand, command_topic, COMMAND_QOS)
-        node.create_subscription(ArmState, state_topic, self._on_state, STATE_QOS)
-        node.create_subscription(CommandStatus, status_topic, self._on_status, COMMAND_QOS)
 
-    def _on_state(self, msg: Any) -> None:
-        with self.cond:
+    def _record(self, msg: Any) -> bool:
+        with self.lock:
             self.states.append(state_from_msg(time.time_ns(), msg))
-            self.cond.notify_all()
+        return True
 
-    def _on_status(self, msg: Any) -> None:
-        if is_progress(msg) or not msg.commander.startswith(REPLAY_COMMANDER):
-            return  # a motion started (its end follows), or someone else's command
-        with self.cond:
-            self.statuses.setdefault(int(msg.sequence), msg)
-            self.cond.notify_all()
+    def send(self, cmd: RecordedCommand, timeout: float) -> Delivery:
+        """Send the recorded command as the replay's commander and wait for its answer."""
+        command = Command(replay_commander(cmd.commander), cmd.sequence, cmd.expected_state,
+                          tuple(WireMove(tuple(links), a, b) for links, a, b in cmd.move_list), cmd.duration)
+        return deliver(self.link, self.tracker, command, timeout)
 
-    def send(self, cmd: RecordedCommand) -> None:
-        """Publish the recorded command as the replay's commander."""
-        from robot_pip_planner_interfaces.msg import Move, MoveCommand
-
-        msg = MoveCommand(commander=replay_commander(cmd.commander), sequence=cmd.sequence,
-                          expected_state=cmd.expected_state, duration=cmd.duration,
-                          moves=[Move(links=list(links), from_directions=a, to_directions=b)
-                                 for links, a, b in cmd.move_list])
-        msg.header.stamp = self.ros.node.get_clock().now().to_msg()
-        self.publisher.publish(msg)
-
-    def wait(self, predicate: Callable[[], Any], timeout: float) -> Any:
-        with self.cond:
-            return self.cond.wait_for(predicate, timeout=timeout)
+    def wait(self, predicate: Callable[[], Any], timeout: float) -> bool:
+        return self.tracker.wait(lambda: bool(predicate()), timeout)
 
     def arm_publishers(self) -> int:
-        return self.ros.node.count_publishers(self.state_topic)
+        return self.link.state_publishers()
 
     def all_subscribers_matched(self) -> bool:
         """Has every subscriber the graph lists on the command topic matched us?"""
-        listed = self.ros.node.count_subscribers(self.command_topic)
-        return listed > 0 and self.publisher.get_subscription_count() >= listed
+        return self.link.all_listening()
 
     def close(self) -> None:
         self.ros.close()
@@ -281,7 +270,7 @@ class _Replay:
         return self._result(status, None)
 
     def _result(self, status: int, divergence: str | None) -> ReplayResult:
-        with self.live.cond:
+        with self.live.lock:
             final = self.live.states[-1] if self.live.states else None
         sent = self.accepted + self.rejected + self.unanswered
         summary = f"replayed {sent} of {len(self.session.commands)} commands"
@@ -308,13 +297,8 @@ class _Replay:
         s, live = self.session, self.live
         t_bag0 = s.commands[0].timestamp
         t0 = time.monotonic()
-        width = len(str(len(s.commands)))
-        previous = None
         for i, cmd in enumerate(s.commands):
             self.progress(i, len(s.commands))
-            if previous is not None:  # the arm answers one command before the next goes out
-                seq = previous.sequence
-                live.wait(lambda: seq in live.statuses, self._answer_timeout(previous))
             due = t0 + (cmd.timestamp - t_bag0) / 1e9 / self.rate
             delay = due - time.monotonic()
             if delay > 0:
@@ -323,37 +307,41 @@ class _Replay:
                 # a running arm was discovered only after ours started: never drive two
                 raise _Stop(f"another arm appeared on {live.state_topic}; stopping before "
                             f"command {i + 1}")
-            live.send(cmd)
             self.last_sent = time.monotonic()
             if self.first_sent is None:
                 self.first_sent = self.last_sent
             self.replayed.add(cmd.sequence)
-            answered = live.wait(lambda: cmd.sequence in live.statuses, self._answer_timeout(cmd))
-            head = f"command {i + 1:>{width}}/{len(s.commands)} (sequence {cmd.sequence}, {cmd.moves})"
-            recorded = s.statuses.get(cmd.sequence)
-            if not answered:
-                self.unanswered += 1
-                self.report(f"{head}: no answer from the arm within {self._answer_timeout(cmd):g} s")
-                if self.check:
-                    raise _Divergence(f"command {cmd.sequence}: no answer from the live arm")
-            else:
-                st = live.statuses[cmd.sequence]
-                if st.code == st.DONE:
-                    self.accepted += 1
-                    self.report(f"{head}: accepted -> {st.state}")
-                else:
-                    self.rejected += 1
-                    note = ""
-                    if recorded is not None:
-                        note = " (as recorded)" if not recorded.accepted else " (the recorded arm accepted it)"
-                    self.report(f"{head}: rejected: {st.message}{note}")
-                if self.check:
-                    self._check_command(cmd.sequence, st.code == st.DONE, str(st.message))
-            previous = cmd
+            # the arm answers one command before the next goes out
+            done = live.send(cmd, answer_timeout(cmd.duration, ANSWER_MARGIN))
+            self._count(i, cmd, done)
         self.progress(len(s.commands), len(s.commands))
 
-    def _answer_timeout(self, cmd: RecordedCommand) -> float:
-        return 2.0 * max(0.0, cmd.duration) + ANSWER_MARGIN
+    def _count(self, i: int, cmd: RecordedCommand, done: Delivery) -> None:
+        """Report and count the answer to the ``i``-th command (checking it with ``check``)."""
+        s = self.session
+        head = f"command {i + 1:>{len(str(len(s.commands)))}}/{len(s.commands)} (sequence {cmd.sequence}, {cmd.moves})"
+        if not done.answered:
+            self.unanswered += 1
+            self.report(f"{head}: no answer from the arm within {answer_timeout(cmd.duration, ANSWER_MARGIN):g} s")
+            if self.check:
+                raise _Divergence(f"command {cmd.sequence}: no answer from the live arm")
+            return
+        if done.applied:
+            self.accepted += 1
+            # the DONE status names the state; applied by the state report first, that report does
+            status = done.status
+            state = status.state if status is not None and status.code == Code.DONE else self.live.tracker.word
+            self.report(f"{head}: accepted -> {state}")
+        else:
+            assert done.status is not None
+            self.rejected += 1
+            recorded = s.statuses.get(cmd.sequence)
+            note = ""
+            if recorded is not None:
+                note = " (as recorded)" if not recorded.accepted else " (the recorded arm accepted it)"
+            self.report(f"{head}: rejected: {done.status.message}{note}")
+        if self.check:
+            self._check_command(cmd.sequence, done.applied, "" if done.status is None else done.status.message)
 
     # ------------------------------------------------------------------ checking
     def _check_initial(self) -> None:
@@ -387,7 +375,7 @@ class _Replay:
         self._compare_new_states(upto=seq, expect=rec)
 
     def _compare_new_states(self, *, upto: int, expect: RecordedState) -> None:
-        with self.live.cond:
+        with self.live.lock:
             state = self.live.states[self.seen_states]
         self.seen_states += 1
         if state.last_command != upto:
@@ -399,7 +387,7 @@ class _Replay:
 
     def _check_rest(self) -> None:
         time.sleep(0.05)  # a state published out of turn would show now
-        with self.live.cond:
+        with self.live.lock:
             extra = self.live.states[self.seen_states:]
         if extra:
             raise _Divergence(f"the live arm reported {extra[0].describe()} (last command "

@@ -7,7 +7,7 @@ the name of a ``CommandStatus`` code and a short reason (quoting at most
 * :func:`check_shape` bounds every string and array of the command before anything
   else reads it (:data:`MAX_COMMANDER_CHARS`; at most one move per link; a move names
   at most as many links as the arm has and its direction strings are bounded like a
-  state, :func:`~robot_pip_planner.models.notation.max_state_chars`).
+  state, by the model's :attr:`~robot_pip_planner.models.base.Model.max_state_chars`).
 * :func:`check_duration`: finite, ``>= 0`` and ``<=`` the arm's ``max_command_duration``.
 * :class:`SequenceBook`: per commander, sequence numbers must strictly increase.
 
@@ -31,7 +31,6 @@ import math
 from collections import OrderedDict
 from typing import Any
 
-from ..models.notation import max_state_chars
 from ..text import excerpt
 
 __all__ = [
@@ -69,16 +68,17 @@ class Rejection(Exception):
         self.why = why
 
 
-def check_shape(msg: Any, links: int, *, move_links: int | None = None, move_chars: int | None = None) -> None:
+def check_shape(msg: Any, links: int, *, state_chars: int, move_links: int | None = None,
+                move_chars: int | None = None) -> None:
     """Raise ``Rejection("REJECTED_MALFORMED", ...)`` unless every string and array of
     the command ``msg`` is within bounds for an arm of ``links`` links (or vertices): a
     move names at most ``move_links`` links (default ``links``) with direction strings
-    of at most ``move_chars`` characters (default :func:`max_state_chars`); an arm's
+    of at most ``move_chars`` characters (default ``state_chars``, the longest state); an arm's
     moves name at most 2 links, with a letter each.
 
     >>> from types import SimpleNamespace as M
     >>> check_shape(M(commander="", expected_state="EE", moves=[M(links=[1, 2, 3],
-    ...     from_directions="ENE", to_directions="NEE")]), 3, move_links=2, move_chars=2)
+    ...     from_directions="ENE", to_directions="NEE")]), 3, state_chars=56, move_links=2, move_chars=2)
     Traceback (most recent call last):
     ...
     robot_pip_planner.ros.command_rules.Rejection: move 1 names 3 links with 3 and 3 direction characters (at most 2 links and 2 characters)
@@ -86,7 +86,7 @@ def check_shape(msg: Any, links: int, *, move_links: int | None = None, move_cha
     if len(msg.commander) > MAX_COMMANDER_CHARS:
         raise Rejection("REJECTED_MALFORMED", f"commander of {len(msg.commander)} characters "
                                               f"(at most {MAX_COMMANDER_CHARS})")
-    limit = max_state_chars(links)
+    limit = state_chars
     if len(msg.expected_state) > limit:
         raise Rejection("REJECTED_MALFORMED", f"expected state of {len(msg.expected_state)} "
                                               f"characters (at most {limit})")

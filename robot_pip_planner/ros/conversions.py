@@ -20,9 +20,13 @@ Examples
 [1.5707963267948966, -1.5707963267948966, -1.5707963267948966]
 >>> joint_names("joint", 3)
 ['joint1', 'joint2', 'joint3']
+>>> from robot_pip_planner.models.arms import make_arm
 >>> from robot_pip_planner.models.base import Move
->>> move_from_msg(move_to_msg(Move((3, 4), "NE", "EN")))
+>>> arm = make_arm("strip", 4)
+>>> move_from_msg(move_to_msg(Move((3, 4), "NE", "EN"), arm), arm)
 Move(links=(3, 4), from_dirs='NE', to_dirs='EN')
+>>> wire_from_msg(move_to_msg(Move((3, 4), "NE", "EN"), arm))
+WireMove(positions=(3, 4), before='NE', after='EN')
 """
 from __future__ import annotations
 
@@ -33,10 +37,12 @@ from typing import Any
 from builtin_interfaces.msg import Duration
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from robot_pip_planner_interfaces.msg import ArmState, Move as MoveMsg, Step
+from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, Move as MoveMsg, MoveCommand, Step
 
+from ..app.protocol import ArmReport, Command, Status
 from ..errors import InvalidInputError
-from ..models.base import Model, Move, vertical_positions
+from ..models.base import Feature, Model, vertical_positions
+from ..models.moves import WireMove
 from ..models.geometry import interpolated_points
 from ..planning.planner import Plan
 
@@ -48,8 +54,16 @@ __all__ = [
     "point_joint_angles",
     "joint_names",
     "duration_msg",
+    "wire_move",
+    "wire_to_msg",
+    "wire_from_msg",
     "move_to_msg",
     "move_from_msg",
+    "command_msg",
+    "command_from_msg",
+    "status_msg",
+    "status_from_msg",
+    "report_from_msg",
     "steps_to_msgs",
     "plan_to_trajectory",
     "arm_state_msg",
@@ -100,30 +114,71 @@ def duration_msg(seconds: float) -> Duration:
     return Duration(sec=total // 1_000_000_000, nanosec=total % 1_000_000_000)
 
 
-def move_to_msg(move: Any, model: Model[Any] | None = None) -> MoveMsg:
-    """A model's move as a ``Move`` message (:meth:`Model.encode_move
-    <robot_pip_planner.models.base.Model.encode_move>`; without ``model``, an arm's
-    :class:`~robot_pip_planner.models.base.Move`)."""
-    m = move if model is None else model.encode_move(move)
-    return MoveMsg(links=[int(i) for i in m.links], from_directions=m.from_dirs, to_directions=m.to_dirs)
+def wire_move(move: Any, model: Model[Any]) -> WireMove:
+    """A model's move in its wire form (:meth:`Model.encode_move
+    <robot_pip_planner.models.base.Model.encode_move>`)."""
+    return WireMove(*model.encode_move(move))
 
 
-def move_from_msg(msg: MoveMsg, model: Model[Any] | None = None) -> Any:
-    """A ``Move`` message as the model's move (validity is the model's business;
-    :class:`IllegalMoveError` if no move of a system matches)."""
-    m = Move(tuple(int(i) for i in msg.links), str(msg.from_directions), str(msg.to_directions))
-    return m if model is None else model.decode_move(m)
+def wire_to_msg(move: WireMove) -> MoveMsg:
+    """A move's wire form as a ``Move`` message (``links`` are its positions)."""
+    return MoveMsg(links=[int(i) for i in move.positions], from_directions=move.before, to_directions=move.after)
 
 
-def steps_to_msgs(steps: Iterable[Sequence[Any]], states: Sequence[str],
-                  arm: Model[Any] | None = None) -> list[Step]:
-    """``Step`` messages of a plan: step ``k`` carries the state after it, ``states[k + 1]``
-    (``arm``: needed for a system's moves)."""
-    return [Step(moves=[move_to_msg(m, arm) for m in step], state=states[k + 1])
+def wire_from_msg(msg: MoveMsg) -> WireMove:
+    """A ``Move`` message as a move's wire form (validity is the model's business)."""
+    return WireMove(tuple(int(i) for i in msg.links), str(msg.from_directions), str(msg.to_directions))
+
+
+def move_to_msg(move: Any, model: Model[Any]) -> MoveMsg:
+    """A model's move as a ``Move`` message."""
+    return wire_to_msg(wire_move(move, model))
+
+
+def move_from_msg(msg: MoveMsg, model: Model[Any]) -> Any:
+    """A ``Move`` message as the model's move (:class:`IllegalMoveError` if no move of a
+    system matches)."""
+    return model.decode_move(wire_from_msg(msg))
+
+
+def command_msg(command: Command) -> MoveCommand:
+    """A command as a ``MoveCommand`` (the header is left for the sender to stamp)."""
+    return MoveCommand(commander=command.commander, sequence=int(command.sequence),
+                       expected_state=command.expected_state, duration=float(command.duration),
+                       moves=[wire_to_msg(m) for m in command.moves])
+
+
+def command_from_msg(msg: MoveCommand) -> Command:
+    """A ``MoveCommand`` as a command (its strings and arrays as they came: bound them
+    before reading further)."""
+    return Command(str(msg.commander), int(msg.sequence), str(msg.expected_state),
+                   tuple(wire_from_msg(m) for m in msg.moves), float(msg.duration))
+
+
+def status_msg(status: Status) -> CommandStatus:
+    """A status as a ``CommandStatus`` (``accepted``: ``ACCEPTED`` or ``DONE``)."""
+    return CommandStatus(sequence=int(status.sequence), commander=status.commander, code=int(status.code),
+                         message=status.message, accepted=not status.is_rejection, state=status.state)
+
+
+def status_from_msg(msg: CommandStatus) -> Status:
+    """A ``CommandStatus`` as a status."""
+    return Status(str(msg.commander), int(msg.sequence), int(msg.code), str(msg.message), str(msg.state))
+
+
+def report_from_msg(msg: ArmState) -> ArmReport:
+    """An ``ArmState`` as the commander's state report."""
+    return ArmReport(str(msg.word), int(msg.last_command))
+
+
+def steps_to_msgs(steps: Iterable[Sequence[Any]], states: Sequence[str], model: Model[Any]) -> list[Step]:
+    """``Step`` messages of a plan of ``model``: step ``k`` carries the state after it,
+    ``states[k + 1]``."""
+    return [Step(moves=[move_to_msg(m, model) for m in step], state=states[k + 1])
             for k, step in enumerate(steps)]
 
 
-def plan_to_trajectory(plan: Plan, joint_prefix: str, *, geometry: bool = True) -> JointTrajectory:
+def plan_to_trajectory(plan: Plan, joint_prefix: str, model: Model[Any]) -> JointTrajectory:
     """The plan as a ``JointTrajectory`` of relative joint angles.
 
     Metrics ``moves``, ``steps``, ``time``: one point per state (the first is the
@@ -135,9 +190,10 @@ def plan_to_trajectory(plan: Plan, joint_prefix: str, *, geometry: bool = True) 
     length: breakpoint ``k`` at ``times[k] * plan.duration``, so the geodesic takes the
     plan's duration (``num_steps * move_duration``) at constant speed.
 
-    ``geometry=False`` (a reconfigurable system): no joints, no points.
+    A model without :attr:`~robot_pip_planner.models.base.Feature.JOINTS` (a system, a
+    PIP file): no joints, no points.
     """
-    if not geometry:
+    if Feature.JOINTS not in model.features:
         return JointTrajectory()
     traj = JointTrajectory(joint_names=joint_names(joint_prefix, plan.size))
     e = plan.euclidean
@@ -187,9 +243,9 @@ def response_bytes(plan: Plan, joint_prefix: str, arm: Model[Any]) -> int:
     fixed = 4 + 3 * word + 256  # success, message, metric, start, goal, counts, lengths
     n_steps = len(plan.steps)
     steps = 4 + n_steps * (4 + word)
-    if plan.geometry is None:
+    if Feature.JOINTS not in arm.features:  # no trajectory; moves of any size
         moves = [arm.encode_move(m) for step in plan.steps for m in step]
-        return fixed + steps + sum(4 + 4 * len(m.links) + _cdr_string(len(m.from_dirs)) + _cdr_string(len(m.to_dirs))
+        return fixed + steps + sum(4 + 4 * len(m.positions) + _cdr_string(len(m.before)) + _cdr_string(len(m.after))
                                    for m in moves)
     counted = plan.course.links_moved()
     links = 2 * plan.num_moves if counted is None else counted  # an arm's move: one or two links
@@ -212,12 +268,12 @@ def response_too_large(plan: Plan, joint_prefix: str, max_mb: float, arm: Model[
 
 def arm_state_msg(model: Model[Any], word: str, last_command: int = 0) -> ArmState:
     """An ``ArmState`` for ``word`` (the header is left for the caller to stamp); a model
-    without geometry has width :data:`NO_WIDTH` and no vertical links."""
-    geometry = model.geometry
-    if geometry is None:
-        width, vertical = NO_WIDTH, []
+    without a grid (:attr:`~robot_pip_planner.models.base.Feature.GRID`) has width
+    :data:`NO_WIDTH` and no vertical links."""
+    if Feature.GRID in model.features and model.width is not None:
+        width, vertical = model.width, list(vertical_positions(word))
     else:
-        width, vertical = geometry.width, list(vertical_positions(word))
+        width, vertical = NO_WIDTH, []
     return ArmState(arm=model.name, links=model.size, width=width, word=word,
                     vertical=vertical, last_command=int(last_command))
 

@@ -35,12 +35,11 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.callback_groups import CallbackGroup
 from rclpy.node import Node
 
-from ..models.base import AnyModel
 from ..text import bounded_message
 from .guard import callback
 
 __all__ = ["DIAGNOSTICS_TOPIC", "DIAGNOSTICS_PERIOD", "DIAGNOSTICS_DEPTH", "ArmCounters",
-           "PlannerCounters", "arm_status", "hardware_id", "planner_status", "values", "DiagnosticsPublisher"]
+           "PlannerCounters", "arm_status", "planner_status", "values", "DiagnosticsPublisher"]
 
 #: The topic ROS tools read diagnostics from (absolute: the same in every namespace).
 DIAGNOSTICS_TOPIC = "/diagnostics"
@@ -57,17 +56,6 @@ def _status(name: str, hardware_id: str, level: bytes, message: str,
     return DiagnosticStatus(level=level, name=name, hardware_id=hardware_id, message=bounded_message(message),
                             values=[KeyValue(key=k, value=str(v)) for k, v in pairs.items()])
 
-
-def hardware_id(model: AnyModel) -> str:
-    """What a node's status says it is about: the arm, or the reconfigurable system.
-
-    >>> from robot_pip_planner.models.arms import make_arm
-    >>> hardware_id(make_arm("strip", 9))
-    'strip arm, 9 links'
-    """
-    if model.geometry is None:
-        return f"system {model.name!r}, {model.size} vertices"
-    return f"{model.name} arm, {model.size} links"
 
 
 def values(status: DiagnosticStatus) -> dict[str, str]:

@@ -1,6 +1,8 @@
-"""The arm parameters both nodes declare, with descriptors, ranges and validation.
+"""The model parameters both nodes declare, with descriptors, ranges and validation; the
+model itself is built by the application layer
+(:func:`~robot_pip_planner.app.model_options.build_model`), as for the command line.
 
-``arm``            quadrant | strip | tunnel (read-only)
+``arm``            quadrant | strip | tunnel | snake (read-only)
 ``links``          number of links, 1..MAX_LINKS (read-only)
 ``width``          grid height; 0 = the arm's own (read-only)
 ``system_file``    a reconfigurable system instead of the arm: a YAML file, or the name
@@ -28,11 +30,14 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
 from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 
-from ..models.arms import ARM_NAMES, MAX_LINKS, make_arm
-from ..models.base import AnyModel
+from ..app.model_options import ARM_KINDS, ModelOptions, OptionError, build_model
+from ..app.states import read_state
 from ..errors import InvalidInputError, PipPlannerError
+from ..models.arms import MAX_LINKS
+from ..models.base import AnyModel
+from ..text import excerpt
 
-__all__ = ["ParameterError", "declare_arm", "declare_float", "declare_string"]
+__all__ = ["ParameterError", "PARAMETER_SPELLING", "parameter_error", "declare_model", "declare_float", "declare_string"]
 
 
 class ParameterError(InvalidInputError):
@@ -47,17 +52,26 @@ def _declare(node: Node, name: str, default: Any, descriptor: ParameterDescripto
     return node.get_parameter(name).value
 
 
-def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 9) -> tuple[AnyModel, str]:
-    """Declare ``arm``, ``links``, ``width``, ``system_file``, ``pip_file`` and ``initial_state``;
-    build the arm (a :class:`~robot_pip_planner.systems.SystemModel`, with its PIP
-    built, if ``system_file`` is set).
+#: How the nodes spell the model's options (:class:`~robot_pip_planner.app.model_options.ModelOptions`).
+PARAMETER_SPELLING: dict[str, str] = {"arm": "arm", "links": "links", "width": "width", "columns": "columns",
+                                      "system": "system_file", "pip": "pip_file"}
 
-    Returns the arm and the canonical initial state.  Raises :class:`ParameterError`
-    with a message naming the offending parameter.
+
+def parameter_error(options: tuple[str, ...], reason: str) -> ParameterError:
+    """``parameter 'x': reason``, or ``parameters 'x'/'y': reason``, in the nodes' spelling.
+
+    >>> str(parameter_error(("system", "pip"), "give one"))
+    "parameters 'system_file'/'pip_file': give one"
     """
+    names = "/".join(f"'{PARAMETER_SPELLING.get(o, o)}'" for o in options)
+    return ParameterError(f"parameter{'s' if len(options) > 1 else ''} {names}: {reason}")
+
+
+def _declare_model_parameters(node: Node, default_arm: str, default_links: int) -> tuple[ModelOptions, Any]:
+    """Declare the model's parameters; their options and the raw ``initial_state``."""
     name = _declare(node, "arm", default_arm, ParameterDescriptor(
         type=ParameterType.PARAMETER_STRING, read_only=True,
-        description="Arm model", additional_constraints=" | ".join(ARM_NAMES)))
+        description="Arm model", additional_constraints=" | ".join(ARM_KINDS)))
     links = _declare(node, "links", default_links, ParameterDescriptor(
         type=ParameterType.PARAMETER_INTEGER, read_only=True, description="Number of links",
         integer_range=[IntegerRange(from_value=1, to_value=MAX_LINKS, step=1)]))
@@ -76,51 +90,36 @@ def declare_arm(node: Node, *, default_arm: str = "strip", default_links: int = 
     pip_file = _declare(node, "pip_file", "", ParameterDescriptor(
         type=ParameterType.PARAMETER_STRING, read_only=True,
         description="Any PIP from a JSON or YAML file instead of arm/links/width; empty: the arm"))
-    if system_file.strip() and pip_file.strip():
-        raise ParameterError("parameters 'system_file' and 'pip_file': give one of them, not both")
-    if pip_file.strip():
-        arm = _pip_model(pip_file.strip())
-    elif system_file.strip():
-        arm = _system_arm(system_file.strip())
-    elif name not in ARM_NAMES:
-        raise ParameterError(f"parameter 'arm': unknown arm {name!r} (choose from: {', '.join(ARM_NAMES)})")
-    else:
-        try:
-            arm = make_arm(name, links, width or None)
-        except PipPlannerError as exc:
-            raise ParameterError(f"parameters 'arm'/'links'/'width': {exc}") from None
+    options = ModelOptions(arm=name, links=links, width=width or None,
+                           system=system_file.strip() or None, pip=pip_file.strip() or None)
+    return options, initial
+
+
+def declare_model(node: Node, *, default_arm: str = "strip", default_links: int = 9) -> tuple[AnyModel, str]:
+    """Declare ``arm``, ``links``, ``width``, ``system_file``, ``pip_file`` and
+    ``initial_state``; build the model (:func:`~robot_pip_planner.app.model_options.build_model`;
+    a system's PIP is extracted here, so that a non-CAT(0) system fails at start-up).
+
+    Returns the model and the initial state's word.  Raises :class:`ParameterError`
+    with a message naming the offending parameter.
+    """
+    options, initial = _declare_model_parameters(node, default_arm, default_links)
+    try:
+        model = build_model(options, PARAMETER_SPELLING)
+        model.pip  # noqa: B018 - explore, decide CAT(0), extract the PIP
+    except OptionError as exc:
+        raise parameter_error(exc.options, exc.reason) from None
+    except PipPlannerError as exc:
+        raise parameter_error(("system",) if options.system else ("arm",), str(exc)) from None
     if isinstance(initial, int) and not isinstance(initial, bool):
         initial = str(initial)  # e.g. -p initial_state:=1479 arrives as an integer
     if not isinstance(initial, str):
-        raise ParameterError(f"parameter 'initial_state' must be a string, got {initial!r}")
+        raise ParameterError(f"parameter 'initial_state' must be a string, got {excerpt(initial)}")
     try:
-        word = arm.parse_state(initial)
+        word = read_state(model, initial, what="initial state")
     except PipPlannerError as exc:
         raise ParameterError(f"parameter 'initial_state': {exc}") from None
-    return arm, word
-
-
-def _pip_model(path: str) -> AnyModel:
-    """The model of the PIP in ``pip_file``."""
-    from ..models.pip_file import load_pip_file
-
-    try:
-        return load_pip_file(path)
-    except PipPlannerError as exc:
-        raise ParameterError(f"parameter 'pip_file': {exc}") from None
-
-
-def _system_arm(path: str) -> AnyModel:
-    """The system of ``system_file`` with its PIP built (so that a non-CAT(0) system
-    fails here, at start-up)."""
-    from ..systems.system_model import load_system_model
-
-    try:
-        arm = load_system_model(path)
-        arm.pip  # noqa: B018 - explore, decide CAT(0), extract the PIP
-    except PipPlannerError as exc:
-        raise ParameterError(f"parameter 'system_file': {exc}") from None
-    return arm
+    return model, word
 
 
 def declare_float(node: Node, name: str, default: float, description: str, *,

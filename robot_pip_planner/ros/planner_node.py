@@ -1,12 +1,13 @@
-"""The planner node: holds the arm's PIP, answers plan requests and executes plans.
+"""The planner node: holds the model's PIP, answers plan requests and executes plans.
 
 Node ``robot_pip_planner``.  Interfaces (all relative names):
 
 ``~/plan`` (PlanPath)        an optimal plan as steps and a JointTrajectory; bad requests
                              answer ``success: false`` with a message.
 ``~/get_pip`` (GetPip)       the PIP rooted at a state, as parallel arrays; a PIP of more
-                             than :data:`GET_PIP_LIMIT` elements (a long tunnel arm's
-                             coral PIP) answers ``success: false`` instead (plans still work).
+                             than :data:`~robot_pip_planner.app.requests.MAX_DESCRIBED_ELEMENTS`
+                             elements (a long tunnel arm's coral PIP) answers ``success:
+                             false`` instead (plans still work).
 ``~/execute`` (ExecutePlan)  plans from the arm's reported state, sends one MoveCommand per
                              step on ``arm/move_command``, waits for the arm, publishes
                              feedback per step, honours cancel between steps, and replans
@@ -14,29 +15,26 @@ Node ``robot_pip_planner``.  Interfaces (all relative names):
                              arm rejects a command or ends up somewhere unexpected.
 ``~/state`` (ArmState)       the planner's view of the arm's state (transient-local).
 
-It follows the arm on ``arm/state`` and ``arm/command_status``.  Parameters: ``arm``,
-``links``, ``width``, ``system_file``, ``initial_state`` (see
-:mod:`robot_pip_planner.ros.params`), ``move_duration`` (s per move), ``joint_prefix``,
+It follows the arm on ``arm/state`` and ``arm/command_status``
+(:class:`~robot_pip_planner.ros.arm_link.RosArmLink`).  Parameters: the model's
+(:mod:`robot_pip_planner.ros.params`), ``move_duration`` (s per move), ``joint_prefix``,
 ``max_replans``, ``step_timeout``, ``max_response_mb`` (a plan whose PlanPath response
-would be larger, estimated by :func:`~robot_pip_planner.ros.conversions.response_bytes`, is
-answered ``success: false``, also by ``~/execute``), ``arm_lost_timeout``.
+would be larger, estimated by :func:`~robot_pip_planner.ros.conversions.response_bytes`,
+is answered ``success: false``, also by ``~/execute``), ``arm_lost_timeout``.
 
-Trajectories: for ``moves``/``steps``/``time`` one point per state at ``k *
-move_duration``; for ``euclidean`` one point per breakpoint of the geodesic, partial
-moves interpolated, at times proportional to arc length with the whole path taking the
-plan's ``duration`` (see :func:`~robot_pip_planner.ros.conversions.plan_to_trajectory`).
+The node is thin: requests are parsed, bounded and planned by the application layer
+(:mod:`robot_pip_planner.app.requests`), and a goal is executed by the transport-free
+:class:`~robot_pip_planner.app.executor.GoalExecutor` in a thread of its own, which
+talks to the arm through the ROS link; the node converts messages.  The executor runs
+one goal at a time: a goal sent while one runs is aborted with ``another goal is
+executing`` (the check and the claim are one locked step).
 
-With ``system_file`` the node plans on a reconfigurable system: states are the
-system's words of labels, moves are encoded as described in
-:mod:`robot_pip_planner.ros.conversions`, and trajectories are empty (a system has no
-joints).
-
-The node runs on a single-threaded executor (services answer fastest there); a goal's
-execution is a coroutine that awaits the arm's answers, and every plan (for a service
-or a goal) is computed in one of ``PLAN_WORKERS`` worker threads
-(:mod:`robot_pip_planner.ros.offload`), so a plan of seconds holds up no other client,
-cancel request or arm message.  No callback can end the node
-(:mod:`robot_pip_planner.ros.guard`); request strings are bounded before parsing.
+Threads: a multi-threaded executor of :data:`EXECUTOR_THREADS` threads; the arm's
+messages and liveliness in one exclusive callback group, services and the action in
+parallel; a plan that may be large is computed in one of :data:`PLAN_WORKERS` worker
+threads (:mod:`robot_pip_planner.ros.offload`), and a goal's execution in a thread of
+its own, so a plan of seconds holds up no other client, cancel request or arm message.
+No callback can end the node (:mod:`robot_pip_planner.ros.guard`).
 
 Liveness (:mod:`robot_pip_planner.ros.arm_watch`): the arm's DDS liveliness on
 ``arm/state`` lapses one lease after it falls silent.  A goal sent while no arm is alive,
@@ -52,9 +50,7 @@ from __future__ import annotations
 
 import sys
 import threading
-import time
-from collections import OrderedDict
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -62,35 +58,29 @@ from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, ParameterType,
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
-from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
 
 from robot_pip_planner_interfaces.action import ExecutePlan
-from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
+from robot_pip_planner_interfaces.msg import ArmState
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
+from ..app.commander import Commander
+from ..app.executor import ANOTHER_GOAL, ExecutionLimits, GoalExecutor, GoalOutcome
+from ..app.tracker import ArmTracker
 from ..errors import PipPlannerError
-from ..poset.pip import PIP
-from ._main import ServedNode, run_node
-from .arm_watch import ArmWatch
-from .command_rules import is_rejection
-from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, move_to_msg
-from .diagnostics import DiagnosticsPublisher, PlannerCounters, hardware_id, planner_status
+from ..planning.planner import Plan
 from ..text import bounded_message, excerpt
-from .guard import callback
+from ._main import ServedNode, run_node
+from .arm_link import RosArmLink
+from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, wire_move
+from .diagnostics import DiagnosticsPublisher, PlannerCounters, planner_status
 from .offload import Offload
-from .params import ParameterError, declare_arm, declare_float, declare_string
-from .planner_services import (DEFAULT_METRIC, GET_PIP_LIMIT, MAX_METRIC_CHARS, PlanningServices,
-                               state_chars_limit)
-from .qos import COMMAND_QOS, PLANNER_ARM_STATE_QOS, SERVICE_QOS, STATE_QOS
-from .waits import Waits
+from .params import ParameterError, declare_float, declare_model, declare_string
+from .planner_services import PlanningServices
+from .qos import SERVICE_QOS, STATE_QOS
 
-__all__ = ["PlannerNode", "main", "DEFAULT_METRIC", "GET_PIP_LIMIT", "PLAN_WORKERS",
-           "MAX_METRIC_CHARS", "state_chars_limit"]
-
-#: Seconds between checks of the waits' deadlines.
-WAIT_TICK = 0.02
+__all__ = ["PlannerNode", "main", "PLAN_WORKERS", "EXECUTOR_THREADS"]
 
 #: Executor threads (callbacks; the arm's messages run one at a time).
 EXECUTOR_THREADS = 4
@@ -102,56 +92,44 @@ SWITCH_INTERVAL = 0.001
 #: Worker threads computing plans; more plans at once queue.
 PLAN_WORKERS = 4
 
+
 class PlannerNode(PlanningServices, ServedNode):
     """Plans with the core and drives the arm through ``arm/move_command``."""
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("robot_pip_planner", **kwargs)
-        self.arm, initial = declare_arm(self)
+        self.model, initial = declare_model(self)
         self._declare_parameters()
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        self.arm.pip  # noqa: B018 - build the PIP once, before serving
-
-        self._word = initial
-        self._arm_reported = False
-        self._arm_last_command = 0
-        self._arm_reports = 0  # ArmState messages received
-        # Sequence numbers the arm reported as its last applied command (a replay or
-        # another client may have used any numbers, larger or smaller than ours).
-        self._applied: OrderedDict[int, None] = OrderedDict()
-        self._statuses: OrderedDict[int, CommandStatus] = OrderedDict()
-        self._sequence = time.time_ns() // 1000  # increasing across restarts
-        self._busy = False
-        self._closing = False
-        self._state_limit = state_chars_limit(self.arm.size)
-        self._pips: OrderedDict[str, PIP] = OrderedDict()
-        self._pips_lock = threading.Lock()
-        self._report_time = 0.0  # time.monotonic() of the arm's last state
-        #: Coroutines waiting for a condition on the arm's messages.
-        self._waits = Waits()
+        self.model.pip  # noqa: B018 - build the PIP once, before serving
         self._counters = PlannerCounters()  # for /diagnostics
-
+        self._goals_in_progress = 0  # action callbacks not yet returned (results unsent)
+        self._goals_lock = threading.Lock()
+        name = self.get_fully_qualified_name()
+        self.tracker = ArmTracker(initial, accepts=lambda who: who == name)
         self._create_entities()
+        self._executor = GoalExecutor(
+            Commander(name, self._link, self.tracker), plan=self._goal_plan,
+            encode=lambda step: [wire_move(m, self.model) for m in step],
+            limits=self._limits, warn=self.get_logger().warning)
         self._publish_state()
-        what = (f"{self.arm.name} arm, {self.arm.size} links" if self.arm.geometry is not None
-                else f"system {self.arm.name!r}, {self.arm.size} vertices")
-        self.get_logger().info(
-            f"{what}: PIP of {self.arm.pip.size} elements; "
-            f"state {self._word} until the arm reports")
+        self.get_logger().info(f"{self.model.title}: PIP of {self.model.pip.size} elements; "
+                               f"state {self.tracker.word} until the arm reports")
 
     def _declare_parameters(self) -> None:
-        """The node's own parameters (the arm's are :func:`~.params.declare_arm`'s)."""
+        """The node's own parameters (the model's are :func:`~.params.declare_model`'s)."""
         self._move_duration = declare_float(self, "move_duration", 1.0, "Seconds per move",
                                             low=1e-3, high=3600.0)
         self._joint_prefix = declare_string(self, "joint_prefix", "joint",
                                             "Trajectory joint names are <joint_prefix>1..n")
         if not self._joint_prefix:
             raise ParameterError("parameter 'joint_prefix' must not be empty")
+        defaults = ExecutionLimits()
         self._step_timeout = declare_float(
-            self, "step_timeout", 10.0,
+            self, "step_timeout", defaults.step_timeout,
             "Seconds to wait for the arm beyond a step's duration before replanning",
             low=0.01, high=3600.0)
-        self.declare_parameter("max_replans", 3, ParameterDescriptor(
+        self.declare_parameter("max_replans", defaults.max_replans, ParameterDescriptor(
             type=ParameterType.PARAMETER_INTEGER,
             description="Replans allowed per goal after a rejected or unexpected step",
             integer_range=[IntegerRange(from_value=0, to_value=1000, step=1)]))
@@ -160,28 +138,21 @@ class PlannerNode(PlanningServices, ServedNode):
                       "Largest plan answered (MB of its PlanPath response); larger ones: success false",
                       low=0.001, high=1e6)
         self._arm_lost_timeout = declare_float(
-            self, "arm_lost_timeout", 2.0,
+            self, "arm_lost_timeout", defaults.arm_lost_timeout,
             "Seconds a running goal waits for an arm whose liveliness lapsed before aborting",
             low=0.0, high=3600.0)
 
     def _create_entities(self) -> None:
-        """Timers, publishers, subscriptions, services and the action."""
-        # The arm's messages, liveliness and the wait ticker one at a time; services and
-        # the action in parallel with them (a goal's coroutine must not keep them out).
-        self._tracking = group = MutuallyExclusiveCallbackGroup()
+        """Publishers, the arm link, services and the action."""
+        # The arm's messages and liveliness one at a time; services and the action in
+        # parallel with them.
+        tracking = MutuallyExclusiveCallbackGroup()
         parallel = ReentrantCallbackGroup()
-        self._offload = Offload(self, PLAN_WORKERS, group)
-        self.create_timer(WAIT_TICK, self._notify, callback_group=group)
-        self._watch = ArmWatch(self, self.resolve_topic_name("arm/state"),
-                               self.resolve_topic_name("arm/move_command"))
+        self._offload = Offload(self, PLAN_WORKERS, tracking)
+        self._goal_thread = Offload(self, 1, tracking, nice=0)  # a goal waits more than it computes
         self._state_pub = self.create_publisher(ArmState, "~/state", STATE_QOS)
-        self._command_pub = self.create_publisher(MoveCommand, "arm/move_command", COMMAND_QOS)
-        self.create_subscription(
-            ArmState, "arm/state", self._on_arm_state, PLANNER_ARM_STATE_QOS,
-            callback_group=group,
-            event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_liveliness))
-        self.create_subscription(CommandStatus, "arm/command_status", self._on_status,
-                                 COMMAND_QOS, callback_group=group)
+        self._link = RosArmLink(self, [self.tracker], callback_group=tracking, accept=self._accept_state,
+                                on_report=lambda changed: self._publish_state() if changed else None)
         self.create_service(PlanPath, "~/plan", self._on_plan, qos_profile=SERVICE_QOS,
                             callback_group=parallel)
         self.create_service(GetPip, "~/get_pip", self._on_get_pip, qos_profile=SERVICE_QOS,
@@ -190,7 +161,7 @@ class PlannerNode(PlanningServices, ServedNode):
             self, ExecutePlan, "~/execute", execute_callback=self._execute,
             goal_callback=self._on_goal, cancel_callback=lambda _goal: CancelResponse.ACCEPT,
             callback_group=parallel)
-        DiagnosticsPublisher(self, self._diagnostics, callback_group=group)
+        DiagnosticsPublisher(self, self._diagnostics, callback_group=tracking)
 
     # ------------------------------------------------------------------ parameters
     def _on_set_parameters(self, params: Sequence[Parameter]) -> SetParametersResult:
@@ -210,230 +181,101 @@ class PlannerNode(PlanningServices, ServedNode):
                 self._arm_lost_timeout = float(p.value)
         return SetParametersResult(successful=True)
 
+    def _limits(self) -> ExecutionLimits:
+        return ExecutionLimits(self._step_timeout, self._max_replans, self._arm_lost_timeout)
+
     @property
     def busy(self) -> bool:
-        """Whether a goal is executing."""
-        return self._busy
+        """Whether a goal is executing or its result is not yet sent."""
+        return self._executor.busy or self._goals_in_progress > 0
 
     def close(self) -> None:
-        """Wake every coroutine waiting for the arm so that the node can shut down."""
-        self._closing = True
+        """End every wait of a running goal so that the node can shut down."""
+        self.tracker.close()
         self._offload.close()
-        self._notify()
-
-    def _arm_gone(self) -> bool:
-        """Whether the arm has been lost for longer than ``arm_lost_timeout``."""
-        return not self._watch.alive and self._watch.silent_for() > self._arm_lost_timeout
-
-    def _notify(self) -> None:
-        """Resolve the waits whose condition holds or whose time is up (on every message
-        from the arm and every ``WAIT_TICK`` seconds, in the tracking group)."""
-        self._waits.notify(self._closing)
-
-    async def _wait(self, predicate: Callable[[], bool], timeout: float) -> bool:
-        """Wait until ``predicate()`` holds (checked on every message from the arm and
-        every ``WAIT_TICK`` seconds) or ``timeout`` seconds pass; return whether it holds.
-        Returns at once when the node is closing, and while a goal runs, once the arm has
-        been lost for ``arm_lost_timeout`` seconds."""
-        if self._closing or predicate():
-            return predicate()
-        if self._busy:
-            predicate = self._or_arm_gone(predicate)
-        await self._waits.wait(predicate, timeout)
-        return predicate()
-
-    def _or_arm_gone(self, predicate: Callable[[], bool]) -> Callable[[], bool]:
-        return lambda: predicate() or self._arm_gone()
+        self._goal_thread.close()
 
     # -------------------------------------------------------------- arm tracking
-    @callback("liveliness event")
-    def _on_liveliness(self, info: Any) -> None:
-        self._watch.on_liveliness(info)
-        self._notify()
-
-    @callback("arm/state")
-    def _on_arm_state(self, msg: ArmState) -> None:
-        if msg.arm != self.arm.name or msg.links != self.arm.size or not self.arm.is_legal(msg.word):
-            self.get_logger().error(
-                f"ignoring state {excerpt(msg.word)} of a {excerpt(msg.arm)} arm with {msg.links} links: "
-                f"this planner is for a {self.arm.name} arm with {self.arm.size} links",
-                throttle_duration_sec=5.0)
-            return
-        changed = msg.word != self._word or not self._arm_reported
-        self._word = msg.word
-        self._report_time = time.monotonic()
-        self._arm_reported = True
-        self._arm_last_command = int(msg.last_command)
-        self._arm_reports += 1
-        self._applied[int(msg.last_command)] = None
-        while len(self._applied) > 1000:
-            self._applied.popitem(last=False)
-        if changed:
-            self._publish_state()
-        self._notify()
-
-    @callback("arm/command_status")
-    def _on_status(self, msg: CommandStatus) -> None:
-        if msg.commander != self.get_fully_qualified_name():
-            return  # an answer to someone else's command
-        seq = int(msg.sequence)
-        known = self._statuses.get(seq)
-        if known is not None and not is_rejection(known) and is_rejection(msg):
-            return  # the arm took this number already: the rejection is of someone else's copy
-        self._statuses[seq] = msg
-        while len(self._statuses) > 1000:
-            self._statuses.popitem(last=False)
-        self._notify()
+    def _accept_state(self, msg: ArmState) -> bool:
+        """Whether a state report is of this planner's model (others are ignored)."""
+        if msg.arm == self.model.name and msg.links == self.model.size and self.model.is_legal(msg.word):
+            return True
+        self.get_logger().error(
+            f"ignoring state {excerpt(msg.word)} of a {excerpt(msg.arm)} arm with {msg.links} links: "
+            f"this planner is for a {self.model.name} arm with {self.model.size} links",
+            throttle_duration_sec=5.0)
+        return False
 
     def _publish_state(self) -> None:
-        msg = arm_state_msg(self.arm, self._word, self._arm_last_command)
+        msg = arm_state_msg(self.model, self.tracker.word, self.tracker.last_command)
         msg.header.stamp = self.get_clock().now().to_msg()
         self._state_pub.publish(msg)
 
     def _diagnostics(self) -> DiagnosticStatus:
         """The planner's status on ``/diagnostics`` (:mod:`robot_pip_planner.ros.diagnostics`)."""
-        age = time.monotonic() - self._report_time if self._arm_reported else None
-        return planner_status(self.get_fully_qualified_name(), hardware_id(self.arm),
-                              arm_topic=self._watch.state_topic, arm_alive=self._watch.alive,
-                              report_age=age, counters=self._counters)
+        return planner_status(self.get_fully_qualified_name(), self.model.title,
+                              arm_topic=self._link.state_topic, arm_alive=self._link.alive(),
+                              report_age=self.tracker.silent_for(), counters=self._counters)
 
     # ------------------------------------------------------------------ execution
     def _on_goal(self, _request: ExecutePlan.Goal) -> GoalResponse:
         # Every goal is accepted; one that cannot run is aborted with the reason.
         return GoalResponse.ACCEPT
 
+    def _goal_plan(self, start: str, goal: str, metric: str) -> Plan:
+        """A goal's plan (in the goal's thread), refused when too large to send."""
+        p = self._plan(start, goal, metric)
+        self._check_size(p)
+        return p
+
     async def _execute(self, goal_handle: ServerGoalHandle) -> ExecutePlan.Result:
-        if self._busy:
-            return self._finish(goal_handle, False, "another goal is executing", "abort")
-        self._busy = True
+        with self._goals_lock:
+            self._goals_in_progress += 1
         try:
-            return await self._run_goal(goal_handle)
+            return self._finish(goal_handle, await self._outcome(goal_handle))
+        finally:
+            with self._goals_lock:
+                self._goals_in_progress -= 1
+
+    async def _outcome(self, goal_handle: ServerGoalHandle) -> GoalOutcome:
+        """How the goal ends (run in the goal's thread)."""
+        request = goal_handle.request
+        try:
+            if self._executor.busy:  # the executor refuses it too; this spares the parsing
+                outcome = GoalOutcome(False, ANOTHER_GOAL, "abort")
+            else:
+                metric = self._metric(request.metric)
+                goal = self._read_state("goal", request.goal)
+                outcome = await self._goal_thread.run(self._run_goal, goal_handle, goal, metric)
         except PipPlannerError as exc:
-            return self._finish(goal_handle, False, str(exc), "abort")
+            outcome = GoalOutcome(False, str(exc), "abort")
         except Exception as exc:  # noqa: BLE001 - never leave a goal hanging
             text = bounded_message(f"{type(exc).__name__}: {exc}")
             self.get_logger().error(f"execute failed: {text}")
-            return self._finish(goal_handle, False, f"internal error: {text}", "abort")
-        finally:
-            self._busy = False
+            outcome = GoalOutcome(False, f"internal error: {text}", "abort")
+        return outcome
 
-    def _finish(self, goal_handle: ServerGoalHandle, success: bool, message: str,
-                how: str = "succeed") -> ExecutePlan.Result:
-        """End the goal (``how``: succeed, abort, canceled), log and build its result."""
-        message = bounded_message(message)
+    def _run_goal(self, goal_handle: ServerGoalHandle, goal: str, metric: str) -> GoalOutcome:
+        """The goal's execution (in the goal's thread)."""
+        def feedback(step: int, steps: int, state: str) -> None:
+            goal_handle.publish_feedback(ExecutePlan.Feedback(step=step, num_steps=steps, state=state))
+
+        return self._executor.execute(goal, metric, cancelled=lambda: bool(goal_handle.is_cancel_requested),
+                                      feedback=feedback)
+
+    def _finish(self, goal_handle: ServerGoalHandle, outcome: GoalOutcome) -> ExecutePlan.Result:
+        """End the goal as ``outcome`` says, log and build its result."""
+        message = bounded_message(outcome.message)
         if goal_handle.is_active:
-            getattr(goal_handle, how)()
-        self._counters.goal_ended(how)
+            getattr(goal_handle, outcome.ending)()
+        self._counters.goal_ended(outcome.ending)
         goal = excerpt(goal_handle.request.goal)
         # (rclpy wants one severity per logging call site)
-        if success:
+        if outcome.success:
             self.get_logger().info(f"goal {goal}: {message}")
         else:
             self.get_logger().warning(f"goal {goal}: {message}")
-        return ExecutePlan.Result(success=success, message=message, final_state=self.current_state)
-
-    def _lost_arm(self) -> str:
-        return (f"the arm on {self._watch.state_topic} is not alive "
-                f"(for {self._watch.silent_for():.1f} s)")
-
-    async def _arm_ready(self) -> str | None:
-        """Why a goal cannot run now (waiting a little for a lost arm), or ``None``."""
-        if not self._watch.alive and self._busy:
-            await self._wait(lambda: self._watch.alive, self._arm_lost_timeout + 2 * WAIT_TICK)
-        return self._watch.problem()
-
-    async def _run_goal(self, goal_handle: ServerGoalHandle) -> ExecutePlan.Result:
-        request = goal_handle.request
-
-        def finish(success: bool, message: str, how: str = "succeed") -> ExecutePlan.Result:
-            return self._finish(goal_handle, success, message, how)
-
-        metric = self._metric(request.metric)
-        goal = self.arm.parse_state(self._state("goal", request.goal))
-        if not self._watch.alive:  # at once: no waiting for an arm that is not there
-            return finish(False, self._watch.no_arm(), "abort")
-        if not await self._wait(lambda: self._arm_reported, self._step_timeout):
-            topic = self.resolve_topic_name("arm/state")
-            return finish(False, f"no state from the arm on {topic} within "
-                                 f"{self._step_timeout:g} s", "abort")
-        replans = 0
-        done = 0
-        while True:
-            current = self.current_state
-            if current == goal:
-                return finish(True, f"reached {goal} in {done} steps"
-                                    + (f" ({replans} replans)" if replans else ""))
-            p = await self._offload.run(self._plan, current, goal, metric)
-            self._check_size(p)
-            failure = None
-            for k, step in enumerate(p.steps):
-                if goal_handle.is_cancel_requested:
-                    return finish(False, f"canceled after {done} steps", "canceled")
-                problem = await self._arm_ready()
-                if problem is not None:
-                    return finish(False, f"{problem} after {done} steps", "abort")
-                duration = p.times[k + 1] - p.times[k]
-                failure = await self._do_step(p.states[k], step, p.states[k + 1], duration)
-                if failure is not None:
-                    break
-                done += 1
-                goal_handle.publish_feedback(ExecutePlan.Feedback(
-                    step=k + 1, num_steps=len(p.steps), state=p.states[k + 1]))
-            if failure is None:
-                continue  # the loop's head checks the goal was reached
-            if self._arm_gone():
-                return finish(False, f"{self._lost_arm()} after {done} steps", "abort")
-            if self._closing:
-                return finish(False, f"{failure} after {done} steps", "abort")
-            replans += 1
-            if replans > self._max_replans:
-                return finish(False, f"{failure}; giving up after {replans - 1} replans", "abort")
-            self.get_logger().warning(f"{failure}; replanning from {self.current_state}")
-
-    async def _do_step(self, before: str, step: Sequence[Any], after: str, duration: float) -> str | None:
-        """Send one step and wait for the arm; return why it failed, or ``None``."""
-        # A command published before the arm's subscription matched would be lost.
-        if not await self._wait(lambda: self._command_pub.get_subscription_count() > 0,
-                                self._step_timeout):
-            if self._closing:
-                return "the planner is shutting down"
-            return f"no arm subscribed to {self.resolve_topic_name('arm/move_command')}"
-        self._sequence += 1
-        seq = self._sequence
-        cmd = MoveCommand(commander=self.get_fully_qualified_name(), sequence=seq, expected_state=before,
-                          moves=[move_to_msg(m, self.arm) for m in step],
-                          duration=float(duration))
-        cmd.header.stamp = self.get_clock().now().to_msg()
-        # What the arm said of this number before we used it was about someone else's command.
-        self._statuses.pop(seq, None)
-        self._applied.pop(seq, None)
-        self._command_pub.publish(cmd)
-        timeout = 2 * duration + self._step_timeout
-
-        def answered() -> bool:
-            # Applied once the arm reports the command; rejected once its status says so.
-            if seq in self._applied:
-                return True
-            status = self._statuses.get(seq)
-            return status is not None and is_rejection(status)
-
-        if not await self._wait(answered, timeout):
-            if self._closing:
-                return "the planner is shutting down"
-            return f"command {seq}: no answer from the arm within {timeout:g} s"
-        status = self._statuses.get(seq)
-        why, code = (status.message, status.code) if status is not None else ("", 0)
-        if seq not in self._applied and code == CommandStatus.REJECTED_DUPLICATE:
-            # a copy of our command (same commander and number) was rejected; ours goes on
-            await self._wait(lambda: seq in self._applied, timeout)
-        if seq not in self._applied:
-            if code == CommandStatus.REJECTED_BUSY:  # let the arm finish what it is doing first
-                reports = self._arm_reports
-                await self._wait(lambda: self._arm_reports > reports, timeout)
-            return f"command {seq} rejected by the arm: {why}"
-        if self._word != after:
-            return f"command {seq}: the arm reports {self._word}, the plan expected {after}"
-        return None
+        return ExecutePlan.Result(success=outcome.success, message=message, final_state=self.tracker.word)
 
 
 def main(args: Sequence[str] | None = None) -> int:

@@ -1,13 +1,12 @@
 """The planner node's services ``~/plan`` and ``~/get_pip`` (a base class of
 :class:`~robot_pip_planner.ros.planner_node.PlannerNode`).
 
-Each request's strings are bounded before parsing (:func:`state_chars_limit`,
-:data:`MAX_METRIC_CHARS`); the plan or PIP is computed and its response filled in a
-worker thread (the node's :class:`~robot_pip_planner.ros.offload.Offload`), so a slow
-request delays no other.  Errors become ``success: false`` (:func:`~robot_pip_planner.ros.guard.service`).
-
->>> state_chars_limit(9)
-104
+The services convert messages and call the application layer
+(:mod:`robot_pip_planner.app.requests`), which bounds every string by the model's own
+limits before reading it; a plan that may be large, and every PIP, is computed and its
+response filled in a worker thread (the node's :class:`~robot_pip_planner.ros.offload.Offload`),
+so a slow request delays no other.  Errors become ``success: false``
+(:func:`~robot_pip_planner.ros.guard.service`).
 """
 from __future__ import annotations
 
@@ -20,27 +19,23 @@ from rclpy.node import Node
 
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
+from ..app.requests import PlanRequest, describe_rooted_pip, plan_request, read_metric
+from ..app.states import is_blank, read_state
+from ..app.tracker import ArmTracker
 from ..errors import InvalidInputError, PipPlannerError
-from ..poset.pip import PIP
-from ..planning.planner import Plan, check_metric, plan
 from ..models.base import AnyModel, rooted_pip
-from .arm_watch import ArmWatch
+from ..planning.planner import Plan
+from ..poset.pip import PIP
+from .arm_link import RosArmLink
 from .conversions import move_to_msg, plan_to_trajectory, response_too_large, steps_to_msgs
 from .diagnostics import PlannerCounters
-from ..text import excerpt
-from .guard import bounded, service
+from .guard import service
 from .offload import Offload
 
-__all__ = ["PlanningServices", "DEFAULT_METRIC", "GET_PIP_LIMIT", "MAX_METRIC_CHARS",
-           "PIP_CACHE_SIZE", "state_chars_limit", "moves_bound", "small_plan"]
-
-DEFAULT_METRIC = "steps"
+__all__ = ["PlanningServices", "PIP_CACHE_SIZE", "moves_bound", "small_plan"]
 
 #: Rerooted PIPs kept for ``~/get_pip``.
 PIP_CACHE_SIZE = 8
-
-#: Largest PIP ``~/get_pip`` lists (elements); a larger one answers ``success: false``.
-GET_PIP_LIMIT = 100_000
 
 #: Plans of at most this many moves (bounded from the states, :func:`moves_bound`) are
 #: computed in the executor's thread: a worker's hand-over would cost them more.
@@ -50,21 +45,8 @@ INLINE_MOVES = 2_000
 #: most n(n+1)/2 moves or so, a few milliseconds).
 INLINE_LINKS = 30
 
-#: Longest metric name a request may carry.
-MAX_METRIC_CHARS = 32
 
-
-def state_chars_limit(links: int) -> int:
-    """Longest state string a request may carry for an arm of ``links`` links: a
-    vertical set ``{1, 2, ...}`` spends at most a few characters per link.
-
-    >>> state_chars_limit(2000)
-    16032
-    """
-    return 8 * links + 32
-
-
-def moves_bound(arm: AnyModel, start: str, goal: str) -> int | None:
+def moves_bound(model: AnyModel, start: str, goal: str) -> int | None:
     """An upper bound of the moves of a plan from ``start`` to ``goal`` (any notation),
     when it is cheap to tell: the plan moves across ``|I(start) ^ I(goal)|`` elements,
     at most the sum of the two states' ranks (:meth:`~robot_pip_planner.models.base.Model.rank_if_cheap`).
@@ -75,85 +57,85 @@ def moves_bound(arm: AnyModel, start: str, goal: str) -> int | None:
     19
     """
     try:
-        a, b = arm.rank_if_cheap(arm.parse_state(start)), arm.rank_if_cheap(arm.parse_state(goal))
+        a = model.rank_if_cheap(read_state(model, start))
+        b = model.rank_if_cheap(read_state(model, goal))
     except PipPlannerError:
         return None
     return None if a is None or b is None else a + b
 
 
-def small_plan(arm: AnyModel, start: str, goal: str) -> bool:
+def small_plan(model: AnyModel, start: str, goal: str) -> bool:
     """Whether a plan is small enough (at most :data:`INLINE_MOVES` moves, or an arm of
     at most :data:`INLINE_LINKS` links) to compute without a worker."""
-    if arm.size <= INLINE_LINKS:
+    if model.size <= INLINE_LINKS:
         return True
-    bound = moves_bound(arm, start, goal)
+    bound = moves_bound(model, start, goal)
     return bound is not None and bound <= INLINE_MOVES
-
 
 
 class PlanningServices(Node):
     """``~/plan`` and ``~/get_pip`` of the planner node, which sets the attributes
     declared here."""
 
-    arm: AnyModel
+    model: AnyModel
+    tracker: ArmTracker  #: the planner's view of the arm
+    _link: RosArmLink
     _offload: Offload
-    _watch: ArmWatch
-    _word: str  #: the planner's view of the arm's state
-    _arm_reported: bool
-    _report_time: float
     _counters: PlannerCounters
-    _pips: OrderedDict[str, PIP]  #: rerooted PIPs, by root
-    _pips_lock: threading.Lock
-    _state_limit: int
     _move_duration: float
     _joint_prefix: str
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]  # rclpy's Node, unannotated
+        self._pips: OrderedDict[str, PIP] = OrderedDict()  #: rerooted PIPs, by root
+        self._pips_lock = threading.Lock()  # worker threads share the cache
 
     @property
     def current_state(self) -> str:
         """The planner's view of the arm's state."""
-        return self._word
+        return self.tracker.word
 
     # ------------------------------------------------------------------- planning
     def _metric(self, text: str) -> str:
-        metric = bounded("metric", text, MAX_METRIC_CHARS).strip().lower() or DEFAULT_METRIC
-        return check_metric(metric, shown=excerpt(text))
+        return read_metric(text)
 
-    def _state(self, field: str, text: str) -> str:
-        """A request's state string, bounded (parsing is the core's)."""
-        return bounded(field, text, self._state_limit)
+    def _read_state(self, what: str, text: str) -> str:
+        return read_state(self.model, text, what=what)
 
     def _plan(self, start: str, goal: str, metric: str) -> Plan:
+        """Plan between two words (or a request's texts) and count its latency."""
         t0 = time.perf_counter()
-        p = plan(self.arm, start, goal, metric, move_duration=self._move_duration)
+        p = plan_request(self.model, PlanRequest(goal=goal, start=start, metric=metric,
+                                                 move_duration=self._move_duration), current=self.current_state)
         self._counters.plan_done(time.perf_counter() - t0)  # latency for /diagnostics
         return p
 
     def _check_size(self, p: Plan) -> None:
         """Refuse a plan whose response would exceed ``max_response_mb``."""
-        why = response_too_large(p, self._joint_prefix, self.get_parameter("max_response_mb").value, self.arm)
+        why = response_too_large(p, self._joint_prefix, self.get_parameter("max_response_mb").value, self.model)
         if why:
             raise InvalidInputError(why)
 
     def _start_note(self) -> str:
         """What the client should know of a plan from the arm's current state."""
-        topic = self._watch.state_topic
-        if not self._arm_reported:
-            return f"; start {self._word} assumed: no state from the arm on {topic} yet"
-        if not self._watch.alive:
-            age = time.monotonic() - self._report_time
-            return (f"; start {self._word} stale: the arm on {topic} is not alive "
+        topic = self._link.state_topic
+        age = self.tracker.silent_for()
+        if age is None:
+            return f"; start {self.tracker.word} assumed: no state from the arm on {topic} yet"
+        if not self._link.alive():
+            return (f"; start {self.tracker.word} stale: the arm on {topic} is not alive "
                     f"(last report {age:.1f} s ago)")
         return ""
 
     @service("~/plan")
     async def _on_plan(self, request: PlanPath.Request, response: PlanPath.Response) -> PlanPath.Response:
         metric = self._metric(request.metric)
-        goal = self._state("goal", request.goal)
-        start = self._state("start", request.start)
-        note = ""
-        if not start.strip():
+        goal = self._read_state("goal", request.goal)
+        if is_blank(self.model, request.start):
             start, note = self.current_state, self._start_note()
-        if small_plan(self.arm, start, goal):  # a worker's hand-over would cost more
+        else:
+            start, note = self._read_state("start", request.start), ""
+        if small_plan(self.model, start, goal):  # a worker's hand-over would cost more
             self._fill_plan(response, start, goal, metric)
         else:
             await self._offload.run(self._fill_plan, response, start, goal, metric)
@@ -176,17 +158,16 @@ class PlanningServices(Node):
         response.duration = float(p.duration)
         euclidean = p.euclidean_length
         response.euclidean_length = math.nan if euclidean is None else float(euclidean)
-        response.steps = steps_to_msgs(p.steps, p.states, self.arm)
-        response.trajectory = plan_to_trajectory(p, self._joint_prefix,
-                                                 geometry=self.arm.geometry is not None)
+        response.steps = steps_to_msgs(p.steps, p.states, self.model)
+        response.trajectory = plan_to_trajectory(p, self._joint_prefix, self.model)
 
-    def _rooted_pip(self, root: str) -> PIP:
-        with self._pips_lock:  # worker threads share the cache
+    def _rooted_pip(self, model: AnyModel, root: str) -> PIP:
+        with self._pips_lock:
             pip = self._pips.get(root)
             if pip is not None:
                 self._pips.move_to_end(root)
                 return pip
-        pip = rooted_pip(self.arm, root)
+        pip = rooted_pip(model, root)
         with self._pips_lock:
             self._pips[root] = pip
             while len(self._pips) > PIP_CACHE_SIZE:
@@ -196,38 +177,22 @@ class PlanningServices(Node):
     @service("~/get_pip")
     async def _on_get_pip(self, request: GetPip.Request, response: GetPip.Response) -> GetPip.Response:
         response.current_state = current = self.current_state
-        size = self.arm.pip.size
-        if size > GET_PIP_LIMIT:
-            response.success = False
-            response.message = (f"the PIP has {size} elements, too large to list (the limit is "
-                                f"{GET_PIP_LIMIT}); ~/plan works on it")
-            return response
-        root = self._state("root", request.root)
+        root = request.root
         await self._offload.run(self._fill_pip, response, root, current)
         return response
 
-    def _fill_pip(self, response: GetPip.Response, root_text: str, current: str) -> None:
-        """The PIP rooted at ``root_text`` into ``response`` (in a worker thread)."""
-        root = self.arm.parse_state(root_text)
-        pip = self._rooted_pip(root)
-        root_ideal = self.arm.ideal(root)
-        current_ideal = self.arm.ideal(current) ^ root_ideal
-        moves = []
-        for i in range(len(pip)):
-            m = self.arm.describe_element(i)
-            moves.append(m.inverse() if i in root_ideal else m)
-        covers = pip.covers()
-        pairs = pip.minimal_inconsistent_pairs()
+    def _fill_pip(self, response: GetPip.Response, root: str, current: str) -> None:
+        """The PIP rooted at ``root`` into ``response`` (in a worker thread)."""
+        d = describe_rooted_pip(self.model, root, current=current, rooted=self._rooted_pip)
         response.success = True
-        response.message = (f"{len(pip)} elements, {len(covers)} covers, "
-                            f"{len(pairs)} minimal inconsistent pairs")
-        response.root = root
-        response.elements = [self.arm.element_name(i) for i in range(len(pip))]
-        response.element_moves = [str(m) for m in moves]
-        response.element_move_details = [move_to_msg(m, self.arm) for m in moves]
-        response.cover_lower = [int(a) for a, _ in covers]
-        response.cover_upper = [int(b) for _, b in covers]
-        response.inconsistent_a = [int(a) for a, _ in pairs]
-        response.inconsistent_b = [int(b) for _, b in pairs]
-        response.current_ideal = sorted(int(i) for i in current_ideal)
-
+        response.message = (f"{len(d.pip)} elements, {len(d.covers)} covers, "
+                            f"{len(d.pairs)} minimal inconsistent pairs")
+        response.root = d.root
+        response.elements = d.names
+        response.element_moves = [str(m) for m in d.moves]
+        response.element_move_details = [move_to_msg(m, self.model) for m in d.moves]
+        response.cover_lower = [int(a) for a, _ in d.covers]
+        response.cover_upper = [int(b) for _, b in d.covers]
+        response.inconsistent_a = [int(a) for a, _ in d.pairs]
+        response.inconsistent_b = [int(b) for _, b in d.pairs]
+        response.current_ideal = d.current_ideal

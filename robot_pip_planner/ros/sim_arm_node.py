@@ -63,9 +63,9 @@ from .guard import callback
 from .command_rules import (DEFAULT_MAX_COMMAND_DURATION, MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS, Rejection,
                             SequenceBook, check_duration, check_shape)
 from .conversions import IN_PROGRESS, arm_state_msg, joint_angles, joint_names, move_from_msg
-from .diagnostics import ArmCounters, DiagnosticsPublisher, arm_status, hardware_id
+from .diagnostics import ArmCounters, DiagnosticsPublisher, arm_status
 from .markers import arm_markers
-from .params import ParameterError, declare_arm, declare_float, declare_string
+from .params import ParameterError, declare_float, declare_model, declare_string
 from .qos import ARM_ASSERT_PERIOD, ARM_STATE_QOS, COMMAND_QOS, STATE_QOS
 from .state_file import load_state, save_state
 
@@ -90,7 +90,7 @@ class SimArmNode(ServedNode):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("sim_arm", **kwargs)
-        self.arm, self._word = declare_arm(self)
+        self.arm, self._word = declare_model(self)
         #: Joints and a grid (an arm of direction words), or none (a system).
         self._geometry = self.arm.geometry is not None
         self._time_scale = declare_float(
@@ -214,7 +214,7 @@ class SimArmNode(ServedNode):
     def _handle(self, msg: MoveCommand) -> None:
         seq = int(msg.sequence)
         try:
-            check_shape(msg, self.arm.size, **self._move_bounds)
+            check_shape(msg, self.arm.size, state_chars=self.arm.max_state_chars, **self._move_bounds)
             commander = str(msg.commander)
             running = self._motion
             if running is not None and (running.commander, running.sequence) == (commander, seq):
@@ -314,7 +314,7 @@ class SimArmNode(ServedNode):
     def _diagnostics(self) -> DiagnosticStatus:
         """The arm's status on ``/diagnostics`` (:mod:`robot_pip_planner.ros.diagnostics`)."""
         with self._lock:
-            return arm_status(self.get_fully_qualified_name(), hardware_id(self.arm),
+            return arm_status(self.get_fully_qualified_name(), self.arm.title,
                               state=self._word, busy=self._motion is not None,
                               counters=self._counters)
 

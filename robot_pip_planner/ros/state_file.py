@@ -31,7 +31,6 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidInputError
-from ..models.notation import max_state_chars
 from ..text import EXCERPT_CHARS, excerpt
 
 __all__ = ["FORMAT", "MAX_STATE_FILE_BYTES", "StateFileError", "save_state", "load_state"]
@@ -96,7 +95,7 @@ def load_state(path: str | Path, arm: Any) -> tuple[str, int]:
         raise StateFileError(
             f"state file {path} was written by a {_what(ident)}, not this {_what(_identity(arm))}")
     word, last = data.get("state"), data.get("last_command")
-    if not isinstance(word, str) or len(word) > max_state_chars(arm.size) or not arm.is_legal(word):
+    if not isinstance(word, str) or len(word) > arm.max_state_chars or not arm.is_legal(word):
         raise StateFileError(f"state file {path}: {excerpt(word)} is not a state of this arm")
     if isinstance(last, bool) or not isinstance(last, int) or not 0 <= last < 2**64:
         raise StateFileError(f"state file {path}: last_command {excerpt(last)} is not a sequence number")

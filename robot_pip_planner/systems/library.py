@@ -35,6 +35,7 @@ from functools import cached_property
 from typing import TypeAlias
 
 from ..errors import InvalidInputError, InvalidStateError
+from ..models.arms import ARMS, make_arm
 from ..models.base import Move
 from ..models.geometry import HEIGHT
 from ..text import excerpt
@@ -130,29 +131,18 @@ class ArmSystem(ReconfigurableSystem):
 
 
 def arm_system(name: str, links: int, width: int | None = None) -> ArmSystem:
-    """The arm ``quadrant``, ``strip`` or ``tunnel`` (width ``width``) with ``links`` links."""
-    _check_size("links", links)
-    if name == "quadrant":
-        alphabet, w = "EN", links
-    elif name == "strip":
-        alphabet, w = "ENS", 1
-    elif name == "tunnel":
-        if width is None:
-            width = 2  # as the tunnel arm's default
-        _check_size("rows of the tunnel (width)", width)
-        alphabet, w = "ENS", width
-    else:
-        raise InvalidInputError(f"no arm system {name!r} (choose from: quadrant, strip, tunnel)")
-    b = _ArmSystemBuilder(links, w, alphabet)
+    """The registered arm ``name`` (:data:`~robot_pip_planner.models.arms.ARMS`: quadrant,
+    strip, tunnel) with ``links`` links and ``width`` (default: the arm's own) as a
+    reconfigurable system; the arm's own checks and messages."""
+    arm = make_arm(name, links, width)
+    b = _ArmSystemBuilder(arm.links, arm.width, arm.alphabet)
     b.corner_generators()
     b.end_generators()
-    n = links
-    title = {"quadrant": f"quadrant arm QR_{n}", "strip": f"strip arm SR_{n}",
-             "tunnel": f"tunnel arm, {n} links, width {w}"}[name]
-    sys_ = ArmSystem(title, list(range(1, n + 1)), b.labels(), b.gens, [b.lab("E", 0)] * n,
+    n = arm.links
+    sys_ = ArmSystem(arm.system_title, list(range(1, n + 1)), b.labels(), b.gens, [b.lab("E", 0)] * n,
                      description=f"the {name} arm as a reconfigurable system on its links")
     sys_.arm_name = name
-    sys_.width = w
+    sys_.width = arm.width
     sys_.moves = b.moves
     return sys_
 
@@ -324,9 +314,7 @@ def hexagonal_robot() -> ReconfigurableSystem:
 SYSTEMS: dict[str, Callable[..., ReconfigurableSystem]] = {
     "hopping": lambda links, **_: hopping_particles(links),
     "repellent": lambda links, **_: repellent_particles(links),
-    "quadrant": lambda links, **_: arm_system("quadrant", links),
-    "strip": lambda links, **_: arm_system("strip", links),
-    "tunnel": lambda links, width=None, **_: arm_system("tunnel", links, width),
+    **{name: (lambda links, width=None, name=name, **_: arm_system(name, links, width)) for name in ARMS},
     "snake": lambda links, width=None, columns=None, **_: snake(links, width or 1, columns or links),
     "hexagonal": lambda **_: hexagonal_robot(),
 }

@@ -36,7 +36,8 @@ from ..inputs import check_path
 from .cat0 import ExtractedPIP, extract_pip
 from ..poset.intervals import Interval, interval
 from ..poset.pip import PIP
-from ..models.base import Move
+from ..models.base import Feature
+from ..models.moves import WireMove
 from ..text import excerpt
 from ..models.geometry import ArmGeometry
 from .complex import DEFAULT_MAX_STATES, StateComplex, explore
@@ -80,8 +81,9 @@ class SystemModel:
         self.size_unit = "vertices"
         #: A system has no grid.
         self.width: int | None = None
-        #: ... and no plane geometry.
+        #: ... and no plane geometry, no joints.
         self.geometry: ArmGeometry | None = None
+        self.features = Feature.NONE
 
     def __repr__(self) -> str:
         return f"SystemModel({self.system.name!r})"
@@ -225,33 +227,33 @@ class SystemModel:
         return out
 
     @cached_property
-    def _codec(self) -> tuple[dict[str, tuple[int, ...]], dict[Move, SystemMove]]:
+    def _codec(self) -> tuple[dict[str, tuple[int, ...]], dict[WireMove, SystemMove]]:
         """``generator name -> cell indices`` and ``encoded move -> move``."""
         system = self.system
         cells: dict[str, tuple[int, ...]] = {}
-        moves: dict[Move, SystemMove] = {}
+        moves: dict[WireMove, SystemMove] = {}
         for g in system.generators:
             idx = tuple(system.vertex_index(v) + 1 for v in g.cells)
             cells[g.name] = idx
             for side in (0, 1):
                 m = SystemMove(g.name, self._local(g, side), self._local(g, 1 - side))
-                moves.setdefault(Move(idx, m.from_state, m.to_state), m)
+                moves.setdefault(WireMove(idx, m.from_state, m.to_state), m)
         return cells, moves
 
-    def encode_move(self, move: SystemMove) -> Move:
+    def encode_move(self, move: SystemMove) -> WireMove:
         """The move as its generator's cells (1-based, in vertex order) and the local
         states there before and after."""
         cells, _ = self._codec
-        return Move(cells[move.generator], move.from_state, move.to_state)
+        return WireMove(cells[move.generator], move.from_state, move.to_state)
 
-    def decode_move(self, move: Move) -> SystemMove:
+    def decode_move(self, move: WireMove) -> SystemMove:
         """The system's move that :meth:`encode_move` gives ``move``."""
         _, moves = self._codec
-        found = moves.get(Move(tuple(move.links), move.from_dirs, move.to_dirs))
+        found = moves.get(WireMove(tuple(move.positions), move.before, move.after))
         if found is None:
             raise IllegalMoveError(
-                f"no generator of system {self.name!r} has cells {excerpt(list(move.links))} with local "
-                f"states {excerpt(move.from_dirs)} and {excerpt(move.to_dirs)}")
+                f"no generator of system {self.name!r} has cells {excerpt(list(move.positions))} with local "
+                f"states {excerpt(move.before)} and {excerpt(move.after)}")
         return found
 
     def _gen(self, m: SystemMove) -> Generator:

@@ -126,12 +126,28 @@ def test_yaml_aliases_are_refused(cli, tmp_path):
     assert len(done.stderr) < 300
 
 
+# 11b. a key given twice (JSON would keep the last one silently, and so would PyYAML)
+def test_a_key_given_twice_is_refused(cli, tmp_path):
+    cli("geodesic", "--poset", _file(tmp_path, "p.json", '{"elements": ["a"], "elements": ["b"]}'),
+        says="the key 'elements' appears twice in one object")
+    cli("plan", "--pip", _file(tmp_path, "pip.json", '{"elements": ["a", "b"], "less": [], "less": [["a", "b"]]}'),
+        "--goal", "{a}", says="the key 'less' appears twice")
+    cli("shorten", "--moves", _file(tmp_path, "m.json", '[{"links": [9], "from": "E", "from": "S", "to": "N"}]'),
+        says="the key 'from' appears twice")
+    system = "name: x\nlabels: [0, 1]\nvertices: [a]\nhome: [0]\nhome: [1]\ngenerators: []\n"
+    cli("complex", "--system", _file(tmp_path, "s.yaml", system), says="the key 'home' appears twice in one mapping (line 5")
+    cli("pip", "--pip", _file(tmp_path, "p.yaml", "elements: [a, b]\nless: [[a, b]]\nless: []\n"),
+        says="the key 'less' appears twice in one mapping (line 3")
+    done = cli("pip", "--pip", _file(tmp_path, "ok.yaml", "elements: [a, b]\nless: [[a, b]]\n"), status=0)
+    assert "2 elements" in done.stdout
+
+
 # 12. runaway work
 def test_runaway_work_is_refused_up_front(cli, tmp_path):
     steps = [[{"links": [9], "from": "E", "to": "N"}], [{"links": [9], "from": "N", "to": "E"}]] * 50_000
     cli("shorten", "--moves", _file(tmp_path, "m.json", json.dumps(steps)), says="MAX_SHORTEN_MOVES")
-    cli("pip", "--arm", "tunnel", "--links", "36", "--width", "3", says="MAX_PIP_ELEMENTS")
-    cli("pip", "--arm", "tunnel", "--links", "300", "--width", "5", says="MAX_PIP_ELEMENTS")  # size > sys.maxsize
+    cli("pip", "--arm", "tunnel", "--links", "36", "--width", "3", says="MAX_DESCRIBED_ELEMENTS")
+    cli("pip", "--arm", "tunnel", "--links", "300", "--width", "5", says="MAX_DESCRIBED_ELEMENTS")  # size > sys.maxsize
     cli("plan", "--arm", "strip", "--links", "1000", "--goal", "{" + ",".join(map(str, range(1, 60, 2))) + "}",
         "--metric", "euclidean", says="MAX_EUCLIDEAN_MOVES")
 

@@ -72,7 +72,7 @@ def test_quadrant_and_rerooted_plan(tmp_path):
 
 
 def test_tunnel_plans_draw_in_their_grid(strip_plan):
-    p = dataclasses.replace(strip_plan, arm="tunnel", geometry=ArmGeometry(strip_plan.size, 3))
+    p = dataclasses.replace(strip_plan, model_name="tunnel", geometry=ArmGeometry(strip_plan.size, 3))
     fig = render.plan_figure(p)
     assert len(fig.axes) == len(p.states)
     assert fig.axes[0].get_ylim()[1] > 3  # the grid is 3 high

@@ -269,7 +269,7 @@ def test_plans_replay(model, metric):
             w = model.apply(w, list(step))
             assert w == after
         assert w == b
-        assert (p.arm, p.size, p.size_unit, p.width) == (model.name, model.size, model.size_unit, model.width)
+        assert (p.model_name, p.size, p.size_unit, p.width) == (model.name, model.size, model.size_unit, model.width)
 
 
 def test_a_cheap_rank_is_the_size_of_the_ideal(model):

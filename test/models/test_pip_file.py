@@ -357,9 +357,9 @@ def test_long_names_are_quoted_short(tmp_path):
 
 
 def test_limits(tmp_path):
-    with pytest.raises(PIPAxiomError, match=f"at most {pf.MAX_PIP_ELEMENTS}"):
-        load(tmp_path, {"elements": [f"e{i}" for i in range(pf.MAX_PIP_ELEMENTS + 1)]})
-    load(tmp_path, {"elements": [f"e{i}" for i in range(pf.MAX_PIP_ELEMENTS)]})
+    with pytest.raises(PIPAxiomError, match=f"at most {pf.MAX_FILE_ELEMENTS}"):
+        load(tmp_path, {"elements": [f"e{i}" for i in range(pf.MAX_FILE_ELEMENTS + 1)]})
+    load(tmp_path, {"elements": [f"e{i}" for i in range(pf.MAX_FILE_ELEMENTS)]})
     with pytest.raises(PIPAxiomError, match=f"longer than {pf.MAX_NAME_CHARS}"):
         load(tmp_path, {"elements": ["x" * (pf.MAX_NAME_CHARS + 1)]})
     big = tmp_path / "big.json"

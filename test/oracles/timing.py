@@ -23,7 +23,7 @@ from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
 
-from .reference import GeometricArm
+from oracles.reference import GeometricArm
 
 #: (links, letters written): a move of the geometric arm, wherever it is applied.
 ArmMove = tuple[tuple[int, ...], str]

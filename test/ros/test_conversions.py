@@ -48,16 +48,17 @@ def test_duration_msg_splits_seconds_and_nanoseconds():
 
 def test_moves_round_trip():
     for move in (Move((3, 4), "NE", "EN"), Move((9,), "E", "S")):
-        msg = move_to_msg(move)
+        arm = make_arm("strip", 9)
+        msg = move_to_msg(move, arm)
         assert list(msg.links) == list(move.links)
-        assert move_from_msg(msg) == move
+        assert move_from_msg(msg, arm) == move
 
 
 @pytest.mark.parametrize("name, links, goal", [("strip", 9, "{1,4,7,9}"), ("quadrant", 6, "{2,3,6}")])
 def test_trajectory_and_steps_follow_the_plan(name, links, goal):
     arm = make_arm(name, links)
     p = plan(arm, "home", goal, "time", move_duration=0.5)
-    traj = plan_to_trajectory(p, "arm_joint_")
+    traj = plan_to_trajectory(p, "arm_joint_", arm)
     assert traj.joint_names == [f"arm_joint_{i}" for i in range(1, links + 1)]
     assert len(traj.points) == len(p.steps) + 1
     assert list(traj.points[0].positions) == [0.0] * links
@@ -65,9 +66,9 @@ def test_trajectory_and_steps_follow_the_plan(name, links, goal):
         assert list(point.positions) == pytest.approx(joint_angles(p.states[k]))
         t = point.time_from_start
         assert t.sec + t.nanosec * 1e-9 == pytest.approx(0.5 * k)
-    steps = steps_to_msgs(p.steps, p.states)
+    steps = steps_to_msgs(p.steps, p.states, arm)
     assert [s.state for s in steps] == list(p.states[1:])
-    assert [[move_from_msg(m) for m in s.moves] for s in steps] == [list(step) for step in p.steps]
+    assert [[move_from_msg(m, arm) for m in s.moves] for s in steps] == [list(step) for step in p.steps]
 
 
 def test_arm_state_carries_the_vertical_set():
@@ -102,9 +103,10 @@ def test_point_joint_angles_agree_with_the_direction_words():
 def test_euclidean_trajectory_interpolates_partial_moves():
     from robot_pip_planner.ros.conversions import point_joint_angles
 
-    p = plan(make_arm("strip", 9), "home", "{1,4,7,9}", "euclidean", move_duration=0.5)
+    arm = make_arm("strip", 9)
+    p = plan(arm, "home", "{1,4,7,9}", "euclidean", move_duration=0.5)
     e = p.euclidean
-    traj = plan_to_trajectory(p, "j")
+    traj = plan_to_trajectory(p, "j", arm)
     assert len(traj.points) == len(e.times)
     times = [pt.time_from_start.sec + pt.time_from_start.nanosec * 1e-9 for pt in traj.points]
     assert times == pytest.approx([t * p.duration for t in e.times], abs=1e-9)
@@ -123,7 +125,7 @@ def test_a_system_has_no_trajectory_and_its_moves_round_trip():
 
     arm = load_system_model("hexagonal_robot")
     p = plan(arm, "home", "000000110000011100000000", "euclidean")
-    traj = plan_to_trajectory(p, "j", geometry=False)
+    traj = plan_to_trajectory(p, "j", arm)
     assert list(traj.joint_names) == [] and list(traj.points) == []
     steps = steps_to_msgs(p.steps, p.states, arm)
     assert [[move_from_msg(m, arm) for m in s.moves] for s in steps] == [list(s) for s in p.steps]

@@ -105,3 +105,26 @@ def test_an_arm_started_10_s_after_the_planner_is_used(ros, node_processes):
     status, result = Execution(ros, pair, GOAL).result()
     assert result.success, pair.logs()
     assert result.final_state == ARM.parse_state(GOAL)
+
+
+def test_ctrl_c_shuts_the_planner_down_cleanly_even_mid_goal(ros, node_processes):
+    """SIGINT while idle and while a goal runs: exit 0, the goal gets its result (aborted,
+    saying why), and nothing on the output but the node's own log lines (no traceback,
+    no 'exception was never retrieved' from an abandoned future)."""
+    import signal
+
+    from action_msgs.msg import GoalStatus
+
+    idle = start_pair(node_processes, ros, ns="/ctrl_c_idle", time_scale=1.0)
+    idle.planner.proc.send_signal(signal.SIGINT)
+    assert idle.planner.proc.wait(10) == 0
+    pair = start_pair(node_processes, ros, ns="/ctrl_c_goal", time_scale=1.0, move_duration=0.5)
+    run = first_execution(ros, pair, "{1,4,7,9}")
+    wait_until(lambda: len(run.feedback) >= 2, 20, what="two steps of the goal")
+    pair.planner.proc.send_signal(signal.SIGINT)
+    status, result = run.result(timeout=10)
+    assert status == GoalStatus.STATUS_ABORTED and result.message.startswith("the planner is shutting down after")
+    assert pair.planner.proc.wait(10) == 0
+    for node in (idle.planner, pair.planner):
+        text = node.output()
+        assert all(line.startswith(("[INFO]", "[WARN]")) for line in text.splitlines() if line.strip()), text

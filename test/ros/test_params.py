@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from robot_pip_planner.models.arms import ARM_NAMES
+from robot_pip_planner.app.model_options import ARM_KINDS
 from ros_support import BIN_DIR, Execution, plan_request, start_pair, wait_until
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -70,7 +70,7 @@ def _run(entry: str, *params: str) -> subprocess.CompletedProcess:
 @pytest.mark.parametrize("entry", ["planner_node", "sim_arm_node"])
 @pytest.mark.parametrize("params, message", [
     (("-p", "arm:=hexapod"),
-     f"error: parameter 'arm': unknown arm 'hexapod' (choose from: {', '.join(ARM_NAMES)})"),
+     f"error: parameter 'arm': unknown arm 'hexapod' (choose from: {', '.join(ARM_KINDS)})"),
     (("-p", "links:=0"), "error: parameter 'links':"),
     (("-p", "links:=nine"), "error: parameter 'links':"),
     (("-p", "arm:=strip", "-p", "width:=3"),

@@ -22,7 +22,7 @@ def _serialized_size(p, arm, prefix: str) -> int:
                           metric=p.metric, start=p.start, goal=p.goal, num_moves=p.num_moves,
                           num_steps=p.num_steps, duration=float(p.duration))
     r.steps = steps_to_msgs(p.steps, p.states, arm)
-    r.trajectory = plan_to_trajectory(p, prefix, geometry=p.geometry is not None)
+    r.trajectory = plan_to_trajectory(p, prefix, arm)
     return len(serialize_message(r))
 
 

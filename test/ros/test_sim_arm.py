@@ -52,7 +52,7 @@ class ArmClient:
         return self.send_msg(MoveCommand(
             commander=commander, sequence=self._next(sequence),
             expected_state=self.word if expected is None else expected,
-            moves=[move_to_msg(m) for m in moves], duration=duration))
+            moves=[move_to_msg(m, ARM) for m in moves], duration=duration))
 
     def _next(self, sequence=None):
         if sequence is None:
@@ -220,7 +220,7 @@ def test_bounds_every_string_and_array_before_use(arm):
     from robot_pip_planner_interfaces.msg import Move as MoveMsg, MoveCommand
 
     n, word = len(arm.states), arm.word
-    legal = [move_to_msg(ARM.moves_at(word)[0])]
+    legal = [move_to_msg(ARM.moves_at(word)[0], ARM)]
     huge = "N" * 100_000
     cases = [
         (MoveCommand(commander="c" * (MAX_COMMANDER_CHARS + 1), expected_state=word, moves=legal),
@@ -264,7 +264,7 @@ def test_rejects_commands_while_moving(arm, ros):
         arm.sequence += 1
         slow = arm.sequence
         arm.pub.publish(MoveCommand(sequence=slow, expected_state=word, duration=0.5,
-                                    moves=[move_to_msg(move)]))
+                                    moves=[move_to_msg(move, ARM)]))
         busy = arm.send([move])
         assert not busy.accepted and busy.message == f"busy: still carrying out command {slow}"
         assert busy.code == busy.REJECTED_BUSY

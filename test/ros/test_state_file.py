@@ -98,7 +98,7 @@ def _drive(ros, sim, states, statuses, pub, word, goal, first_seq):
     for k, step in enumerate(p.steps):
         seq = first_seq + k
         pub.publish(MoveCommand(commander="test", sequence=seq, expected_state=word,
-                                moves=[move_to_msg(m) for m in step]))
+                                moves=[move_to_msg(m, ARM) for m in step]))
         done = wait_until(lambda: [s for s in statuses if s.sequence == seq], 10, what=f"command {seq}")
         assert done[0].code == done[0].DONE, done[0].message
         word = ARM.apply(word, list(step))

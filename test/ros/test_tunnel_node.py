@@ -5,7 +5,7 @@ import pytest
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.planning.planner import plan
-from robot_pip_planner.ros.planner_node import GET_PIP_LIMIT
+from robot_pip_planner.app.requests import MAX_DESCRIBED_ELEMENTS
 from ros_support import plan_request, start_pair
 
 LINKS = 100
@@ -23,7 +23,7 @@ def tunnel_pair(module_processes, ros):
 def test_a_tunnel_arm_with_a_huge_pip_plans_and_refuses_to_list_it(ros, tunnel_pair):
     from robot_pip_planner_interfaces.srv import GetPip
 
-    assert ARM.pip.size > GET_PIP_LIMIT
+    assert ARM.pip.size > MAX_DESCRIBED_ELEMENTS
     assert f"PIP of {ARM.pip.size} elements" in tunnel_pair.planner.output()
     assert tunnel_pair.states[-1].width == 2
     for metric in ("steps", "euclidean"):
@@ -33,7 +33,6 @@ def test_a_tunnel_arm_with_a_huge_pip_plans_and_refuses_to_list_it(ros, tunnel_p
         assert (response.num_moves, response.num_steps) == (expected.num_moves, expected.num_steps)
     pip = ros.call(GetPip, tunnel_pair.planner_name("get_pip"), GetPip.Request())
     assert not pip.success and list(pip.elements) == []
-    assert f"{ARM.pip.size} elements, too large to list" in pip.message
-    assert str(GET_PIP_LIMIT) in pip.message
+    assert f"has {ARM.pip.size} elements; at most MAX_DESCRIBED_ELEMENTS = {MAX_DESCRIBED_ELEMENTS}" in pip.message
     assert plan_request(ros, tunnel_pair, "home", start=GOAL).success
     tunnel_pair.check_alive()

@@ -1,0 +1,132 @@
+"""The commander's side of the command protocol: send a command and wait for its
+answer (:func:`deliver`, what the planner and a bag replay share), and number one
+commander's commands and run one step of a plan (:class:`Commander`).
+
+A command is *answered* once the arm reports it as carried out (its state report names
+the command's sequence number), answers ``DONE``, or rejects it.  A rejection as
+``REJECTED_DUPLICATE`` says that a copy with the same commander and number was refused
+while the original goes on, so :func:`deliver` keeps waiting for the original.  What was
+heard of a number before it is sent is forgotten first: it was someone else's.
+
+Examples
+--------
+>>> from robot_pip_planner.app.links import InProcessLink
+>>> from robot_pip_planner.app.protocol import ArmReport, Code, Status
+>>> from robot_pip_planner.app.tracker import ArmTracker
+>>> class Arm:                       # carries out every command at once
+...     def __init__(self, link): self.link = link
+...     def handle(self, c):
+...         self.link.publish_report(ArmReport("EN", c.sequence))
+...         self.link.publish_status(Status(c.commander, c.sequence, Code.DONE, "ok", "EN"))
+>>> link = InProcessLink(); link.connect(Arm(link))
+>>> tracker = ArmTracker("EE", accepts=lambda who: who == "me"); link.attach(tracker)
+>>> me = Commander("me", link, tracker, first_sequence=10)
+>>> me.step("EE", [], "EN", 0.0, step_timeout=1.0) is None, me.last_sequence
+(True, 11)
+"""
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from typing import NamedTuple
+
+from ..models.moves import WireMove
+from .links import ArmLink
+from .protocol import Code, Command, Status
+from .tracker import ArmTracker
+
+__all__ = ["Delivery", "deliver", "Commander", "answer_timeout"]
+
+
+class Delivery(NamedTuple):
+    """How a command went: ``applied`` (the arm carried it out), else the rejection in
+    ``status``, or neither (no answer in time: ``status`` is ``None``)."""
+
+    applied: bool
+    status: Status | None
+
+    @property
+    def answered(self) -> bool:
+        return self.applied or self.status is not None
+
+
+def answer_timeout(duration: float, margin: float) -> float:
+    """Seconds to wait for the answer to a command of ``duration`` seconds: twice the
+    duration (an arm may run slower than asked) plus ``margin``.
+
+    >>> answer_timeout(2.5, 10.0)
+    15.0
+    """
+    return 2.0 * max(0.0, duration) + margin
+
+
+def deliver(link: ArmLink, tracker: ArmTracker, command: Command, timeout: float, *,
+            stop: Callable[[], bool] = lambda: False) -> Delivery:
+    """Send ``command`` and wait (at most ``timeout`` seconds, or until ``stop()``) until
+    it is answered; see the module docstring."""
+    who, seq = command.commander, command.sequence
+    tracker.forget(who, seq)
+    link.send(command)
+
+    def answered() -> bool:
+        status = tracker.status(who, seq)
+        return tracker.applied(seq) or (status is not None and status.code != Code.ACCEPTED)
+
+    def applied() -> bool:
+        status = tracker.status(who, seq)
+        return tracker.applied(seq) or (status is not None and status.code == Code.DONE)
+
+    tracker.wait(lambda: answered() or stop(), timeout)
+    status = tracker.status(who, seq)
+    if not applied() and status is not None and status.code == Code.REJECTED_DUPLICATE:
+        tracker.wait(lambda: applied() or stop(), timeout)  # a copy was refused; the original goes on
+    if applied():
+        return Delivery(True, tracker.status(who, seq))
+    status = tracker.status(who, seq)
+    return Delivery(False, status if status is not None and status.is_rejection else None)
+
+
+class Commander:
+    """One commander's numbered commands to the arm behind ``link``, whose answers it
+    hears through ``tracker`` (which the transport feeds and which keeps this
+    commander's answers).  Sequence numbers start above ``first_sequence`` (default:
+    microseconds of the wall clock, so that they increase across restarts)."""
+
+    def __init__(self, name: str, link: ArmLink, tracker: ArmTracker, *,
+                 first_sequence: int | None = None) -> None:
+        self.name = name
+        self.link = link
+        self.tracker = tracker
+        self.last_sequence = time.time_ns() // 1000 if first_sequence is None else first_sequence
+
+    def step(self, before: str, moves: Sequence[WireMove], after: str, duration: float, *,
+             step_timeout: float, stop: Callable[[], bool] = lambda: False) -> str | None:
+        """Carry out one step from ``before`` to ``after``; return why it failed, or
+        ``None``.  Waits up to ``step_timeout`` seconds for an arm to listen, and
+        :func:`answer_timeout` for the answer; every wait ends early when ``stop()``."""
+        tracker = self.tracker
+        if not tracker.wait(lambda: self.link.listening() or stop(), step_timeout) or not self.link.listening():
+            if tracker.closed:
+                return "the planner is shutting down"
+            return f"no arm subscribed to {self.link.command_topic}"
+        self.last_sequence += 1
+        seq = self.last_sequence
+        timeout = answer_timeout(duration, step_timeout)
+        done = deliver(self.link, tracker, Command(self.name, seq, before, tuple(moves), float(duration)), timeout,
+                       stop=stop)
+        if not done.answered:
+            if tracker.closed:
+                return "the planner is shutting down"
+            return f"command {seq}: no answer from the arm within {timeout:g} s"
+        if not done.applied:
+            status = done.status
+            assert status is not None  # answered, not applied: a rejection
+            if status.code == Code.REJECTED_BUSY:  # let the arm finish what it is doing first
+                reports = tracker.reports
+                tracker.wait(lambda: tracker.reports > reports or stop(), timeout)
+            return f"command {seq} rejected by the arm: {status.message}"
+        if not tracker.wait(lambda: tracker.last_command == seq or tracker.word == after or stop(), timeout):
+            return f"command {seq}: the arm answered, but reported no state for it within {timeout:g} s"
+        if tracker.word != after:
+            return f"command {seq}: the arm reports {tracker.word}, the plan expected {after}"
+        return None
