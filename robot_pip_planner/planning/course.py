@@ -9,7 +9,7 @@ steps at ``bounds``: step ``k`` is moves ``bounds[k] .. bounds[k+1]-1``.  An
 into the letter word of a state, so a state is computed when asked for — one by
 :meth:`ArrayCourse.state` in ``O(n log |B|)``, all of them in order by
 :meth:`ArrayCourse.iter_states` at the cost of writing them — and a move object exists
-only while someone holds it.  Other systems (a :class:`~robot_pip_planner.models.system.SystemArm`,
+only while someone holds it.  Other systems (a :class:`~robot_pip_planner.systems.system_model.SystemModel`,
 whose states are small explicit complexes) use :class:`ListCourse`.
 
 Examples
