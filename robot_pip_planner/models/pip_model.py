@@ -30,9 +30,9 @@ from functools import cached_property
 import numpy as np
 
 from ..errors import IllegalMoveError, InvalidInputError, InvalidStateError
-from ..poset.generate import quote_names
 from ..poset.intervals import Interval, interval
 from ..poset.pip import PIP
+from ..text import excerpt
 from .moves import Move
 from .pip_moves import IN, OUT, PipMove, ToggleArrays
 from .pip_notation import PipNotation
@@ -87,11 +87,11 @@ class PipModel:
         bad = np.flatnonzero(mask[upper] & ~mask[low])
         if len(bad):
             x, y = (self.names[int(e[bad[0]])] for e in (upper, low))
-            return f"not an order ideal: it contains {quote_names([x])!r} but not {quote_names([y])!r} below it"
+            return f"not an order ideal: it contains {excerpt(x)} but not {excerpt(y)} below it"
         both = np.flatnonzero(mask[pairs[:, 0]] & mask[pairs[:, 1]])
         if len(both):
             p, q = (self.names[int(e)] for e in pairs[both[0]])
-            return f"not consistent: it contains the inconsistent pair {quote_names([p])!r}, {quote_names([q])!r}"
+            return f"not consistent: it contains the inconsistent pair {excerpt(p)}, {excerpt(q)}"
         return None
 
     def _members(self, text: str) -> np.ndarray:
@@ -99,7 +99,7 @@ class PipModel:
         mask = self.notation.members(self.notation.read(text))
         why = self._problem(mask)
         if why:
-            raise InvalidStateError(f"state {quote_names([text])!r} is {why}")
+            raise InvalidStateError(f"state {excerpt(text)} is {why}")
         return mask
 
     def parse_state(self, text: str) -> str:
@@ -193,14 +193,14 @@ class PipModel:
     def decode_move(self, move: Move) -> PipMove:
         if len(move.links) != 1 or not 1 <= move.links[0] <= len(self.names) or {
                 move.from_dirs, move.to_dirs} != {IN, OUT}:
-            raise IllegalMoveError(f"{str(move)[:60]!r} toggles no element of this PIP "
+            raise IllegalMoveError(f"{excerpt(str(move))} toggles no element of this PIP "
                                    f"(links [i], i in 1..{len(self.names)}, from/to 'out', 'in')")
         return PipMove(self.names[move.links[0] - 1], move.from_dirs, move.to_dirs)
 
     def _element(self, m: object) -> int:
         index = self.notation.index
         if not isinstance(m, PipMove) or m.element not in index or {m.from_side, m.to_side} != {IN, OUT}:
-            raise IllegalMoveError(f"{str(m)[:60]!r} is not a move of this PIP")
+            raise IllegalMoveError(f"{excerpt(str(m))} is not a move of this PIP")
         return index[m.element]
 
     def advance(self, word: str, moves: Iterable[PipMove]) -> str:
@@ -218,7 +218,7 @@ class PipModel:
         idx = [self._element(m) for m in moves]
         for m in moves:
             if m not in legal:
-                raise IllegalMoveError(f"move '{str(m)[:60]}' is not legal in state {quote_names([word])!r}")
+                raise IllegalMoveError(f"move {excerpt(str(m))} is not legal in state {excerpt(word)}")
         if len(set(idx)) != len(idx):
             raise IllegalMoveError("two moves toggle the same element")
         added = {i for i, m in zip(idx, moves, strict=True) if m.to_side == IN}
@@ -228,5 +228,5 @@ class PipModel:
             clash = set(self.pip.inconsistent_partners(i)) & added
             if low or clash:
                 other = self.names[min(low or clash)]
-                raise IllegalMoveError(f"moves on {quote_names([self.names[i], other], ' and ')} do not commute")
+                raise IllegalMoveError(f"moves on {excerpt(self.names[i])} and {excerpt(other)} do not commute")
         return self.advance(word, moves)

@@ -29,7 +29,7 @@ from itertools import compress
 import numpy as np
 
 from ..errors import InvalidStateError
-from ..poset.generate import quote_names
+from ..text import excerpt
 from .notation import MAX_STATE_SLACK_CHARS
 
 __all__ = ["EMPTY_IDEAL_NAMES", "MAX_NAME_CHARS", "SEPARATOR_CHARS", "PipNotation", "name_problem", "split_names"]
@@ -84,10 +84,6 @@ def name_problem(name: object) -> str | None:
     return None
 
 
-def _quoted(text: str) -> str:
-    return repr(quote_names([text]))
-
-
 class PipNotation:
     """The states of the PIP whose element ``i`` is named ``names[i]`` (valid names,
     each once): read as sorted index arrays, written from membership masks."""
@@ -111,7 +107,7 @@ class PipNotation:
         if not isinstance(text, str):
             raise InvalidStateError(f"a state must be a string, got {type(text).__name__}")
         if len(text) > self.max_state_chars:
-            raise InvalidStateError(f"state {_quoted(text)} is longer than any state of this PIP "
+            raise InvalidStateError(f"state {excerpt(text)} is longer than any state of this PIP "
                                     f"({self.max_state_chars} characters)")
         inner = self._inside_braces(text)
         if inner in EMPTY_IDEAL_NAMES:
@@ -121,11 +117,11 @@ class PipNotation:
         found = [index.get(name, -1) for name in parts]
         if -1 in found:
             name = parts[found.index(-1)]
-            raise InvalidStateError(f"state {_quoted(text)}: unknown element {quote_names([name])!r}")
+            raise InvalidStateError(f"state {excerpt(text)}: unknown element {excerpt(name)}")
         out = np.sort(np.array(found, dtype=np.int64))
         twice = np.flatnonzero(out[1:] == out[:-1])
         if len(twice):
-            raise InvalidStateError(f"state {_quoted(text)} lists {quote_names([self.names[out[twice[0]]]])!r} twice")
+            raise InvalidStateError(f"state {excerpt(text)} lists {excerpt(self.names[out[twice[0]]])} twice")
         return out
 
     def _inside_braces(self, text: str) -> str:
@@ -137,11 +133,11 @@ class PipNotation:
             where = lead + 1 if opened else lead + len(s)
             what = "has no closing '}'" if opened else "closes no '{'"
             brace = "{" if opened else "}"
-            raise InvalidStateError(f"state {_quoted(text)}: unbalanced brace: the {brace!r} at character {where} {what}")
+            raise InvalidStateError(f"state {excerpt(text)}: unbalanced brace: the {brace!r} at character {where} {what}")
         inner = s[1:-1] if opened else s
         stray = next((k for k, ch in enumerate(inner) if ch in "{}"), None)
         if stray is not None:
-            raise InvalidStateError(f"state {_quoted(text)}: unbalanced brace: the {inner[stray]!r} at character "
+            raise InvalidStateError(f"state {excerpt(text)}: unbalanced brace: the {inner[stray]!r} at character "
                                     f"{lead + int(opened) + stray + 1} is inside the state (names have no braces)")
         return inner.strip()
 
