@@ -8,7 +8,10 @@ model too: :class:`robot_pip_planner.systems.system_model.SystemModel`).
 ``tunnel``    the arm in a tunnel of width w and its lazy coral PIP
 ``geometry``  plane geometry of an arm: joints, grid, partial moves, particles, sizes, walls
 ``urdf``      the arm as a URDF robot model (links, joints, walls)
-``pip_file``  planning on any PIP, read from a JSON or YAML file
+``moves``     a plan's moves as arrays: the :class:`~.moves.MoveTable` protocol, an arm's
+              :class:`~.moves.MoveArrays`
+``pip_file``  planning on any PIP, read from a JSON or YAML file: the file; its model
+              (``pip_model``), names and state text (``pip_notation``), toggles (``pip_moves``)
 ``counting``  exact f-vectors of the arms' state complexes, without listing states
 """
 from .base import AnyModel, Model, ModelMove, Move, PIPView

@@ -9,13 +9,15 @@ an ordinary :class:`~robot_pip_planner.poset.pip.PIP` or the lazy coral PIP of t
 tunnel arm), the bijection between states and consistent order ideals (Theorem
 ``th:poset``), and a plane geometry or none.  The arms
 (:mod:`~robot_pip_planner.models.arms`, :mod:`~robot_pip_planner.models.tunnel`) and
-the systems (:mod:`~robot_pip_planner.systems.system_model`) implement it; the registry of
-arms is :data:`robot_pip_planner.models.arms.ARMS`.
+the systems (:mod:`~robot_pip_planner.systems.system_model`) and PIP files
+(:mod:`~robot_pip_planner.models.pip_model`) implement it; the registry of arms is
+:data:`robot_pip_planner.models.arms.ARMS`.
 
 A :class:`Move` of an arm names the links it changes (1-based, consecutive) and their
 directions before and after, e.g. the corner switch ``NE -> EN`` of links 3, 4 or the
 end flip ``E -> N`` of link 9.  A system's move is a
-:class:`~robot_pip_planner.systems.system_model.SystemMove`; both are :class:`ModelMove`.
+:class:`~robot_pip_planner.systems.system_model.SystemMove`, a PIP file's a
+:class:`~robot_pip_planner.models.pip_moves.PipMove`; all are :class:`ModelMove`.
 
 An arm's state is labelled in the paper by its *vertical set*, the positions of its vertical links
 (:func:`vertical_positions`), written ``{1,4,7,9}`` (:func:`format_vertical`).
