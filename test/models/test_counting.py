@@ -7,12 +7,11 @@ import sys
 from math import comb
 
 import pytest
-
 from oracles.generating import QUADRANT, STRIP, f_vector, fib, series
+
 from robot_pip_planner.cli import main
 from robot_pip_planner.errors import InvalidInputError
 from robot_pip_planner.models.arms import MAX_LINKS
-from robot_pip_planner.models import counting
 from robot_pip_planner.models.counting import (
     MAX_COUNT_WIDTH,
     QUADRANT_GF,
@@ -21,6 +20,7 @@ from robot_pip_planner.models.counting import (
     gf_coefficient,
     tunnel_f_vector,
 )
+from robot_pip_planner.models.counting.exact import exact_tunnel_f_vector
 from robot_pip_planner.models.tunnel import TunnelArm
 from robot_pip_planner.poset.cube_complex import cube_complex
 from robot_pip_planner.systems.complex import explore
@@ -88,12 +88,11 @@ def test_strip_is_the_tunnel_of_width_one():
         assert count_complex("tunnel", n, width=1).f_vector == count_complex("strip", n).f_vector, n
 
 
-def test_chunks_of_degrees_hand_over_exactly(monkeypatch):
-    expected = {(n, w): tunnel_f_vector(n, w) for n in (1, 2, 5, 9, 64, 240) for w in (1, 2, 6)}
+def test_chunks_of_degrees_hand_over_exactly():
+    expected = {(n, w): exact_tunnel_f_vector(n, w) for n in (1, 2, 5, 9, 64, 240) for w in (1, 2, 6)}
     for chunk in (1, 97):  # one degree, or a few, per chunk
-        monkeypatch.setattr(counting, "_CHUNK_BYTES", chunk)
         for (n, w), f in expected.items():
-            assert tunnel_f_vector(n, w) == f, (chunk, n, w)
+            assert exact_tunnel_f_vector(n, w, chunk_bytes=chunk) == f == tunnel_f_vector(n, w), (chunk, n, w)
 
 
 def legal_words(n: int, w: int) -> int:

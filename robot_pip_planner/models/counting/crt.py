@@ -1,0 +1,213 @@
+"""Sums of products of polynomials with huge coefficients, by the Chinese remainder theorem.
+
+:func:`product_sum` computes ``c(y) = sum_s a_s(y) b_s(y)`` for a few hundred pairs of
+polynomials whose coefficients are exact integers held as limbs (:mod:`.limbs`): modulo
+each of a few hundred primes ``2^22 < p < 2^23`` (:data:`PRIME_BITS`), where all of it
+is matrix products in ``float64`` (BLAS), and then exactly by the Chinese remainder
+theorem (:func:`reconstruct`).  Why the floating point is exact:
+
+* every value is an integer, and an integer below ``2^53`` in size is a ``float64``;
+* residues are *balanced*: ``r = x - rint(x / p) p`` with ``|x| < 2^53 - 2^23``.  The
+  quotient is below ``2^31``, computed with a relative error below ``2^-51``, so
+  ``rint`` is off by less than ``1/2 + 2^-20`` and ``|r| <= p/2 + 8 <= 2^22 + 8``
+  (:func:`_mod`); ``rint(x / p) p`` and ``r`` are integers below ``2^53``, exact;
+* a product of two residues is below ``(2^22 + 8)^2`` and a dot product adds at most
+  :data:`MAX_DOT_TERMS` of them to a residue, so every partial sum, in whatever order
+  BLAS adds, is an integer below ``2^53 - 2^23`` and exact (a limb is first cut into
+  24-bit pieces, whose products with ``2^(24 j) mod p`` are below ``2^46``:
+  :data:`_PIECES_PER_DOT`).
+
+The primes are enough when their product exceeds a bound on every coefficient
+(:func:`crt_primes`): a nonnegative integer below the product is its residues' only
+preimage there.
+
+>>> a = np.array([[[3, 0], [1, 0]]], dtype=np.uint64)      # one pair: a(y) = 3 + y
+>>> b = np.array([[[2**50, 0], [0, 0], [5, 0]]], dtype=np.uint64)  # as limbs (2 each)
+>>> primes = crt_primes(2**60)
+>>> reconstruct(product_sum(a, b, primes), primes) == [3 * 2**50, 2**50, 15, 5]
+True
+"""
+from __future__ import annotations
+
+import math
+from functools import cache
+
+import numpy as np
+import numpy.typing as npt
+
+from .blas import one_blas_thread
+from .limbs import LIMB_BITS, Limbs, settle
+
+__all__ = ["KARATSUBA_DEGREES", "MAX_DOT_TERMS", "PRIMES_PER_BATCH", "PRIME_BITS", "ROWS_PER_BATCH", "crt_primes",
+           "product_sum", "reconstruct"]
+
+#: The primes are the largest below ``2^PRIME_BITS``.
+PRIME_BITS = 23
+
+#: Where :func:`_mod` is exact: integers ``x`` with ``|x| < _EXACT``.
+_EXACT = (1 << 53) - (1 << PRIME_BITS)
+
+#: Largest balanced residue, in size (see the module docstring).
+_RESIDUE = (1 << (PRIME_BITS - 1)) + 8
+
+#: Most products of two residues that one exact ``float64`` dot product adds to a
+#: residue (511).
+MAX_DOT_TERMS = (_EXACT - 1 - _RESIDUE) // _RESIDUE ** 2
+
+#: Primes whose products are computed together (their matrices stay a few tens of MB).
+PRIMES_PER_BATCH = 16
+
+#: Below this many degrees, a sum of products is computed from the grid of all products
+#: of coefficients, above it by Karatsuba's three half-size products.
+KARATSUBA_DEGREES = 128
+
+#: Numbers whose residues are computed together.
+ROWS_PER_BATCH = 1 << 13
+
+#: Bits of the pieces a limb is cut into before its residues are taken.
+_PIECE_BITS = LIMB_BITS // 2
+
+#: Pieces of limbs one exact dot product adds to a residue: a piece is below ``2^24``,
+#: a balanced power of 2 modulo ``p`` below ``2^22`` in size (127).
+_PIECES_PER_DOT = (_EXACT - 1 - _RESIDUE) // ((1 << _PIECE_BITS) * (1 << (PRIME_BITS - 1)))
+
+#: Numbers the sieve of primes looks at, at a time.
+_SIEVE_WINDOW = 1 << 14
+
+Floats = npt.NDArray[np.float64]
+
+
+def crt_primes(bound: int) -> tuple[int, ...]:
+    """The fewest of the largest primes below ``2^PRIME_BITS`` whose product exceeds
+    ``bound``.
+
+    >>> crt_primes(10)
+    (8388593,)
+    >>> len(crt_primes(2**1000))                    # each prime holds almost 23 bits
+    44
+    """
+    count, product = 0, 1
+    while product <= bound:
+        count += 1
+        product *= _primes(count)[-1]
+    return _primes(max(count, 1))
+
+
+@cache
+def _primes(count: int) -> tuple[int, ...]:
+    """The ``count`` largest primes below ``2^PRIME_BITS``, largest first."""
+    found: list[int] = []
+    hi = 1 << PRIME_BITS
+    while len(found) < count:
+        lo = hi - _SIEVE_WINDOW
+        sieve = np.ones(_SIEVE_WINDOW, dtype=bool)
+        for d in range(2, math.isqrt(hi) + 1):
+            sieve[-lo % d::d] = False
+        found.extend(int(p) for p in (np.flatnonzero(sieve) + lo)[::-1])
+        hi = lo
+    return tuple(found[:count])
+
+
+def product_sum(a: Limbs, b: Limbs, primes: tuple[int, ...]) -> Floats:
+    """The balanced residues of the coefficients ``c_t`` of ``c(y) = sum_s a_s(y) b_s(y)``,
+    one row per prime: ``a`` and ``b`` are ``(pairs, degrees, limbs)`` arrays."""
+    out = np.empty((len(primes), a.shape[1] + b.shape[1] - 1))
+    with one_blas_thread():
+        ra, rb = _residues(a, primes), _residues(b, primes)  # (primes, pairs, degrees)
+        for k in range(0, len(primes), PRIMES_PER_BATCH):
+            p = np.array(primes[k:k + PRIMES_PER_BATCH], dtype=np.float64)[:, None, None]
+            out[k:k + len(p)] = _karatsuba(ra[k:k + len(p)].astype(np.float64), rb[k:k + len(p)].astype(np.float64), p)
+    return out
+
+
+def _karatsuba(a: Floats, b: Floats, p: Floats) -> Floats:
+    """``sum_s a_s(y) b_s(y)`` modulo ``p`` for balanced residues ``(primes, pairs,
+    degrees)``: Karatsuba's three half-size products (``a0 b0``, ``a1 b1`` and
+    ``(a0 + a1)(b0 + b1)``) down to :data:`KARATSUBA_DEGREES` degrees, then
+    :func:`_grid`."""
+    da, db = a.shape[2], b.shape[2]
+    if min(da, db) <= KARATSUBA_DEGREES:
+        return _grid(a, b, p)
+    m = (min(da, db) + 1) // 2
+    low = _karatsuba(a[:, :, :m], b[:, :, :m], p)
+    high = _karatsuba(a[:, :, m:], b[:, :, m:], p)
+    mid = _karatsuba(_mod(_padded_sum(a[:, :, :m], a[:, :, m:]), p), _mod(_padded_sum(b[:, :, :m], b[:, :, m:]), p), p)
+    mid[:, :low.shape[1]] -= low
+    mid[:, :high.shape[1]] -= high
+    out = np.zeros((len(p), max(da + db - 1, m + mid.shape[1])))
+    out[:, :low.shape[1]] += low
+    out[:, m:m + mid.shape[1]] += mid
+    out[:, 2 * m:2 * m + high.shape[1]] += high  # at most 5 residues added: exact
+    return _mod(out[:, :da + db - 1], p[:, :, 0])
+
+
+def _padded_sum(x: Floats, y: Floats) -> Floats:
+    """``x + y`` along the last axis, the shorter one padded with zeros."""
+    if x.shape[2] < y.shape[2]:
+        x, y = y, x
+    out = x.copy()
+    out[:, :, :y.shape[2]] += y
+    return out
+
+
+def _grid(a: Floats, b: Floats, p: Floats) -> Floats:
+    """``sum_s a_s(y) b_s(y)`` modulo ``p`` from the grid of all ``a_si b_sj``
+    (summed over ``s`` by matrix products), added along its antidiagonals."""
+    pairs, da, db = a.shape[1], a.shape[2], b.shape[2]
+    grid = np.zeros((len(p), da, db))
+    for s in range(0, pairs, MAX_DOT_TERMS):  # |grid| + a dot product < 2^53 - 2^23
+        grid = _mod(grid + a[:, s:s + MAX_DOT_TERMS].transpose(0, 2, 1) @ b[:, s:s + MAX_DOT_TERMS], p)
+    sums = np.zeros((len(p), da + db - 1))
+    for i in range(da):  # c_t adds grid[i, t - i]: at most da residues
+        sums[:, i:i + db] += grid[:, i]
+    return _mod(sums, p[:, :, 0])
+
+
+def reconstruct(residues: Floats, primes: tuple[int, ...]) -> list[int]:
+    """The integers in ``0 .. prod(primes) - 1`` with these residues (one column each)."""
+    whole = math.prod(primes)
+    basis = [(whole // p) * pow(whole // p, -1, p) for p in primes]  # 1 modulo p, 0 modulo the others
+    columns = (residues.astype(np.int64) % np.array(primes, dtype=np.int64)[:, None]).T.tolist()
+    return [sum(r * e for r, e in zip(col, basis, strict=True)) % whole for col in columns]
+
+
+def _residues(x: Limbs, primes: tuple[int, ...]) -> npt.NDArray[np.float32]:
+    """``(primes, pairs, degrees)``: the balanced residues of the numbers of
+    ``x`` (``(pairs, degrees, limbs)``), exact in ``float32`` (below ``2^24``)."""
+    p = np.array(primes, dtype=np.float64)
+    rows = x.reshape(-1, x.shape[-1])
+    weights = np.array([[_balanced(1 << (_PIECE_BITS * j), q) for q in primes] for j in range(2 * rows.shape[1])],
+                       dtype=np.float64)
+    out = np.empty((len(primes), len(rows)), dtype=np.float32)
+    for r in range(0, len(rows), ROWS_PER_BATCH):
+        pieces = _pieces(rows[r:r + ROWS_PER_BATCH])
+        acc = np.zeros((len(primes), len(pieces)))
+        for j in range(0, pieces.shape[1], _PIECES_PER_DOT):  # |acc| + a dot product < 2^53 - 2^23
+            acc = _mod(acc + weights[j:j + _PIECES_PER_DOT].T @ pieces[:, j:j + _PIECES_PER_DOT].T, p[:, None])
+        out[:, r:r + len(pieces)] = acc
+    return out.reshape(len(primes), *x.shape[:2])
+
+
+def _pieces(rows: Limbs) -> Floats:
+    """Every number of ``(numbers, limbs)`` as a row of 24-bit pieces, lowest first."""
+    limbs = settle(rows)
+    out = np.empty((len(limbs), 2 * limbs.shape[1]))
+    out[:, 0::2] = limbs & np.uint64((1 << _PIECE_BITS) - 1)
+    out[:, 1::2] = limbs >> np.uint64(_PIECE_BITS)
+    return out
+
+
+def _balanced(x: int, p: int) -> int:
+    """``x mod p`` in ``-p/2 .. p/2``."""
+    r = x % p
+    return r - p if 2 * r > p else r
+
+
+def _mod(x: Floats, p: Floats) -> Floats:
+    """The balanced residue of each integer ``|x| < 2^53 - 2^23`` modulo ``p`` (see the
+    module docstring)."""
+    q = x * (1.0 / p)
+    np.rint(q, out=q)
+    q *= p
+    np.subtract(x, q, out=q)
+    return q
