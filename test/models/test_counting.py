@@ -2,10 +2,12 @@
 from __future__ import annotations
 
 import json
+import random
 import subprocess
 import sys
-from math import comb
+from math import comb, prod
 
+import numpy as np
 import pytest
 from oracles.generating import QUADRANT, STRIP, f_vector, fib, series
 
@@ -20,7 +22,21 @@ from robot_pip_planner.models.counting import (
     gf_coefficient,
     tunnel_f_vector,
 )
+from robot_pip_planner.models.counting.blas import one_blas_thread, openblas_threads
+from robot_pip_planner.models.counting.crt import (
+    EXACT_BELOW,
+    MAX_DOT_TERMS,
+    PRIME_BITS,
+    RESIDUE_BOUND,
+    balanced_mod,
+    crt_primes,
+    product_sum,
+    reconstruct,
+)
 from robot_pip_planner.models.counting.exact import exact_tunnel_f_vector
+from robot_pip_planner.models.counting.limbs import LIMB_BITS, carry, limbs_for, steps_between_carries, to_ints
+from robot_pip_planner.models.counting.transfer import BACKWARD_TERMS, FORWARD_TERMS
+from robot_pip_planner.models.counting.tunnel import ARRAYS_FROM, meet_in_the_middle
 from robot_pip_planner.models.tunnel import TunnelArm
 from robot_pip_planner.poset.cube_complex import cube_complex
 from robot_pip_planner.systems.complex import explore
@@ -48,14 +64,15 @@ def test_quadrant_and_strip_equal_enumeration(arm):
 def test_tunnel_equals_enumeration_and_the_coral_pip(w):
     for n in range(1, 11):
         f = count_complex("tunnel", n, width=w).f_vector
-        assert f == enumerated("tunnel", n, w), n
+        assert f == enumerated("tunnel", n, w) == meet_in_the_middle(n, w) == exact_tunnel_f_vector(n, w), n
         if n <= 7:  # X(P): d-cubes are (ideal, d of its maximal elements)
             assert f == cube_complex(TunnelArm(n, w).pip).f_vector, n
 
 
 def test_widest_tunnel_equals_enumeration():
     for n in (1, 4, 7):
-        assert count_complex("tunnel", n, width=MAX_COUNT_WIDTH).f_vector == enumerated("tunnel", n, MAX_COUNT_WIDTH)
+        f = count_complex("tunnel", n, width=MAX_COUNT_WIDTH).f_vector
+        assert f == enumerated("tunnel", n, MAX_COUNT_WIDTH) == meet_in_the_middle(n, MAX_COUNT_WIDTH)
         assert tunnel_f_vector(n, MAX_COUNT_WIDTH) == tunnel_f_vector(n, n)  # no height above n is reached
 
 
@@ -86,6 +103,8 @@ def test_strip_states_are_fibonacci_numbers(largest):
 def test_strip_is_the_tunnel_of_width_one():
     for n in list(range(1, 120)) + [500]:
         assert count_complex("tunnel", n, width=1).f_vector == count_complex("strip", n).f_vector, n
+    for n in (1, 2, 3, 57, 200, 1001):
+        assert meet_in_the_middle(n, 1) == count_complex("strip", n).f_vector, n
 
 
 def test_chunks_of_degrees_hand_over_exactly():
@@ -111,10 +130,120 @@ def legal_words(n: int, w: int) -> int:
 @pytest.mark.parametrize("w", [1, 2, 3, 5, 9])
 def test_tunnel_states_and_euler_characteristic(w):
     for n in list(range(1, 40)) + [150]:
-        c = count_complex("tunnel", n, width=w)
-        assert c.states == legal_words(n, w), n
-        assert c.euler_characteristic == 1, n
-        assert len(c.f_vector) - 1 <= n // 2 + 1  # every move moves its own vertical link
+        for f in (count_complex("tunnel", n, width=w).f_vector, meet_in_the_middle(n, w)):
+            assert f[0] == legal_words(n, w), n
+            assert sum(x if d % 2 == 0 else -x for d, x in enumerate(f)) == 1, n
+            assert len(f) - 1 <= n // 2 + 1  # every move moves its own vertical link
+
+
+# ------------------------------------------- the arrays against Python integers
+def test_arrays_equal_python_integers_at_random_sizes():
+    rng = random.Random(22)
+    sizes = [(rng.randint(1, 60), 64) for _ in range(6)]  # the widest tunnel, small
+    sizes += [(rng.randint(1, 250), rng.randint(1, 64)) for _ in range(8)]
+    sizes += [(rng.randint(290, 310), w) for w in (1, 2, 3, 7, 16, 40, 64)]  # n about 300
+    for n, w in sizes:
+        assert meet_in_the_middle(n, w) == exact_tunnel_f_vector(n, w), (n, w)
+
+
+def test_tiles_of_any_size_count_the_same():
+    for n, w in ((1, 3), (40, 5), (257, 9)):
+        expected = exact_tunnel_f_vector(n, w)
+        for elements in (1, 97, 10**6):  # a degree per tile, a few, all in one
+            assert meet_in_the_middle(n, w, tile_elements=elements) == expected, (n, w, elements)
+
+
+def test_either_side_of_the_switch_to_arrays():
+    for w in (1, 4, 64):
+        small = max(n for n in range(1, MAX_LINKS) if n * n * (min(w, n) + 1) < ARRAYS_FROM)
+        for n in (small, small + 1):
+            assert tunnel_f_vector(n, w) == exact_tunnel_f_vector(n, w) == meet_in_the_middle(n, w), (n, w)
+
+
+# ----------------------------------------------------------------------- limbs
+def test_limbs_round_trip_and_carry():
+    rng = random.Random(5)
+    numbers = [0, 1, 2**48 - 1, 2**48, 2**96 + 7] + [rng.getrandbits(rng.randint(1, 480)) for _ in range(50)]
+    width = max(limbs_for(x) for x in numbers)
+    rows = np.array([[(x >> (LIMB_BITS * i)) & (2**LIMB_BITS - 1) for i in range(width)] for x in numbers],
+                    dtype=np.uint64)
+    assert to_ints(rows) == numbers
+    redundant = rows.copy()  # move 2^48 of each limb into the limb below: the same numbers
+    redundant[:, 1:] -= (redundant[:, 1:] > 0).astype(np.uint64)
+    redundant[:, :-1] += (rows[:, 1:] > 0).astype(np.uint64) << np.uint64(LIMB_BITS)
+    assert to_ints(redundant) == numbers
+    flat = redundant.reshape(-1).copy()
+    carry(flat)
+    assert flat.max() < 2**48 + 2**16 and to_ints(flat.reshape(redundant.shape)) == numbers
+    assert limbs_for(2**(48 * 3) - 1) == 3 and limbs_for(2**(48 * 3)) == 4
+
+
+@pytest.mark.parametrize("terms", [FORWARD_TERMS, BACKWARD_TERMS, 2, 7])
+def test_steps_between_carries_keep_limbs_below_2_64(terms):
+    steps = steps_between_carries(terms)
+    after_carry = 2**48 + 2**16
+    assert after_carry * terms**steps < 2**64 <= after_carry * terms**(steps + 1)
+
+
+# ---------------------------------------------- residues and the remainder theorem
+def poly_product_sum(a: list[list[int]], b: list[list[int]]) -> list[int]:
+    out = [0] * (len(a[0]) + len(b[0]) - 1)
+    for x, y in zip(a, b, strict=True):
+        for i, u in enumerate(x):
+            for j, v in enumerate(y):
+                out[i + j] += u * v
+    return out
+
+
+def as_limbs(polys: list[list[int]], width: int) -> np.ndarray:
+    return np.array([[[(c >> (LIMB_BITS * i)) & (2**LIMB_BITS - 1) for i in range(width)] for c in poly]
+                     for poly in polys], dtype=np.uint64)
+
+
+@pytest.mark.parametrize("pairs, da, db, bits, options", [
+    (3, 5, 7, 300, {}),
+    (MAX_DOT_TERMS + 9, 3, 2, 96, {}),                              # more pairs than one exact dot product adds
+    (4, 70, 45, 200, {"karatsuba": 8}),                             # Karatsuba's halves, unequal degrees
+    (6, 33, 33, 400, {"karatsuba": 4, "batch": 3, "group": 5}),     # primes in batches and groups
+])
+def test_product_sum_equals_python_integers(pairs, da, db, bits, options):
+    rng = random.Random(pairs * da)
+    top = 2**bits - 1
+    a = [[rng.choice((0, top, rng.getrandbits(bits))) for _ in range(da)] for _ in range(pairs)]
+    b = [[rng.choice((0, top, rng.getrandbits(bits))) for _ in range(db)] for _ in range(pairs)]
+    expected = poly_product_sum(a, b)
+    primes = crt_primes(max(expected))
+    width = limbs_for(top)
+    assert reconstruct(product_sum(as_limbs(a, width), as_limbs(b, width), primes, **options), primes) == expected
+
+
+def test_crt_primes_are_the_fewest_largest_primes():
+    for bound in (0, 10, 2**23, 2**1000, 3**4000):
+        primes = crt_primes(bound)
+        assert all(p < 2**PRIME_BITS and all(p % d for d in range(2, int(p**0.5) + 1)) for p in primes)
+        assert prod(primes) > bound and (not primes or prod(primes[:-1]) <= bound)
+        assert list(primes) == sorted(primes, reverse=True) and len(set(primes)) == len(primes)
+    first = crt_primes(2**200)
+    assert all(all(q % d for d in range(2, int(q**0.5) + 1)) == (q in first)
+               for q in range(first[-1], 2**PRIME_BITS))  # no prime skipped
+
+
+def test_balanced_residues_are_exact_at_the_bounds():
+    primes = crt_primes(2**2000)
+    rng = random.Random(9)
+    xs = [EXACT_BELOW - 1, -(EXACT_BELOW - 1), 0, 1, 2**52] + [rng.randrange(-EXACT_BELOW + 1, EXACT_BELOW) for _ in range(200)]
+    for p in (primes[0], primes[-1]):
+        r = balanced_mod(np.array(xs, dtype=np.float64), np.float64(p))
+        assert all(int(v) % p == x % p and abs(v) <= RESIDUE_BOUND for v, x in zip(r, xs, strict=True))
+    # the bounds the module docstring proves: a dot product of residues added to a residue stays exact
+    assert MAX_DOT_TERMS * RESIDUE_BOUND**2 + RESIDUE_BOUND < EXACT_BELOW and MAX_DOT_TERMS >= 5 * (MAX_COUNT_WIDTH + 1)
+
+
+def test_one_blas_thread_and_back():
+    before = openblas_threads()
+    with one_blas_thread():
+        assert all(n == 1 for n in openblas_threads())
+    assert openblas_threads() == before
 
 
 def test_euler_characteristic_of_the_paper_arms(largest):

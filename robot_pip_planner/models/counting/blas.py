@@ -11,8 +11,8 @@ library cannot be found, it changes nothing.
 
 >>> import numpy as np
 >>> with one_blas_thread():
-...     float((np.ones((300, 300)) @ np.ones((300, 300)))[0, 0])
-300.0
+...     float((np.ones((300, 300)) @ np.ones((300, 300)))[0, 0]), set(openblas_threads()) <= {1}
+(300.0, True)
 """
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from functools import cache
 
-__all__ = ["one_blas_thread"]
+__all__ = ["one_blas_thread", "openblas_threads"]
 
 #: ``(set, get)`` names of the thread count functions of OpenBLAS builds.
 _FUNCTIONS = (("scipy_openblas_set_num_threads64_", "scipy_openblas_get_num_threads64_"),
@@ -44,6 +44,12 @@ def one_blas_thread() -> Iterator[None]:
     finally:
         for (put, _), n in zip(counters, before, strict=True):
             put(n)
+
+
+def openblas_threads() -> tuple[int, ...]:
+    """The thread counts of the OpenBLAS libraries loaded in this process (none found:
+    empty)."""
+    return tuple(get() for _, get in _openblas_counters())
 
 
 @cache

@@ -10,7 +10,7 @@ theorem (:func:`reconstruct`).  Why the floating point is exact:
 * residues are *balanced*: ``r = x - rint(x / p) p`` with ``|x| < 2^53 - 2^23``.  The
   quotient is below ``2^31``, computed with a relative error below ``2^-51``, so
   ``rint`` is off by less than ``1/2 + 2^-20`` and ``|r| <= p/2 + 8 <= 2^22 + 8``
-  (:func:`_mod`); ``rint(x / p) p`` and ``r`` are integers below ``2^53``, exact;
+  (:func:`balanced_mod`); ``rint(x / p) p`` and ``r`` are integers below ``2^53``, exact;
 * a product of two residues is below ``(2^22 + 8)^2`` and a dot product adds at most
   :data:`MAX_DOT_TERMS` of them to a residue, so every partial sum, in whatever order
   BLAS adds, is an integer below ``2^53 - 2^23`` and exact (a limb is first cut into
@@ -38,28 +38,31 @@ import numpy.typing as npt
 from .blas import one_blas_thread
 from .limbs import LIMB_BITS, Limbs, settle
 
-__all__ = ["KARATSUBA_DEGREES", "MAX_DOT_TERMS", "PRIMES_PER_BATCH", "PRIME_BITS", "ROWS_PER_BATCH", "crt_primes",
-           "product_sum", "reconstruct"]
+__all__ = ["EXACT_BELOW", "KARATSUBA_DEGREES", "MAX_DOT_TERMS", "PRIMES_PER_BATCH", "PRIMES_PER_GROUP", "PRIME_BITS", "RESIDUE_BOUND",
+           "ROWS_PER_BATCH", "balanced_mod", "crt_primes", "product_sum", "reconstruct"]
 
 #: The primes are the largest below ``2^PRIME_BITS``.
 PRIME_BITS = 23
 
-#: Where :func:`_mod` is exact: integers ``x`` with ``|x| < _EXACT``.
-_EXACT = (1 << 53) - (1 << PRIME_BITS)
+#: Where :func:`balanced_mod` is exact: integers ``x`` with ``|x| < EXACT_BELOW``.
+EXACT_BELOW = (1 << 53) - (1 << PRIME_BITS)
 
-#: Largest balanced residue, in size (see the module docstring).
-_RESIDUE = (1 << (PRIME_BITS - 1)) + 8
+#: A bound on the size of balanced residues (see the module docstring).
+RESIDUE_BOUND = (1 << (PRIME_BITS - 1)) + 8
 
 #: Most products of two residues that one exact ``float64`` dot product adds to a
 #: residue (511).
-MAX_DOT_TERMS = (_EXACT - 1 - _RESIDUE) // _RESIDUE ** 2
+MAX_DOT_TERMS = (EXACT_BELOW - 1 - RESIDUE_BOUND) // RESIDUE_BOUND ** 2
 
 #: Primes whose products are computed together (their matrices stay a few tens of MB).
-PRIMES_PER_BATCH = 16
+PRIMES_PER_BATCH = 8
+
+#: Primes whose residues are taken together (those of both sides stay a few tens of MB).
+PRIMES_PER_GROUP = 32
 
 #: Below this many degrees, a sum of products is computed from the grid of all products
 #: of coefficients, above it by Karatsuba's three half-size products.
-KARATSUBA_DEGREES = 128
+KARATSUBA_DEGREES = 256
 
 #: Numbers whose residues are computed together.
 ROWS_PER_BATCH = 1 << 13
@@ -69,7 +72,7 @@ _PIECE_BITS = LIMB_BITS // 2
 
 #: Pieces of limbs one exact dot product adds to a residue: a piece is below ``2^24``,
 #: a balanced power of 2 modulo ``p`` below ``2^22`` in size (127).
-_PIECES_PER_DOT = (_EXACT - 1 - _RESIDUE) // ((1 << _PIECE_BITS) * (1 << (PRIME_BITS - 1)))
+_PIECES_PER_DOT = (EXACT_BELOW - 1 - RESIDUE_BOUND) // ((1 << _PIECE_BITS) * (1 << (PRIME_BITS - 1)))
 
 #: Numbers the sieve of primes looks at, at a time.
 _SIEVE_WINDOW = 1 << 14
@@ -86,59 +89,66 @@ def crt_primes(bound: int) -> tuple[int, ...]:
     >>> len(crt_primes(2**1000))                    # each prime holds almost 23 bits
     44
     """
-    count, product = 0, 1
+    chosen: list[int] = []
+    product, window = 1, 0
     while product <= bound:
-        count += 1
-        product *= _primes(count)[-1]
-    return _primes(max(count, 1))
+        for p in _sieve_window(window):
+            chosen.append(p)
+            product *= p
+            if product > bound:
+                break
+        window += 1
+    return tuple(chosen)
 
 
 @cache
-def _primes(count: int) -> tuple[int, ...]:
-    """The ``count`` largest primes below ``2^PRIME_BITS``, largest first."""
-    found: list[int] = []
-    hi = 1 << PRIME_BITS
-    while len(found) < count:
-        lo = hi - _SIEVE_WINDOW
-        sieve = np.ones(_SIEVE_WINDOW, dtype=bool)
-        for d in range(2, math.isqrt(hi) + 1):
-            sieve[-lo % d::d] = False
-        found.extend(int(p) for p in (np.flatnonzero(sieve) + lo)[::-1])
-        hi = lo
-    return tuple(found[:count])
+def _sieve_window(i: int) -> tuple[int, ...]:
+    """The primes of the ``i``-th window of :data:`_SIEVE_WINDOW` numbers below
+    ``2^PRIME_BITS``, counted from the top, largest first."""
+    hi = (1 << PRIME_BITS) - i * _SIEVE_WINDOW
+    lo = hi - _SIEVE_WINDOW
+    sieve = np.ones(_SIEVE_WINDOW, dtype=bool)
+    for d in range(2, math.isqrt(hi) + 1):
+        sieve[-lo % d::d] = False
+    return tuple(int(p) for p in (np.flatnonzero(sieve) + lo)[::-1])
 
 
-def product_sum(a: Limbs, b: Limbs, primes: tuple[int, ...]) -> Floats:
+def product_sum(a: Limbs, b: Limbs, primes: tuple[int, ...], *, batch: int = PRIMES_PER_BATCH,
+                group: int = PRIMES_PER_GROUP, karatsuba: int = KARATSUBA_DEGREES) -> Floats:
     """The balanced residues of the coefficients ``c_t`` of ``c(y) = sum_s a_s(y) b_s(y)``,
-    one row per prime: ``a`` and ``b`` are ``(pairs, degrees, limbs)`` arrays."""
+    one row per prime: ``a`` and ``b`` are ``(pairs, degrees, limbs)`` arrays.  The
+    residues are taken ``group`` primes at a time, the products ``batch`` primes at a time
+    (Karatsuba above ``karatsuba`` degrees)."""
     out = np.empty((len(primes), a.shape[1] + b.shape[1] - 1))
     with one_blas_thread():
-        ra, rb = _residues(a, primes), _residues(b, primes)  # (primes, pairs, degrees)
-        for k in range(0, len(primes), PRIMES_PER_BATCH):
-            p = np.array(primes[k:k + PRIMES_PER_BATCH], dtype=np.float64)[:, None, None]
-            out[k:k + len(p)] = _karatsuba(ra[k:k + len(p)].astype(np.float64), rb[k:k + len(p)].astype(np.float64), p)
+        for g in range(0, len(primes), group):
+            ra, rb = _residues(a, primes[g:g + group]), _residues(b, primes[g:g + group])  # (primes, pairs, degrees)
+            for k in range(0, len(ra), batch):
+                p = np.array(primes[g + k:g + min(k + batch, len(ra))], dtype=np.float64)[:, None, None]
+                out[g + k:g + k + len(p)] = _karatsuba(ra[k:k + len(p)].astype(np.float64),
+                                                       rb[k:k + len(p)].astype(np.float64), p, karatsuba)
     return out
 
 
-def _karatsuba(a: Floats, b: Floats, p: Floats) -> Floats:
+def _karatsuba(a: Floats, b: Floats, p: Floats, smallest: int) -> Floats:
     """``sum_s a_s(y) b_s(y)`` modulo ``p`` for balanced residues ``(primes, pairs,
     degrees)``: Karatsuba's three half-size products (``a0 b0``, ``a1 b1`` and
-    ``(a0 + a1)(b0 + b1)``) down to :data:`KARATSUBA_DEGREES` degrees, then
-    :func:`_grid`."""
+    ``(a0 + a1)(b0 + b1)``) down to ``smallest`` degrees, then :func:`_grid`."""
     da, db = a.shape[2], b.shape[2]
-    if min(da, db) <= KARATSUBA_DEGREES:
+    if min(da, db) <= smallest:
         return _grid(a, b, p)
     m = (min(da, db) + 1) // 2
-    low = _karatsuba(a[:, :, :m], b[:, :, :m], p)
-    high = _karatsuba(a[:, :, m:], b[:, :, m:], p)
-    mid = _karatsuba(_mod(_padded_sum(a[:, :, :m], a[:, :, m:]), p), _mod(_padded_sum(b[:, :, :m], b[:, :, m:]), p), p)
+    low = _karatsuba(a[:, :, :m], b[:, :, :m], p, smallest)
+    high = _karatsuba(a[:, :, m:], b[:, :, m:], p, smallest)
+    mid = _karatsuba(balanced_mod(_padded_sum(a[:, :, :m], a[:, :, m:]), p), balanced_mod(_padded_sum(b[:, :, :m], b[:, :, m:]), p),
+                     p, smallest)
     mid[:, :low.shape[1]] -= low
     mid[:, :high.shape[1]] -= high
     out = np.zeros((len(p), max(da + db - 1, m + mid.shape[1])))
     out[:, :low.shape[1]] += low
     out[:, m:m + mid.shape[1]] += mid
     out[:, 2 * m:2 * m + high.shape[1]] += high  # at most 5 residues added: exact
-    return _mod(out[:, :da + db - 1], p[:, :, 0])
+    return balanced_mod(out[:, :da + db - 1], p[:, :, 0])
 
 
 def _padded_sum(x: Floats, y: Floats) -> Floats:
@@ -156,11 +166,11 @@ def _grid(a: Floats, b: Floats, p: Floats) -> Floats:
     pairs, da, db = a.shape[1], a.shape[2], b.shape[2]
     grid = np.zeros((len(p), da, db))
     for s in range(0, pairs, MAX_DOT_TERMS):  # |grid| + a dot product < 2^53 - 2^23
-        grid = _mod(grid + a[:, s:s + MAX_DOT_TERMS].transpose(0, 2, 1) @ b[:, s:s + MAX_DOT_TERMS], p)
+        grid = balanced_mod(grid + a[:, s:s + MAX_DOT_TERMS].transpose(0, 2, 1) @ b[:, s:s + MAX_DOT_TERMS], p)
     sums = np.zeros((len(p), da + db - 1))
     for i in range(da):  # c_t adds grid[i, t - i]: at most da residues
         sums[:, i:i + db] += grid[:, i]
-    return _mod(sums, p[:, :, 0])
+    return balanced_mod(sums, p[:, :, 0])
 
 
 def reconstruct(residues: Floats, primes: tuple[int, ...]) -> list[int]:
@@ -183,7 +193,7 @@ def _residues(x: Limbs, primes: tuple[int, ...]) -> npt.NDArray[np.float32]:
         pieces = _pieces(rows[r:r + ROWS_PER_BATCH])
         acc = np.zeros((len(primes), len(pieces)))
         for j in range(0, pieces.shape[1], _PIECES_PER_DOT):  # |acc| + a dot product < 2^53 - 2^23
-            acc = _mod(acc + weights[j:j + _PIECES_PER_DOT].T @ pieces[:, j:j + _PIECES_PER_DOT].T, p[:, None])
+            acc = balanced_mod(acc + weights[j:j + _PIECES_PER_DOT].T @ pieces[:, j:j + _PIECES_PER_DOT].T, p[:, None])
         out[:, r:r + len(pieces)] = acc
     return out.reshape(len(primes), *x.shape[:2])
 
@@ -203,9 +213,13 @@ def _balanced(x: int, p: int) -> int:
     return r - p if 2 * r > p else r
 
 
-def _mod(x: Floats, p: Floats) -> Floats:
+def balanced_mod(x: Floats, p: Floats) -> Floats:
     """The balanced residue of each integer ``|x| < 2^53 - 2^23`` modulo ``p`` (see the
-    module docstring)."""
+    module docstring), in ``-p/2 - 8 .. p/2 + 8``.
+
+    >>> balanced_mod(np.array([12.0, 2.0**52 + 1]), np.array([7.0, 8388593.0])).tolist()
+    [-2.0, 14401.0]
+    """
     q = x * (1.0 / p)
     np.rint(q, out=q)
     q *= p

@@ -12,9 +12,10 @@ bits above 48 into the next limb.  Why nothing overflows:
   limb a sum of at most ``terms`` old limbs, so :func:`steps_between_carries` steps
   keep every limb below ``2^64``;
 * if a number is below ``2^(48 L)``, so is each term ``x_i 2^(48 i)``: its top limb is
-  below ``2^48`` and carries nothing out.  The numbers are bounded beforehand (from the
-  counts at ``y = 1``), so ``L`` limbs always suffice and the carry of a number's top limb,
-  which :func:`carry` adds to the next number's first limb, is zero.
+  below ``2^48`` and carries nothing out.  The transfers give every number a limb more
+  before it could need it (:meth:`~.tiles.Tiles.window`), so ``L`` limbs always suffice
+  and the carry of a number's top limb, which :func:`carry` adds to the next number's
+  first limb, is zero.
 
 >>> x = np.array([2**48 + 5, 7, 0], dtype=np.uint64)    # 5 + 8 * 2^48, redundant
 >>> carry(x)

@@ -14,9 +14,9 @@ degree down (arrays 3 and 4), step by step; the tile below hands them over
 (:meth:`Tile.run`).  Each tile has two rows below its degrees (the lower one stays zero)
 and one above, so every read of a step stays inside the tile.
 
->>> tiles = Tiles(heights=3, degrees=10, limbs=2, tile_elements=40)
+>>> tiles = Tiles(heights=3, degrees=10, widest=2, tile_elements=40)
 >>> [(t.first, t.span) for t in tiles.tiles], tiles.row
-([(0, 5), (5, 5)], 8)
+([(0, 5), (5, 5)], 4)
 """
 from __future__ import annotations
 
@@ -27,10 +27,14 @@ import numpy as np
 
 from .limbs import Limbs, carry
 
-__all__ = ["ARRAYS", "STATE_ARRAYS", "TILE_ELEMENTS", "Slots", "Step", "Tile", "Tiles"]
+__all__ = ["ARRAYS", "STATE_ARRAYS", "TILE_ELEMENTS", "WIDEN_LIMBS", "Slots", "Step", "Tile", "Tiles"]
 
 #: Elements of one array of a tile: 7 such arrays of ``uint64`` stay in the level-3 cache.
 TILE_ELEMENTS = 1 << 17
+
+#: Limbs added to every number at a time, when one needs its top limb (a copy of all
+#: the arrays: the fewer the better, but each is work on every step after).
+WIDEN_LIMBS = 4
 
 #: Arrays of a transfer: five of state, then two of scratch.
 ARRAYS = 7
@@ -73,22 +77,27 @@ class Tile:
         return Slots(2 * row, (2 + self.span) * row, limbs, row)
 
     def widen(self, old: int, new: int, slots: int) -> None:
-        """Give every number ``new`` limbs instead of ``old`` (the new ones zero)."""
+        """Give every number ``new`` limbs instead of ``old`` (the new ones zero; the
+        scratch arrays start afresh)."""
         for i, x in enumerate(self.arrays):
             wide = np.zeros((self.span + 3) * slots * new, dtype=np.uint64)
-            wide.reshape(-1, slots, new)[:, :, :old] = x.reshape(-1, slots, old)
+            if i < STATE_ARRAYS:
+                wide.reshape(-1, slots, new)[:, :, :old] = x.reshape(-1, slots, old)
             self.arrays[i] = wide
 
-    def run(self, steps: int, step: Step, below: Limbs, at: Slots) -> Limbs:
-        """Run ``steps`` steps; ``below[t]`` holds the rows of degree ``first - 1`` of the
-        handed arrays before step ``t``.  Returns this tile's top rows, the same way."""
+    def run(self, steps: int, step: Step, below: Limbs, at: Slots, *, first: bool, last: bool) -> Limbs:
+        """Run ``steps`` steps; ``below[t]`` holds the rows of degree ``self.first - 1``
+        of the handed arrays before step ``t`` (zero, and not copied, for the ``first``
+        tile).  Returns this tile's top rows the same way (unless it is the ``last``)."""
         row, start, stop = at.row, at.start, at.stop
-        handed = np.empty_like(below)
+        handed = below if last else np.empty_like(below)
         s = self.arrays
         for t in range(steps):
             for j, i in enumerate(_HANDED):
-                s[i][row:start] = below[t, j]
-                handed[t, j] = s[i][stop - row:stop]
+                if not first:
+                    s[i][row:start] = below[t, j]
+                if not last:
+                    handed[t, j] = s[i][stop - row:stop]
             s = step(s, at)
         self.arrays = s
         return handed
@@ -97,12 +106,11 @@ class Tile:
 class Tiles:
     """All the degrees ``0 .. degrees - 1`` of a transfer, as tiles."""
 
-    def __init__(self, heights: int, degrees: int, limbs: int, *, widest: int | None = None,
-                 tile_elements: int = TILE_ELEMENTS) -> None:
-        """Numbers of ``limbs`` limbs for now; the tiles are cut for ``widest`` limbs."""
+    def __init__(self, heights: int, degrees: int, *, widest: int, tile_elements: int = TILE_ELEMENTS) -> None:
+        """Numbers of one limb for now; the tiles are cut for ``widest`` limbs."""
         self.slots_per_degree = heights + 1
-        self.limbs = limbs
-        span = max(1, tile_elements // (self.slots_per_degree * (widest or limbs)))
+        self.limbs = 1
+        span = max(1, tile_elements // (self.slots_per_degree * widest))
         self.tiles = [Tile(d, min(span, degrees - d), self.row) for d in range(0, degrees, span)]
 
     @property
@@ -110,27 +118,37 @@ class Tiles:
         """Elements of one degree of an array."""
         return self.slots_per_degree * self.limbs
 
-    def widen(self, limbs: int) -> None:
-        """Hold numbers of ``limbs`` limbs (never fewer than now)."""
-        if limbs > self.limbs:
-            for tile in self.tiles:
-                tile.widen(self.limbs, limbs, self.slots_per_degree)
-            self.limbs = limbs
-
     def window(self, steps: int, step: Step, top_degree: int) -> None:
         """Run ``steps`` steps on every tile that may hold a degree up to ``top_degree``
-        (the others are still zero), then carry (:func:`~.limbs.carry`)."""
+        (the others are still zero), then carry (:func:`~.limbs.carry`).  First, if a
+        number uses its top limb, every number gets :data:`WIDEN_LIMBS` limbs more.  So
+        each number starts below ``2^(48 (L - 1) + 1)`` (its other limbs are below
+        ``2^48 + 2^16``) and, growing at most ``terms^steps < 2^16`` times (a number of a
+        step adds at most ``terms`` of the step before,
+        :func:`~.limbs.steps_between_carries`), fits its ``L`` limbs at every step."""
+        active = [tile for tile in self.tiles if tile.first <= top_degree]
+        if any(x.reshape(-1, self.limbs)[:, -1].any() for tile in active for x in tile.arrays[:STATE_ARRAYS]):
+            for tile in self.tiles:
+                tile.widen(self.limbs, self.limbs + WIDEN_LIMBS, self.slots_per_degree)
+            self.limbs += WIDEN_LIMBS
         below = np.zeros((steps, len(_HANDED), self.row), dtype=np.uint64)
-        for tile in self.tiles:
-            if tile.first > top_degree:
-                break
+        for i, tile in enumerate(active):
             at = tile.slots(self.limbs, self.row)
-            below = tile.run(steps, step, below, at)
+            below = tile.run(steps, step, below, at, first=i == 0, last=i == len(active) - 1)
             for x in tile.arrays[:STATE_ARRAYS]:
                 carry(x[at.start:at.stop])
 
-    def gather(self, array: int, degrees: int) -> Limbs:
-        """Array ``array`` as ``(heights, degrees, limbs)`` (its first ``degrees`` degrees)."""
-        parts = [t.arrays[array][2 * self.row:(2 + t.span) * self.row] for t in self.tiles]
-        whole = np.concatenate(parts).reshape(-1, self.slots_per_degree, self.limbs)[:degrees, :-1]
-        return np.ascontiguousarray(whole.transpose(1, 0, 2))
+    def take(self, degrees: int, *, pad: int = 0) -> Limbs:
+        """The state as one ``(5, heights, degrees + pad, limbs)`` array (the first
+        ``degrees`` degrees, then ``pad`` zero ones), emptying the tiles as it goes."""
+        out = np.zeros((STATE_ARRAYS, self.slots_per_degree - 1, degrees + pad, self.limbs), dtype=np.uint64)
+        for tile in self.tiles:
+            count = min(tile.span, degrees - tile.first)
+            for i in range(STATE_ARRAYS):
+                if count > 0:
+                    own = tile.arrays[i][2 * self.row:(2 + count) * self.row]
+                    out[i, :, tile.first:tile.first + count] = own.reshape(count, self.slots_per_degree, -1)[:, :-1] \
+                        .transpose(1, 0, 2)
+            tile.arrays = []
+        self.tiles = []
+        return out

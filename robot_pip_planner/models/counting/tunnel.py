@@ -2,20 +2,23 @@
 
 ``sum_d f_d y^d`` is ``c T^n s``: the transfer ``T`` (:mod:`.transfer`) applied ``n``
 times to the empty word ``s`` and read by the end covector ``c``.  Splitting it as
-``(c T^(n-k)) (T^k s)``, this module runs ``k = n // 2`` links forwards and pulls the
-covector back over the other ``n - k``: each half has half the steps, half the degrees
-and half the digits of the whole, so together they cost about a quarter of one
-transfer over all ``n`` links.  Both run on numpy arrays of limbs (:mod:`.limbs`,
-:mod:`.tiles`), a few hundred counts times a few hundred degrees, all exact.  What is
-left, ``sum_s a_s(y) b_s(y)`` over the ``5 (w + 1)`` entries ``s`` of both halves, is
-computed modulo primes with matrix products and put together by the Chinese remainder
-theorem (:mod:`.crt`), with enough primes for the number of all cubes ``f(1)``, which
-bounds every ``f_d`` and which the transfer at ``y = 1`` gives exactly.
+``(c T^(n-k)) (T^k s)``, :func:`meet_in_the_middle` runs ``k = n // 2`` links forwards
+and pulls the covector back over the other ``n - k``: each half has half the steps,
+half the degrees and half the digits of the whole, so together they cost about a
+quarter of one transfer over all ``n`` links.  Both run on numpy arrays of limbs
+(:mod:`.limbs`, :mod:`.tiles`), a few hundred counts times a few hundred degrees, all
+exact.  What is left, ``sum_s a_s(y) b_s(y)`` over the ``5 (w + 1)`` entries ``s`` of
+both halves, is computed modulo primes with matrix products and put together by the
+Chinese remainder theorem (:mod:`.crt`), with enough primes for ``f(1)``, the number of
+all cubes, which bounds every ``f_d`` and which the two halves give exactly.
+
+Small complexes are counted faster with Python integers (:mod:`.exact`), which need no
+arrays: :func:`tunnel_f_vector` takes that way below :data:`ARRAYS_FROM`.
 
 >>> tunnel_f_vector(6, 2)
 (53, 81, 30, 1)
 >>> from .exact import exact_tunnel_f_vector
->>> tunnel_f_vector(300, 5) == exact_tunnel_f_vector(300, 5)
+>>> meet_in_the_middle(300, 5) == exact_tunnel_f_vector(300, 5)
 True
 """
 from __future__ import annotations
@@ -23,66 +26,84 @@ from __future__ import annotations
 import numpy as np
 
 from .crt import crt_primes, product_sum, reconstruct
-from .limbs import Limbs, limbs_for, steps_between_carries
-from .tiles import STATE_ARRAYS, Tiles
-from .transfer import BACKWARD, FORWARD, AtOne, Direction, backward_at_one, forward_at_one
+from .exact import exact_tunnel_f_vector
+from .limbs import Limbs, limbs_for, steps_between_carries, to_ints
+from .tiles import TILE_ELEMENTS, Tiles
+from .transfer import BACKWARD, FORWARD, Direction
 
-__all__ = ["tunnel_f_vector"]
+__all__ = ["ARRAYS_FROM", "meet_in_the_middle", "tunnel_f_vector"]
+
+#: From this many ``links^2 * (heights)`` on, the arrays are faster than Python integers
+#: (about 2 ms either way; ``benchmarks/bench_counts.py --ways`` shows both).
+ARRAYS_FROM = 300_000
 
 
 def tunnel_f_vector(links: int, width: int) -> tuple[int, ...]:
     """The f-vector of the state complex of the arm of ``links`` links in a tunnel of
-    width ``width`` (see the module docstring).  Heights above ``links`` are never
-    reached, so the time grows with ``min(width, links)``."""
+    width ``width``: by :func:`meet_in_the_middle`, or for small complexes (below
+    :data:`ARRAYS_FROM`) by :func:`~.exact.exact_tunnel_f_vector`.  Heights above
+    ``links`` are never reached, so the time grows with ``min(width, links)``."""
+    if links * links * (min(width, links) + 1) < ARRAYS_FROM:
+        return exact_tunnel_f_vector(links, width)
+    return meet_in_the_middle(links, width)
+
+
+def meet_in_the_middle(links: int, width: int, *, tile_elements: int = TILE_ELEMENTS) -> tuple[int, ...]:
+    """The tunnel arm's f-vector by the transfer from both ends (see the module
+    docstring), on tiles of about ``tile_elements`` numbers per array."""
     n, heights = links, min(width, links) + 1
     k = n // 2
-    forward_sums, left_at_one = forward_at_one(k, heights)
-    backward_sums, right_at_one = backward_at_one(n - k, heights)
-    cubes = int(sum((a * b).sum() for a, b in zip(left_at_one, _pulled_at_one(right_at_one), strict=True)))
-    a = _gather(_run(k, heights, forward_sums, FORWARD), FORWARD.top_degree(k))
-    b = _pulled(_gather(_run(n - k, heights, backward_sums, BACKWARD), BACKWARD.top_degree(n - k)))
-    primes = crt_primes(cubes)
-    f = reconstruct(product_sum(a.reshape(-1, *a.shape[2:]), b.reshape(-1, *b.shape[2:]), primes), primes)
+    a = _gather(_run(k, heights, FORWARD, tile_elements), FORWARD.top_degree(k))
+    b = _pulled(_run(n - k, heights, BACKWARD, tile_elements), BACKWARD.top_degree(n - k))
+    primes = crt_primes(_at_one(a, b))
+    f = reconstruct(product_sum(a, b, primes), primes)
     while len(f) > 1 and f[-1] == 0:
         f.pop()
     return tuple(f)
 
 
-def _run(steps: int, heights: int, sums: list[int], way: Direction) -> Tiles:
+def _run(steps: int, heights: int, way: Direction, tile_elements: int) -> Tiles:
     """The arrays after ``steps`` steps of ``way`` from its start, carried every
-    :func:`~.limbs.steps_between_carries` steps, with as many limbs as the counts at
-    ``y = 1`` (``sums``, after each step) need: every count is at most their sum."""
-    tiles = Tiles(heights, way.top_degree(steps) + 1, 1, widest=limbs_for(max(sums)))
+    :func:`~.limbs.steps_between_carries` steps."""
+    # the counts grow about 2.9 times per step both ways (at most 3 times forwards): the
+    # tiles are cut for that many limbs at the end
+    tiles = Tiles(heights, way.top_degree(steps) + 1, widest=limbs_for(3 ** steps) + 1, tile_elements=tile_elements)
     lowest = tiles.tiles[0]
     way.start(lowest.arrays, lowest.slots(tiles.limbs, tiles.row), heights)
     every, done = steps_between_carries(way.terms), 0
     while done < steps:
         end = min(steps, done + every)
-        tiles.widen(limbs_for(sums[end]))
         tiles.window(end - done, way.step, way.top_degree(end))
         done = end
     return tiles
 
 
 def _gather(tiles: Tiles, top_degree: int) -> Limbs:
-    """The five arrays of state as one ``(5, heights, degrees, limbs)`` array."""
-    return np.stack([tiles.gather(i, top_degree + 1) for i in range(STATE_ARRAYS)])
+    """The forward counts ``(E, V_N, V_S, P', Q')``, one ``(degrees, limbs)`` row of
+    coefficients per entry (five times ``heights`` rows)."""
+    out = tiles.take(top_degree + 1)
+    return out.reshape(-1, *out.shape[2:])
 
 
-def _pulled(right: Limbs) -> Limbs:
-    """The covector's counts ``(E*, V_N*, V_S*, A, B)``, shape ``(5, heights, degrees,
-    limbs)``, as the coefficients of the forward entries ``(E, V_N, V_S, P', Q')``: a
-    ``P'`` at height ``h`` ends in a square ``[NE]`` counted by ``y A[h + 1]``, a ``Q'`` in
-    one ``[SE]`` by ``y B[h - 1]``."""
-    out = np.zeros((STATE_ARRAYS, right.shape[1], right.shape[2] + 1, right.shape[3]), dtype=np.uint64)
-    out[:3, :, :-1] = right[:3]
-    out[3, :-1, 1:] = right[3, 1:]
-    out[4, 1:, 1:] = right[4, :-1]
-    return out
+def _pulled(tiles: Tiles, top_degree: int) -> Limbs:
+    """The covector's counts ``(E*, V_N*, V_S*, A, B)`` as the coefficients of the forward
+    entries ``(E, V_N, V_S, P', Q')``, in :func:`_gather`'s rows: a ``P'`` at height ``h``
+    ends in a square ``[NE]`` counted by ``y A[h + 1]``, a ``Q'`` in one ``[SE]`` by
+    ``y B[h - 1]``."""
+    out = tiles.take(top_degree + 1, pad=1)
+    out[3, :-1, 1:] = out[3, 1:, :-1]  # numpy copies overlapping ranges first
+    out[4, 1:, 1:] = out[4, :-1, :-1]
+    out[3, -1] = out[4, 0] = out[3:, :, 0] = 0
+    return out.reshape(-1, *out.shape[2:])
 
 
-def _pulled_at_one(right: list[AtOne]) -> list[AtOne]:
-    """:func:`_pulled` at ``y = 1``, one count per height."""
-    a, b = np.zeros_like(right[3]), np.zeros_like(right[4])
-    a[:-1], b[1:] = right[3][1:], right[4][:-1]
-    return [*right[:3], a, b]
+def _at_one(a: Limbs, b: Limbs) -> int:
+    """``sum_s a_s(1) b_s(1)``, exactly: ``f(1)``, the number of all cubes, at least every
+    ``f_d``.  (A sum of up to ``2^15`` limbs below ``2^49`` stays below ``2^64``, and one
+    limb more holds it.)"""
+    def at_one(x: Limbs) -> list[int]:
+        sums = np.zeros((x.shape[0], x.shape[2] + 1), dtype=np.uint64)
+        sums[:, :-1] = x.sum(axis=1)
+        return to_ints(sums)
+
+    return sum(x * y for x, y in zip(at_one(a), at_one(b), strict=True))
