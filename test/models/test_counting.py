@@ -25,11 +25,13 @@ from robot_pip_planner.models.counting import (
 from robot_pip_planner.models.counting.blas import one_blas_thread, openblas_threads
 from robot_pip_planner.models.counting.crt import (
     EXACT_BELOW,
+    MAX_BOUND_BITS,
     MAX_DOT_TERMS,
     PRIME_BITS,
     RESIDUE_BOUND,
     balanced_mod,
     crt_primes,
+    pieces,
     product_sum,
     reconstruct,
 )
@@ -214,7 +216,8 @@ def test_product_sum_equals_python_integers(pairs, da, db, bits, options):
     expected = poly_product_sum(a, b)
     primes = crt_primes(max(expected))
     width = limbs_for(top)
-    assert reconstruct(product_sum(as_limbs(a, width), as_limbs(b, width), primes, **options), primes) == expected
+    got = product_sum(pieces(as_limbs(a, width)), pieces(as_limbs(b, width)), primes, **options)
+    assert reconstruct(got, primes) == expected
 
 
 def test_crt_primes_are_the_fewest_largest_primes():
@@ -223,6 +226,9 @@ def test_crt_primes_are_the_fewest_largest_primes():
         assert all(p < 2**PRIME_BITS and all(p % d for d in range(2, int(p**0.5) + 1)) for p in primes)
         assert prod(primes) > bound and (not primes or prod(primes[:-1]) <= bound)
         assert list(primes) == sorted(primes, reverse=True) and len(set(primes)) == len(primes)
+    assert min(crt_primes(2**MAX_BOUND_BITS - 1)) > 2**(PRIME_BITS - 1)  # where the residues stay exact
+    with pytest.raises(InvalidInputError, match=f"at most {MAX_BOUND_BITS} bits, not {MAX_BOUND_BITS + 1}"):
+        crt_primes(2**MAX_BOUND_BITS)
     first = crt_primes(2**200)
     assert all(all(q % d for d in range(2, int(q**0.5) + 1)) == (q in first)
                for q in range(first[-1], 2**PRIME_BITS))  # no prime skipped

@@ -11,12 +11,13 @@ computes it exactly, as Python integers, for arms of up to
     transfer over the links (:mod:`.exact` says what it counts), run from both ends
     on numpy arrays of exact limbs and met in the middle modulo primes
     (:mod:`.tunnel`); :func:`~.exact.exact_tunnel_f_vector` is the same transfer with
-    Python integers only, the reference.
+    Python integers only, the reference, and the faster way for small complexes.
 
 Modules: :mod:`.packing` (polynomials packed into Python integers), :mod:`.series`,
 :mod:`.exact`, :mod:`.limbs` (exact integers as numpy limbs), :mod:`.tiles` (a
 transfer's arrays, cut for the cache), :mod:`.transfer` (the tunnel's steps),
-:mod:`.crt` (sums of products modulo primes), :mod:`.tunnel`.
+:mod:`.crt` (sums of products modulo primes), :mod:`.blas` (one BLAS thread for those),
+:mod:`.tunnel`.
 
 Examples
 --------

@@ -1,10 +1,11 @@
 """Sums of products of polynomials with huge coefficients, by the Chinese remainder theorem.
 
 :func:`product_sum` computes ``c(y) = sum_s a_s(y) b_s(y)`` for a few hundred pairs of
-polynomials whose coefficients are exact integers held as limbs (:mod:`.limbs`): modulo
-each of a few hundred primes ``2^22 < p < 2^23`` (:data:`PRIME_BITS`), where all of it
-is matrix products in ``float64`` (BLAS), and then exactly by the Chinese remainder
-theorem (:func:`reconstruct`).  Why the floating point is exact:
+polynomials whose coefficients are exact integers held as limbs (:mod:`.limbs`), cut
+into 24-bit :func:`pieces`: modulo each of a few hundred primes ``2^22 < p < 2^23``
+(:data:`PRIME_BITS`), where all of it is matrix products in ``float64`` (BLAS), and then
+exactly by the Chinese remainder theorem (:func:`reconstruct`).  Why the floating point
+is exact:
 
 * every value is an integer, and an integer below ``2^53`` in size is a ``float64``;
 * residues are *balanced*: ``r = x - rint(x / p) p`` with ``|x| < 2^53 - 2^23``.  The
@@ -13,9 +14,11 @@ theorem (:func:`reconstruct`).  Why the floating point is exact:
   (:func:`balanced_mod`); ``rint(x / p) p`` and ``r`` are integers below ``2^53``, exact;
 * a product of two residues is below ``(2^22 + 8)^2`` and a dot product adds at most
   :data:`MAX_DOT_TERMS` of them to a residue, so every partial sum, in whatever order
-  BLAS adds, is an integer below ``2^53 - 2^23`` and exact (a limb is first cut into
-  24-bit pieces, whose products with ``2^(24 j) mod p`` are below ``2^46``:
-  :data:`_PIECES_PER_DOT`).
+  BLAS adds, is an integer below ``2^53 - 2^23`` and exact; so are the residues of a
+  number, dot products of its pieces (below ``2^24``) and of ``2^(24 j) mod p`` (below
+  ``2^22`` in size), at most :data:`_PIECES_PER_DOT` at a time;
+* Karatsuba's sums and differences, and the sums along a grid's antidiagonals, add a
+  few residues, or at most a degree's worth: far below ``2^53``.
 
 The primes are enough when their product exceeds a bound on every coefficient
 (:func:`crt_primes`): a nonnegative integer below the product is its residues' only
@@ -24,7 +27,7 @@ preimage there.
 >>> a = np.array([[[3, 0], [1, 0]]], dtype=np.uint64)      # one pair: a(y) = 3 + y
 >>> b = np.array([[[2**50, 0], [0, 0], [5, 0]]], dtype=np.uint64)  # as limbs (2 each)
 >>> primes = crt_primes(2**60)
->>> reconstruct(product_sum(a, b, primes), primes) == [3 * 2**50, 2**50, 15, 5]
+>>> reconstruct(product_sum(pieces(a), pieces(b), primes), primes) == [3 * 2**50, 2**50, 15, 5]
 True
 """
 from __future__ import annotations
@@ -35,17 +38,24 @@ from functools import cache
 import numpy as np
 import numpy.typing as npt
 
+from ...errors import InvalidInputError
 from .blas import one_blas_thread
 from .limbs import LIMB_BITS, Limbs, settle
 
-__all__ = ["EXACT_BELOW", "KARATSUBA_DEGREES", "MAX_DOT_TERMS", "PRIMES_PER_BATCH", "PRIMES_PER_GROUP", "PRIME_BITS", "RESIDUE_BOUND",
-           "ROWS_PER_BATCH", "balanced_mod", "crt_primes", "product_sum", "reconstruct"]
+__all__ = [
+    "EXACT_BELOW", "KARATSUBA_DEGREES", "MAX_BOUND_BITS", "MAX_DOT_TERMS", "PRIMES_PER_BATCH", "PRIMES_PER_GROUP", "PRIME_BITS",
+    "RESIDUE_BOUND", "ROWS_PER_BATCH", "Pieces", "balanced_mod", "crt_primes", "pieces", "product_sum", "reconstruct",
+]
 
 #: The primes are the largest below ``2^PRIME_BITS``.
 PRIME_BITS = 23
 
 #: Where :func:`balanced_mod` is exact: integers ``x`` with ``|x| < EXACT_BELOW``.
 EXACT_BELOW = (1 << 53) - (1 << PRIME_BITS)
+
+#: Most bits of the numbers :func:`crt_primes` finds primes for (the tunnel's ``f(1)`` has
+#: at most about 4200 at 2000 links; a few thousand primes, all above ``2^22``).
+MAX_BOUND_BITS = 1 << 16
 
 #: A bound on the size of balanced residues (see the module docstring).
 RESIDUE_BOUND = (1 << (PRIME_BITS - 1)) + 8
@@ -79,16 +89,22 @@ _SIEVE_WINDOW = 1 << 14
 
 Floats = npt.NDArray[np.float64]
 
+#: Numbers cut into 24-bit pieces (:func:`pieces`).
+Pieces = npt.NDArray[np.float32]
+
 
 def crt_primes(bound: int) -> tuple[int, ...]:
     """The fewest of the largest primes below ``2^PRIME_BITS`` whose product exceeds
-    ``bound``.
+    ``bound`` (of at most :data:`MAX_BOUND_BITS` bits).
 
     >>> crt_primes(10)
     (8388593,)
     >>> len(crt_primes(2**1000))                    # each prime holds almost 23 bits
     44
     """
+    if bound.bit_length() > MAX_BOUND_BITS:
+        raise InvalidInputError(f"the remainder theorem here takes numbers of at most {MAX_BOUND_BITS} bits, "
+                                f"not {bound.bit_length()}")
     chosen: list[int] = []
     product, window = 1, 0
     while product <= bound:
@@ -113,12 +129,24 @@ def _sieve_window(i: int) -> tuple[int, ...]:
     return tuple(int(p) for p in (np.flatnonzero(sieve) + lo)[::-1])
 
 
-def product_sum(a: Limbs, b: Limbs, primes: tuple[int, ...], *, batch: int = PRIMES_PER_BATCH,
+def pieces(x: Limbs) -> Pieces:
+    """The numbers of ``x`` (``(pairs, degrees, limbs)``) cut into 24-bit pieces, lowest
+    first: ``(pairs, degrees, 2 limbs)`` in ``float32``, which holds them exactly."""
+    rows = x.reshape(-1, x.shape[-1])
+    out = np.empty((len(rows), 2 * rows.shape[1]), dtype=np.float32)
+    for r in range(0, len(rows), ROWS_PER_BATCH):
+        limbs = settle(rows[r:r + ROWS_PER_BATCH])
+        out[r:r + len(limbs), 0::2] = limbs & np.uint64((1 << _PIECE_BITS) - 1)
+        out[r:r + len(limbs), 1::2] = limbs >> np.uint64(_PIECE_BITS)
+    return out.reshape(*x.shape[:2], -1)
+
+
+def product_sum(a: Pieces, b: Pieces, primes: tuple[int, ...], *, batch: int = PRIMES_PER_BATCH,
                 group: int = PRIMES_PER_GROUP, karatsuba: int = KARATSUBA_DEGREES) -> Floats:
     """The balanced residues of the coefficients ``c_t`` of ``c(y) = sum_s a_s(y) b_s(y)``,
-    one row per prime: ``a`` and ``b`` are ``(pairs, degrees, limbs)`` arrays.  The
-    residues are taken ``group`` primes at a time, the products ``batch`` primes at a time
-    (Karatsuba above ``karatsuba`` degrees)."""
+    one row per prime: ``a`` and ``b`` are the :func:`pieces` of ``(pairs, degrees,
+    limbs)`` arrays.  The residues are taken ``group`` primes at a time, the products
+    ``batch`` primes at a time (Karatsuba above ``karatsuba`` degrees)."""
     out = np.empty((len(primes), a.shape[1] + b.shape[1] - 1))
     with one_blas_thread():
         for g in range(0, len(primes), group):
@@ -181,30 +209,21 @@ def reconstruct(residues: Floats, primes: tuple[int, ...]) -> list[int]:
     return [sum(r * e for r, e in zip(col, basis, strict=True)) % whole for col in columns]
 
 
-def _residues(x: Limbs, primes: tuple[int, ...]) -> npt.NDArray[np.float32]:
-    """``(primes, pairs, degrees)``: the balanced residues of the numbers of
-    ``x`` (``(pairs, degrees, limbs)``), exact in ``float32`` (below ``2^24``)."""
+def _residues(x: Pieces, primes: tuple[int, ...]) -> npt.NDArray[np.float32]:
+    """``(primes, pairs, degrees)``: the balanced residues of the numbers whose
+    :func:`pieces` are ``x``, exact in ``float32`` (below ``2^24`` in size)."""
     p = np.array(primes, dtype=np.float64)
     rows = x.reshape(-1, x.shape[-1])
-    weights = np.array([[_balanced(1 << (_PIECE_BITS * j), q) for q in primes] for j in range(2 * rows.shape[1])],
+    weights = np.array([[_balanced(1 << (_PIECE_BITS * j), q) for q in primes] for j in range(rows.shape[1])],
                        dtype=np.float64)
     out = np.empty((len(primes), len(rows)), dtype=np.float32)
     for r in range(0, len(rows), ROWS_PER_BATCH):
-        pieces = _pieces(rows[r:r + ROWS_PER_BATCH])
-        acc = np.zeros((len(primes), len(pieces)))
-        for j in range(0, pieces.shape[1], _PIECES_PER_DOT):  # |acc| + a dot product < 2^53 - 2^23
-            acc = balanced_mod(acc + weights[j:j + _PIECES_PER_DOT].T @ pieces[:, j:j + _PIECES_PER_DOT].T, p[:, None])
-        out[:, r:r + len(pieces)] = acc
+        chunk = rows[r:r + ROWS_PER_BATCH].astype(np.float64)
+        acc = np.zeros((len(primes), len(chunk)))
+        for j in range(0, chunk.shape[1], _PIECES_PER_DOT):  # |acc| + a dot product < 2^53 - 2^23
+            acc = balanced_mod(acc + weights[j:j + _PIECES_PER_DOT].T @ chunk[:, j:j + _PIECES_PER_DOT].T, p[:, None])
+        out[:, r:r + len(chunk)] = acc
     return out.reshape(len(primes), *x.shape[:2])
-
-
-def _pieces(rows: Limbs) -> Floats:
-    """Every number of ``(numbers, limbs)`` as a row of 24-bit pieces, lowest first."""
-    limbs = settle(rows)
-    out = np.empty((len(limbs), 2 * limbs.shape[1]))
-    out[:, 0::2] = limbs & np.uint64((1 << _PIECE_BITS) - 1)
-    out[:, 1::2] = limbs >> np.uint64(_PIECE_BITS)
-    return out
 
 
 def _balanced(x: int, p: int) -> int:

@@ -20,12 +20,20 @@ link).  With ``(E*, V_N*, V_S*)`` and the previous ``V_N*``, ``V_S*`` as ``(A, B
 so that ``sum f_d y^d`` is the covector after ``n - k`` pulls applied to the counts
 after ``k`` links, for any ``k`` (:mod:`.tunnel`).  A forward number is a sum of at most
 :data:`FORWARD_TERMS` numbers of the step before, a pulled one of at most
-:data:`BACKWARD_TERMS`; :func:`forward_at_one` and :func:`backward_at_one` give the same
-counts at ``y = 1`` exactly, bounds on every coefficient.
+:data:`BACKWARD_TERMS` (which bounds how often the limbs must carry).
 
->>> sums, (e, vn, vs, pp, qp) = forward_at_one(1, heights=3)
->>> sums, list(e), list(vn), list(pp)   # E and N, and the empty word as P' and as Q'
-([1, 4], [1, 0, 0], [0, 1, 0], [1, 0, 0])
+The steps work on the flat arrays of :mod:`.tiles`, a tile at a time: one height is
+``limbs`` elements, one degree (a factor ``y``) a row.  A move to the height above the
+top one or below 0 lands in a guard slot, which the step clears.
+
+>>> from .tiles import Tiles
+>>> tiles = Tiles(heights=3, degrees=2, widest=1)   # w = 2: heights 0, 1, 2
+>>> lowest = tiles.tiles[0]
+>>> at = lowest.slots(tiles.limbs, tiles.row)
+>>> FORWARD.start(lowest.arrays, at, 3)
+>>> tiles.window(1, FORWARD.step, top_degree=0)      # one link: E or N, and P' = Q' = the empty word
+>>> tiles.take(1)[:, :, 0, 0].tolist()               # (E, V_N, V_S, P', Q') by height
+[[1, 0, 0], [0, 1, 0], [0, 0, 0], [1, 0, 0], [1, 0, 0]]
 """
 from __future__ import annotations
 
@@ -33,23 +41,18 @@ from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
-import numpy.typing as npt
 
 from .limbs import Limbs
 from .tiles import Slots, Step
 
-__all__ = ["BACKWARD", "BACKWARD_TERMS", "FORWARD", "FORWARD_TERMS", "AtOne", "Direction", "backward_at_one",
-           "backward_start", "backward_step", "backward_top_degree", "forward_at_one", "forward_start", "forward_step",
-           "forward_top_degree"]
+__all__ = ["BACKWARD", "BACKWARD_TERMS", "FORWARD", "FORWARD_TERMS", "Direction", "backward_start", "backward_step",
+           "backward_top_degree", "forward_start", "forward_step", "forward_top_degree"]
 
 #: Most numbers of the step before that a number of a forward step adds.
 FORWARD_TERMS = 3
 
 #: Most numbers of the covector before that a number of a pulled covector adds.
 BACKWARD_TERMS = 5
-
-#: One count per height, as exact Python integers (an object array).
-AtOne = npt.NDArray[np.object_]
 
 
 def forward_step(s: list[Limbs], at: Slots) -> list[Limbs]:
@@ -123,35 +126,3 @@ FORWARD = Direction(forward_step, FORWARD_TERMS, forward_start, forward_top_degr
 
 #: The transposed transfer, from the end.
 BACKWARD = Direction(backward_step, BACKWARD_TERMS, backward_start, backward_top_degree)
-
-
-def forward_at_one(steps: int, heights: int) -> tuple[list[int], list[AtOne]]:
-    """The transfer at ``y = 1``: the sum of all its counts after each of ``0..steps``
-    links, and the counts ``(E, V_N, V_S, P', Q')`` after the last."""
-    e, vn, vs, pp, qp = (np.zeros(heights, dtype=object) for _ in range(5))
-    e[0] = 1
-    sums = [1]
-    for _ in range(steps):
-        p, q = e + vn, e + vs
-        e, vn, vs = p + vs, np.zeros(heights, dtype=object), np.zeros(heights, dtype=object)
-        vn[1:], vs[:-1] = (p + pp)[:-1], (q + qp)[1:]
-        pp, qp = p, q
-        sums.append(int((e + vn + vs + pp + qp).sum()))
-    return sums, [e, vn, vs, pp, qp]
-
-
-def backward_at_one(steps: int, heights: int) -> tuple[list[int], list[AtOne]]:
-    """The transposed transfer at ``y = 1``: the sum of all the covector's counts after
-    each of ``0..steps`` pulls, and the covector ``(E*, V_N*, V_S*, A, B)`` after the last."""
-    ee, vn, vs, va, vb = (np.ones(heights, dtype=object) for _ in range(5))
-    va[0] = vb[-1] = 0
-    sums = [int((ee + vn + vs + va + vb).sum())]
-    for _ in range(steps):
-        t, u = np.zeros(heights, dtype=object), ee.copy()
-        t[1:] = (vs + vb)[:-1]
-        u[:-1] += va[1:]
-        new_vn = u.copy()
-        new_vn[:-1] += vn[1:]
-        ee, vn, vs, va, vb = new_vn + t, new_vn, ee + t, vn, vs
-        sums.append(int((ee + vn + vs + va + vb).sum()))
-    return sums, [ee, vn, vs, va, vb]

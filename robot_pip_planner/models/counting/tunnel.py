@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .crt import crt_primes, product_sum, reconstruct
+from .crt import Pieces, crt_primes, pieces, product_sum, reconstruct
 from .exact import exact_tunnel_f_vector
 from .limbs import Limbs, limbs_for, steps_between_carries, to_ints
 from .tiles import TILE_ELEMENTS, Tiles
@@ -51,15 +51,24 @@ def tunnel_f_vector(links: int, width: int) -> tuple[int, ...]:
 def meet_in_the_middle(links: int, width: int, *, tile_elements: int = TILE_ELEMENTS) -> tuple[int, ...]:
     """The tunnel arm's f-vector by the transfer from both ends (see the module
     docstring), on tiles of about ``tile_elements`` numbers per array."""
-    n, heights = links, min(width, links) + 1
-    k = n // 2
-    a = _gather(_run(k, heights, FORWARD, tile_elements), FORWARD.top_degree(k))
-    b = _pulled(_run(n - k, heights, BACKWARD, tile_elements), BACKWARD.top_degree(n - k))
-    primes = crt_primes(_at_one(a, b))
+    a, b, cubes = _halves(links, min(width, links) + 1, tile_elements)
+    primes = crt_primes(cubes)
     f = reconstruct(product_sum(a, b, primes), primes)
     while len(f) > 1 and f[-1] == 0:
         f.pop()
     return tuple(f)
+
+
+def _halves(n: int, heights: int, tile_elements: int) -> tuple[Pieces, Pieces, int]:
+    """The counts after ``n // 2`` links and the covector after the other pulls, as
+    :func:`~.crt.pieces` in the same rows, and ``f(1)``."""
+    k = n // 2
+    left = _gather(_run(k, heights, FORWARD, tile_elements), FORWARD.top_degree(k))
+    right = _pulled(_run(n - k, heights, BACKWARD, tile_elements), BACKWARD.top_degree(n - k))
+    cubes = _at_one(left, right)
+    a = pieces(left)
+    del left  # let the limbs go before the next pieces
+    return a, pieces(right), cubes
 
 
 def _run(steps: int, heights: int, way: Direction, tile_elements: int) -> Tiles:
