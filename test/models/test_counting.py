@@ -157,7 +157,7 @@ def test_tiles_of_any_size_count_the_same():
 
 def test_either_side_of_the_switch_to_arrays():
     for w in (1, 4, 64):
-        small = max(n for n in range(1, MAX_LINKS) if n * n * (min(w, n) + 1) < ARRAYS_FROM)
+        small = max(n for n in range(1, MAX_LINKS) if n * (min(w, n) + 1) < ARRAYS_FROM)
         for n in (small, small + 1):
             assert tunnel_f_vector(n, w) == exact_tunnel_f_vector(n, w) == meet_in_the_middle(n, w), (n, w)
 
@@ -248,6 +248,9 @@ def test_balanced_residues_are_exact_at_the_bounds():
 def test_one_blas_thread_and_back():
     before = openblas_threads()
     with one_blas_thread():
+        assert all(n == 1 for n in openblas_threads())
+        with one_blas_thread():  # nested, as from another thread: still one, and back only at the end
+            pass
         assert all(n == 1 for n in openblas_threads())
     assert openblas_threads() == before
 

@@ -17,6 +17,7 @@ library cannot be found, it changes nothing.
 from __future__ import annotations
 
 import ctypes
+import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from functools import cache
@@ -31,19 +32,38 @@ _FUNCTIONS = (("scipy_openblas_set_num_threads64_", "scipy_openblas_get_num_thre
 
 _Counter = tuple[Callable[[int], None], Callable[[], int]]
 
+class _Blocks:
+    """The open :func:`one_blas_thread` blocks: how many, and the thread counts the first
+    one found (behind a lock: blocks may open and close in several threads)."""
+
+    def __init__(self) -> None:
+        self.lock = threading.Lock()
+        self.open = 0
+        self.saved: list[int] = []
+
+
+_BLOCKS = _Blocks()
+
 
 @contextmanager
 def one_blas_thread() -> Iterator[None]:
-    """Run the block with OpenBLAS on one thread (see the module docstring)."""
+    """Run the block with OpenBLAS on one thread (see the module docstring).  Blocks may
+    overlap, in threads or nested: the count is set back when the last one ends."""
     counters = _openblas_counters()
-    before = [get() for _, get in counters]
-    for put, _ in counters:
-        put(1)
+    with _BLOCKS.lock:
+        if _BLOCKS.open == 0:
+            _BLOCKS.saved = [get() for _, get in counters]
+            for put, _ in counters:
+                put(1)
+        _BLOCKS.open += 1
     try:
         yield
     finally:
-        for (put, _), n in zip(counters, before, strict=True):
-            put(n)
+        with _BLOCKS.lock:
+            _BLOCKS.open -= 1
+            if _BLOCKS.open == 0:
+                for (put, _), n in zip(counters, _BLOCKS.saved, strict=True):
+                    put(n)
 
 
 def openblas_threads() -> tuple[int, ...]:

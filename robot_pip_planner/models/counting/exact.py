@@ -12,8 +12,8 @@ and remembers the height and whether the last link may face ``N``, ``S`` or only
 Here the polynomials of every height are packed into one Python integer
 (:class:`~.packing.Packing`, with ``b`` bits per coefficient bounded beforehand by a
 pass at ``y = 1``), so a step is a dozen operations on big integers.  No floating point
-is involved.  :func:`~.tunnel.tunnel_f_vector` computes the same numbers faster; this
-is the reference the tests hold it to.
+is involved.  :func:`~.tunnel.meet_in_the_middle` computes the same numbers faster but
+for small complexes; this is the reference the tests hold it to.
 
 >>> exact_tunnel_f_vector(6, 2)
 (53, 81, 30, 1)

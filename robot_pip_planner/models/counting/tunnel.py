@@ -33,9 +33,10 @@ from .transfer import BACKWARD, FORWARD, Direction
 
 __all__ = ["ARRAYS_FROM", "meet_in_the_middle", "tunnel_f_vector"]
 
-#: From this many ``links^2 * (heights)`` on, the arrays are faster than Python integers
-#: (about 2 ms either way; ``benchmarks/bench_counts.py --ways`` shows both).
-ARRAYS_FROM = 300_000
+#: From this many ``links * heights`` on, the arrays are faster than Python integers:
+#: a step of the arrays costs some 20 microseconds whatever its size, one of the
+#: integers grows with ``links * heights`` (``benchmarks/bench_counts.py --ways``).
+ARRAYS_FROM = 1200
 
 
 def tunnel_f_vector(links: int, width: int) -> tuple[int, ...]:
@@ -43,7 +44,7 @@ def tunnel_f_vector(links: int, width: int) -> tuple[int, ...]:
     width ``width``: by :func:`meet_in_the_middle`, or for small complexes (below
     :data:`ARRAYS_FROM`) by :func:`~.exact.exact_tunnel_f_vector`.  Heights above
     ``links`` are never reached, so the time grows with ``min(width, links)``."""
-    if links * links * (min(width, links) + 1) < ARRAYS_FROM:
+    if links * (min(width, links) + 1) < ARRAYS_FROM:
         return exact_tunnel_f_vector(links, width)
     return meet_in_the_middle(links, width)
 
