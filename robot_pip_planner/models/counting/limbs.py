@@ -70,8 +70,9 @@ def carry(x: Limbs) -> None:
 
 
 def settle(rows: Limbs) -> Limbs:
-    """The numbers of ``rows`` (one per row, shape ``(N, L)``) with every limb below
-    ``2^48``: the carries run through the whole row.  They must fit ``L`` limbs."""
+    """The numbers of ``rows`` (one per row, shape ``(N, L)``, limbs below ``2^63``)
+    with every limb below ``2^48``: the carries run through the whole row.  They must
+    fit ``L`` limbs."""
     out = rows.copy()
     for i in range(out.shape[1] - 1):
         out[:, i + 1] += out[:, i] >> _SHIFT

@@ -103,7 +103,9 @@ def _pulled(tiles: Tiles, top_degree: int) -> Limbs:
     out = tiles.take(top_degree + 1, pad=1)
     out[3, :-1, 1:] = out[3, 1:, :-1]  # numpy copies overlapping ranges first
     out[4, 1:, 1:] = out[4, :-1, :-1]
-    out[3, -1] = out[4, 0] = out[3:, :, 0] = 0
+    out[3, -1] = 0  # no square [NE] from the top height,
+    out[4, 0] = 0  # none [SE] from height 0,
+    out[3:, :, 0] = 0  # and every square counts y
     return out.reshape(-1, *out.shape[2:])
 
 
