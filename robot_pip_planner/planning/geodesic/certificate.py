@@ -20,28 +20,24 @@ from .problem import Problem, hasse_covers
 def walk_flow(prob: Problem, weights: np.ndarray) -> np.ndarray:
     """Visiting probabilities of the walk source -> sink that leaves every node along
     its outgoing edges in proportion to ``weights`` (uniformly where they vanish).
-    The result is an exact unit flow through the elements."""
-    n = prob.n
+    The result is an exact unit flow through the elements (up to rounding), computed
+    level by level of height, so in ``O(m)`` array work plus one step per level."""
+    n, tails, heads = prob.n, prob.tails, prob.heads
     weights = np.where(np.isfinite(weights), np.maximum(weights, 0.0), 0.0)
+    key = tails + 1  # 0: the source
+    total = np.bincount(key, weights, n + 1)
+    count = np.bincount(key, minlength=n + 1)
+    safe = np.where(total > 0, total, 1.0)
+    frac = np.where(total[key] > 0, weights / safe[key], 1.0 / count[key])
     nu = np.zeros(n)
-
-    def split(rows: np.ndarray) -> np.ndarray:
-        wr = weights[rows]
-        tot = wr.sum()
-        if not tot > 0:
-            return np.full(len(rows), 1.0 / len(rows))
-        out: np.ndarray = wr / tot
-        return out
-
-    heads = prob.heads
-    p = split(prob.source_rows)
-    np.add.at(nu, heads[prob.source_rows], p)
-    for e in prob.order:
-        rows = prob.out_rows[e]
-        p = split(rows) * nu[e]
-        hd = heads[rows]
-        inner = hd < n
-        np.add.at(nu, hd[inner], p[inner])
+    src = tails < 0
+    np.add.at(nu, heads[src], frac[src])
+    rows = np.flatnonzero(~src & (heads < n))
+    level = prob.height[heads[rows]]
+    rows = rows[np.argsort(level, kind="stable")]
+    cuts = np.searchsorted(np.sort(level), np.arange(2, prob.depth + 1))
+    for chunk in np.split(rows, cuts):
+        np.add.at(nu, heads[chunk], frac[chunk] * nu[tails[chunk]])
     return nu
 
 
@@ -65,8 +61,8 @@ def flow_lower_bound(
     >>> round(flow_lower_bound(3, [(0, 2)], {(-1, 0): 4.0, (-1, 1): 1.0}) ** 2, 12)
     5.0
     """
-    cov, order = hasse_covers(num_elements, covers)
-    prob = Problem(int(num_elements), cov, order)
+    cov, _ = hasse_covers(num_elements, covers)
+    prob = Problem(int(num_elements), np.array(cov, dtype=np.int64).reshape(-1, 2))
     w = np.zeros(prob.m)
     if flow:
         index = {(int(a), int(b)): i for i, (a, b) in enumerate(zip(prob.tails, prob.heads))}
