@@ -19,21 +19,25 @@ from pathlib import Path
 from typing import TYPE_CHECKING, TypedDict
 
 from ..errors import InvalidInputError
-from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_text, show
+from ..inputs import MAX_INPUT_BYTES, load_json, read_text, show, show_path
 from ..planning.geodesic import Geodesic, geodesic
 from .common import add_pip_argument, print_json
 
 if TYPE_CHECKING:
     from ..models.pip_file import PipMove
 
-__all__ = ["register", "run", "load_poset", "geodesic_to_json", "format_geodesic"]
+__all__ = ["format_geodesic", "geodesic_to_json", "load_poset", "register", "run"]
 
 _KEYS = ("elements", "covers")
 
-#: Most elements of a poset file: the breakpoints printed are up to |B| x |B| numbers.
-MAX_POSET_ELEMENTS = 1000
+#: Most elements of a poset file (the solver's work limits bound it further:
+#: ``MAX_SOLVE_SECONDS``, ``MAX_FACTOR_NONZEROS`` of :mod:`robot_pip_planner.planning.geodesic`).
+MAX_POSET_ELEMENTS = 250_000
 #: Most covers of a poset file (each one a constraint of the convex program).
-MAX_POSET_COVERS = 5000
+MAX_POSET_COVERS = 2_000_000
+#: Most progress values printed as breakpoints (breakpoints x elements); beyond, the
+#: breakpoints are left out (``null`` in JSON): the intervals determine them.
+MAX_BREAKPOINT_CELLS = 10_000_000
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -109,8 +113,13 @@ def geodesic_to_json(g: Geodesic, names: list[str]) -> dict[str, object]:
         "certified_gap": g.certified_gap,
         "intervals": {name: [float(g.starts[i]), float(g.ends[i])] for i, name in enumerate(names)},
         "times": [float(t) for t in g.times],
-        "breakpoints": [{name: float(row[i]) for i, name in enumerate(names)} for row in g.breakpoints],
+        "breakpoints": [{name: float(row[i]) for i, name in enumerate(names)} for row in g.breakpoints]
+        if _breakpoints_fit(g) else None,
     }
+
+
+def _breakpoints_fit(g: Geodesic) -> bool:
+    return len(g.times) * g.num_elements <= MAX_BREAKPOINT_CELLS
 
 
 def _fmt(x: float) -> str:
@@ -129,8 +138,13 @@ def format_geodesic(g: Geodesic, names: list[str]) -> str:
         width = max(len(n) for n in names)
         for i, name in enumerate(names):
             lines.append(f"  {name:<{width}}  [{_fmt(g.starts[i])}, {_fmt(g.ends[i])}]")
+    if not _breakpoints_fit(g):
+        lines.append(f"breakpoints: {len(g.times)} x {g.num_elements} progress values, more than "
+                     f"MAX_BREAKPOINT_CELLS = {MAX_BREAKPOINT_CELLS}: left out (each element moves "
+                     "linearly over its interval)")
+        return "\n".join(lines)
     lines.append("breakpoints (fraction t of the length: progress of every element):")
-    for t, row in zip(g.times, g.breakpoints):
+    for t, row in zip(g.times, g.breakpoints, strict=False):
         cells = "  ".join(f"{name}={_fmt(row[i])}" for i, name in enumerate(names))
         lines.append(f"  t={_fmt(t):<10} {cells}".rstrip())
     return "\n".join(lines)
@@ -156,7 +170,7 @@ def pip_interval(path: str, start: str | None, goal: str | None) -> tuple[Interv
     model = load_pip_file(path)
     a, b, iv = plan_interval(model, model.home if start is None else start, goal or model.home)
     moves = [model.describe_element(x) for x in iv.elements]
-    moves = [m.inverse() if x in iv.undo else m for x, m in zip(iv.elements, moves)]
+    moves = [m.inverse() if x in iv.undo else m for x, m in zip(iv.elements, moves, strict=False)]
     about: IntervalAbout = {"title": model.title, "start": a, "goal": b, "moves": moves,
              "json": {"pip": model.source, "start": model.state_json(a), "goal": model.state_json(b),
                       "moves": [m.to_json() for m in moves]}}

@@ -29,18 +29,23 @@ True
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
+
+import numpy as np
 
 from ..errors import InvalidInputError
 from ..models.base import Move
 from ..poset.intervals import Interval
+from .course import ArmCourse, ListCourse, StatesView
 
-__all__ = ["EuclideanPath", "euclidean_path", "MAX_EUCLIDEAN_MOVES"]
+__all__ = ["MAX_EUCLIDEAN_MOVES", "EuclideanPath", "euclidean_path"]
 
-#: Most moves (elements of ``B``) of a plan with the Euclidean metric: the geodesic has
-#: up to one breakpoint, and a state, per move.
-MAX_EUCLIDEAN_MOVES = 2000
+#: Most moves (elements of ``B``) of a plan with the Euclidean metric, checked before
+#: the geodesic is computed; the solver's own work limits
+#: (:data:`~robot_pip_planner.planning.geodesic.MAX_SOLVE_SECONDS`,
+#: :data:`~robot_pip_planner.planning.geodesic.MAX_FACTOR_NONZEROS`) bound it below that.
+MAX_EUCLIDEAN_MOVES = 250_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,7 +55,7 @@ class EuclideanPath:
     ``starts[i]``, ``ends[i]``: the interval of the path parameter (fraction of
     :attr:`length`) during which ``moves[i]`` runs.  Breakpoint ``k`` is at parameter
     ``times[k]``; :meth:`progress` gives the fraction of every move done there;
-    ``base_states[k]`` is the state with exactly the moves completed by then applied
+    ``base_states[k]`` (computed when read) is the state with exactly the moves completed by then applied
     (so the point is ``base_states[k]`` plus the moves of :meth:`in_progress`);
     ``vertices[k]`` tells whether the breakpoint is a state (no move in progress).
     """
@@ -62,15 +67,18 @@ class EuclideanPath:
     starts: tuple[float, ...]
     ends: tuple[float, ...]
     times: tuple[float, ...]
-    base_states: tuple[str, ...]
+    base_states: Sequence[str]
     vertices: tuple[bool, ...]
     normal_cube_length: float
     fewest_moves_length: float
+    _starts: np.ndarray = field(repr=False, compare=False)
+    _ends: np.ndarray = field(repr=False, compare=False)
 
     def progress_at(self, t: float) -> tuple[float, ...]:
         """Fraction done of every move at the path parameter ``t`` in ``[0, 1]``: each move
         runs evenly through its interval ``[start, end]``."""
-        return tuple(min(1.0, max(0.0, (t - s) / (e - s))) for s, e in zip(self.starts, self.ends))
+        s, e = self._starts, self._ends
+        return tuple(np.clip((float(t) - s) / (e - s), 0.0, 1.0).tolist())
 
     def progress(self, k: int) -> tuple[float, ...]:
         """Fraction done of every move at breakpoint ``k`` (0 at the first, 1 at the last)."""
@@ -78,7 +86,10 @@ class EuclideanPath:
 
     def in_progress(self, k: int) -> list[tuple[Move, float]]:
         """The moves partly done at breakpoint ``k``, with their fractions."""
-        return [(m, f) for m, f in zip(self.moves, self.progress(k)) if 0.0 < f < 1.0]
+        s, e, t = self._starts, self._ends, self.times[k]
+        running = np.flatnonzero((s < t) & (t < e))
+        frac = np.clip((t - s[running]) / (e[running] - s[running]), 0.0, 1.0)
+        return [(self.moves[int(i)], float(f)) for i, f in zip(running, frac, strict=False) if 0.0 < f < 1.0]
 
     def schedule_json(self) -> list[dict[str, Any]]:
         """Every move ``{"links", "from", "to", "start", "end"}``, in order of start."""
@@ -100,40 +111,33 @@ class EuclideanPath:
 
 
 def euclidean_path(
-    start: str,
     iv: Interval,
     move_of: Callable[[int], Move],
-    advance: Callable[[str, Sequence[Move]], str],
+    course_of: Callable[[np.ndarray, np.ndarray], ArmCourse | ListCourse],
     normal_layers: Sequence[Sequence[int]],
 ) -> EuclideanPath:
-    """The geodesic from ``start`` through the interval poset ``iv``.
+    """The geodesic through the interval poset ``iv`` of a plan.
 
     ``move_of`` turns an element of ``iv`` into the move it performs from ``start``'s
-    side, ``advance`` applies moves known to be legal to a state (``Arm.advance``),
-    and ``normal_layers`` is the normal cube path of ``iv`` (for its length).
+    side, ``course_of(order, bounds)`` is the course from ``start`` performing the
+    elements (positions in ``iv``) in ``order`` cut at ``bounds`` (the planner's
+    courses: its states are computed when read, here those of the breakpoints), and
+    ``normal_layers`` is the normal cube path of ``iv`` (for its length).
     """
-    import numpy as np
-
     from .geodesic import euclidean_length_of_steps, geodesic  # scipy only when asked for
 
     elements = list(iv.elements)
     if len(elements) > MAX_EUCLIDEAN_MOVES:
         raise InvalidInputError(f"the Euclidean metric for a plan of {len(elements)} moves; at most "
-                                f"MAX_EUCLIDEAN_MOVES = {MAX_EUCLIDEAN_MOVES} (one state per breakpoint)")
-    g = geodesic(len(elements), iv.positional_covers())
+                                f"MAX_EUCLIDEAN_MOVES = {MAX_EUCLIDEAN_MOVES}")
+    owners = np.repeat(np.arange(len(elements), dtype=np.int64), np.diff(iv.low_ptr))
+    g = geodesic(len(elements), np.stack([np.asarray(iv.low, dtype=np.int64), owners], axis=1))
     moves = tuple(move_of(x) for x in elements)
     s, e, times = g.starts, g.ends, g.times
     # Breakpoint k lies in the cube of the moves with s < t_k < e over the state of
     # the moves with e <= t_k: apply those in order of completion (which respects B).
     by_end = np.argsort(e, kind="stable")
     done_by = np.searchsorted(e[by_end], times, side="right")  # moves with e <= t_k
-    base_states: list[str] = []
-    word, done = start, 0
-    for k in range(len(times)):
-        while done < done_by[k]:
-            word = advance(word, [moves[int(by_end[done])]])
-            done += 1
-        base_states.append(word)
     started = np.searchsorted(np.sort(s), times, side="left")  # moves with s < t_k
     vertices = tuple(bool(x) for x in started - done_by == 0)  # none with s < t_k < e
     return EuclideanPath(
@@ -144,8 +148,10 @@ def euclidean_path(
         starts=tuple(float(x) for x in s),
         ends=tuple(float(x) for x in e),
         times=tuple(float(t) for t in times),
-        base_states=tuple(base_states),
+        base_states=StatesView(course_of(by_end, done_by)),
         vertices=vertices,
         normal_cube_length=euclidean_length_of_steps(normal_layers),
         fewest_moves_length=euclidean_length_of_steps([1] * len(elements)),
+        _starts=s,
+        _ends=e,
     )

@@ -211,7 +211,7 @@ def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_du
     euclid = None
     if metric == "euclidean":
         normal = normal_cube_path(iv)
-        euclid = euclidean_path(a, iv, _move_of(arm, iv), arm.advance, normal)
+        euclid = euclidean_path(iv, _move_of(arm, iv), lambda o, k: _course(arm, a, iv, o, k), normal)
     return Plan(
         arm=arm.name,
         size=arm.size,

@@ -15,6 +15,8 @@ import pytest
 from bag_support import STORAGES, write_bag
 from forked_cli import ForkedCLI, contract_violation, scratch
 
+from robot_pip_planner.cli.cmd_geodesic import MAX_POSET_ELEMENTS
+
 HUGE = "9" * 5000
 
 
@@ -101,7 +103,7 @@ def test_replay_rate_is_bounded(cli, tmp_path, rate):
 
 # 10. memory
 def test_memory_bounds(cli, tmp_path):
-    chain = {"elements": [f"e{i}" for i in range(100_000)], "covers": []}
+    chain = {"elements": [f"e{i}" for i in range(MAX_POSET_ELEMENTS + 1)], "covers": []}
     cli("geodesic", "--poset", _file(tmp_path, "chain.json", json.dumps(chain)), says="MAX_POSET_ELEMENTS")
     cli("complex", "--arm", "snake", "--links", "3", "--columns", "1000000", says="MAX_SNAKE_SQUARES")
     grid = "name: g\nlabels: [0, 1]\nvertices: {grid: [[1, 1000000000]]}\nhome: {default: 0}\ngenerators: []\n"
@@ -132,7 +134,7 @@ def test_runaway_work_is_refused_up_front(cli, tmp_path):
     cli("shorten", "--moves", _file(tmp_path, "m.json", json.dumps(steps)), says="MAX_SHORTEN_MOVES")
     cli("pip", "--arm", "tunnel", "--links", "36", "--width", "3", says="MAX_PIP_ELEMENTS")
     cli("pip", "--arm", "tunnel", "--links", "300", "--width", "5", says="MAX_PIP_ELEMENTS")  # size > sys.maxsize
-    cli("plan", "--arm", "strip", "--links", "1000", "--goal", "{" + ",".join(map(str, range(1, 60, 2))) + "}",
+    cli("plan", "--arm", "quadrant", "--links", "1000", "--goal", "N" * 1000,  # |B| = 500 500
         "--metric", "euclidean", says="MAX_EUCLIDEAN_MOVES")
 
 

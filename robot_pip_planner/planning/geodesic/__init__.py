@@ -102,15 +102,15 @@ from .problem import Problem, hasse_covers, program_relations
 from .solver import solve
 
 __all__ = [
+    "DEFAULT_RTOL",
+    "MAX_FACTOR_NONZEROS",
+    "MAX_SOLVE_SECONDS",
     "Geodesic",
-    "geodesic",
+    "GeodesicLimitError",
     "euclidean_length_of_steps",
     "flow_lower_bound",
+    "geodesic",
     "hasse_covers",
-    "DEFAULT_RTOL",
-    "GeodesicLimitError",
-    "MAX_SOLVE_SECONDS",
-    "MAX_FACTOR_NONZEROS",
 ]
 
 #: Relative accuracy the solver certifies: ``certified_gap <= DEFAULT_RTOL * length``.

@@ -65,7 +65,7 @@ def flow_lower_bound(
     prob = Problem(int(num_elements), np.array(cov, dtype=np.int64).reshape(-1, 2))
     w = np.zeros(prob.m)
     if flow:
-        index = {(int(a), int(b)): i for i, (a, b) in enumerate(zip(prob.tails, prob.heads))}
+        index = {(int(a), int(b)): i for i, (a, b) in enumerate(zip(prob.tails, prob.heads, strict=False))}
         for key, val in flow.items():
             if key in index:
                 w[index[key]] = float(val)

@@ -35,7 +35,7 @@ from .laplacian import GroundedLaplacian
 from .limits import Budget
 from .problem import Problem
 
-__all__ = ["interior_point", "MAX_ITERATIONS"]
+__all__ = ["MAX_ITERATIONS", "interior_point"]
 
 #: Most predictor-corrector iterations (each one factorisation).
 MAX_ITERATIONS = 200

@@ -9,10 +9,10 @@ Examples
 --------
 >>> b = Budget(seconds=60.0, fill=10)
 >>> b.check_fill(10)
->>> b.check_fill(11)
+>>> b.check_fill(11)  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
-robot_pip_planner.planning.geodesic.limits.GeodesicLimitError: the geodesic's sparse factorisation has 11 nonzeros; at most MAX_FACTOR_NONZEROS = 10 (memory)
+robot_pip_planner.planning.geodesic.limits.GeodesicLimitError: the geodesic's sparse factorisation ...
 """
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ import time
 
 from ...errors import InvalidInputError
 
-__all__ = ["MAX_SOLVE_SECONDS", "MAX_FACTOR_NONZEROS", "Budget", "GeodesicLimitError"]
+__all__ = ["MAX_FACTOR_NONZEROS", "MAX_SOLVE_SECONDS", "Budget", "GeodesicLimitError"]
 
 #: Most seconds of CPU-bound work one geodesic may take (checked between iterations).
 MAX_SOLVE_SECONDS = 120.0

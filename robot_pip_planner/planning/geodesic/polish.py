@@ -39,12 +39,14 @@ MAX_POLISH_ROUNDS = 50
 MAX_GROUP_NEWTON = 100
 
 
-def polish(prob: Problem, x: np.ndarray, z: np.ndarray,
-           budget: Budget | None = None) -> tuple[np.ndarray, np.ndarray] | None:
-    """Active-set Newton polish of an interior point ``(x, z)``: ``(x, flow)`` or ``None``."""
+def polish(prob: Problem, x: np.ndarray, z: np.ndarray, budget: Budget | None = None,
+           active: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray] | None:
+    """Active-set Newton polish of an interior point ``(x, z)``: ``(x, flow)`` or ``None``.
+    ``active``: the constraints taken as equalities to begin with (default: those
+    whose multiplier exceeds their slack, relative to the objective)."""
     n = prob.n
-    r = prob.h - prob.G @ x
-    active = (z / prob.objective(x)) > r
+    if active is None:
+        active = (z / prob.objective(x)) > prob.h - prob.G @ x
     for _ in range(MAX_POLISH_ROUNDS):
         if budget is not None:
             budget.check_time()
@@ -122,7 +124,7 @@ def _tidy(i: np.ndarray, j: np.ndarray, T: np.ndarray, fval: float) -> np.ndarra
     time such as 0.49999999999999994 is then 0.5)."""
     with np.errstate(divide="ignore"):
         scale = 10.0 ** (14 - np.floor(np.log10(np.abs(np.where(T == 0, 1.0, T)))))
-    tidy = np.round(T * scale) / scale
+    tidy: np.ndarray = np.round(T * scale) / scale
     w = tidy[j] - tidy[i]
     if np.all(w > 0) and float(np.sum(1.0 / w)) <= fval:
         return tidy
@@ -206,4 +208,5 @@ def _floating_anchors(k: int, tail: np.ndarray, head: np.ndarray) -> np.ndarray:
     grounded[label[np.where(tail >= 0, tail, head)[~inner]]] = True
     first = np.full(ncomp, -1, dtype=np.int64)
     first[label[::-1]] = np.arange(k - 1, -1, -1)
-    return first[~grounded]
+    out: np.ndarray = first[~grounded]
+    return out

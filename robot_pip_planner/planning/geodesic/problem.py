@@ -111,7 +111,7 @@ def program_relations(num_elements: int, relations: object,
     n = int(num_elements) if isinstance(num_elements, (int, np.integer)) and not isinstance(
         num_elements, (bool, np.bool_)) else -1
     if pairs is None or n < 0 or (names is not None and len(names) != n) or not _in_range(pairs, n):
-        cov, _ = hasse_covers(num_elements, relations, names)  # raises the precise error
+        cov, _ = hasse_covers(num_elements, relations, names)  # type: ignore[arg-type]  # raises the precise error
         return int(num_elements), np.array(cov, dtype=np.int64).reshape(-1, 2)
     pairs = np.unique(pairs[:, 0] * max(n, 1) + pairs[:, 1])
     pairs = np.stack([pairs // max(n, 1), pairs % max(n, 1)], axis=1)

@@ -21,7 +21,7 @@ from .limits import Budget
 from .polish import polish
 from .problem import Problem
 
-__all__ = ["solve", "EXACT", "STAGES"]
+__all__ = ["EXACT", "STAGES", "chain_guess", "solve"]
 
 EXACT = 1e-12  # the solver goes on (more interior-point iterations) until this gap
 #: The relative gaps at which the interior point hands over to the polish, in turn.
@@ -32,6 +32,9 @@ def solve(prob: Problem, budget: Budget | None = None) -> tuple[np.ndarray, floa
     """The best path found, ``x = (s, t)``, and the best certified lower bound on its length."""
     if budget is None:
         budget = Budget()
+    first = chain_guess(prob, budget)
+    if first is not None:
+        return first
     best_f, best_x, lower = math.inf, None, 0.0
     for x, z in interior_point(prob, STAGES, budget):
         feasible = bool(np.all(prob.h - prob.G @ x >= 0))
@@ -51,3 +54,27 @@ def solve(prob: Problem, budget: Budget | None = None) -> tuple[np.ndarray, floa
     if best_x is None:  # pragma: no cover - the interior point always yields
         raise NoPlanError("geodesic: the interior point method failed")
     return best_x, lower
+
+
+def chain_guess(prob: Problem, budget: Budget | None = None) -> tuple[np.ndarray, float] | None:
+    """The combinatorial guess, if the certificate proves it optimal: element ``e`` takes
+    ``1/c_e`` of the length (``c_e`` the most elements of a chain through it) as early
+    as it can, the constraints this leaves tight are the active set, and the polish
+    finds the best path for them.  When every maximal chain has the same length (a
+    graded ``B``, like the plans of the quadrant arm to far states) these are the
+    levels of the normal cube path, moving at one speed per level; where the polish
+    then certifies a gap at rounding level, no interior point is needed.
+
+    >>> import numpy as np
+    >>> x, lower = chain_guess(Problem(3, np.array([[0, 1], [0, 2]])))   # a < b, c
+    >>> round(lower ** 2, 12)    # (1 + sqrt 2)^2: a, then b and c together
+    5.828427124746
+    """
+    x = prob.start_point(theta=1.0)
+    active = prob.h - prob.G @ x <= EXACT
+    polished = polish(prob, x, np.zeros(prob.m), budget, active=active)
+    if polished is None:
+        return None
+    xp, flow = polished
+    length, lower = math.sqrt(prob.objective(xp)), lower_bound(prob, flow)
+    return (xp, lower) if length - lower <= EXACT * length else None
