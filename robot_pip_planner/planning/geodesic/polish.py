@@ -33,8 +33,10 @@ from .problem import Problem
 
 __all__ = ["polish"]
 
-#: Most rounds of the polish (each adds the constraints the last point violated).
-MAX_POLISH_ROUNDS = 50
+#: Most rounds of the polish (each adds the constraints a Newton step ran into).
+MAX_POLISH_ROUNDS = 200
+#: A slack at most this (rounding level of times in [0, 1]) makes a constraint active.
+_TIGHT = 1e-14
 #: Most damped Newton steps on the group times per round.
 MAX_GROUP_NEWTON = 100
 
@@ -43,10 +45,14 @@ def polish(prob: Problem, x: np.ndarray, z: np.ndarray, budget: Budget | None = 
            active: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray] | None:
     """Active-set Newton polish of an interior point ``(x, z)``: ``(x, flow)`` or ``None``.
     ``active``: the constraints taken as equalities to begin with (default: those
-    whose multiplier exceeds their slack, relative to the objective)."""
+    whose multiplier exceeds their slack, relative to the objective).  A Newton step
+    stops at the first inactive constraint it would violate, which then joins the
+    active set (a primal active-set method)."""
     n = prob.n
     if active is None:
         active = (z / prob.objective(x)) > prob.h - prob.G @ x
+    ends = _row_ends(prob)
+    current = x
     for _ in range(MAX_POLISH_ROUNDS):
         if budget is not None:
             budget.check_time()
@@ -55,16 +61,34 @@ def polish(prob: Problem, x: np.ndarray, z: np.ndarray, budget: Budget | None = 
             return None
         gid, zero, one = groups
         count = np.bincount(gid[: 2 * n], minlength=int(gid.max()) + 1).astype(float)
-        T0 = np.bincount(gid[: 2 * n], x, len(count)) / np.maximum(count, 1.0)
-        T = _group_newton(gid[:n], gid[n : 2 * n], zero, one, T0, budget)
+        T0 = np.bincount(gid[: 2 * n], current, len(count)) / np.maximum(count, 1.0)
+        rows = GroupRows(gid[ends[0]], gid[ends[1]], ~active)
+        T, blocked = _group_newton(gid[:n], gid[n : 2 * n], zero, one, T0, rows, budget)
         if T is None:
             return None
-        xp = T[gid[: 2 * n]]
-        bad = (prob.h - prob.G @ xp < 0) & ~active
-        if not bad.any():
-            return xp, _flow(prob, xp, z, active, budget)
-        active = active | bad
+        current = T[gid[: 2 * n]]
+        tight = (prob.h - prob.G @ current <= _TIGHT) & ~active
+        if not tight.any() and not blocked:
+            return current, _flow(prob, current, z, active, budget)
+        active = active | tight
     return None
+
+
+class GroupRows:
+    """The inactive constraint rows in group times: ``T[low] <= T[high]``."""
+
+    def __init__(self, low: np.ndarray, high: np.ndarray, inactive: np.ndarray) -> None:
+        keep = inactive & (low != high)
+        self.low, self.high = low[keep], high[keep]
+
+
+def _row_ends(prob: Problem) -> tuple[np.ndarray, np.ndarray]:
+    """Each row's lower and upper node: ``t`` of its tail (or 0, node ``2n``) and ``s``
+    of its head (or 1, node ``2n + 1``)."""
+    n = prob.n
+    low = np.where(prob.row_tail >= 0, prob.row_tail, 2 * n)
+    high = np.where(prob.row_head >= 0, prob.row_head, 2 * n + 1)
+    return low, high
 
 
 def _groups(prob: Problem, active: np.ndarray) -> tuple[np.ndarray, int, int] | None:
@@ -73,8 +97,8 @@ def _groups(prob: Problem, active: np.ndarray) -> tuple[np.ndarray, int, int] | 
     element would get length 0."""
     n = prob.n
     rows = np.flatnonzero(active)
-    u = np.where(prob.row_tail[rows] >= 0, prob.row_tail[rows], 2 * n)  # t_e or the source, 0
-    v = np.where(prob.row_head[rows] >= 0, prob.row_head[rows], 2 * n + 1)  # s_e or the sink, 1
+    low, high = _row_ends(prob)
+    u, v = low[rows], high[rows]
     graph = sp.csr_matrix((np.ones(len(rows)), (u, v)), shape=(2 * n + 2, 2 * n + 2))
     _, gid = csgraph.connected_components(graph, directed=False)
     if gid[2 * n] == gid[2 * n + 1] or np.any(gid[:n] == gid[n : 2 * n]):
@@ -82,16 +106,18 @@ def _groups(prob: Problem, active: np.ndarray) -> tuple[np.ndarray, int, int] | 
     return gid.astype(np.int64), int(gid[2 * n]), int(gid[2 * n + 1])
 
 
-def _group_newton(i: np.ndarray, j: np.ndarray, zero: int, one: int, T: np.ndarray,
-                  budget: Budget | None) -> np.ndarray | None:
+def _group_newton(i: np.ndarray, j: np.ndarray, zero: int, one: int, T: np.ndarray, rows: GroupRows,
+                  budget: Budget | None) -> tuple[np.ndarray | None, bool]:
     """Minimise ``sum_e 1/(T[j_e] - T[i_e])`` over the group times with ``T[zero] = 0``
-    and ``T[one] = 1``; ``None`` if a start or a step cannot keep every ``w_e > 0``."""
+    and ``T[one] = 1``, keeping ``rows``: ``(T, blocked)``, ``blocked`` when a step
+    stopped at one of them; ``T`` is ``None`` if the start has some ``w_e <= 0`` or a
+    Newton system fails."""
     T = T.copy()
     T[zero], T[one] = 0.0, 1.0
     fixed = np.zeros(len(T), bool)
     fixed[[zero, one]] = True
     if np.any(T[j] - T[i] <= 0):
-        return None
+        return None, False
     free = np.flatnonzero(~fixed)
     pos = np.full(len(T), -1, dtype=np.int64)
     pos[free] = np.arange(len(free))
@@ -101,22 +127,54 @@ def _group_newton(i: np.ndarray, j: np.ndarray, zero: int, one: int, T: np.ndarr
     for _ in range(MAX_GROUP_NEWTON):
         w = T[j] - T[i]
         grad = np.bincount(i, 1.0 / w**2, len(T)) - np.bincount(j, 1.0 / w**2, len(T))
-        grad[fixed] = 0.0
         step = np.zeros(len(T))
         try:
             lap.factor(2.0 / w**3)
             step[free] = -lap.solve(grad[free])
         except RuntimeError:
-            return None
-        moved = _line_search(i, j, T, step, fval)
-        if moved is None or np.array_equal(moved[0], T):
+            return None, False
+        moved = _line_search(i, j, T, step, fval, rows)
+        if moved is None:
             break
-        T, fval = moved
+        Tn, fn, blocked = moved
+        if blocked:
+            return Tn, True
+        if np.array_equal(Tn, T):
+            break
+        T, fval = Tn, fn
         if -float(grad @ step) <= 1e-28 * fval:
             settled += 1
             if settled > 2:  # a last step or two at rounding level settles ties
                 break
-    return _tidy(i, j, T, fval)
+    return _tidy(i, j, T, fval), False
+
+
+def _line_search(i: np.ndarray, j: np.ndarray, T: np.ndarray, step: np.ndarray, fval: float,
+                 rows: GroupRows) -> tuple[np.ndarray, float, bool] | None:
+    """Halve the step until every ``w_e`` stays positive and the objective does not
+    rise; a step reaching an inactive row stops there: ``(T, f, blocked)``."""
+    a = _boundary(T[j] - T[i], step[j] - step[i], 0.9)
+    block = _boundary(T[rows.high] - T[rows.low], step[rows.high] - step[rows.low], 1.0)
+    blocked = block < a
+    a = min(a, block)
+    while a > 1e-12:
+        Tn = T + a * step
+        wn = Tn[j] - Tn[i]
+        if np.all(wn > 0):
+            fn = float(np.sum(1.0 / wn))
+            if fn <= fval:
+                return Tn, fn, blocked
+        a *= 0.5
+        blocked = False
+    return (T, fval, True) if blocked or block <= 1e-12 else None
+
+
+def _boundary(v: np.ndarray, dv: np.ndarray, fraction: float) -> float:
+    """The largest step ``<= 1`` keeping ``v + a dv >= 0``, times ``fraction``."""
+    neg = dv < 0
+    if not neg.any():
+        return 1.0
+    return min(1.0, fraction * float(np.min(np.maximum(v[neg], 0.0) / -dv[neg])))
 
 
 def _tidy(i: np.ndarray, j: np.ndarray, T: np.ndarray, fval: float) -> np.ndarray:
@@ -129,24 +187,6 @@ def _tidy(i: np.ndarray, j: np.ndarray, T: np.ndarray, fval: float) -> np.ndarra
     if np.all(w > 0) and float(np.sum(1.0 / w)) <= fval:
         return tidy
     return T
-
-
-def _line_search(i: np.ndarray, j: np.ndarray, T: np.ndarray, step: np.ndarray,
-                 fval: float) -> tuple[np.ndarray, float] | None:
-    """Halve the step until every ``w_e`` stays positive and the objective does not rise."""
-    dw = step[j] - step[i]
-    w = T[j] - T[i]
-    neg = dw < 0
-    a = min(1.0, 0.9 * float(np.min(-w[neg] / dw[neg]))) if neg.any() else 1.0
-    while a > 1e-12:
-        Tn = T + a * step
-        wn = Tn[j] - Tn[i]
-        if np.all(wn > 0):
-            fn = float(np.sum(1.0 / wn))
-            if fn <= fval:
-                return Tn, fn
-        a *= 0.5
-    return None
 
 
 def _flow(prob: Problem, xp: np.ndarray, z: np.ndarray, active: np.ndarray,

@@ -57,19 +57,21 @@ def solve(prob: Problem, budget: Budget | None = None) -> tuple[np.ndarray, floa
 
 
 def chain_guess(prob: Problem, budget: Budget | None = None) -> tuple[np.ndarray, float] | None:
-    """The combinatorial guess, if the certificate proves it optimal: element ``e`` takes
-    ``1/c_e`` of the length (``c_e`` the most elements of a chain through it) as early
-    as it can, the constraints this leaves tight are the active set, and the polish
-    finds the best path for them.  When every maximal chain has the same length (a
-    graded ``B``, like the plans of the quadrant arm to far states) these are the
-    levels of the normal cube path, moving at one speed per level; where the polish
-    then certifies a gap at rounding level, no interior point is needed.
+    """The combinatorial guess for a graded ``B`` (every maximal chain of the same
+    length ``d``, like the plans of the quadrant arm to far states), if the certificate
+    proves it optimal: the levels of the normal cube path, each element taking ``1/d``
+    of the length as early as it can; the constraints this leaves tight are the active
+    set, and the polish finds the best path for them (one speed per level where the
+    levels are balanced).  Where the polish then certifies a gap at rounding level, no
+    interior point is needed; otherwise (or for ``B`` not graded) ``None``.
 
     >>> import numpy as np
     >>> x, lower = chain_guess(Problem(3, np.array([[0, 1], [0, 2]])))   # a < b, c
     >>> round(lower ** 2, 12)    # (1 + sqrt 2)^2: a, then b and c together
     5.828427124746
     """
+    if np.any(prob.height + prob.chain_above() - 1 < prob.depth):
+        return None  # not graded: no single schedule of levels to try
     x = prob.start_point(theta=1.0)
     active = prob.h - prob.G @ x <= EXACT
     polished = polish(prob, x, np.zeros(prob.m), budget, active=active)
