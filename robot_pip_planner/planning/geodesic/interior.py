@@ -39,6 +39,8 @@ __all__ = ["MAX_ITERATIONS", "interior_point"]
 
 #: Most predictor-corrector iterations (each one factorisation).
 MAX_ITERATIONS = 200
+#: Most centrality correctors per iteration (each one solve, no factorisation).
+MAX_CORRECTORS = 2
 #: Fraction of the way to the boundary a step may go.
 _FRACTION = 0.99
 
@@ -92,6 +94,39 @@ def interior_point(prob: Problem, targets: Sequence[float],
         x, r, z = step
 
 
+def _step_length(n: int, r: np.ndarray, z: np.ndarray, w: np.ndarray,
+                 dx: np.ndarray, dr: np.ndarray, dz: np.ndarray) -> float:
+    return min(_max_step(r, dr, _FRACTION), _max_step(w, dx[n:] - dx[:n], _FRACTION), _max_step(z, dz, _FRACTION))
+
+
+def _centrality_correctors(prob: Problem, lap: GroundedLaplacian, point: tuple[np.ndarray, np.ndarray, np.ndarray],
+                           direction: tuple[np.ndarray, np.ndarray, np.ndarray],
+                           sigma_mu: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Gondzio's multiple centrality correctors, each one more solve with the same
+    factorisation: aim the products ``r z`` of a longer step at ``[0.1, 10] sigma mu``
+    and keep the corrected direction while it allows a longer step."""
+    n, G, GT = prob.n, prob.G, prob.GT
+    r, z, w = point
+    dx, dr, dz = direction
+    a = _step_length(n, r, z, w, dx, dr, dz)
+    for _ in range(MAX_CORRECTORS):
+        if a >= 1.0:
+            break
+        trial = min(1.0, 1.5 * a + 0.1)
+        v = (r + trial * dr) * (z + trial * dz)
+        corr = np.clip(v, 0.1 * sigma_mu, 10.0 * sigma_mu) - v
+        corr = np.maximum(corr, -10.0 * sigma_mu)
+        cx = lap.solve(-(GT @ (corr / r)))
+        cr = -(G @ cx)
+        cz = corr / r - (z / r) * cr
+        nx_, nr, nz = dx + cx, dr + cr, dz + cz
+        a_new = _step_length(n, r, z, w, nx_, nr, nz)
+        if not a_new >= 1.01 * a:
+            break
+        dx, dr, dz, a = nx_, nr, nz, a_new
+    return dx, dr, dz
+
+
 def _step(prob: Problem, lap: GroundedLaplacian, x: np.ndarray, r: np.ndarray, z: np.ndarray,
           w: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """One predictor-corrector step, or ``None`` if the Newton system fails or the step vanishes."""
@@ -100,7 +135,7 @@ def _step(prob: Problem, lap: GroundedLaplacian, x: np.ndarray, r: np.ndarray, z
     try:
         lap.factor(np.concatenate([2.0 / w**3, d]))
         dx = lap.solve(-g)
-    except (RuntimeError, FloatingPointError):
+    except (RuntimeError, FloatingPointError, np.linalg.LinAlgError):
         return None
     mu = float(r @ z) / m
     dr = -(G @ dx)
@@ -108,11 +143,13 @@ def _step(prob: Problem, lap: GroundedLaplacian, x: np.ndarray, r: np.ndarray, z
     ap = min(_max_step(r, dr, 1.0), _max_step(w, dx[n:] - dx[:n], 1.0))
     ad = _max_step(z, dz, 1.0)
     mu_aff = float((r + ap * dr) @ (z + ad * dz)) / m
-    target = (mu_aff / mu) ** 3 * mu - dr * dz
+    sigma_mu = (mu_aff / mu) ** 3 * mu
+    target = sigma_mu - dr * dz
     dx = lap.solve(-g - GT @ (target / r))
     dr = -(G @ dx)
     dz = target / r - z - d * dr
-    a = min(_max_step(r, dr, _FRACTION), _max_step(w, dx[n:] - dx[:n], _FRACTION), _max_step(z, dz, _FRACTION))
+    dx, dr, dz = _centrality_correctors(prob, lap, (r, z, w), (dx, dr, dz), sigma_mu)
+    a = _step_length(n, r, z, w, dx, dr, dz)
     if not (np.all(np.isfinite(dx)) and np.all(np.isfinite(dz))):
         return None
     # The objective of a step must not exceed the current one by more than the gap

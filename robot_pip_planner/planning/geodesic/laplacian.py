@@ -24,12 +24,21 @@ A path ``ground - 0 - 1`` with weights 1 and 2: the matrix ``[[3, -2], [-2, 2]]`
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .limits import Budget
 
-__all__ = ["GroundedLaplacian"]
+__all__ = ["DENSE_FILL", "MAX_DENSE_NODES", "MIN_DENSE_NODES", "GroundedLaplacian"]
+
+#: When a sparse factorisation fills in more than this fraction of the dense triangle,
+#: later ones are dense Cholesky factorisations (LAPACK) ...
+DENSE_FILL = 0.4
+#: ... of matrices of order at least this (below, SuperLU is as fast) ...
+MIN_DENSE_NODES = 3000
+#: ... and at most this (8 bytes per entry: 6000 is 288 MB).
+MAX_DENSE_NODES = 6000
 
 _SYMMETRIC = {"diag_pivot_thresh": 0.0, "options": {"SymmetricMode": True}}
 
@@ -69,6 +78,7 @@ class GroundedLaplacian:
         self._bridge: sp.csr_matrix | None = None
         self._gone_diag = np.zeros(0)
         self._permuted = False
+        self._dense: tuple[np.ndarray, bool] | None = None
 
     @property
     def fill(self) -> int:
@@ -107,6 +117,11 @@ class GroundedLaplacian:
         return result
 
     def _factorise(self, S: sp.csc_matrix) -> None:
+        if self._dense is not None or self._go_dense():
+            if self.budget is not None:
+                self.budget.check_fill(S.shape[0] ** 2)
+            self._dense = scipy.linalg.cho_factor(S.toarray(), check_finite=False)
+            return
         if self._perm is None:  # the first time: SuperLU orders (and permutes) itself
             lu = spla.splu(S, permc_spec="MMD_AT_PLUS_A", **_SYMMETRIC)
             self._perm = np.argsort(lu.perm_c)
@@ -135,7 +150,16 @@ class GroundedLaplacian:
             x[self.gone] = (b[self.gone] - bridge @ xk) / self._gone_diag
         return x
 
+    def _go_dense(self) -> bool:
+        """After a first sparse factorisation, whether the next ones should be dense."""
+        k = len(self.keep)
+        return (self._lu is not None and MIN_DENSE_NODES <= k <= MAX_DENSE_NODES
+                and self.fill / 2 > DENSE_FILL * k * k / 2)
+
     def _lu_solve(self, b: np.ndarray) -> np.ndarray:
+        if self._dense is not None:
+            out: np.ndarray = scipy.linalg.cho_solve(self._dense, b, check_finite=False)
+            return out
         lu, p = self._lu, self._perm
         assert lu is not None and p is not None
         if not self._permuted:

@@ -27,6 +27,8 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.csgraph as csgraph
 
+from ...poset.csr import from_pairs
+from ...poset.order import kahn_rounds
 from .laplacian import GroundedLaplacian
 from .limits import Budget
 from .problem import Problem
@@ -37,6 +39,7 @@ __all__ = ["polish"]
 MAX_POLISH_ROUNDS = 200
 #: A slack at most this (rounding level of times in [0, 1]) makes a constraint active.
 _TIGHT = 1e-14
+_KAPPA = 1.0
 #: Most damped Newton steps on the group times per round.
 MAX_GROUP_NEWTON = 100
 
@@ -50,7 +53,7 @@ def polish(prob: Problem, x: np.ndarray, z: np.ndarray, budget: Budget | None = 
     active set (a primal active-set method)."""
     n = prob.n
     if active is None:
-        active = (z / prob.objective(x)) > prob.h - prob.G @ x
+        active = (z / prob.objective(x)) > _KAPPA * (prob.h - prob.G @ x)
     ends = _row_ends(prob)
     current = x
     for _ in range(MAX_POLISH_ROUNDS):
@@ -63,6 +66,10 @@ def polish(prob: Problem, x: np.ndarray, z: np.ndarray, budget: Budget | None = 
         count = np.bincount(gid[: 2 * n], minlength=int(gid.max()) + 1).astype(float)
         T0 = np.bincount(gid[: 2 * n], current, len(count)) / np.maximum(count, 1.0)
         rows = GroupRows(gid[ends[0]], gid[ends[1]], ~active)
+        if np.any(T0[gid[n : 2 * n]] <= T0[gid[:n]]):  # averaging shortened an element to nothing
+            T0 = _levels(gid[:n], gid[n : 2 * n], rows, zero, one, len(count))
+            if T0 is None:
+                return None
         T, blocked = _group_newton(gid[:n], gid[n : 2 * n], zero, one, T0, rows, budget)
         if T is None:
             return None
@@ -80,6 +87,26 @@ class GroupRows:
     def __init__(self, low: np.ndarray, high: np.ndarray, inactive: np.ndarray) -> None:
         keep = inactive & (low != high)
         self.low, self.high = low[keep], high[keep]
+
+
+def _levels(i: np.ndarray, j: np.ndarray, rows: GroupRows, zero: int, one: int, ng: int) -> np.ndarray | None:
+    """Group times from the rounds of Kahn's algorithm on the group graph (elements
+    ``i -> j`` and the inactive rows): every element gets a positive length and every
+    row its order; ``None`` on a cycle (no feasible times for these groups)."""
+    heads = np.concatenate([j, rows.high])
+    tails = np.concatenate([i, rows.low])
+    ptr, low = from_pairs(ng, heads, tails)
+    rounds = kahn_rounds(ptr, low)
+    if sum(len(r) for r in rounds) != ng:
+        return None
+    level = np.zeros(ng)
+    for k, r in enumerate(rounds):
+        level[r] = k
+    top = level[one]
+    if level[zero] != 0 or top <= 0 or np.any(level > top):
+        return None
+    out: np.ndarray = level / top
+    return out
 
 
 def _row_ends(prob: Problem) -> tuple[np.ndarray, np.ndarray]:
@@ -131,7 +158,7 @@ def _group_newton(i: np.ndarray, j: np.ndarray, zero: int, one: int, T: np.ndarr
         try:
             lap.factor(2.0 / w**3)
             step[free] = -lap.solve(grad[free])
-        except RuntimeError:
+        except (RuntimeError, np.linalg.LinAlgError):
             return None, False
         moved = _line_search(i, j, T, step, fval, rows)
         if moved is None:
