@@ -39,35 +39,45 @@ Lagrange multipliers of the program (they form a flow of value ``L^2``).
 
 Method
 ------
-1. *Primal-dual interior point* on the barrier problems
-   ``min f(s, t) - mu sum log(slacks)`` in the event times ``(s, t = s + w)``, started
-   from a strictly feasible point built from the heights of the elements, ``mu``
-   divided by 10 per stage.  Each Newton direction solves the ``2|B| x 2|B|`` system
-   ``H + G^T diag(z/r) G`` (``H`` block diagonal, ``G`` the incidence matrix of the
-   Hasse diagram), a dense Cholesky factorisation for ``|B| <= 50`` and a sparse LU
-   (SuperLU) beyond; an Armijo line search on the barrier function keeps it robust
-   against the strong curvature of ``1/w`` (plain Mehrotra steps were not).  The
-   multipliers ``z`` are a flow on the Hasse diagram extended by a source and a sink.
-2. *Active-set polish.*  Constraints whose multiplier exceeds their slack are taken
-   as equalities.  They merge event times into groups pinned at 0, at 1 or free; the
-   objective is then a strictly convex function of the free group times,
-   ``sum_e 1/(T_end(e) - T_start(e))``, minimised by damped Newton to machine
-   precision.  A constraint the polished point violates joins the active set and the
-   polish is redone.  Ties come out exactly equal, so a geodesic through a vertex of
-   the complex (several elements starting as others end) is represented exactly.
-3. *Certificate.*  Per group, the multipliers are projected onto the flow
-   conservation constraints (least squares, nonnegativity restored by clipping); any
-   nonnegative edge weights define a random walk from the source to the sink whose
-   visiting probabilities are an exact unit flow, hence a valid lower bound
+0. *Levels.*  For a graded ``B`` (all maximal chains of one length) the levels of the
+   normal cube path are tried first as the active set of step 2
+   (:func:`~robot_pip_planner.planning.geodesic.solver.chain_guess`); if the
+   certificate closes the gap, nothing else runs.
+1. *Interior point* (:mod:`~robot_pip_planner.planning.geodesic.interior`):
+   Mehrotra's predictor-corrector with Gondzio's centrality correctors on the
+   event times ``(s, t = s + w)``, from a strictly feasible start built from chain
+   lengths.  Each Newton system ``H + G^T diag(z/r) G`` is the grounded Laplacian of
+   the split Hasse diagram; its ``s`` nodes are eliminated and the Schur complement is
+   factorised by SuperLU in symmetric mode, the ordering computed once
+   (:mod:`~robot_pip_planner.planning.geodesic.laplacian`; dense LAPACK Cholesky where
+   the factor fills in).  The multipliers ``z`` are a flow on the Hasse diagram
+   extended by a source and a sink.
+2. *Active-set polish* (:mod:`~robot_pip_planner.planning.geodesic.polish`), tried
+   at relative gaps from ``1e-3`` down: constraints whose multiplier exceeds their
+   slack are taken as equalities.  They merge event times into groups pinned at 0, at
+   1 or free; the objective is then a strictly convex function of the free group
+   times, ``sum_e 1/(T_end(e) - T_start(e))``, minimised by damped Newton to machine
+   precision (its Hessian is again a grounded Laplacian).  A Newton step stops at the
+   first inactive constraint it reaches, which joins the active set.  Ties come out
+   exactly equal, so a geodesic through a vertex of the complex (several elements
+   starting as others end) is represented exactly.
+3. *Certificate* (:mod:`~robot_pip_planner.planning.geodesic.certificate`): the
+   multipliers projected onto the flow conservation constraints (least norm, a
+   Laplacian solve; negative parts dropped and projected again); any nonnegative edge
+   weights define a random walk from the source to the sink whose visiting
+   probabilities are an exact unit flow, hence a valid lower bound
    ``sum_e sqrt(nu_e)``.  The reported length is that of the actual path given by the
    returned intervals; ``certified_gap`` is length minus lower bound (both evaluated
    in floating point, so each is exact up to rounding of order ``|B|`` ulps).
 
-Why this and not a generic solver: the program is tiny and highly structured, the
-interior point needs only numpy and scipy's linear algebra, and the polish gives
-machine-precision answers with exactly tied event times that a conic solver's
-``1e-8`` tolerances would not; the dual certificate checks the whole result
-independently of how it was found.  It does not enumerate corridors of cubes.
+The work is bounded by :data:`MAX_SOLVE_SECONDS` and :data:`MAX_FACTOR_NONZEROS`
+(:mod:`~robot_pip_planner.planning.geodesic.limits`).
+
+Why this and not a generic solver: the program is highly structured, the solver
+needs only numpy and scipy's linear algebra, and the polish gives machine-precision
+answers with exactly tied event times that a conic solver's ``1e-8`` tolerances
+would not; the dual certificate checks the whole result independently of how it was
+found.  It does not enumerate corridors of cubes.
 
 Example
 -------

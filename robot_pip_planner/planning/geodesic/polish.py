@@ -39,21 +39,20 @@ __all__ = ["polish"]
 MAX_POLISH_ROUNDS = 200
 #: A slack at most this (rounding level of times in [0, 1]) makes a constraint active.
 _TIGHT = 1e-14
-_KAPPA = 1.0
 #: Most damped Newton steps on the group times per round.
 MAX_GROUP_NEWTON = 100
 
 
 def polish(prob: Problem, x: np.ndarray, z: np.ndarray, budget: Budget | None = None,
-           active: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray] | None:
+           active: np.ndarray | None = None, kappa: float = 1.0) -> tuple[np.ndarray, np.ndarray] | None:
     """Active-set Newton polish of an interior point ``(x, z)``: ``(x, flow)`` or ``None``.
     ``active``: the constraints taken as equalities to begin with (default: those
-    whose multiplier exceeds their slack, relative to the objective).  A Newton step
+    whose multiplier, relative to the objective, exceeds ``kappa`` times their slack).  A Newton step
     stops at the first inactive constraint it would violate, which then joins the
     active set (a primal active-set method)."""
     n = prob.n
     if active is None:
-        active = (z / prob.objective(x)) > _KAPPA * (prob.h - prob.G @ x)
+        active = (z / prob.objective(x)) > kappa * (prob.h - prob.G @ x)
     ends = _row_ends(prob)
     current = x
     for _ in range(MAX_POLISH_ROUNDS):

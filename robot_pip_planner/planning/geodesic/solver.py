@@ -25,7 +25,10 @@ __all__ = ["EXACT", "STAGES", "chain_guess", "solve"]
 
 EXACT = 1e-12  # the solver goes on (more interior-point iterations) until this gap
 #: The relative gaps at which the interior point hands over to the polish, in turn.
-STAGES = (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14)
+#: The polish takes as active the constraints whose relative multiplier exceeds this
+#: many times their slack: first 1, then (fewer of them) 10.
+KAPPAS = (1.0, 10.0)
+STAGES = (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14)
 
 
 def solve(prob: Problem, budget: Budget | None = None) -> tuple[np.ndarray, float]:
@@ -37,23 +40,28 @@ def solve(prob: Problem, budget: Budget | None = None) -> tuple[np.ndarray, floa
         return first
     best_f, best_x, lower = math.inf, None, 0.0
     for x, z in interior_point(prob, STAGES, budget):
-        feasible = bool(np.all(prob.h - prob.G @ x >= 0))
-        candidates = [(prob.objective(x), x)] if feasible else []
         lower = max(lower, lower_bound(prob, z))
-        polished = polish(prob, x, z, budget)
-        if polished is not None:
+        if np.all(prob.h - prob.G @ x >= 0) and prob.objective(x) < best_f:
+            best_f, best_x = prob.objective(x), x
+        for kappa in KAPPAS:
+            polished = polish(prob, x, z, budget, kappa=kappa)
+            if polished is None:
+                continue
             xp, flow = polished
-            candidates.append((prob.objective(xp), xp))
             lower = max(lower, lower_bound(prob, flow))
-        for f, xb in candidates:
-            if f < best_f:
-                best_f, best_x = f, xb
-        length = math.sqrt(best_f)
-        if length - lower <= EXACT * length:
+            if prob.objective(xp) < best_f:
+                best_f, best_x = prob.objective(xp), xp
+            if _certified(best_f, lower):
+                break
+        if _certified(best_f, lower):
             break
     if best_x is None:  # pragma: no cover - the interior point always yields
         raise NoPlanError("geodesic: the interior point method failed")
     return best_x, lower
+
+
+def _certified(f: float, lower: float) -> bool:
+    return math.sqrt(f) - lower <= EXACT * math.sqrt(f)
 
 
 def chain_guess(prob: Problem, budget: Budget | None = None) -> tuple[np.ndarray, float] | None:
