@@ -9,13 +9,13 @@ an ordinary :class:`~robot_pip_planner.poset.pip.PIP` or the lazy coral PIP of t
 tunnel arm), the bijection between states and consistent order ideals (Theorem
 ``th:poset``), and a plane geometry or none.  The arms
 (:mod:`~robot_pip_planner.models.arms`, :mod:`~robot_pip_planner.models.tunnel`) and
-the systems (:mod:`~robot_pip_planner.models.system`) implement it; the registry of
+the systems (:mod:`~robot_pip_planner.systems.system_model`) implement it; the registry of
 arms is :data:`robot_pip_planner.models.arms.ARMS`.
 
 A :class:`Move` of an arm names the links it changes (1-based, consecutive) and their
 directions before and after, e.g. the corner switch ``NE -> EN`` of links 3, 4 or the
 end flip ``E -> N`` of link 9.  A system's move is a
-:class:`~robot_pip_planner.models.system.SystemMove`; both are :class:`ModelMove`.
+:class:`~robot_pip_planner.systems.system_model.SystemMove`; both are :class:`ModelMove`.
 
 An arm's state is labelled in the paper by its *vertical set*, the positions of its vertical links
 (:func:`vertical_positions`), written ``{1,4,7,9}`` (:func:`format_vertical`).
@@ -40,9 +40,10 @@ from typing import Any, Protocol, TypeVar
 from ..poset.pip import PIP, PIPView
 from ..poset.intervals import Interval
 from ..poset.reroot import reroot
-from .moves import Move, MoveArrays
+from .moves import Move, MoveArrays, MoveTable
 
-__all__ = ["Move", "MoveArrays", "ModelMove", "Model", "Geometry", "AnyModel", "PIPView", "vertical_positions", "format_vertical", "rooted_pip"]
+__all__ = ["Move", "MoveArrays", "MoveTable", "ModelMove", "Model", "Geometry", "AnyModel", "PIPView",
+           "vertical_positions", "format_vertical", "rooted_pip"]
 
 
 def vertical_positions(word: str) -> tuple[int, ...]:
@@ -145,8 +146,16 @@ class Model(Protocol[M]):
         """The arm's plane geometry (joints, grid), or ``None`` for a model without one."""
         ...
 
+    @property
+    def max_state_chars(self) -> int:
+        """The longest state text :meth:`parse_state` accepts: longer text is refused
+        with :class:`InvalidStateError` before it is read (an arm's:
+        :func:`~robot_pip_planner.models.notation.max_state_chars` of its links)."""
+        ...
+
     def parse_state(self, text: str) -> str:
-        """A state in any accepted notation, as its word; :class:`InvalidStateError` if none."""
+        """A state in any accepted notation, as its word; :class:`InvalidStateError` if
+        none (at most :attr:`max_state_chars` characters)."""
         ...
 
     def is_legal(self, word: str) -> bool:
@@ -214,9 +223,10 @@ class Model(Protocol[M]):
         ``prop:reroot``): the ideal of ``b`` in the PIP rerooted at ``a``."""
         ...
 
-    def move_arrays(self, iv: Interval) -> MoveArrays | None:
-        """The moves adding the elements of ``iv`` as arrays, in ``iv``'s order, or
-        ``None`` for a model whose moves are not arm moves."""
+    def move_arrays(self, iv: Interval) -> MoveTable | None:
+        """The moves adding the elements of ``iv`` as arrays, in ``iv``'s order (an arm's
+        :class:`MoveArrays`, a PIP file's toggles), or ``None`` for a model that plans
+        with move objects (a system)."""
         ...
 
     def encode_move(self, move: M) -> Move:
