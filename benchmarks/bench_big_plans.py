@@ -85,6 +85,7 @@ def bfs_child(name: str, n: int, width: int | None, metric: str) -> dict:
     """The plan and a networkx BFS on the explicit state graph, home -> far state."""
     import networkx as nx
     from bench_plan import bfs_steps
+
     from robot_pip_planner.models.arms import make_arm
     from robot_pip_planner.paper.stategraph import state_graph
     from robot_pip_planner.planning.planner import plan
@@ -115,7 +116,7 @@ def exponent(ns, ts) -> float:
     """Slope of log t against log n (least squares)."""
     xs, ys = [math.log(x) for x in ns], [math.log(max(t, 1e-9)) for t in ts]
     mx, my = statistics.mean(xs), statistics.mean(ys)
-    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sum((x - mx) ** 2 for x in xs)
 
 
 def verdict(goal, r: dict) -> str:

@@ -20,9 +20,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from robot_pip_planner.models.arms import make_arm  # noqa: E402
-from robot_pip_planner.planning.planner import plan  # noqa: E402
-from robot_pip_planner.paper.stategraph import state_graph  # noqa: E402
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.paper.stategraph import state_graph
+from robot_pip_planner.planning.planner import plan
 
 
 def cube_neighbours(arm, graph, v: str) -> list[str]:
@@ -89,14 +89,14 @@ def main() -> None:
             arm.pip  # noqa: B018 - built once, as the planner node does
             build = time.perf_counter() - t0
             pairs = [(arm.random_state(rng), arm.random_state(rng)) for _ in range(21)]
-            pip_ms = median_ms(lambda a, b: plan(arm, a, b, "steps"), pairs)
+            pip_ms = median_ms(lambda a, b, arm=arm: plan(arm, a, b, "steps"), pairs)
             bfs = ratio = ""
             if n <= bfs_max:
                 graph = state_graph(arm)
                 few = pairs[:5]
                 for a, b in few:
                     assert bfs_steps(arm, graph, a, b) == plan(arm, a, b).num_steps
-                b_ms = median_ms(lambda a, b: bfs_steps(arm, graph, a, b), few)
+                b_ms = median_ms(lambda a, b, arm=arm, graph=graph: bfs_steps(arm, graph, a, b), few)
                 bfs, ratio = f"{b_ms:10.1f}", f"{b_ms / pip_ms:8.0f}x"
             print(f"{name:<9} {n:>5} {len(arm.pip):>8} {build:8.2f} {pip_ms:9.3f} {bfs:>10} {ratio:>9}", flush=True)
     for w in (2, 3):  # the arm in a tunnel: its coral PIP is exponential, built lazily
@@ -106,7 +106,7 @@ def main() -> None:
             size = arm.pip.size
             build = time.perf_counter() - t0
             pairs = [(arm.random_state(rng), arm.random_state(rng)) for _ in range(21)]
-            pip_ms = median_ms(lambda a, b: plan(arm, a, b, "steps"), pairs)
+            pip_ms = median_ms(lambda a, b, arm=arm: plan(arm, a, b, "steps"), pairs)
             print(f"{'tunnel w=' + str(w):<9} {n:>5} {size:>8.3g} {build:8.2f} {pip_ms:9.3f}", flush=True)
 
 

@@ -25,8 +25,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from benchmarks.bench_ros_service import percentile, stop_process  # noqa: E402
-from robot_pip_planner.models.arms import make_arm  # noqa: E402
+from benchmarks.bench_ros_service import percentile, stop_process
+from robot_pip_planner.models.arms import make_arm
 
 TARGET_P99_MS = 50.0
 SLOW_PLANS = 2

@@ -28,9 +28,10 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from robot_pip_planner.models.arms import make_arm  # noqa: E402
-from robot_pip_planner.planning.planner import plan  # noqa: E402
-from far_states import far_state  # noqa: E402
+from far_states import far_state
+
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.planning.planner import plan
 
 SIZES = (10, 50, 200)
 ARMS = ("quadrant", "strip")
@@ -150,7 +151,7 @@ def largest_fitting(max_mb: float) -> None:
     print(f"{'arm':<14} {'metric':<7} {'n':>5} {'moves':>9} {'steps':>6} {'MB':>6}")
     for name, width in (("quadrant", None), ("strip", None), ("tunnel", 2), ("tunnel", 3)):
         for metric in ("moves", "steps"):
-            def size(n: int):
+            def size(n: int, name: str = name, width: int | None = width, metric: str = metric):
                 arm = make_arm(name, n, width)
                 p = plan(arm, "home", far_state(name, n, width), metric)
                 return response_bytes(p, "joint", arm), p
@@ -173,9 +174,8 @@ def main() -> int:
     args = ap.parse_args()
     if args.calls < 200:
         ap.error("--calls must be at least 200")
-    from domain_coordinator import domain_id
-
     import rclpy
+    from domain_coordinator import domain_id
     from rclpy.executors import SingleThreadedExecutor
 
     rng = random.Random(args.seed)

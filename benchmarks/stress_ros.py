@@ -1,5 +1,5 @@
 """Stress of the two nodes: 10,000 PlanPath/GetPip requests, 10,000 MoveCommands and
-4 clients × 200 concurrent plans, with the nodes' memory before and after.
+4 clients x 200 concurrent plans, with the nodes' memory before and after.
 
 Starts ``sim_arm_node`` (strip arm, 9 links, ``time_scale`` 0) and ``planner_node`` in a
 namespace of their own, then
@@ -34,8 +34,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "test"))
 
-from benchmarks.bench_ros_service import percentile, stop_process  # noqa: E402
 from fuzz_inputs import metric_text, state_text  # noqa: E402
+
+from benchmarks.bench_ros_service import percentile, stop_process  # noqa: E402
 from robot_pip_planner.models.arms import make_arm  # noqa: E402
 from robot_pip_planner.planning.planner import plan  # noqa: E402
 
@@ -85,14 +86,15 @@ class Client:
 def ready(client) -> None:
     """Call ``~/plan`` until an answer arrives (answers to a client the server has not
     discovered yet are lost) and the planner hears the arm."""
-    from robot_pip_planner.ros.demo_client import start_assumed
     from robot_pip_planner_interfaces.srv import PlanPath
+
+    from robot_pip_planner.ros.demo_client import start_assumed
 
     deadline = time.monotonic() + 30
     while time.monotonic() < deadline:
         done = threading.Event()
         future = client.call_async(PlanPath.Request(goal="home"))
-        future.add_done_callback(lambda _f: done.set())
+        future.add_done_callback(lambda _f, done=done: done.set())
         if done.wait(2.0) and not start_assumed(future.result().message):
             return
         time.sleep(0.1)
@@ -143,8 +145,9 @@ def phase_requests(client: Client, n: int, rng: random.Random) -> tuple[Counter,
 
 def _command(rng: random.Random, word: str, seq: int):
     """A random MoveCommand from state ``word``: legal (half the time) or not."""
-    from robot_pip_planner.ros.conversions import move_to_msg
     from robot_pip_planner_interfaces.msg import Move, MoveCommand
+
+    from robot_pip_planner.ros.conversions import move_to_msg
 
     goal = ARM.random_state(rng)
     steps = plan(ARM, word, goal).steps if goal != word else []
@@ -168,8 +171,9 @@ def _command(rng: random.Random, word: str, seq: int):
 
 
 def phase_commands(client: Client, n: int, rng: random.Random) -> tuple[Counter, list[float]]:
-    from robot_pip_planner.ros.qos import COMMAND_QOS, STATE_QOS
     from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
+
+    from robot_pip_planner.ros.qos import COMMAND_QOS, STATE_QOS
 
     node = client.node
     cond = threading.Condition()
@@ -199,7 +203,7 @@ def phase_commands(client: Client, n: int, rng: random.Random) -> tuple[Counter,
         t0 = time.perf_counter()
         pub.publish(cmd)
         with cond:
-            if not cond.wait_for(lambda: int(cmd.sequence) in statuses, timeout=STATUS_TIMEOUT):
+            if not cond.wait_for(lambda cmd=cmd: int(cmd.sequence) in statuses, timeout=STATUS_TIMEOUT):
                 raise RuntimeError(f"no status for command {cmd.sequence}")
             status = statuses[int(cmd.sequence)]
         times.append((time.perf_counter() - t0) * 1e3)
@@ -230,7 +234,7 @@ def phase_bursts(clients: int, burst: int, rng: random.Random) -> tuple[Counter,
                 counts.update("plan ok" if a.success else "plan refused" for a in answers)
                 times.extend(t)
 
-        threads = [threading.Thread(target=fire, args=(s, b)) for s, b in zip(services, batches)]
+        threads = [threading.Thread(target=fire, args=(s, b)) for s, b in zip(services, batches, strict=True)]
         for t in threads:
             t.start()
         for t in threads:

@@ -11,11 +11,11 @@ tests with); the test suite only compiles this file.
 import os
 
 from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
-from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, LogInfo, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
+from launch import LaunchDescription
 from robot_pip_planner.models.urdf import params_file_urdf
 
 

@@ -14,12 +14,12 @@ True
 from __future__ import annotations
 
 __all__ = [
-    "PipPlannerError",
+    "IllegalMoveError",
     "InvalidInputError",
     "InvalidStateError",
-    "IllegalMoveError",
-    "PIPAxiomError",
     "NoPlanError",
+    "PIPAxiomError",
+    "PipPlannerError",
     "SystemDefinitionError",
 ]
 

@@ -55,10 +55,10 @@ __all__ = [
     "MAX_YAML_NODES",
     "PATH_EXCERPT_CHARS",
     "check_path",
-    "read_text",
-    "read_stream",
     "load_json",
     "load_yaml",
+    "read_stream",
+    "read_text",
     "show_path",
 ]
 
@@ -278,6 +278,6 @@ def load_yaml(text: str, where: str) -> Any:
     loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
     try:
         _check_yaml_events(text, where, loader)
-        return yaml.load(text, Loader=loader)  # noqa: S506 - a safe loader
+        return yaml.load(text, Loader=loader)
     except yaml.YAMLError as exc:
         raise _yaml_error(exc, where) from None

@@ -32,7 +32,7 @@ import re
 import reprlib
 from typing import Any
 
-__all__ = ["EXCERPT_CHARS", "MESSAGE_CHARS", "excerpt", "bounded_message"]
+__all__ = ["EXCERPT_CHARS", "MESSAGE_CHARS", "bounded_message", "excerpt"]
 
 #: Characters of user input a message quotes at most.
 EXCERPT_CHARS = 60
@@ -46,7 +46,7 @@ _REPR.maxlevel = 3
 
 #: A quoted run: opened after a space or bracket (not by the closing quote of a shorter
 #: one, as in ``'Z' at ... 'home'``) and closed before a space or punctuation.
-_QUOTED = re.compile(r"(?<![\w'])'([^'\n]{%d,})'(?![\w'])" % (EXCERPT_CHARS + 1))
+_QUOTED = re.compile(r"(?<![\w'])'([^'\n]{" + str(EXCERPT_CHARS + 1) + r",})'(?![\w'])")
 
 
 def excerpt(value: Any, limit: int = EXCERPT_CHARS) -> str:

@@ -12,7 +12,6 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-
 from ros_support import Pair, ProcessGroup, RosClient, start_pair
 
 

@@ -65,16 +65,16 @@ def _child(argv: list[str], stdin: Path, out: Path, err: Path, cwd: Path | None)
             new = os.open(path, mode)
             os.dup2(new, fd)
             os.close(new)
-        sys.stdin = open(0, "r", closefd=False)
-        sys.stdout = open(1, "w", closefd=False)
-        sys.stderr = open(2, "w", closefd=False)
+        sys.stdin = open(0, closefd=False)  # noqa: SIM115 - the child's streams, open until it exits
+        sys.stdout = open(1, "w", closefd=False)  # noqa: SIM115
+        sys.stderr = open(2, "w", closefd=False)  # noqa: SIM115
         from robot_pip_planner.cli import main
 
         try:
             status = main(argv)
         except SystemExit as exc:  # argparse
             status = exc.code if isinstance(exc.code, int) else 1
-        except BaseException:  # noqa: BLE001 - what Python would print
+        except BaseException:
             traceback.print_exc()
             status = 1
         sys.stdout.flush()

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import random
 
-__all__ = ["METRIC_WORDS", "state_text", "metric_text", "adversarial"]
+__all__ = ["METRIC_WORDS", "adversarial", "metric_text", "state_text"]
 
 METRIC_WORDS = ("", "moves", "steps", "time", "euclidean", "STEPS", " moves ")
 

@@ -30,7 +30,7 @@ class NodeProcess:
                  env: dict[str, str] | None = None) -> None:
         self.argv = list(argv)
         self.log_path = log_path
-        self._log = open(log_path, "wb")
+        self._log = open(log_path, "wb")  # noqa: SIM115 - open while the process runs, closed by stop()
         self.proc = subprocess.Popen(
             self.argv, stdout=self._log, stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL, env=env)
@@ -206,8 +206,9 @@ def start_pair(group: ProcessGroup, ros: RosClient, *, ns: str = "", arm: str = 
                initial_state: str | None = None, wait: bool = True) -> Pair:
     """Start ``sim_arm_node`` and ``planner_node`` and (unless ``wait`` is false) wait
     until both are serving."""
-    from robot_pip_planner.ros.qos import STATE_QOS
     from robot_pip_planner_interfaces.msg import ArmState
+
+    from robot_pip_planner.ros.qos import STATE_QOS
 
     common = ["-p", f"arm:={arm}", "-p", f"links:={links}"]
     if ns:
@@ -243,8 +244,9 @@ def wait_planner_follows(client: Any, check: Callable[[], Any], timeout: float =
     """Call ``~/plan`` (``client``) until an answer arrives whose start is the state of a
     live arm (neither assumed nor stale); return that answer.  ``check`` raises if a
     node died."""
-    from robot_pip_planner.ros.demo_client import start_assumed
     from robot_pip_planner_interfaces.srv import PlanPath
+
+    from robot_pip_planner.ros.demo_client import start_assumed
 
     deadline = time.monotonic() + timeout
     while True:
@@ -271,8 +273,9 @@ def plan_request(ros: RosClient, pair: Pair, goal: str, start: str = "", metric:
 
 def action_client(ros: RosClient, pair: Pair) -> Any:
     """The test node's client of the pair's ``~/execute`` action (one per name)."""
-    from robot_pip_planner.ros.action_client import SafeActionClient
     from robot_pip_planner_interfaces.action import ExecutePlan
+
+    from robot_pip_planner.ros.action_client import SafeActionClient
 
     cache = ros.__dict__.setdefault("_action_clients", {})
     name = pair.planner_name("execute")

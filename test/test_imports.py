@@ -35,10 +35,7 @@ def imports_of(name: str, path: Path, known: set[str]) -> set[str]:
         if isinstance(node, ast.Import):
             out.update(alias.name for alias in node.names)
         elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                target = ".".join(base[: len(base) - node.level + 1] + ([node.module] if node.module else []))
-            else:
-                target = node.module or ""
+            target = ".".join(base[:len(base) - node.level + 1] + ([node.module] if node.module else [])) if node.level else node.module or ""
             subs = {f"{target}.{alias.name}" for alias in node.names} & known
             out.update(subs or {target})
     return out

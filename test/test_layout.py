@@ -57,7 +57,7 @@ def _reads_a_private(node: ast.AST) -> bool:
     if not (isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__")):
         return False
     owner = node.value
-    if node.attr in PUBLIC_PRIVATES or isinstance(owner, ast.Call) and ast.unparse(owner.func) == "super":
+    if node.attr in PUBLIC_PRIVATES or (isinstance(owner, ast.Call) and ast.unparse(owner.func) == "super"):
         return False
     return not (isinstance(owner, ast.Name) and owner.id in ("self", "cls", "other"))
 

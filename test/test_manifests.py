@@ -12,7 +12,7 @@ import ast
 import importlib.metadata
 import re
 import sys
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import pytest
@@ -61,7 +61,7 @@ def imported(files: list[Path]) -> dict[str, set[str]]:
     return out
 
 
-@lru_cache(maxsize=None)
+@cache
 def _distributions() -> dict[str, list[str]]:
     return importlib.metadata.packages_distributions()
 

@@ -35,7 +35,7 @@ from .links import ArmLink
 from .protocol import Code, Command, Status
 from .tracker import ArmTracker
 
-__all__ = ["Delivery", "deliver", "Commander", "answer_timeout"]
+__all__ = ["Commander", "Delivery", "answer_timeout", "deliver"]
 
 
 class Delivery(NamedTuple):

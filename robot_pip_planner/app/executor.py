@@ -33,7 +33,7 @@ from ..errors import PipPlannerError
 from ..planning.planner import Plan
 from .commander import Commander
 
-__all__ = ["ExecutionLimits", "GoalOutcome", "GoalExecutor", "ANOTHER_GOAL"]
+__all__ = ["ANOTHER_GOAL", "ExecutionLimits", "GoalExecutor", "GoalOutcome"]
 
 #: The message of a goal sent while another one runs.
 ANOTHER_GOAL = "another goal is executing"

@@ -34,7 +34,7 @@ from ..errors import InvalidInputError
 from .protocol import ArmReport, Command, Status
 from .tracker import ArmTracker
 
-__all__ = ["ArmLink", "ArmEndpoint", "InProcessLink", "IN_PROCESS_TOPIC"]
+__all__ = ["IN_PROCESS_TOPIC", "ArmEndpoint", "ArmLink", "InProcessLink"]
 
 #: What an in-process link calls the arm's state and command "topics" in messages.
 IN_PROCESS_TOPIC = "in-process arm"

@@ -37,8 +37,16 @@ if TYPE_CHECKING:
     from ..systems.library import ArmSystem
     from ..systems.model import ReconfigurableSystem
 
-__all__ = ["ModelOptions", "OptionError", "build_model", "build_system", "build_arm_system",
-           "SYSTEM_ONLY_ARMS", "ARM_KINDS", "CLI_SPELLING"]
+__all__ = [
+    "ARM_KINDS",
+    "CLI_SPELLING",
+    "SYSTEM_ONLY_ARMS",
+    "ModelOptions",
+    "OptionError",
+    "build_arm_system",
+    "build_model",
+    "build_system",
+]
 
 _T = TypeVar("_T")
 

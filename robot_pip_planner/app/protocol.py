@@ -29,7 +29,7 @@ from typing import NamedTuple
 
 from ..models.moves import WireMove
 
-__all__ = ["Code", "Command", "Status", "ArmReport", "is_rejection"]
+__all__ = ["ArmReport", "Code", "Command", "Status", "is_rejection"]
 
 
 class Code(enum.IntEnum):

@@ -34,8 +34,17 @@ from ..poset.pip import PIP
 from ..text import excerpt
 from .states import is_blank, read_state
 
-__all__ = ["PlanRequest", "plan_request", "read_metric", "RootedPip", "describe_rooted_pip",
-           "check_describable", "DEFAULT_METRIC", "MAX_METRIC_CHARS", "MAX_DESCRIBED_ELEMENTS"]
+__all__ = [
+    "DEFAULT_METRIC",
+    "MAX_DESCRIBED_ELEMENTS",
+    "MAX_METRIC_CHARS",
+    "PlanRequest",
+    "RootedPip",
+    "check_describable",
+    "describe_rooted_pip",
+    "plan_request",
+    "read_metric",
+]
 
 #: The metric of a request that names none.
 DEFAULT_METRIC = "steps"

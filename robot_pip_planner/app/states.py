@@ -23,7 +23,7 @@ from __future__ import annotations
 from ..errors import InvalidStateError
 from ..models.base import AnyModel
 
-__all__ = ["read_state", "check_state_text", "is_blank"]
+__all__ = ["check_state_text", "is_blank", "read_state"]
 
 
 def check_state_text(model: AnyModel, text: object, *, what: str = "state") -> str:

@@ -31,7 +31,7 @@ from typing import Any
 
 from .protocol import ArmReport, Status
 
-__all__ = ["ArmTracker", "KEPT_ANSWERS", "WAIT_SLICE"]
+__all__ = ["KEPT_ANSWERS", "WAIT_SLICE", "ArmTracker"]
 
 #: Answers (and applied sequence numbers) kept; the oldest are forgotten first.
 KEPT_ANSWERS = 1000

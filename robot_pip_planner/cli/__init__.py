@@ -18,7 +18,7 @@ from typing import NoReturn
 from ..errors import PipPlannerError
 from ..text import EXCERPT_CHARS, bounded_message, excerpt
 
-__all__ = ["main", "build_parser", "EXIT_USAGE"]
+__all__ = ["EXIT_USAGE", "build_parser", "main"]
 
 EXIT_USAGE = 2
 
@@ -35,7 +35,7 @@ SUBCOMMANDS: tuple[str, ...] = (
 )
 
 
-_LONG_QUOTE = re.compile("'([^']{%d,})'" % (EXCERPT_CHARS + 1))
+_LONG_QUOTE = re.compile(f"'([^']{{{EXCERPT_CHARS + 1},}})'")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -149,7 +149,7 @@ def _size(n: int) -> str:
 def _stamp(ns: int) -> str:
     exact = f"{ns // 10**9}.{ns % 10**9:09d}"
     try:
-        t = datetime.datetime.fromtimestamp(ns // 10**9, tz=datetime.timezone.utc)
+        t = datetime.datetime.fromtimestamp(ns // 10**9, tz=datetime.UTC)
     except (OverflowError, OSError, ValueError):  # not a date (before year 1 or after 9999)
         return f"({exact})"
     return f"{t:%b %d %Y %H:%M:%S}.{(ns // 1_000_000) % 1000:03d} UTC ({exact})"

@@ -18,11 +18,11 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING, TypedDict
 
+from ..app.model_options import SYSTEM_ONLY_ARMS
 from ..errors import InvalidInputError
 from ..models.counting import COUNTABLE_ARMS, count_complex
 from ..systems.cat0 import decide, extract_pip
 from ..systems.complex import MAX_SEARCH_PASSES, MAX_STATE_CELLS, explore
-from ..app.model_options import SYSTEM_ONLY_ARMS
 from .common import add_model_arguments, arm_system_from_args, print_json, system_from_args
 from .progress import Progress, add_quiet_argument, progress_for
 

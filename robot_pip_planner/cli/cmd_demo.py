@@ -19,19 +19,19 @@ from pathlib import Path
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
+from ..errors import InvalidInputError
 from ..models.arms import ARMS
 from ..models.base import AnyModel, Feature
-from ..text import excerpt
-from ..errors import InvalidInputError
 from ..outputs import check_new_file, write_new_file
 from ..planning.planner import METRICS, check_metric
+from ..text import excerpt
 from .common import add_model_arguments, model_from_args
 
 if TYPE_CHECKING:
     from ..ros.bag_recorder import Recording
     from ..ros.demo_client import DemoClient
 
-__all__ = ["register", "run", "DEFAULT_GOAL"]
+__all__ = ["DEFAULT_GOAL", "register", "run"]
 
 #: The paper's example state of the strip arm (its Figure of SR_9).
 DEFAULT_GOAL = "{1,4,7,9}"
@@ -174,8 +174,8 @@ class _Demo:
               f"{response.num_moves} moves, {len(response.steps)} steps, {response.duration:g} s planned, "
               f"{wall:.2f} s taken ({result.message})")
         if a.picture:
-            from ..planning.planner import plan
             from ..draw.render import render_plan  # matplotlib only here
+            from ..planning.planner import plan
 
             drawn = plan(arm, self.start, self.goal, a.metric, move_duration=a.move_duration)
             out = write_new_file(a.picture, lambda tmp: render_plan(drawn, tmp), force=a.force)

@@ -95,7 +95,7 @@ def to_dot(pip: PIP, elements: list[PipElement], texts: list[str], title: str) -
     """Graphviz source: solid cover edges upward, dotted minimal inconsistent pairs;
     ``texts`` are the elements' moves (tooltips)."""
     lines = ["digraph PIP {", f"  label={_dot_string(title)};", "  rankdir=BT;", "  node [shape=circle, fontsize=10];"]
-    for e, text in zip(elements, texts):
+    for e, text in zip(elements, texts, strict=True):
         tip = text.removeprefix("links ")
         lines.append(f"  {e['id']} [label={_dot_string(e['name'])}, tooltip={_dot_string(tip)}];")
     lines += [f"  {a} -> {b};" for a, b in pip.covers()]

@@ -6,12 +6,12 @@ import itertools
 import sys
 from collections.abc import Callable, Iterable, Iterator
 
-from ..errors import InvalidInputError
-from ..text import excerpt
 from ..app.requests import PlanRequest, plan_request
+from ..errors import InvalidInputError
 from ..models.base import AnyModel, Feature, Move
 from ..planning.euclidean import MAX_EUCLIDEAN_MOVES
 from ..planning.planner import METRICS, Plan
+from ..text import excerpt
 from .common import add_model_arguments, model_from_args
 from .progress import add_quiet_argument
 
@@ -131,10 +131,10 @@ def plan_lines(p: Plan, *, states: bool = True, title: str | None = None,
     yield f"start {show(p.start)}  ->  goal {show(p.goal)}"
     yield (f"{p.num_moves} moves, {p.num_steps} steps of simultaneous moves, {p.duration:g} s; "
            f"optimal move sequences: {count}")
-    words = map(show, p.states) if states else itertools.repeat("")
+    words = map(show, p.states) if states else itertools.repeat("", len(p.states))
     yield f"  0  {next(words)}".rstrip()
     width = max(len(str(len(p.steps))), 3)
-    for k, (step, state) in enumerate(zip(p.steps, words), 1):
+    for k, (step, state) in enumerate(zip(p.steps, words, strict=True), 1):
         moves = "; ".join(str(m) if show_move is None else show_move(m) for m in step)
         yield f"{k:>{width}}  {state}  {moves}" if states else f"{k:>{width}}  {moves}"
     if p.euclidean is not None:

@@ -20,10 +20,10 @@ import sys
 from typing import TYPE_CHECKING
 
 from ..errors import InvalidInputError
-from ..inputs import show_path, MAX_INPUT_BYTES, load_json, read_stream, read_text
-from ..text import excerpt
+from ..inputs import MAX_INPUT_BYTES, load_json, read_stream, read_text, show_path
 from ..models.base import Move
 from ..systems.shorten import MAX_SHORTEN_MOVES, MAX_SHORTEN_WORK, shorten
+from ..text import excerpt
 from .common import add_model_arguments, model_from_args, print_json
 
 if TYPE_CHECKING:
@@ -106,6 +106,6 @@ def run(args: argparse.Namespace) -> int:
         print(f"{arm.name}: {res.input_moves} moves in {res.input_steps} steps -> "
               f"{res.num_moves} moves in {res.num_steps} steps")
         print(f"  0  {res.states[0]}")
-        for k, (step, state) in enumerate(zip(res.steps, res.states[1:]), 1):
+        for k, (step, state) in enumerate(zip(res.steps, res.states[1:], strict=True), 1):
             print(f"{k:>3}  {state}  " + "; ".join(str(m) for m in step))
     return 0

@@ -17,8 +17,14 @@ if TYPE_CHECKING:
     from ..systems.library import ArmSystem
     from ..systems.model import ReconfigurableSystem
 
-__all__ = ["add_model_arguments", "model_options", "model_from_args", "system_from_args", "arm_system_from_args",
-           "print_json"]
+__all__ = [
+    "add_model_arguments",
+    "arm_system_from_args",
+    "model_from_args",
+    "model_options",
+    "print_json",
+    "system_from_args",
+]
 
 
 def add_model_arguments(parser: argparse.ArgumentParser, *, pip: bool = False) -> None:

@@ -12,6 +12,7 @@ True
 from __future__ import annotations
 
 import bisect
+import itertools
 from collections.abc import Callable
 from pathlib import Path
 from typing import NamedTuple, Protocol
@@ -56,7 +57,7 @@ def _durations(total_ms: float, count: int) -> list[int]:
     """``count`` frame times adding up to ``total_ms``: GIF frame times are multiples of
     10 ms, so the running time is rounded, not each frame."""
     ends = [int(round(total_ms * j / count, -1)) for j in range(count + 1)]
-    return [max(10, b - a) for a, b in zip(ends, ends[1:])]
+    return [max(10, b - a) for a, b in itertools.pairwise(ends)]
 
 
 def gif_frames(p: Plan, *, fps: float = 10.0, max_frames: int = MAX_GIF_FRAMES,
@@ -118,7 +119,7 @@ def _pose(p: Plan, fm: GifFrame) -> tuple[str, list[Move], list[float], str]:
     if e is not None:
         k, w = fm.step, fm.fraction
         tau = (1 - w) * e.times[k] + w * e.times[k + 1]
-        under_way = [(m, f) for m, f, before in zip(e.moves, e.progress_at(tau), e.progress(k))
+        under_way = [(m, f) for m, f, before in zip(e.moves, e.progress_at(tau), e.progress(k), strict=True)
                      if before < 1.0 and f > 0.0]
         if fm.time == 0.0:
             return p.start, [], [], f"geodesic of length {e.length:.4g}"

@@ -165,9 +165,9 @@ class StateArtist:
                 ya = y + 0.62  # just above the board, bending upwards
                 arrow = self.ax.annotate(
                     "", xy=(dst - 0.5, ya), xytext=(src - 0.5, ya),
-                    arrowprops=dict(arrowstyle="-|>", color=MOVE_COLOR, lw=lw, shrinkA=1, shrinkB=1,
-                                    mutation_scale=max(4, min(10, self.ppu * 0.5)),
-                                    connectionstyle="arc3,rad=0.55" if dst < src else "arc3,rad=-0.55"),
+                    arrowprops={"arrowstyle": "-|>", "color": MOVE_COLOR, "lw": lw, "shrinkA": 1, "shrinkB": 1,
+                                    "mutation_scale": max(4, min(10, self.ppu * 0.5)),
+                                    "connectionstyle": "arc3,rad=0.55" if dst < src else "arc3,rad=-0.55"},
                     zorder=6)
                 self.hops.append(arrow)
 

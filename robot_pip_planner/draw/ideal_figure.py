@@ -30,7 +30,7 @@ from ..poset.pip import PIP
 from .pip_figure import hasse_layout
 from .style import ARM_COLOR, BORDER_COLOR, GRID_COLOR, INCONSISTENT_COLOR, MOVE_COLOR, ellipsize, new_figure
 
-__all__ = ["ideal_plan_figure", "MAX_IDEAL_PANELS", "MAX_IDEAL_ELEMENTS"]
+__all__ = ["MAX_IDEAL_ELEMENTS", "MAX_IDEAL_PANELS", "ideal_plan_figure"]
 
 #: Most states the ideal view draws (one panel each).
 MAX_IDEAL_PANELS = 21

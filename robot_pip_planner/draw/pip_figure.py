@@ -215,9 +215,9 @@ def _draw_relations(ax: Axes, d: _Diagram) -> None:
     in_b = [(d.goal is None or (u in d.B and v in d.B)) for u, v in cov]
     segs = [(d.pos[u], d.pos[v]) for u, v in cov]
     lw = 1.1 if d.show_labels else 0.5
-    ax.add_collection(LineCollection([s for s, hit in zip(segs, in_b) if not hit], colors="#adb5bd",
+    ax.add_collection(LineCollection([s for s, hit in zip(segs, in_b, strict=True) if not hit], colors="#adb5bd",
                                      linewidths=lw, zorder=1, gid="covers-outside-B"))
-    ax.add_collection(LineCollection([s for s, hit in zip(segs, in_b) if hit], colors="#343a40",
+    ax.add_collection(LineCollection([s for s, hit in zip(segs, in_b, strict=True) if hit], colors="#343a40",
                                      linewidths=lw * (1.4 if d.goal is not None else 1.0), zorder=1.5,
                                      gid="covers"))
     curves = [_curve(d.pos[u], d.pos[v]) for u, v in d.pip.minimal_inconsistent_pairs()]
@@ -236,7 +236,7 @@ def _colours(d: _Diagram, i: int) -> tuple[str, str]:
 
 def _draw_elements(ax: Axes, d: _Diagram) -> None:
     n, (ux, uy) = d.n, d.unit
-    face, edge = zip(*(_colours(d, i) for i in range(n))) if n else ((), ())
+    face, edge = zip(*(_colours(d, i) for i in range(n)), strict=True) if n else ((), ())
     pts = np.array([d.pos[i] for i in range(n)]).reshape(n, 2)
     size = (0.42 * min(ux, uy * 1.2) * 72) ** 2 if d.show_labels else max(2.0, (0.5 * min(ux, uy) * 72) ** 2)
     ax.scatter(pts[:, 0], pts[:, 1], s=size, c=list(face), edgecolors=list(edge),

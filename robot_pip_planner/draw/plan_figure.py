@@ -29,12 +29,12 @@ from .style import (
     ARM_COLOR,
     BORDER_COLOR,
     FIG_MAX_HEIGHT,
-    Extent,
     FIG_MAX_WIDTH,
     MAX_PANEL_LINKS,
     MAX_PANELS,
     MOVE_COLOR,
     PARTICLE_COLORS,
+    Extent,
     ellipsize,
     int_locator,
     is_tall,
@@ -191,10 +191,7 @@ def _compact_arm(fig: Figure, p: Plan, extent: Extent, j: int, word: str, name: 
     x0, x1, y0, y1 = extent
     square = is_tall(extent)
     top = 0.95
-    if square:
-        box = (0.4 + j * 6.9, top + arm_h, 6.4, arm_h - 0.3)
-    else:
-        box = (0.7, top + (j + 1) * arm_h / 2, width - 1.0, arm_h / 2 - 0.5)
+    box = (0.4 + j * 6.9, top + arm_h, 6.4, arm_h - 0.3) if square else (0.7, top + (j + 1) * arm_h / 2, width - 1.0, arm_h / 2 - 0.5)
     ax = fig.add_axes((box[0] / width, 1 - box[1] / height, box[2] / width, box[3] / height))
     ax.set_xlim(x0 - 0.02 * (x1 - x0), x1 + 0.02 * (x1 - x0))
     ax.set_ylim(y0 - 0.05 * (y1 - y0) - 0.1, y1 + 0.05 * (y1 - y0) + 0.1)

@@ -21,7 +21,7 @@ from matplotlib.patches import Polygon
 from ..paper.pyramid import unfold
 from .style import ARM_COLOR, BORDER_COLOR, GRID_COLOR
 
-__all__ = ["fpath_points", "pyramid_rows", "pyramid_height", "draw_pyramid"]
+__all__ = ["draw_pyramid", "fpath_points", "pyramid_height", "pyramid_rows"]
 
 
 def pyramid_rows(n: int) -> list[tuple[int, int]]:
@@ -67,6 +67,6 @@ def draw_pyramid(ax: Axes, word: str, n: int, *, color: str = ARM_COLOR, lattice
         ax.set_ylim(-0.4, len(rows) + 0.4)
         ax.set_aspect("equal", adjustable="box")
         ax.set_axis_off()
-    xs, ys = zip(*fpath_points(word))
+    xs, ys = zip(*fpath_points(word), strict=True)
     ax.plot(xs, ys, color=color, lw=2.0, ls=ls, marker="o", ms=2.5, solid_joinstyle="round",
             gid="fpath", label=legend, zorder=3)

@@ -46,8 +46,17 @@ from .grid import ALIASES, Arm, alternating_word
 from .particle_arm import ParticleArm
 from .tunnel import TunnelArm
 
-__all__ = ["Arm", "QuadrantArm", "StripArm", "ARMS", "ARM_NAMES", "make_arm", "MAX_LINKS", "ALIASES",
-           "alternating_word"]
+__all__ = [
+    "ALIASES",
+    "ARMS",
+    "ARM_NAMES",
+    "MAX_LINKS",
+    "Arm",
+    "QuadrantArm",
+    "StripArm",
+    "alternating_word",
+    "make_arm",
+]
 
 #: Largest number of links accepted (QP_2000 already has two million elements).
 MAX_LINKS = 2000

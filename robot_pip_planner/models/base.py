@@ -41,14 +41,28 @@ from collections.abc import Iterable, Sequence
 from typing import Any, Protocol, TypeVar
 
 from ..errors import InvalidInputError
-from ..poset.pip import PIP, PIPView
-from ..text import excerpt
 from ..poset.intervals import Interval
+from ..poset.pip import PIP, PIPView
 from ..poset.reroot import reroot
+from ..text import excerpt
 from .moves import Move, MoveArrays, MoveTable, WireMove
 
-__all__ = ["Move", "MoveArrays", "MoveTable", "WireMove", "ModelMove", "Model", "Feature", "Geometry", "AnyModel",
-           "PIPView", "vertical_positions", "format_vertical", "require_geometry", "rooted_pip"]
+__all__ = [
+    "AnyModel",
+    "Feature",
+    "Geometry",
+    "Model",
+    "ModelMove",
+    "Move",
+    "MoveArrays",
+    "MoveTable",
+    "PIPView",
+    "WireMove",
+    "format_vertical",
+    "require_geometry",
+    "rooted_pip",
+    "vertical_positions",
+]
 
 
 def vertical_positions(word: str) -> tuple[int, ...]:

@@ -31,7 +31,7 @@ from ..poset.csr import from_pairs
 from ..poset.intervals import Interval
 from .moves import MoveArrays
 
-__all__ = ["coral_interval", "coral_move_arrays", "Run"]
+__all__ = ["Run", "coral_interval", "coral_move_arrays"]
 
 _INT64_MAX = 2**63 - 1
 
@@ -89,7 +89,7 @@ def _runs(arm: _Tunnel, a: str, b: str) -> list[Run]:
         out.append(Run(S, undo, lo, hi, fm, coral.node(S)[3] + fm - hi))
     out.sort(key=lambda r: r.first)
     pos = np.cumsum([0] + [r.length for r in out]).tolist()
-    return [r._replace(pos=p) for r, p in zip(out, pos)]
+    return [r._replace(pos=p) for r, p in zip(out, pos[:-1], strict=True)]
 
 
 def _join(owner: Run, lower: Run, lo: int, hi: int, shift: int = 0) -> tuple[np.ndarray, np.ndarray]:

@@ -54,27 +54,27 @@ from ..errors import IllegalMoveError, InvalidInputError
 from .base import vertical_positions
 
 __all__ = [
-    "ArmGeometry",
-    "STEP",
     "HEIGHT",
-    "UNIT",
-    "LINK_WIDTH",
     "JOINT_DIAMETER",
-    "WALL_THICKNESS",
+    "LINK_WIDTH",
+    "STEP",
+    "UNIT",
     "WALL_HEIGHT",
+    "WALL_THICKNESS",
+    "ArmGeometry",
+    "Particle",
     "Wall",
+    "arm_points",
     "direction_angle",
+    "grid_extent",
     "grid_lines",
     "grid_walls",
-    "arm_points",
-    "grid_extent",
     "interpolated_points",
     "link_vectors",
     "moving_links",
-    "particle_slots",
     "particle_hop",
     "particle_positions",
-    "Particle",
+    "particle_slots",
 ]
 
 #: Unit vector of each direction.
@@ -214,7 +214,7 @@ def link_vectors(word: str, moves: Iterable[_MoveLike] = (), fraction: float | S
     fracs = _fractions(moves, fraction)
     n = len(word)
     vec = np.array([_step(d) for d in word], dtype=float).reshape(n, 2)
-    for m, f in zip(moves, fracs):
+    for m, f in zip(moves, fracs, strict=True):
         have = "".join(word[i - 1] for i in m.links if 1 <= i <= n)
         if have != m.from_dirs or len(m.to_dirs) != len(m.links):
             raise IllegalMoveError(f"move {m} does not fit the state {word!r}")
@@ -310,7 +310,7 @@ def particle_positions(word: str, moves: Sequence[_MoveLike] = (),
     fracs = _fractions(moves, fraction)
     n = len(word)
     moved: dict[int, Particle] = {}  # keyed by the particle's slot in ``word`` (n + 1: entering)
-    for m, f in zip(moves, fracs):
+    for m, f in zip(moves, fracs, strict=True):
         if len(m.links) == 2:
             i = m.links[0]
             if m.from_dirs[0] == "E":  # E V -> V E: particle at i + 1 hops to i

@@ -16,21 +16,21 @@ Examples
 """
 from __future__ import annotations
 
+import itertools
 import random
 from collections.abc import Iterable, Sequence
 from typing import Final
 
-
 from ..errors import IllegalMoveError, InvalidInputError, InvalidStateError
 from ..poset.intervals import Interval
 from ..poset.pip import PIPView
+from ..text import excerpt
 from .base import Feature, Move, format_vertical, vertical_positions
 from .geometry import HEIGHT, ArmGeometry
-from .notation import max_state_chars, read_state
-from ..text import excerpt
 from .moves import MoveArrays, WireMove
+from .notation import max_state_chars, read_state
 
-__all__ = ["Arm", "ALIASES", "alternating_word"]
+__all__ = ["ALIASES", "Arm", "alternating_word"]
 
 #: Letters accepted in direction words, and what they mean.
 ALIASES = {"e": "E", "r": "E", "n": "N", "u": "N", "s": "S", "d": "S"}
@@ -231,9 +231,9 @@ class Arm:
         out = []
         for i in range(n - 1):
             a, b = word[i], word[i + 1]
-            if a != b and "E" in (a, b) and 0 <= h[i] + HEIGHT[b] <= top:
-                if (i == 0 or {word[i - 1], b} != _FOLD) and (i + 2 >= n or {word[i + 2], a} != _FOLD):
-                    out.append(Move((i + 1, i + 2), a + b, b + a))
+            if a != b and "E" in (a, b) and 0 <= h[i] + HEIGHT[b] <= top \
+                    and (i == 0 or {word[i - 1], b} != _FOLD) and (i + 2 >= n or {word[i + 2], a} != _FOLD):
+                out.append(Move((i + 1, i + 2), a + b, b + a))
         last = word[-1]
         for d in (("N", "S") if last == "E" else ("E",)):
             if d in self.alphabet and 0 <= h[n - 1] + HEIGHT[d] <= top and fits(n - 1, d):
@@ -253,7 +253,7 @@ class Arm:
             if m not in legal:
                 raise IllegalMoveError(self._why_illegal(word, m))
         ordered = sorted(moves, key=lambda m: m.links[0])
-        for m1, m2 in zip(ordered, ordered[1:]):
+        for m1, m2 in itertools.pairwise(ordered):
             if m1.links[-1] >= m2.links[0]:
                 raise IllegalMoveError(f"moves '{m1}' and '{m2}' both change link {m2.links[0]}")
             if m1.links[-1] + 1 == m2.links[0] and not self.is_legal(_apply_all(word, (m1, m2))):
@@ -271,7 +271,7 @@ class Arm:
         n = self.links
         if not isinstance(m, Move) or not m.links:
             return f"{m!r} is not a move"
-        if len(m.links) == 2 and m.links[1] != m.links[0] + 1 or len(m.links) > 2:
+        if (len(m.links) == 2 and m.links[1] != m.links[0] + 1) or len(m.links) > 2:
             return f"move '{m}' must name one link or two consecutive links"
         if any(not 1 <= i <= n for i in m.links):
             return f"move '{m}' names a link outside 1..{n}"
@@ -336,7 +336,7 @@ def alternating_word(links: int, pos: list[int]) -> str:
     >>> alternating_word(9, [1, 4, 7, 9])
     'NEESEENES'
     """
-    for p, q in zip(pos, pos[1:]):
+    for p, q in itertools.pairwise(pos):
         if q == p + 1:
             raise InvalidStateError(
                 f"vertical positions {p} and {q} are adjacent: in the strip two vertical links never touch"
@@ -350,7 +350,7 @@ def alternating_word(links: int, pos: list[int]) -> str:
 def _apply_all(word: str, moves: Iterable[Move]) -> str:
     w = list(word)
     for m in moves:
-        for i, d in zip(m.links, m.to_dirs):
+        for i, d in zip(m.links, m.to_dirs, strict=True):
             w[i - 1] = d
     return "".join(w)
 

@@ -38,14 +38,14 @@ from ..text import excerpt
 from .base import format_vertical  # the one writer of vertical sets; read_vertical reads them
 
 __all__ = [
+    "MAX_POSITION_DIGITS",
     "MAX_STATE_CHARS_PER_LINK",
     "MAX_STATE_SLACK_CHARS",
-    "MAX_POSITION_DIGITS",
-    "max_state_chars",
     "check_state_length",
+    "format_vertical",
+    "max_state_chars",
     "read_state",
     "read_vertical",
-    "format_vertical",
 ]
 
 #: Characters a state may spend per link (a vertical set entry like ``1999, `` needs six).

@@ -51,8 +51,14 @@ from .pip_moves import PipMove
 from .pip_notation import EMPTY_IDEAL_NAMES, MAX_NAME_CHARS, name_problem
 
 __all__ = [
-    "EMPTY_IDEAL_NAMES", "MAX_NAME_CHARS", "MAX_FILE_ELEMENTS", "PipModel", "PipMove",
-    "load_pip_file", "pip_file_data", "pip_model_from_data",
+    "EMPTY_IDEAL_NAMES",
+    "MAX_FILE_ELEMENTS",
+    "MAX_NAME_CHARS",
+    "PipModel",
+    "PipMove",
+    "load_pip_file",
+    "pip_file_data",
+    "pip_model_from_data",
 ]
 
 #: Directory of the shipped PIP files.

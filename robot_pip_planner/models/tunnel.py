@@ -54,19 +54,19 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable, Hashable, Iterable
+from functools import cache, cached_property
 from typing import Any, cast
-from functools import cached_property, lru_cache
 
 import numpy as np
 
-from .grid import Arm, alternating_word
 from ..errors import InvalidInputError, InvalidStateError, PipPlannerError
-from .base import Move
-from .moves import MoveArrays
 from ..poset.intervals import Interval
 from ..poset.pip import PIP, PIPView
+from .base import Move
+from .grid import Arm, alternating_word
+from .moves import MoveArrays
 
-__all__ = ["TunnelArm", "CoralPIP", "MATERIALIZE_LIMIT", "MAX_WIDTH", "DEFAULT_WIDTH"]
+__all__ = ["DEFAULT_WIDTH", "MATERIALIZE_LIMIT", "MAX_WIDTH", "CoralPIP", "TunnelArm"]
 
 #: Coral PIPs up to this many elements are built as ordinary PIP objects.
 MATERIALIZE_LIMIT = 200_000
@@ -108,7 +108,7 @@ class CoralPIP:
     def _subtree(self) -> Callable[[bool, int, int], int]:
         n = self.n
 
-        @lru_cache(maxsize=None)
+        @cache
         def size(up: bool, row: int, cost: int) -> int:
             if cost > n:
                 return 0
@@ -295,7 +295,7 @@ class TunnelArm(Arm):
         super().__init__(int(links), int(width))
 
     @classmethod
-    def from_options(cls, links: int, width: int | None) -> "TunnelArm":
+    def from_options(cls, links: int, width: int | None) -> TunnelArm:
         """What :func:`~robot_pip_planner.models.arms.make_arm` calls (width :data:`DEFAULT_WIDTH` if omitted)."""
         return cls(links, DEFAULT_WIDTH if width is None else width)
 

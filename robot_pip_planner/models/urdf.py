@@ -46,13 +46,23 @@ import xml.etree.ElementTree as ET
 from typing import Any
 
 from ..errors import InvalidInputError
+from ..text import excerpt
 from .arms import make_arm
 from .base import AnyModel, Geometry
-from .geometry import (HEIGHT, JOINT_DIAMETER, LINK_WIDTH, STEP, UNIT, WALL_HEIGHT, direction_angle, grid_walls)
-from ..text import excerpt
+from .geometry import HEIGHT, JOINT_DIAMETER, LINK_WIDTH, STEP, UNIT, WALL_HEIGHT, direction_angle, grid_walls
 
-__all__ = ["arm_urdf", "joint_limits", "robot_name", "params_file_urdf", "SIM_ARM_NODE",
-           "JOINT_EFFORT", "JOINT_VELOCITY", "BASE_DIAMETER", "DEFAULT_FRAME", "DEFAULT_JOINT_PREFIX"]
+__all__ = [
+    "BASE_DIAMETER",
+    "DEFAULT_FRAME",
+    "DEFAULT_JOINT_PREFIX",
+    "JOINT_EFFORT",
+    "JOINT_VELOCITY",
+    "SIM_ARM_NODE",
+    "arm_urdf",
+    "joint_limits",
+    "params_file_urdf",
+    "robot_name",
+]
 
 #: Nominal effort limit of every joint (N m): the model is kinematic, URDF needs one.
 JOINT_EFFORT = 1.0

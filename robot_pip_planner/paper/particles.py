@@ -23,12 +23,12 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import NamedTuple
 
-from ..models.particle_arm import ParticleArm
 from ..errors import IllegalMoveError
 from ..models.base import Move
 from ..models.geometry import particle_hop
+from ..models.particle_arm import ParticleArm
 
-__all__ = ["ParticleMove", "ParticleBoard", "board_of", "to_particles", "from_particles", "particle_move"]
+__all__ = ["ParticleBoard", "ParticleMove", "board_of", "from_particles", "particle_move", "to_particles"]
 
 
 class ParticleMove(NamedTuple):

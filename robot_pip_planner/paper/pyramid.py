@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from ..models.base import Move
 
-__all__ = ["unfold", "fold", "is_f_path", "in_pyramid", "pyramid_moves_at", "pyramid_apply"]
+__all__ = ["fold", "in_pyramid", "is_f_path", "pyramid_apply", "pyramid_moves_at", "unfold"]
 
 
 def unfold(word: str) -> str:
@@ -46,10 +46,7 @@ def in_pyramid(fpath: str, n: int) -> bool:
     rows = [(r, n - r) for r in range((n + 1) // 2)]  # row r spans x in [r, n - r]
 
     def edge_ok(x0: int, y0: int, x1: int, y1: int) -> bool:
-        for r in (y0 - 1, y0) if y0 == y1 else (y0,):
-            if 0 <= r < len(rows) and rows[r][0] <= min(x0, x1) and max(x0, x1) <= rows[r][1]:
-                return True
-        return False
+        return any(0 <= r < len(rows) and rows[r][0] <= min(x0, x1) and max(x0, x1) <= rows[r][1] for r in ((y0 - 1, y0) if y0 == y1 else (y0,)))
 
     for d in fpath:
         nx_, ny = (x + 1, y) if d == "E" else (x, y + 1)
@@ -82,6 +79,6 @@ def pyramid_moves_at(fpath: str) -> list[Move]:
 def pyramid_apply(fpath: str, move: Move) -> str:
     """The F-path after one move."""
     w = list(fpath)
-    for i, d in zip(move.links, move.to_dirs):
+    for i, d in zip(move.links, move.to_dirs, strict=True):
         w[i - 1] = d
     return "".join(w)

@@ -23,7 +23,7 @@ import networkx as nx
 from ..errors import InvalidInputError
 from ..models.arms import Arm
 
-__all__ = ["state_graph", "state_poset", "is_distributive_lattice", "join_irreducibles"]
+__all__ = ["is_distributive_lattice", "join_irreducibles", "state_graph", "state_poset"]
 
 
 def state_graph(arm: Arm, *, max_states: int = 200_000) -> nx.Graph:

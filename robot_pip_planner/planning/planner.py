@@ -32,12 +32,12 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..errors import InvalidInputError
-from .course import ArmCourse, ListCourse, StatesView, StepsView
-from .euclidean import EuclideanPath, euclidean_path
 from ..models.base import AnyModel, Feature, Geometry, Move
 from ..poset.intervals import Interval, count_linear_extensions, cube_path_arrays, normal_cube_path
+from .course import ArmCourse, ListCourse, StatesView, StepsView
+from .euclidean import EuclideanPath, euclidean_path
 
-__all__ = ["Plan", "ScheduledMove", "plan", "plan_interval", "check_metric", "METRICS"]
+__all__ = ["METRICS", "Plan", "ScheduledMove", "check_metric", "plan", "plan_interval"]
 
 #: The metrics :func:`plan` accepts.
 METRICS: tuple[str, ...] = ("moves", "steps", "time", "euclidean")

@@ -19,7 +19,7 @@ import numpy as np
 from ..errors import PIPAxiomError
 from .order import topological_order, transitive_reduction
 
-__all__ = ["FULL_VALIDATION_LIMIT", "reduce_relations", "check_axioms"]
+__all__ = ["FULL_VALIDATION_LIMIT", "check_axioms", "reduce_relations"]
 
 #: Above this many elements, validation skips the quadratic-memory checks
 #: (redundant covers, common upper bounds, minimality of inconsistent pairs).

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["gather", "from_pairs"]
+__all__ = ["from_pairs", "gather"]
 
 
 def gather(ptr: np.ndarray, adj: np.ndarray, sources: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -27,7 +27,7 @@ from math import comb
 from ..errors import InvalidInputError
 from .pip import PIP
 
-__all__ = ["CubeComplex", "cube_complex", "consistent_ideals", "DEFAULT_VERTEX_LIMIT"]
+__all__ = ["DEFAULT_VERTEX_LIMIT", "CubeComplex", "consistent_ideals", "cube_complex"]
 
 DEFAULT_VERTEX_LIMIT = 2_000_000
 

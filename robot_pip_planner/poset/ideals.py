@@ -25,16 +25,16 @@ from .order import longest_chain_layers
 from .pip import PIPView
 
 __all__ = [
-    "is_order_ideal",
-    "is_consistent_ideal",
     "check_consistent_ideal",
     "consistent_ideal_problem",
-    "ideal_generated_by",
-    "maximal_elements",
-    "minimal_elements",
     "depth",
+    "ideal_generated_by",
+    "is_consistent_ideal",
+    "is_order_ideal",
     "layers",
     "longest_chain_layers",
+    "maximal_elements",
+    "minimal_elements",
 ]
 
 

@@ -23,6 +23,7 @@ A chain ``0 < 1`` and a lone element ``2``; from the empty ideal to everything:
 """
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterable, Sequence
 from functools import cached_property
 from math import factorial
@@ -34,14 +35,14 @@ from .order import UnionFind, kahn_layers, longest_chain_layers
 from .pip import PIP, PIPView
 
 __all__ = [
-    "Interval",
-    "interval",
-    "cube_path_arrays",
-    "normal_cube_path",
-    "linear_extension",
-    "count_linear_extensions",
-    "COUNT_WORK_LIMIT",
     "COUNT_MAX_ELEMENTS",
+    "COUNT_WORK_LIMIT",
+    "Interval",
+    "count_linear_extensions",
+    "cube_path_arrays",
+    "interval",
+    "linear_extension",
+    "normal_cube_path",
 ]
 
 #: Above this ``|B|`` the count is not even attempted.
@@ -109,7 +110,7 @@ class Interval:
     def positional_covers(self) -> list[tuple[int, int]]:
         """Cover relations as positions into :attr:`elements`."""
         owners = np.repeat(np.arange(len(self)), np.diff(self.low_ptr))
-        return list(zip(self.low.tolist(), owners.tolist()))
+        return list(zip(self.low.tolist(), owners.tolist(), strict=True))
 
 
 def interval(pip: PIPView, start_ideal: Iterable[int], goal_ideal: Iterable[int]) -> Interval:
@@ -190,7 +191,7 @@ def normal_cube_path(iv: Interval) -> list[list[int]]:
     el = iv.elements
     flat = [el[p] for p in order.tolist()]
     b = bounds.tolist()
-    return [flat[i:j] for i, j in zip(b, b[1:])]
+    return [flat[i:j] for i, j in itertools.pairwise(b)]
 
 
 def linear_extension(iv: Interval) -> list[int]:

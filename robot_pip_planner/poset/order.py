@@ -23,6 +23,7 @@ Examples
 """
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
@@ -30,8 +31,16 @@ import numpy as np
 from ..errors import InvalidInputError
 from .csr import from_pairs, gather
 
-__all__ = ["kahn_rounds", "kahn_layers", "NARROW_ROUND", "longest_chain_layers", "topological_order", "find_cycle",
-           "transitive_reduction", "UnionFind"]
+__all__ = [
+    "NARROW_ROUND",
+    "UnionFind",
+    "find_cycle",
+    "kahn_layers",
+    "kahn_rounds",
+    "longest_chain_layers",
+    "topological_order",
+    "transitive_reduction",
+]
 
 
 def kahn_rounds(low_ptr: np.ndarray, low: np.ndarray) -> list[np.ndarray]:
@@ -116,7 +125,7 @@ def longest_chain_layers(elements: Iterable[int], lower: Callable[[int], Sequenc
     flat = np.fromiter((pos[y] for low in lows for y in low), dtype=np.int64, count=int(ptr[-1]))
     order, bounds = kahn_layers(ptr, flat)
     out = order.tolist()
-    return [sorted(elems[i] for i in out[a:b]) for a, b in zip(bounds.tolist(), bounds[1:].tolist())]
+    return [sorted(elems[i] for i in out[a:b]) for a, b in itertools.pairwise(bounds.tolist())]
 
 
 def topological_order(n: int, upper: Sequence[Sequence[int]]) -> tuple[list[int], set[int]]:

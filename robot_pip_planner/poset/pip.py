@@ -33,7 +33,7 @@ from ..errors import PIPAxiomError
 from .axioms import FULL_VALIDATION_LIMIT, check_axioms, reduce_relations
 from .order import kahn_rounds
 
-__all__ = ["PIP", "PIPView", "FULL_VALIDATION_LIMIT"]
+__all__ = ["FULL_VALIDATION_LIMIT", "PIP", "PIPView"]
 
 
 
@@ -278,7 +278,7 @@ class PIP:
 
     @staticmethod
     def _closure(start: Iterable[int], adj: np.ndarray, ptr: np.ndarray) -> set[int]:
-        seen = set(int(s) for s in start)
+        seen = {int(s) for s in start}
         stack = list(seen)
         while stack:
             v = stack.pop()
@@ -305,7 +305,7 @@ class PIP:
         elements: Sequence[Hashable],
         relations: Iterable[tuple[Hashable, Hashable]],
         inconsistent: Iterable[tuple[Hashable, Hashable]] = (),
-    ) -> "PIP":
+    ) -> PIP:
         """Build a PIP from any generating set of order relations ``a < b`` and from
         *all* inconsistent pairs, checking both PIP axioms.
 

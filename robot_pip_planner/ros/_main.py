@@ -91,6 +91,6 @@ def _spin_once(executor: Executor, node: Node) -> None:
     """One slice of spinning; an escaping callback error is logged, not fatal."""
     try:
         executor.spin_once(timeout_sec=POLL)
-    except Exception as exc:  # noqa: BLE001 - a node must outlive any one callback
+    except Exception as exc:
         if rclpy.ok():
             node.get_logger().error(f"callback failed: {bounded_message(f'{type(exc).__name__}: {exc}')}")

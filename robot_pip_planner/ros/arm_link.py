@@ -17,7 +17,6 @@ from typing import Any
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
-
 from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
 
 from ..app.protocol import Command

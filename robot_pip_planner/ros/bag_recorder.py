@@ -26,8 +26,8 @@ from rosbags.interfaces import Qos
 
 from ..errors import InvalidInputError
 from ..rosbag.bagfile import BagWriter
-from .runtime import BackgroundNode, join_name, message_class, to_bag_qos
 from ..rosbag.typestore import PACKAGE_TOPICS, package_typestore, typestore_for
+from .runtime import BackgroundNode, join_name, message_class, to_bag_qos
 
 __all__ = ["Recording", "RecordingSummary", "default_topics"]
 
@@ -111,13 +111,13 @@ class _BagThread:
                     writer.add_topic(*args)
                 else:
                     writer.write(*args)
-            except Exception as exc:  # noqa: BLE001 - raised by finish()
+            except Exception as exc:
                 self.error = exc
         if kind == "close" and self.error is None:
             try:
                 self.path = writer.close()
                 return
-            except Exception as exc:  # noqa: BLE001 - raised by finish()
+            except Exception as exc:
                 self.error = exc
         writer.abort()
 

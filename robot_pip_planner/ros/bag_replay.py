@@ -41,10 +41,10 @@ from ..app.tracker import ArmTracker
 from ..errors import InvalidInputError
 from ..models.base import format_vertical
 from ..models.moves import WireMove
-from .runtime import BackgroundNode, join_name
 from ..rosbag.session import RecordedCommand, RecordedState, Session, load_session, state_from_msg
+from .runtime import BackgroundNode, join_name
 
-__all__ = ["ReplayResult", "replay", "DEFAULT_ARM_WAIT", "REPLAY_COMMANDER", "replay_commander"]
+__all__ = ["DEFAULT_ARM_WAIT", "REPLAY_COMMANDER", "ReplayResult", "replay", "replay_commander"]
 
 #: The commander a replay sends its commands as.
 REPLAY_COMMANDER = "bag_replay"
@@ -217,8 +217,8 @@ def replay(path: str | Path, *, rate: float = 1.0, check: bool = False,
 
 def _arm_config(session: Session, arm: str | None, width: int | None) -> tuple[str, int, int, str]:
     """(arm, links, width, word) of an arm to start for the session."""
-    from ..models.arms import make_arm
     from ..errors import PipPlannerError
+    from ..models.arms import make_arm
 
     first = session.initial_state or (session.states[0] if session.states else None)
     word = session.initial_state.word if session.initial_state else session.commands[0].expected_state

@@ -34,14 +34,14 @@ from typing import Any
 from ..text import excerpt
 
 __all__ = [
-    "MAX_COMMANDER_CHARS",
-    "MAX_COMMANDERS",
     "DEFAULT_MAX_COMMAND_DURATION",
+    "MAX_COMMANDERS",
+    "MAX_COMMANDER_CHARS",
     "MAX_COMMAND_DURATION_LIMIT",
     "Rejection",
     "SequenceBook",
-    "check_shape",
     "check_duration",
+    "check_shape",
     "is_rejection",
 ]
 

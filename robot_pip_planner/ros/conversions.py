@@ -30,47 +30,48 @@ WireMove(positions=(3, 4), before='NE', after='EN')
 """
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterable, Sequence
 from typing import Any
 
 from builtin_interfaces.msg import Duration
+from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand, Step
+from robot_pip_planner_interfaces.msg import Move as MoveMsg
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-
-from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, Move as MoveMsg, MoveCommand, Step
 
 from ..app.protocol import ArmReport, Command, Status
 from ..errors import InvalidInputError
 from ..models.base import Feature, Model, vertical_positions
-from ..models.moves import WireMove
 from ..models.geometry import interpolated_points
+from ..models.moves import WireMove
 from ..planning.planner import Plan
 
 __all__ = [
+    "DEFAULT_MAX_RESPONSE_MB",
     "DIRECTION_ANGLE",
     "IN_PROGRESS",
-    "direction_angles",
-    "joint_angles",
-    "point_joint_angles",
-    "joint_names",
-    "duration_msg",
-    "wire_move",
-    "wire_to_msg",
-    "wire_from_msg",
-    "move_to_msg",
-    "move_from_msg",
-    "command_msg",
-    "command_from_msg",
-    "status_msg",
-    "status_from_msg",
-    "report_from_msg",
-    "steps_to_msgs",
-    "plan_to_trajectory",
-    "arm_state_msg",
     "NO_WIDTH",
+    "arm_state_msg",
+    "command_from_msg",
+    "command_msg",
+    "direction_angles",
+    "duration_msg",
+    "joint_angles",
+    "joint_names",
+    "move_from_msg",
+    "move_to_msg",
+    "plan_to_trajectory",
+    "point_joint_angles",
+    "report_from_msg",
     "response_bytes",
     "response_too_large",
-    "DEFAULT_MAX_RESPONSE_MB",
+    "status_from_msg",
+    "status_msg",
+    "steps_to_msgs",
+    "wire_from_msg",
+    "wire_move",
+    "wire_to_msg",
 ]
 
 #: Absolute angle (radians) of a link facing each direction.
@@ -88,7 +89,7 @@ def direction_angles(word: str) -> list[float]:
 def joint_angles(word: str) -> list[float]:
     """Relative joint angles (radians) of ``word``: link ``i`` minus link ``i - 1``."""
     absolute = direction_angles(word)
-    return [a - b for a, b in zip(absolute, [0.0] + absolute[:-1])]
+    return [a - b for a, b in zip(absolute, [0.0] + absolute[:-1], strict=True)]
 
 
 def point_joint_angles(points: Sequence[tuple[float, float]]) -> list[float]:
@@ -99,8 +100,8 @@ def point_joint_angles(points: Sequence[tuple[float, float]]) -> list[float]:
     >>> point_joint_angles([(0, 0), (0, 1), (1, 1), (1, 0)]) == joint_angles("NES")
     True
     """
-    absolute = [math.atan2(y1 - y0, x1 - x0) for (x0, y0), (x1, y1) in zip(points, points[1:])]
-    return [a - b for a, b in zip(absolute, [0.0] + absolute[:-1])]
+    absolute = [math.atan2(y1 - y0, x1 - x0) for (x0, y0), (x1, y1) in itertools.pairwise(points)]
+    return [a - b for a, b in zip(absolute, [0.0] + absolute[:-1], strict=True)]
 
 
 def joint_names(prefix: str, links: int) -> list[str]:
@@ -110,7 +111,7 @@ def joint_names(prefix: str, links: int) -> list[str]:
 
 def duration_msg(seconds: float) -> Duration:
     """A ``builtin_interfaces/Duration`` of ``seconds`` (rounded to nanoseconds)."""
-    total = int(round(seconds * 1e9))
+    total = round(seconds * 1e9)
     return Duration(sec=total // 1_000_000_000, nanosec=total % 1_000_000_000)
 
 
@@ -200,7 +201,7 @@ def plan_to_trajectory(plan: Plan, joint_prefix: str, model: Model[Any]) -> Join
     if e is None:
         traj.points = [
             JointTrajectoryPoint(positions=joint_angles(word), time_from_start=duration_msg(t))
-            for word, t in zip(plan.states, plan.times)
+            for word, t in zip(plan.states, plan.times, strict=True)
         ]
         return traj
     points = []

@@ -38,8 +38,17 @@ from rclpy.node import Node
 from ..text import bounded_message
 from .guard import callback
 
-__all__ = ["DIAGNOSTICS_TOPIC", "DIAGNOSTICS_PERIOD", "DIAGNOSTICS_DEPTH", "ArmCounters",
-           "PlannerCounters", "arm_status", "planner_status", "values", "DiagnosticsPublisher"]
+__all__ = [
+    "DIAGNOSTICS_DEPTH",
+    "DIAGNOSTICS_PERIOD",
+    "DIAGNOSTICS_TOPIC",
+    "ArmCounters",
+    "DiagnosticsPublisher",
+    "PlannerCounters",
+    "arm_status",
+    "planner_status",
+    "values",
+]
 
 #: The topic ROS tools read diagnostics from (absolute: the same in every namespace).
 DIAGNOSTICS_TOPIC = "/diagnostics"

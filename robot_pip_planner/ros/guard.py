@@ -22,7 +22,7 @@ from typing import Any, Protocol, TypeVar, cast
 from ..errors import InvalidInputError, PipPlannerError
 from ..text import bounded_message, excerpt
 
-__all__ = ["bounded", "service", "callback"]
+__all__ = ["bounded", "callback", "service"]
 
 #: A decorated method (the decorators keep its signature).
 _F = TypeVar("_F", bound=Callable[..., Any])
@@ -74,7 +74,7 @@ def service(what: str) -> Callable[[_F], _F]:
             async def guarded_async(self: _Logging, request: Any, response: Any) -> Any:
                 try:
                     return _passed(await method(self, request, response))
-                except Exception as exc:  # noqa: BLE001 - the node must keep serving
+                except Exception as exc:
                     return _failed(self, what, response, exc)
             return cast(_F, guarded_async)
 
@@ -82,7 +82,7 @@ def service(what: str) -> Callable[[_F], _F]:
         def guarded(self: _Logging, request: Any, response: Any) -> Any:
             try:
                 return _passed(method(self, request, response))
-            except Exception as exc:  # noqa: BLE001 - the node must keep serving
+            except Exception as exc:
                 return _failed(self, what, response, exc)
         return cast(_F, guarded)
 
@@ -98,7 +98,7 @@ def callback(what: str) -> Callable[[_F], _F]:
         def guarded(self: _Logging, *args: Any) -> Any:
             try:
                 return method(self, *args)
-            except Exception as exc:  # noqa: BLE001 - the node must keep running
+            except Exception as exc:
                 _report(self, what, exc)
                 return None
         return cast(_F, guarded)

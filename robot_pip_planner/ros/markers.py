@@ -25,7 +25,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from ..models.base import Geometry, Move
 from ..models.geometry import JOINT_DIAMETER, LINK_WIDTH, UNIT, arm_points, grid_lines, grid_walls, interpolated_points
 
-__all__ = ["link_points", "arm_markers", "GRID_LINE_WIDTH"]
+__all__ = ["GRID_LINE_WIDTH", "arm_markers", "link_points"]
 
 #: Width of the grid's lines, in grid units.
 GRID_LINE_WIDTH = 0.03

@@ -11,17 +11,19 @@ callback waits for a plan, and the computation runs at a lower priority
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import threading
 from collections import deque
 from collections.abc import Callable
-from concurrent.futures import Future as ThreadFuture, ThreadPoolExecutor
+from concurrent.futures import Future as ThreadFuture
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any, TypeVar
 
 from rclpy.node import Node
 from rclpy.task import Future
 
-__all__ = ["Offload", "WORKER_NICE"]
+__all__ = ["WORKER_NICE", "Offload"]
 
 _T = TypeVar("_T")
 
@@ -31,11 +33,9 @@ WORKER_NICE = 10
 
 
 def _lower_priority(nice: int) -> None:
-    try:
+    with contextlib.suppress(AttributeError, OSError):  # not Linux, or not allowed: same priority
         os.setpriority(os.PRIO_PROCESS, threading.get_native_id(),
                        os.getpriority(os.PRIO_PROCESS, 0) + nice)
-    except (AttributeError, OSError):  # not Linux, or not allowed: same priority
-        pass
 
 
 class Offload:

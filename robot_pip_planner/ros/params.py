@@ -25,8 +25,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
-                                ParameterType)
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType
 from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 
@@ -37,7 +36,7 @@ from ..models.arms import MAX_LINKS
 from ..models.base import AnyModel
 from ..text import excerpt
 
-__all__ = ["ParameterError", "PARAMETER_SPELLING", "parameter_error", "declare_model", "declare_float", "declare_string"]
+__all__ = ["PARAMETER_SPELLING", "ParameterError", "declare_float", "declare_model", "declare_string", "parameter_error"]
 
 
 class ParameterError(InvalidInputError):

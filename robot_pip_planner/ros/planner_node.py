@@ -60,7 +60,6 @@ from rclpy.action.server import ServerGoalHandle
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
-
 from robot_pip_planner_interfaces.action import ExecutePlan
 from robot_pip_planner_interfaces.msg import ArmState
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
@@ -80,7 +79,7 @@ from .params import ParameterError, declare_float, declare_model, declare_string
 from .planner_services import PlanningServices
 from .qos import SERVICE_QOS, STATE_QOS
 
-__all__ = ["PlannerNode", "main", "PLAN_WORKERS", "EXECUTOR_THREADS"]
+__all__ = ["EXECUTOR_THREADS", "PLAN_WORKERS", "PlannerNode", "main"]
 
 #: Executor threads (callbacks; the arm's messages run one at a time).
 EXECUTOR_THREADS = 4
@@ -249,7 +248,7 @@ class PlannerNode(PlanningServices, ServedNode):
                 outcome = await self._goal_thread.run(self._run_goal, goal_handle, goal, metric)
         except PipPlannerError as exc:
             outcome = GoalOutcome(False, str(exc), "abort")
-        except Exception as exc:  # noqa: BLE001 - never leave a goal hanging
+        except Exception as exc:
             text = bounded_message(f"{type(exc).__name__}: {exc}")
             self.get_logger().error(f"execute failed: {text}")
             outcome = GoalOutcome(False, f"internal error: {text}", "abort")

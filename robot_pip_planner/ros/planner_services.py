@@ -16,7 +16,6 @@ import time
 from collections import OrderedDict
 
 from rclpy.node import Node
-
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
 from ..app.requests import PlanRequest, describe_rooted_pip, plan_request, read_metric
@@ -32,7 +31,7 @@ from .diagnostics import PlannerCounters
 from .guard import service
 from .offload import Offload
 
-__all__ = ["PlanningServices", "PIP_CACHE_SIZE", "moves_bound", "small_plan"]
+__all__ = ["PIP_CACHE_SIZE", "PlanningServices", "moves_bound", "small_plan"]
 
 #: Rerooted PIPs kept for ``~/get_pip``.
 PIP_CACHE_SIZE = 8

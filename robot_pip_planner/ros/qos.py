@@ -24,12 +24,19 @@ True
 from __future__ import annotations
 
 from rclpy.duration import Duration
-from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
-                       ReliabilityPolicy)
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 
-__all__ = ["STATE_QOS", "ARM_STATE_QOS", "PLANNER_ARM_STATE_QOS", "COMMAND_QOS", "SERVICE_QOS",
-           "SERVICE_DEPTH",
-           "ARM_LEASE", "ARM_ASSERT_PERIOD", "PLANNER_LEASE"]
+__all__ = [
+                       "ARM_ASSERT_PERIOD",
+                       "ARM_LEASE",
+                       "ARM_STATE_QOS",
+                       "COMMAND_QOS",
+                       "PLANNER_ARM_STATE_QOS",
+                       "PLANNER_LEASE",
+                       "SERVICE_DEPTH",
+                       "SERVICE_QOS",
+                       "STATE_QOS",
+]
 
 #: Seconds of silence after which the arm's liveliness lapses.
 ARM_LEASE = 1.0

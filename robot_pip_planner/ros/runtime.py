@@ -13,12 +13,11 @@ from rclpy.executors import Executor, ExternalShutdownException, MultiThreadedEx
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.signals import SignalHandlerOptions
-from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness, QosReliability,
-                                QosTime)
+from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 
 from ..errors import InvalidInputError
 
-__all__ = ["BackgroundNode", "message_class", "to_bag_qos", "join_name"]
+__all__ = ["BackgroundNode", "join_name", "message_class", "to_bag_qos"]
 
 
 class BackgroundNode:

@@ -49,27 +49,33 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.parameter import Parameter
 from rclpy.publisher import Publisher
+from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
-from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
-
 from ..errors import PipPlannerError
-from ..text import bounded_message, excerpt
 from ..models.urdf import arm_urdf
+from ..text import bounded_message, excerpt
 from ._main import ServedNode, run_node
-from .guard import callback
-from .command_rules import (DEFAULT_MAX_COMMAND_DURATION, MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS, Rejection,
-                            SequenceBook, check_duration, check_shape)
+from .command_rules import (
+    DEFAULT_MAX_COMMAND_DURATION,
+    MAX_COMMAND_DURATION_LIMIT,
+    MAX_COMMANDER_CHARS,
+    Rejection,
+    SequenceBook,
+    check_duration,
+    check_shape,
+)
 from .conversions import IN_PROGRESS, arm_state_msg, joint_angles, joint_names, move_from_msg
 from .diagnostics import ArmCounters, DiagnosticsPublisher, arm_status
+from .guard import callback
 from .markers import arm_markers
 from .params import ParameterError, declare_float, declare_model, declare_string
 from .qos import ARM_ASSERT_PERIOD, ARM_STATE_QOS, COMMAND_QOS, STATE_QOS
 from .state_file import load_state, save_state
 
-__all__ = ["SimArmNode", "main", "MAX_STATUS_CHARS"]
+__all__ = ["MAX_STATUS_CHARS", "SimArmNode", "main"]
 
 #: Longest ``CommandStatus.message`` (the reasons quote at most 60 characters of input).
 MAX_STATUS_CHARS = 240
@@ -335,7 +341,7 @@ class SimArmNode(ServedNode):
         if motion is not None:
             f = min(1.0, (time.monotonic() - motion.t0) / motion.duration)
             goal = joint_angles(motion.target)
-            positions = [a + f * (b - a) for a, b in zip(positions, goal)]
+            positions = [a + f * (b - a) for a, b in zip(positions, goal, strict=True)]
         msg = JointState(name=self._names, position=positions)
         msg.header.stamp = self.get_clock().now().to_msg()
         self._joint_pub.publish(msg)

@@ -33,7 +33,7 @@ from typing import Any
 from ..errors import InvalidInputError
 from ..text import EXCERPT_CHARS, excerpt
 
-__all__ = ["FORMAT", "MAX_STATE_FILE_BYTES", "StateFileError", "save_state", "load_state"]
+__all__ = ["FORMAT", "MAX_STATE_FILE_BYTES", "StateFileError", "load_state", "save_state"]
 
 #: The ``format`` key of a state file.
 FORMAT = "robot_pip_planner/sim_arm_state/1"

@@ -34,8 +34,8 @@ import os
 import shutil
 import tempfile
 from collections.abc import Iterable, Sequence
-from pathlib import Path, PurePath
 from dataclasses import dataclass
+from pathlib import Path, PurePath
 from types import TracebackType
 from typing import Any, Literal, NamedTuple
 

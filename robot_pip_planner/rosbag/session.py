@@ -21,8 +21,8 @@ __all__ = [
     "RecordedState",
     "RecordedStatus",
     "Session",
-    "load_session",
     "is_progress",
+    "load_session",
 ]
 
 MOVE_COMMAND = f"{INTERFACES}/msg/MoveCommand"

@@ -41,15 +41,15 @@ from .shorten import ShortenResult, shorten
 from .yaml_io import load_system, load_system_text
 
 __all__ = [
-    "ArmSystem",
     "DEFAULT_MAX_STATES",
+    "SYSTEMS",
+    "ArmSystem",
     "Decision",
     "ExplicitCubeComplex",
     "ExtractedPIP",
     "Generator",
     "NotCAT0Error",
     "ReconfigurableSystem",
-    "SYSTEMS",
     "ShortenResult",
     "StateComplex",
     "StateLimitError",

@@ -55,17 +55,17 @@ from .complex import StateComplex
 from .hyperplanes import ExtractedPIP, Witness, cycle_message, fundamental_cycle, hyperplane_pip, hyperplanes
 
 __all__ = [
-    "Witness",
     "Decision",
-    "NotCAT0Error",
-    "ExtractedPIP",
     "ExplicitCubeComplex",
-    "gromov_decision",
-    "hyperplane_decision",
+    "ExtractedPIP",
+    "NotCAT0Error",
+    "Witness",
     "decide",
     "extract_pip",
-    "link_flag_witness",
+    "gromov_decision",
+    "hyperplane_decision",
     "hyperplanes",
+    "link_flag_witness",
 ]
 
 

@@ -32,12 +32,11 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import InvalidInputError, InvalidStateError
-
 from ..text import excerpt
 from .model import CompiledGenerators, ReconfigurableSystem, State, SystemDefinitionError
 from .rows import Key, RowPacker, Rows
 
-__all__ = ["StateComplex", "StateLimitError", "explore", "DEFAULT_MAX_STATES", "MAX_STATE_CELLS"]
+__all__ = ["DEFAULT_MAX_STATES", "MAX_STATE_CELLS", "StateComplex", "StateLimitError", "explore"]
 
 #: Default bound on the number of states :func:`explore` visits.
 DEFAULT_MAX_STATES = 300_000

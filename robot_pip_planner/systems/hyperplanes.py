@@ -27,7 +27,7 @@ import numpy.typing as npt
 from ..poset.pip import PIP
 from .complex import StateComplex
 
-__all__ = ["Witness", "ExtractedPIP", "hyperplanes", "hyperplane_pip", "fundamental_cycle", "cycle_message"]
+__all__ = ["ExtractedPIP", "Witness", "cycle_message", "fundamental_cycle", "hyperplane_pip", "hyperplanes"]
 
 #: Rows of the state-by-hyperplane matrix processed at once (bounds temporary memory).
 CHUNK = 8192
@@ -296,7 +296,7 @@ def _onto_witness(cx: StateComplex, phi: Bools, covers: Bools, inc: Bools) -> Wi
                            f"home but the complex has {int(up_edges[v])}")
         maxc[lo:lo + CHUNK] = (rows & ~((rf @ cf.T) > 0)).sum(axis=1)
     top = int(maxc.max(initial=0))
-    fx = tuple(int(sum(comb(int(m), k) * int(c) for m, c in zip(*np.unique(maxc, return_counts=True))))
+    fx = tuple(int(sum(comb(int(m), k) * int(c) for m, c in zip(*np.unique(maxc, return_counts=True), strict=True)))
                for k in range(top + 1))
     if fx != cx.f_vector:
         return Witness("f-vectors differ", f"X(P) has f-vector {list(fx)} but the complex has {list(cx.f_vector)}")

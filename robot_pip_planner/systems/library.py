@@ -43,14 +43,14 @@ from .model import Generator, ReconfigurableSystem, State
 from .yaml_io import example_path, load_system
 
 __all__ = [
+    "SYSTEMS",
     "ArmSystem",
     "arm_system",
+    "hexagonal_robot",
     "hopping_particles",
+    "make_system",
     "repellent_particles",
     "snake",
-    "hexagonal_robot",
-    "SYSTEMS",
-    "make_system",
 ]
 
 
@@ -73,7 +73,7 @@ def repellent_particles(n: int) -> ReconfigurableSystem:
     gens = []
     for i in range(1, n):
         cells = [c for c in (i - 1, i, i + 1, i + 2) if 1 <= c <= n]
-        a = {c: 0 for c in cells}
+        a = dict.fromkeys(cells, 0)
         b = dict(a)
         a[i], b[i + 1] = 1, 1
         gens.append(Generator(f"hop {i}-{i + 1}", tuple(cells), tuple(a[c] for c in cells), tuple(b[c] for c in cells)))
@@ -94,7 +94,8 @@ class ArmSystem(ReconfigurableSystem):
 
     arm_name: str = "arm"
     width: int = 0
-    moves: dict[str, tuple[tuple[int, ...], str, str]] = {}
+    #: Each generator's links and the directions it switches between (set by :func:`arm_system`).
+    moves: dict[str, tuple[tuple[int, ...], str, str]]
 
     def format_state(self, state: State) -> str:
         return "".join(str(a)[0] for a in state)
@@ -201,7 +202,7 @@ class _ArmSystemBuilder:
             if not self.heights:
                 self.add(f"NE-EN {i},{i + 1}", (i, i + 1), "NE", "EN", {i: ("N", "E"), i + 1: ("E", "N")}, {})
                 continue
-            for a in range(0, min(w, i - 1) + 1):
+            for a in range(min(w, i - 1) + 1):
                 if a + 1 <= w:
                     self.add(f"NE-EN {i},{i + 1} h{a}", (i, i + 1), "NE", "EN",
                              {i: (lab("N", a + 1), lab("E", a)), i + 1: (lab("E", a + 1), lab("N", a + 1))},
@@ -217,7 +218,7 @@ class _ArmSystemBuilder:
         if not self.heights:
             self.add(f"E-N {n}", (n,), "E", "N", {n: ("E", "N")}, {})
             return
-        for a in range(0, min(w, n - 1) + 1):
+        for a in range(min(w, n - 1) + 1):
             prev = {n - 1: [lab("E", a), lab("N", a)]} if n > 1 else {}
             if a + 1 <= w:
                 self.add(f"E-N {n} h{a}", (n,), "E", "N", {n: (lab("E", a), lab("N", a + 1))}, prev)
@@ -285,7 +286,7 @@ def snake(links: int, width: int, columns: int) -> ReconfigurableSystem:
                 cells = (e1, e2) + tuple(ctx)
                 gens.append(Generator(f"flip{p[0]},{p[1]}:{e1}-{e2}", cells, (1, 0) + (0,) * len(ctx),
                                       (0, 1) + (0,) * len(ctx)))
-    home: dict[Hashable, Hashable] = {e: 0 for e in verts}
+    home: dict[Hashable, Hashable] = dict.fromkeys(verts, 0)
     for x in range(links):
         home[_edge("h", x, 0)] = 1
     return ReconfigurableSystem(f"snake U^{links}_{{{m},{n}}}", verts, [0, 1], gens, home,

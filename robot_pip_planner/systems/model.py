@@ -46,13 +46,19 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import InvalidInputError, InvalidStateError, SystemDefinitionError
-
-from ..text import excerpt
 from ..models.notation import check_state_length, max_state_chars
+from ..text import excerpt
 from .spec import state_values_from_text
 
-__all__ = ["Generator", "ReconfigurableSystem", "SystemDefinitionError", "State", "StateSpec", "GuardSpec",
-           "CompiledGenerators"]
+__all__ = [
+    "CompiledGenerators",
+    "Generator",
+    "GuardSpec",
+    "ReconfigurableSystem",
+    "State",
+    "StateSpec",
+    "SystemDefinitionError",
+]
 
 #: A state: one label per vertex, in the system's vertex order.
 State: TypeAlias = tuple[Hashable, ...]
@@ -103,7 +109,7 @@ class Generator:
         object.__setattr__(self, "guard", tuple((v, frozenset(a)) for v, a in pairs))
         where = f"generator {self.name!r}"
         self._check_local_states(where)
-        changed = tuple(c for c, a, b in zip(self.cells, self.local0, self.local1) if a != b)
+        changed = tuple(c for c, a, b in zip(self.cells, self.local0, self.local1, strict=True) if a != b)
         if not changed:
             raise SystemDefinitionError(f"{where}: its two local states are equal, so it moves nothing")
         object.__setattr__(self, "trace", changed if trace is None else tuple(trace))
@@ -159,11 +165,11 @@ class Generator:
 
     def local(self, side: int) -> dict[Hashable, Hashable]:
         """Local state ``side`` (0 or 1) as a mapping on the cells."""
-        return dict(zip(self.cells, self.local1 if side else self.local0))
+        return dict(zip(self.cells, self.local1 if side else self.local0, strict=True))
 
     def identity(self) -> _Identity:
         """What makes two generators the same move (name aside)."""
-        pair = frozenset([tuple(zip(self.cells, self.local0)), tuple(zip(self.cells, self.local1))])
+        pair = frozenset([tuple(zip(self.cells, self.local0, strict=True)), tuple(zip(self.cells, self.local1, strict=True))])
         return (frozenset(self.cells), pair, frozenset(self.trace), frozenset(self.guard))
 
 
@@ -267,7 +273,7 @@ class ReconfigurableSystem:
         state = tuple(data)
         if len(state) != len(self.vertices):
             raise InvalidStateError(f"{what} has {len(state)} labels; system {self.name!r} has {len(self.vertices)} vertices")
-        for v, a in zip(self.vertices, state):
+        for v, a in zip(self.vertices, state, strict=True):
             if a not in self._lindex:
                 raise InvalidStateError(f"{what}: label {_show(a)} at vertex {_show(v)} is not one of {list(self.labels)}")
         return state
@@ -307,7 +313,7 @@ class ReconfigurableSystem:
         if s is None:
             raise InvalidInputError(f"generator {g.name!r} is not admissible at state {self.format_state(state)}")
         new = list(state)
-        for c, a in zip(g.cells, g.local0 if s else g.local1):
+        for c, a in zip(g.cells, g.local0 if s else g.local1, strict=True):
             new[self._vindex[c]] = a
         return tuple(new)
 

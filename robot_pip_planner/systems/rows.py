@@ -19,7 +19,7 @@ from typing import TypeAlias, cast
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Rows", "Key", "RowPacker"]
+__all__ = ["Key", "RowPacker", "Rows"]
 
 #: Rows of label indices, one per state.
 Rows: TypeAlias = npt.NDArray[np.uint8]

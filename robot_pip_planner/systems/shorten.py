@@ -44,8 +44,14 @@ from ..errors import IllegalMoveError, InvalidInputError
 from ..models.base import M, Model, ModelMove
 from .complex import StateComplex
 
-__all__ = ["ShortenResult", "shorten", "rewrite", "complex_loop_rewrites_to_nothing",
-           "MAX_SHORTEN_MOVES", "MAX_SHORTEN_WORK"]
+__all__ = [
+    "MAX_SHORTEN_MOVES",
+    "MAX_SHORTEN_WORK",
+    "ShortenResult",
+    "complex_loop_rewrites_to_nothing",
+    "rewrite",
+    "shorten",
+]
 
 #: Most moves :func:`shorten` takes.
 MAX_SHORTEN_MOVES = 10_000

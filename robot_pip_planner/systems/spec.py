@@ -20,8 +20,14 @@ from ..errors import InvalidInputError, InvalidStateError, SystemDefinitionError
 from ..inputs import load_yaml
 from ..text import excerpt
 
-__all__ = ["vertex", "labels_list", "state_values", "state_values_from_text", "MAX_NAME_CHARS",
-           "MAX_STATE_SPEC_CHARS"]
+__all__ = [
+    "MAX_NAME_CHARS",
+    "MAX_STATE_SPEC_CHARS",
+    "labels_list",
+    "state_values",
+    "state_values_from_text",
+    "vertex",
+]
 
 #: Longest name, label or vertex name in a YAML system.
 MAX_NAME_CHARS = 100

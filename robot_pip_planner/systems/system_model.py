@@ -33,18 +33,18 @@ import numpy as np
 
 from ..errors import IllegalMoveError, InvalidInputError
 from ..inputs import check_path
-from .cat0 import ExtractedPIP, extract_pip
+from ..models.base import Feature
+from ..models.geometry import ArmGeometry
+from ..models.moves import WireMove
 from ..poset.intervals import Interval, interval
 from ..poset.pip import PIP
-from ..models.base import Feature
-from ..models.moves import WireMove
 from ..text import excerpt
-from ..models.geometry import ArmGeometry
+from .cat0 import ExtractedPIP, extract_pip
 from .complex import DEFAULT_MAX_STATES, StateComplex, explore
 from .model import Generator, ReconfigurableSystem
 from .yaml_io import example_path, load_system
 
-__all__ = ["SystemMove", "SystemModel", "load_system_model"]
+__all__ = ["SystemModel", "SystemMove", "load_system_model"]
 
 
 class SystemMove(NamedTuple):
@@ -55,14 +55,14 @@ class SystemMove(NamedTuple):
     from_state: str
     to_state: str
 
-    def inverse(self) -> "SystemMove":
+    def inverse(self) -> SystemMove:
         return SystemMove(self.generator, self.to_state, self.from_state)
 
     def to_json(self) -> dict[str, Any]:
         return {"generator": self.generator, "from": self.from_state, "to": self.to_state}
 
     @classmethod
-    def from_json(cls, data: dict[str, Any]) -> "SystemMove":
+    def from_json(cls, data: dict[str, Any]) -> SystemMove:
         return cls(str(data["generator"]), str(data["from"]), str(data["to"]))
 
     def __str__(self) -> str:
@@ -125,7 +125,7 @@ class SystemModel:
         home = list(self.system.home)
         default = max(self.system.labels, key=lambda a: (home.count(a), -self.system.labels.index(a)))
         groups: dict[object, list[str]] = {}
-        for v, a in zip(self.system.vertices, state):
+        for v, a in zip(self.system.vertices, state, strict=True):
             if a != default:
                 groups.setdefault(a, []).append(_vertex_text(v))
         return "; ".join(f"{a} at {' '.join(vs)}" for a, vs in groups.items()) or f"all {default}"

@@ -70,8 +70,15 @@ from ..text import excerpt
 from .model import Generator, ReconfigurableSystem
 from .spec import MAX_NAME_CHARS, labels_list, state_values, vertex
 
-__all__ = ["load_system", "load_system_text", "parse_system", "DATA_DIR", "example_path",
-           "MAX_SYSTEM_VERTICES", "MAX_PLACEMENTS"]
+__all__ = [
+    "DATA_DIR",
+    "MAX_PLACEMENTS",
+    "MAX_SYSTEM_VERTICES",
+    "example_path",
+    "load_system",
+    "load_system_text",
+    "parse_system",
+]
 
 #: Most vertices of a YAML system (a ``grid`` is counted before it is expanded).
 MAX_SYSTEM_VERTICES = 100_000
@@ -250,7 +257,7 @@ def _generators(gs: Any, gw: str, labels: dict[str, Hashable], grid: list[Point]
         return [_make(gw, str(gs["name"]), cells, l0, l1, trace, guard)]
     dim = len(grid[0])
     offsets = _offsets(cells, dim, gw)
-    guard_offsets = list(zip(_offsets([v for v, _ in guard], dim, gw), (a for _, a in guard)))
+    guard_offsets = list(zip(_offsets([v for v, _ in guard], dim, gw), (a for _, a in guard), strict=True))
     trace_offsets = None if trace is None else _offsets(trace, dim, gw)
     return _placed(gs, gw, offsets, l0, l1, trace_offsets, guard_offsets, grid)
 
@@ -293,7 +300,7 @@ def _placed(gs: dict[str, Any], gw: str, cells: list[Point], l0: list[Hashable],
     out = []
     for off in offsets:
         def mv(c: Point, off: Point = off) -> Point:
-            return tuple(a + b for a, b in zip(c, off))
+            return tuple(a + b for a, b in zip(c, off, strict=True))
         placed = [mv(c) for c in cells] + [mv(v) for v, _ in guard]
         outside = [p for p in placed if p not in vset]
         if outside:
@@ -315,8 +322,8 @@ def _translations(cells: list[Point], vertices: list[Point]) -> list[Point]:
     first = cells[0]
     out = []
     for v in vertices:
-        off = tuple(a - b for a, b in zip(v, first))
-        if all(tuple(a + b for a, b in zip(c, off)) in vset for c in cells):
+        off = tuple(a - b for a, b in zip(v, first, strict=True))
+        if all(tuple(a + b for a, b in zip(c, off, strict=True)) in vset for c in cells):
             out.append(off)
     return out
 

@@ -94,7 +94,7 @@ class ScriptedArm:
             return None
         moves = [(frozenset(m.positions), self._after(m)) for m in c.moves]
         target = self.model.apply_set(self.word, moves) if moves else None
-        legal = {links: new for links, new in self.model.single_moves(self.word)}
+        legal = dict(self.model.single_moves(self.word))
         if target is None or any(legal.get(links) != new for links, new in moves):
             self._say(c, Code.REJECTED_ILLEGAL_MOVE, "illegal")
             return None

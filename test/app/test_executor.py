@@ -53,14 +53,14 @@ def test_a_goal_is_executed_step_by_step_with_feedback():
 
 
 def test_a_goal_already_reached_sends_nothing():
-    executor, arm, link, _ = rig(word=GOAL)
+    executor, _arm, link, _ = rig(word=GOAL)
     out = executor.execute(GOAL, "steps")
     assert out.success and out.message == f"reached {GOAL} in 0 steps" and not link.sent
 
 
 @pytest.mark.parametrize("code", ["REJECTED_ILLEGAL_MOVE", "REJECTED_MALFORMED", "REJECTED_INTERNAL"])
 def test_a_rejected_step_is_replanned_from_the_arms_state(code):
-    executor, arm, link, warnings = rig({3: f"reject:{code}"})
+    executor, _arm, link, warnings = rig({3: f"reject:{code}"})
     out = executor.execute(GOAL, "steps")
     assert out.success and out.message == f"reached {GOAL} in 10 steps (1 replans)", out
     assert len(warnings) == 1 and "rejected by the arm: scripted rejection" in warnings[0]
@@ -78,7 +78,7 @@ def test_a_disturbed_arm_is_replanned_from_where_it_is():
 
 def test_an_unanswered_step_times_out_and_replans_at_most_max_replans_times():
     limits = ExecutionLimits(step_timeout=0.2, max_replans=2, arm_lost_timeout=1.0)
-    executor, arm, link, warnings = rig({1: "silent", 2: "silent", 3: "silent"}, limits=limits)
+    executor, _arm, link, warnings = rig({1: "silent", 2: "silent", 3: "silent"}, limits=limits)
     t0 = time.monotonic()
     out = executor.execute(GOAL, "steps")
     assert not out.success and out.ending == "abort"
@@ -88,20 +88,20 @@ def test_an_unanswered_step_times_out_and_replans_at_most_max_replans_times():
 
 
 def test_a_busy_arm_is_waited_for_then_replanned():
-    executor, arm, link, warnings = rig({2: "busy"})
+    executor, _arm, _link, warnings = rig({2: "busy"})
     out = executor.execute(GOAL, "steps")
     assert out.success and "(1 replans)" in out.message and "busy" in warnings[0]
 
 
 def test_a_rejected_copy_of_a_command_does_not_stop_the_original():
-    executor, arm, link, warnings = rig({2: "duplicate"}, time_scale=1.0)
+    executor, arm, _link, warnings = rig({2: "duplicate"}, time_scale=1.0)
     out = executor.execute(GOAL, "steps")
     assert out.success and out.message == f"reached {GOAL} in 10 steps" and not warnings
     assert any(s.code == 12 for s in arm.statuses)
 
 
 def test_cancel_between_steps():
-    executor, arm, link, _ = rig(time_scale=1.0)
+    executor, _arm, link, _ = rig(time_scale=1.0)
     steps = []
     out = executor.execute(GOAL, "steps", cancelled=lambda: len(steps) >= 3,
                            feedback=lambda k, n, s: steps.append(k))
@@ -111,7 +111,7 @@ def test_cancel_between_steps():
 
 def test_an_arm_lost_mid_goal_ends_it_within_the_lost_timeout():
     limits = ExecutionLimits(step_timeout=5.0, max_replans=3, arm_lost_timeout=0.3)
-    executor, arm, link, _ = rig({4: "die"}, limits=limits)
+    executor, _arm, _link, _ = rig({4: "die"}, limits=limits)
     t0 = time.monotonic()
     out = executor.execute(GOAL, "steps")
     took = time.monotonic() - t0
@@ -120,14 +120,14 @@ def test_an_arm_lost_mid_goal_ends_it_within_the_lost_timeout():
 
 
 def test_a_goal_without_a_live_arm_fails_at_once():
-    executor, arm, link, _ = rig()
+    executor, _arm, link, _ = rig()
     link.set_alive(False)
     out = executor.execute(GOAL, "steps")
     assert not out.success and out.message == "no arm is alive on in-process arm" and not link.sent
 
 
 def test_a_goal_waits_for_the_first_report_at_most_step_timeout():
-    executor, arm, link, _ = rig(start=False, limits=ExecutionLimits(step_timeout=0.2))
+    executor, _arm, _link, _ = rig(start=False, limits=ExecutionLimits(step_timeout=0.2))
     t0 = time.monotonic()
     out = executor.execute(GOAL, "steps")
     assert not out.success and out.message == "no state from the arm on in-process arm within 0.2 s"
@@ -135,7 +135,7 @@ def test_a_goal_waits_for_the_first_report_at_most_step_timeout():
 
 
 def test_one_goal_at_a_time():
-    executor, arm, link, _ = rig(time_scale=1.0)
+    executor, _arm, _link, _ = rig(time_scale=1.0)
     results = {}
     first = threading.Thread(target=lambda: results.setdefault("first", executor.execute(GOAL, "steps")))
     first.start()
@@ -147,14 +147,14 @@ def test_one_goal_at_a_time():
 
 
 def test_bad_plans_end_the_goal_with_the_planners_message():
-    executor, arm, link, _ = rig()
+    executor, _arm, link, _ = rig()
     out = executor.execute(GOAL, "shortest")
     assert not out.success and out.ending == "abort" and "metric" in out.message and not link.sent
 
 
 def test_closing_the_tracker_ends_a_waiting_goal():
     limits = ExecutionLimits(step_timeout=30.0, max_replans=3, arm_lost_timeout=30.0)
-    executor, arm, link, _ = rig({1: "silent"}, limits=limits)
+    executor, _arm, link, _ = rig({1: "silent"}, limits=limits)
     out = {}
     t = threading.Thread(target=lambda: out.setdefault("r", executor.execute(GOAL, "steps")))
     t.start()

@@ -8,9 +8,8 @@ import sys
 
 import pytest
 
-from robot_pip_planner.models.arms import MAX_LINKS
+from robot_pip_planner.models.arms import MAX_LINKS, make_arm
 from robot_pip_planner.planning.planner import plan
-from robot_pip_planner.models.arms import make_arm
 
 PLAN_KEYS = {
     "arm", "links", "width", "metric", "start", "goal", "num_moves", "num_steps", "duration",

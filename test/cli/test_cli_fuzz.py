@@ -16,17 +16,17 @@ starts (a real session is tested in ``test/ros``).
 """
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import os
 import random
 import shutil
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import networkx as nx
 import pytest
-
 from bag_support import STORAGES, write_bag
 from forked_cli import ForkedCLI, contract_violation, scratch
 from oracles.reference import GeometricArm
@@ -36,12 +36,12 @@ CASES = 1200
 HUGE = "9" * 5000
 
 # ----------------------------------------------------------------------- the model
-@lru_cache(maxsize=None)
+@cache
 def model(arm: str, links: int, width: int) -> GeometricArm:
     return GeometricArm(links, links if arm == "quadrant" else width, "EN" if arm == "quadrant" else "ENS")
 
 
-@lru_cache(maxsize=None)
+@cache
 def graphs(arm: str, links: int, width: int) -> tuple[nx.Graph, nx.Graph]:
     m = model(arm, links, width)
     return m.move_graph(), m.step_graph()
@@ -56,9 +56,9 @@ def replay_steps(m: GeometricArm, word: str, steps: list) -> list[str]:
         moves = []
         for mv in step:
             links = frozenset(mv["links"])
-            assert all(word[i - 1] == c for i, c in zip(sorted(links), mv["from"])), (k, mv, word)
+            assert all(word[i - 1] == c for i, c in zip(sorted(links), mv["from"], strict=True)), (k, mv, word)
             new = list(word)
-            for i, c in zip(sorted(links), mv["to"]):
+            for i, c in zip(sorted(links), mv["to"], strict=True):
                 new[i - 1] = c
             new = "".join(new)
             assert (links, new) in singles, f"step {k}: {mv} is not a move of {word}"
@@ -92,7 +92,7 @@ def check_text_plan(opts: dict, text: str) -> None:
     rows = [line.split()[1] for line in text.splitlines()
             if line[:4].strip().isdigit() and len(line.split()) > 1 and m.legal(line.split()[1])]
     assert rows, text[:200]
-    for a, b in zip(rows, rows[1:]):
+    for a, b in itertools.pairwise(rows):
         assert steps.has_edge(a, b), (a, b)
 
 
@@ -119,7 +119,7 @@ class Files:
             "nul": "a\0b",
             "deep yaml": w("deep.yaml", "a: " + "[" * 50_000 + "]" * 50_000),
             "alias bomb": w("bomb.yaml", "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
-                f"{c}: &{c} [{', '.join(['*' + p] * 9)}]\n" for p, c in zip("abcdefg", "bcdefgh"))),
+                f"{c}: &{c} [{', '.join(['*' + p] * 9)}]\n" for p, c in zip("abcdefg", "bcdefgh", strict=True))),
             "huge grid": w("grid.yaml", "name: g\nlabels: [0, 1]\nvertices: {grid: [[1, 1000000000]]}\n"
                                         "home: {default: 0}\ngenerators: []\n"),
             "huge yaml int": w("bigint.yaml", f"name: g\nlabels: [0, {HUGE}]\nvertices: [a]\nhome: [0]\n"
@@ -279,7 +279,7 @@ def shorten_case(r: random.Random, f: Files) -> tuple[list[str], bytes, dict | N
 
 def demo_case(r: random.Random, f: Files) -> list[str]:
     """Arguments of ``demo`` with at least one that must be refused before ROS starts."""
-    argv, opts = arm_options(r, systems=False)
+    argv, _opts = arm_options(r, systems=False)
     bad = r.choice([["--goal", r.choice(["{,}", HUGE, "bogus", "{" + HUGE + "}"])], ["--metric", "bogus"],
                     ["--move-duration", r.choice(["0", "-1", "nan"])], ["--time-scale", "-1"],
                     ["--picture", r.choice([f.existing, f.link, f.dangling, f.fresh(".txt"),
@@ -416,7 +416,7 @@ def _cases(r: random.Random, f: Files, bags: Bags):
 @pytest.fixture(scope="module")
 def runner(tmp_path_factory):
     import robot_pip_planner.cli as cli  # everything loaded once, before the forks
-    import robot_pip_planner.draw.render  # noqa: F401
+    import robot_pip_planner.draw.render
     import robot_pip_planner.planning.geodesic  # noqa: F401
 
     for name in cli.SUBCOMMANDS:
@@ -428,7 +428,7 @@ def test_fuzz_every_subcommand(runner, tmp_path):
     r = random.Random(SEED)
     files, bags = Files(tmp_path), Bags(tmp_path, r)
     failures, kinds = [], {}
-    for i, (kind, argv, stdin, extra) in zip(range(CASES), _cases(r, files, bags)):
+    for i, (kind, argv, stdin, extra) in zip(range(CASES), _cases(r, files, bags), strict=False):  # _cases is endless
         run = runner.run(argv, stdin=stdin, cwd=tmp_path)
         kinds[kind] = kinds.get(kind, 0) + 1
         why = contract_violation(run)

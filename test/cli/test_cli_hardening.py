@@ -11,7 +11,6 @@ import os
 from pathlib import Path
 
 import pytest
-
 from bag_support import STORAGES, write_bag
 from forked_cli import ForkedCLI, contract_violation, scratch
 
@@ -115,7 +114,7 @@ def test_memory_bounds(cli, tmp_path):
 # 11. YAML aliases, and no echo of parsed input
 def test_yaml_aliases_are_refused(cli, tmp_path):
     bomb = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
-        f"{c}: &{c} [{', '.join(['*' + p] * 9)}]\n" for p, c in zip("abcdefg", "bcdefgh"))
+        f"{c}: &{c} [{', '.join(['*' + p] * 9)}]\n" for p, c in zip("abcdefg", "bcdefgh", strict=True))
     done = cli("complex", "--system", _file(tmp_path, "bomb.yaml", bomb), says="aliases")
     assert len(done.stderr) < 300
     cli("plan", "--system", "hexagonal_robot", "--goal", "{default: &a [1], where: *a}", says="aliases")

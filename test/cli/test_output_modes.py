@@ -13,7 +13,6 @@ import json
 from pathlib import Path
 
 import pytest
-
 from forked_cli import ForkedCLI, contract_violation, scratch
 
 HEX = str(Path(__file__).resolve().parents[2] / "robot_pip_planner/systems/data/hexagonal_robot.yaml")
@@ -79,7 +78,7 @@ def test_every_command_and_output_mode(runner, tmp_path, model, command, mode):
         assert run.status == 2 and "no arm geometry" in run.stderr, run.stderr
         return
     assert run.status == 0, run.stderr
-    if mode in ("json", "euclidean") and command != "geodesic" or mode == "json":
+    if (mode in ("json", "euclidean") and command != "geodesic") or mode == "json":
         if mode == "euclidean":
             run = runner.run(_argv(model, command, mode, picture) + ["--json"])
         out = json.loads(run.stdout)

@@ -54,7 +54,7 @@ def test_no_states_leaves_out_the_states():
     text = _run(args).stdout.decode().splitlines()
     brief = _run(args + ["--no-states"]).stdout.decode().splitlines()
     assert len(text) == len(brief) == 4 + full["num_moves"] and text[:3] == brief[:3]
-    for k, (line, short_line) in enumerate(zip(text[3:], brief[3:])):
+    for k, (line, short_line) in enumerate(zip(text[3:], brief[3:], strict=True)):
         assert line.split() == [str(k), full["states"][k], *short_line.split()[1:]]
 
 

@@ -5,8 +5,9 @@ from __future__ import annotations
 import io
 import re
 
-from robot_pip_planner.cli.progress import PROGRESS_INTERVAL, Progress
 from progress_support import run_off_terminal, run_on_terminal
+
+from robot_pip_planner.cli.progress import PROGRESS_INTERVAL, Progress
 
 COMPLEX = ("complex", "--arm", "strip", "--links", "9")
 #: A plan of 4 steps, drawn as an animation of 41 frames.

@@ -6,13 +6,15 @@ import pytest
 pytest.importorskip("matplotlib")
 PIL = pytest.importorskip("PIL")
 
-from PIL import Image  # noqa: E402
+import itertools
 
-from robot_pip_planner.cli import main  # noqa: E402
-from robot_pip_planner.draw import render  # noqa: E402
-from robot_pip_planner.models.arms import make_arm  # noqa: E402
-from robot_pip_planner.paper.pyramid import in_pyramid, is_f_path, unfold  # noqa: E402
-from robot_pip_planner.planning.planner import plan  # noqa: E402
+from PIL import Image
+
+from robot_pip_planner.cli import main
+from robot_pip_planner.draw import render
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.paper.pyramid import in_pyramid, is_f_path, unfold
+from robot_pip_planner.planning.planner import plan
 
 
 def pyramid_axes(fig):
@@ -25,7 +27,7 @@ def drawn_fpath(ax) -> str:
     pts = line.get_xydata()
     assert tuple(pts[0]) == (0, 0)
     word = ""
-    for (x0, y0), (x1, y1) in zip(pts[:-1], pts[1:]):
+    for (x0, y0), (x1, y1) in itertools.pairwise(pts):
         assert (x1 - x0, y1 - y0) in ((1, 0), (0, 1)), "a lattice step"
         word += "E" if x1 > x0 else "N"
     return word
@@ -36,7 +38,7 @@ def test_each_state_has_its_f_path_under_its_panel():
     fig = render.plan_figure(p, pyramid=True)
     pyr = pyramid_axes(fig)
     assert len(fig.axes) == 2 * len(p.states) and len(pyr) == len(p.states)
-    for word, ax in zip(p.states, pyr):
+    for word, ax in zip(p.states, pyr, strict=True):
         fpath = drawn_fpath(ax)
         assert fpath == unfold(word)
         assert is_f_path(fpath, 9) and in_pyramid(fpath, 9)

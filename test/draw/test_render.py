@@ -12,15 +12,16 @@ import pytest
 PIL = pytest.importorskip("PIL")
 pytest.importorskip("matplotlib")
 
-from PIL import Image  # noqa: E402
+from PIL import Image
 
-from robot_pip_planner.draw import animation, pip_figure as pip_drawing, render  # noqa: E402
-from robot_pip_planner.models.arms import make_arm  # noqa: E402
-from robot_pip_planner.cli import main  # noqa: E402
-from robot_pip_planner.models.geometry import ArmGeometry, interpolated_points, moving_links  # noqa: E402
-from robot_pip_planner.poset.intervals import interval, normal_cube_path  # noqa: E402
-from robot_pip_planner.poset.reroot import reroot  # noqa: E402
-from robot_pip_planner.planning.planner import plan  # noqa: E402
+from robot_pip_planner.cli import main
+from robot_pip_planner.draw import animation, render
+from robot_pip_planner.draw import pip_figure as pip_drawing
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.models.geometry import ArmGeometry, interpolated_points, moving_links
+from robot_pip_planner.planning.planner import plan
+from robot_pip_planner.poset.intervals import interval, normal_cube_path
+from robot_pip_planner.poset.reroot import reroot
 
 DPI = 40  # small images keep the tests fast
 
@@ -116,7 +117,7 @@ def test_gif_animation(tmp_path):
         assert im.info["duration"] == expected[1].duration_ms
         small = im.size
     with Image.open(render.render_plan(p, tmp_path / "big.gif", fps=6, dpi=60)) as big:
-        assert all(abs(b - 2 * s) <= 1 for s, b in zip(small, big.size)), (small, big.size)
+        assert all(abs(b - 2 * s) <= 1 for s, b in zip(small, big.size, strict=True)), (small, big.size)
 
 
 def test_geodesic_animation_is_continuous(tmp_path):

@@ -3,18 +3,17 @@ from __future__ import annotations
 
 import networkx as nx
 import pytest
-
 from oracles.generating import QUADRANT, STRIP, fib, series
 from oracles.reference import PARTICLE_ARMS, reference_arm
-from robot_pip_planner.models.arms import MAX_LINKS, make_arm
-from robot_pip_planner.poset.cube_complex import cube_complex
+
 from robot_pip_planner.errors import IllegalMoveError, InvalidInputError, InvalidStateError
+from robot_pip_planner.models.arms import MAX_LINKS, make_arm
 from robot_pip_planner.models.base import Move
 from robot_pip_planner.paper.particles import ParticleBoard, board_of, from_particles, particle_move, to_particles
-from robot_pip_planner.poset.pip import PIP
 from robot_pip_planner.paper.pyramid import fold, is_f_path, pyramid_apply, pyramid_moves_at, unfold
 from robot_pip_planner.paper.stategraph import is_distributive_lattice, join_irreducibles, state_graph, state_poset
-
+from robot_pip_planner.poset.cube_complex import cube_complex
+from robot_pip_planner.poset.pip import PIP
 
 Q_GF = series(*QUADRANT, 12)
 S_GF = series(*STRIP, 12)

@@ -7,9 +7,8 @@ import math
 
 import pytest
 
-from robot_pip_planner.systems.system_model import load_system_model
-
 from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.models.base import Move
 from robot_pip_planner.models.geometry import (
     arm_points,
     grid_extent,
@@ -19,8 +18,8 @@ from robot_pip_planner.models.geometry import (
     particle_positions,
     particle_slots,
 )
-from robot_pip_planner.models.base import Move
 from robot_pip_planner.planning.planner import plan
+from robot_pip_planner.systems.system_model import load_system_model
 
 Q3568 = "EENENNENE"
 S1479 = "NEESEENES"
@@ -28,7 +27,7 @@ S1479 = "NEESEENES"
 
 def close(pts, expected, tol=1e-9):
     assert len(pts) == len(expected)
-    for (x, y), (ex, ey) in zip(pts, expected):
+    for (x, y), (ex, ey) in zip(pts, expected, strict=True):
         assert abs(x - ex) < tol and abs(y - ey) < tol, (pts, expected)
 
 

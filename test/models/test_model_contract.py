@@ -19,11 +19,11 @@ from robot_pip_planner.errors import IllegalMoveError, InvalidInputError, Invali
 from robot_pip_planner.models.arms import ARM_NAMES, ARMS, make_arm
 from robot_pip_planner.models.base import AnyModel, Model, rooted_pip
 from robot_pip_planner.models.pip_file import pip_file_data, pip_model_from_data
-from robot_pip_planner.systems.system_model import load_system_model
 from robot_pip_planner.models.tunnel import MATERIALIZE_LIMIT
 from robot_pip_planner.planning.planner import METRICS, plan
 from robot_pip_planner.poset.ideals import is_consistent_ideal
 from robot_pip_planner.poset.pip import PIPView
+from robot_pip_planner.systems.system_model import load_system_model
 
 #: How many states of each model the laws are checked at.
 SAMPLE_STATES = 40
@@ -260,12 +260,12 @@ def test_materialized_pip_agrees_with_the_view(model):
 @pytest.mark.parametrize("metric", METRICS)
 def test_plans_replay(model, metric):
     states = sample_states(model)
-    for a, b in itertools.islice(zip(states, reversed(states)), 4):
+    for a, b in itertools.islice(zip(states, reversed(states), strict=True), 4):
         p = plan(model, a, b, metric)
         assert (p.start, p.goal) == (a, b)
         assert p.num_moves == len(model.ideal(a) ^ model.ideal(b))
         w = a
-        for step, after in zip(p.steps, p.states[1:]):
+        for step, after in zip(p.steps, p.states[1:], strict=True):
             w = model.apply(w, list(step))
             assert w == after
         assert w == b

@@ -1,6 +1,7 @@
 """The state grammar: what is accepted, what is refused, bounded inputs and messages."""
 from __future__ import annotations
 
+import itertools
 import random
 import re
 
@@ -14,12 +15,12 @@ from robot_pip_planner.models.notation import (
     MAX_STATE_SLACK_CHARS,
     format_vertical,
     max_state_chars,
-    read_vertical,
     read_state,
+    read_vertical,
 )
 from robot_pip_planner.systems.library import repellent_particles
-from robot_pip_planner.text import EXCERPT_CHARS, excerpt
 from robot_pip_planner.systems.system_model import SystemModel
+from robot_pip_planner.text import EXCERPT_CHARS, excerpt
 
 
 @pytest.mark.parametrize(
@@ -129,7 +130,7 @@ def test_the_whole_scan_is_linear_up_to_the_limit():
     limit = max_state_chars(n)
     for text in ("{" + "1," * ((limit - 2) // 2), "{1" + " " * (limit - 4) + ",}", "1," * (limit // 2)):
         assert len(text) <= limit
-        with pytest.raises(InvalidStateError, match="expected a link number|repeats|increase|closing"):
+        with pytest.raises(InvalidStateError, match=r"expected a link number|repeats|increase|closing"):
             make_arm("quadrant", n).parse_state(text)
 
 
@@ -196,7 +197,7 @@ def _is_vertical_set(text: str) -> bool:
     if not all(p and p.isascii() and p.isdigit() and len(p) <= MAX_POSITION_DIGITS for p in parts):
         return False
     nums = [int(p) for p in parts]
-    return all(a < b for a, b in zip(nums, nums[1:]))
+    return all(a < b for a, b in itertools.pairwise(nums))
 
 
 def test_fuzz_parse_agrees_with_an_independent_recogniser_and_round_trips():

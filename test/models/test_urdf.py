@@ -7,14 +7,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from oracles.reference import GeometricArm
+from oracles.urdf_kinematics import forward_kinematics, parse
+
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.geometry import UNIT
-from robot_pip_planner.ros.conversions import joint_angles, joint_names
-from robot_pip_planner.paper.stategraph import state_graph
 from robot_pip_planner.models.urdf import arm_urdf
-from oracles.urdf_kinematics import forward_kinematics, parse
+from robot_pip_planner.paper.stategraph import state_graph
+from robot_pip_planner.ros.conversions import joint_angles, joint_names
 
 #: (arm, width, largest number of links tried).
 KINDS = [("quadrant", None, 4), ("strip", None, 6), ("tunnel", 2, 5), ("tunnel", 3, 5)]
@@ -54,10 +54,10 @@ def test_forward_kinematics_puts_every_joint_on_its_lattice_point(name, width, l
     seen = {j.name: set() for j in revolute}
     for word in states:
         angles = joint_angles(word)
-        for j, q in zip(revolute, angles):
+        for j, q in zip(revolute, angles, strict=True):
             assert j.limit.lower - 1e-12 <= q <= j.limit.upper + 1e-12, (word, j.name, q)
             seen[j.name].add(round(q, 9))
-        poses = forward_kinematics(robot, dict(zip(joint_names("q", links), angles)))
+        poses = forward_kinematics(robot, dict(zip(joint_names("q", links), angles, strict=True)))
         points = geometric.points(word)
         for i, j in enumerate(revolute):
             at = poses[j.child][:3, 3]
@@ -87,7 +87,7 @@ def test_the_walls_close_the_grid_and_no_state_touches_them(name, width, links):
     y0, y1 = face("floor", 1, 1), face("ceiling", 1, -1)
     assert x0 < 0 < UNIT * links < x1 and y0 < 0 < UNIT * arm.width < y1
     for word in reference(arm).states():
-        poses = forward_kinematics(robot, dict(zip(joint_names("joint", links), joint_angles(word))))
+        poses = forward_kinematics(robot, dict(zip(joint_names("joint", links), joint_angles(word), strict=True)))
         for i in range(1, links + 1):
             corners = link_box_corners(robot, f"link{i}", poses[f"link{i}"])
             assert (corners[:, 0] > x0).all() and (corners[:, 0] < x1).all(), (word, i)

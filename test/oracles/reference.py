@@ -12,7 +12,7 @@ Nothing here uses the package's PIPs, words-to-ideal maps or move tables.
 from __future__ import annotations
 
 from collections import deque
-from itertools import combinations
+from itertools import combinations, pairwise
 
 import networkx as nx
 
@@ -41,7 +41,7 @@ class GeometricArm:
         return inside and len(set(pts)) == len(pts)
 
     def word_of(self, pts: list[tuple[int, int]]) -> str:
-        return "".join(DIR[(b[0] - a[0], b[1] - a[1])] for a, b in zip(pts, pts[1:]))
+        return "".join(DIR[(b[0] - a[0], b[1] - a[1])] for a, b in pairwise(pts))
 
     def single_moves(self, word: str) -> list[tuple[frozenset[int], str]]:
         """(changed links, new word) for every legal single move."""

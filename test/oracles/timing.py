@@ -22,7 +22,6 @@ import itertools
 from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
-
 from oracles.reference import GeometricArm
 
 #: (links, letters written): a move of the geometric arm, wherever it is applied.

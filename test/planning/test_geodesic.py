@@ -56,7 +56,7 @@ def _maximal_cubes(n: int, relations: list[tuple[int, int]]) -> list[tuple[np.nd
         if any(not below[e] <= ideal for e in ideal):
             continue
         free = [e for e in range(n) if e not in ideal and below[e] <= ideal]
-        for k in range(0, len(free) + 1):
+        for k in range(len(free) + 1):
             for moving in itertools.combinations(free, k):
                 lo = np.array([1.0 if e in ideal else 0.0 for e in range(n)])
                 hi = lo.copy()
@@ -91,7 +91,7 @@ def _corridor_length(boxes: list[tuple[np.ndarray, np.ndarray]], n: int) -> floa
         return float(norms.sum()), grad
 
     y0 = (lo + hi) / 2
-    res = minimize(fun, y0, jac=True, method="L-BFGS-B", bounds=list(zip(lo, hi)),
+    res = minimize(fun, y0, jac=True, method="L-BFGS-B", bounds=list(zip(lo, hi, strict=True)),
                    options={"ftol": 1e-15, "gtol": 1e-12, "maxiter": 5000})
     pts = np.vstack([np.zeros(n), np.clip(res.x, lo, hi).reshape(k, n), np.ones(n)])
     return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))

@@ -1,6 +1,7 @@
 """The ``euclidean`` metric of the planner and of ``robot-pip-planner plan``."""
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import subprocess
@@ -9,11 +10,11 @@ from collections import Counter
 
 import numpy as np
 import pytest
+from test_geodesic import brute_force_length
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.base import Move
 from robot_pip_planner.planning.planner import plan, plan_interval
-from test_geodesic import brute_force_length
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
@@ -77,7 +78,7 @@ def test_random_plans(name: str, links: int) -> None:
     arm = make_arm(name, links)
     rng = np.random.default_rng(links)
     states = _random_states(arm, rng, 8)
-    for a, b in zip(states, states[1:]):
+    for a, b in itertools.pairwise(states):
         _check_schedule(arm, plan(arm, a, b, "euclidean"))
 
 
@@ -85,7 +86,7 @@ def test_small_plans_match_brute_force() -> None:
     arm = make_arm("quadrant", 3)
     rng = np.random.default_rng(3)
     checked = 0
-    for a, b in zip(*(_random_states(arm, rng, 40) for _ in range(2))):
+    for a, b in zip(*(_random_states(arm, rng, 40) for _ in range(2)), strict=True):
         _, _, iv = plan_interval(arm, a, b)
         if not 2 <= len(iv) <= 5:
             continue

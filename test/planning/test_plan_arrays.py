@@ -7,14 +7,14 @@ import random
 
 import numpy as np
 import pytest
-
 from oracles.reference import reference_arm
+
 from robot_pip_planner.models.arms import make_arm
-from robot_pip_planner.systems.system_model import SystemModel
 from robot_pip_planner.planning import course as course_module
 from robot_pip_planner.planning.planner import METRICS, plan
 from robot_pip_planner.poset import intervals
 from robot_pip_planner.systems.library import repellent_particles
+from robot_pip_planner.systems.system_model import SystemModel
 
 ARMS = [("quadrant", 12, None), ("strip", 15, None), ("tunnel", 12, 2), ("tunnel", 11, 3), ("tunnel", 9, 1)]
 

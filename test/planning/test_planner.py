@@ -1,20 +1,21 @@
 """Plans against brute force on the explicit state graph, re-simulated geometrically."""
 from __future__ import annotations
 
+import itertools
 import random
-from functools import lru_cache
+from functools import cache
 
 import networkx as nx
 import pytest
-
 from oracles.reference import PARTICLE_ARMS, reference_arm
-from robot_pip_planner.models.arms import make_arm
+
 from robot_pip_planner.errors import InvalidInputError, InvalidStateError
-from robot_pip_planner.poset.intervals import count_linear_extensions, interval
+from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.planning.planner import METRICS, plan
+from robot_pip_planner.poset.intervals import count_linear_extensions, interval
 
 
-@lru_cache(maxsize=None)
+@cache
 def brute_force(name: str, n: int):
     ref = reference_arm(name, n)
     moves = ref.move_graph()
@@ -34,8 +35,8 @@ def resimulate(ref, p) -> None:
     """Every step: legal moves of the reference model that span a cube; ends at the goal."""
     state = p.start
     assert p.states[0] == state
-    for step, after in zip(p.steps, p.states[1:]):
-        singles = {links: new for links, new in ref.single_moves(state)}
+    for step, after in zip(p.steps, p.states[1:], strict=True):
+        singles = dict(ref.single_moves(state))
         chosen = []
         for m in step:
             links = frozenset(m.links)
@@ -120,7 +121,7 @@ def test_large_arms_plan_and_end_at_the_goal(name):
         words = [arm.random_state(rng), arm.random_state(rng)]
         p = plan(arm, *words)
         assert p.states[-1] == words[1] and p.num_steps <= p.num_moves
-        for step, (before, after) in zip(p.steps, zip(p.states, p.states[1:])):
+        for step, (before, after) in zip(p.steps, itertools.pairwise(p.states), strict=True):
             assert arm.apply(before, step) == after  # the arm's own validation accepts every step
 
 

@@ -7,8 +7,8 @@ from itertools import combinations
 import networkx as nx
 import pytest
 
-from robot_pip_planner.poset.cube_complex import consistent_ideals, cube_complex
 from robot_pip_planner.errors import InvalidInputError, PIPAxiomError
+from robot_pip_planner.poset.cube_complex import consistent_ideals, cube_complex
 from robot_pip_planner.poset.ideals import (
     check_consistent_ideal,
     depth,

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
-
 from robot_pip_planner_interfaces.msg import MoveCommand
 
 

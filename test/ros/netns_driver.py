@@ -13,12 +13,13 @@ import time
 
 
 def main(ns: str, goal: str, timeout: float) -> int:
-    from robot_pip_planner.ros.action_client import SafeActionClient
-    from robot_pip_planner.ros.qos import STATE_QOS
     from robot_pip_planner_interfaces.action import ExecutePlan
     from robot_pip_planner_interfaces.msg import ArmState
     from robot_pip_planner_interfaces.srv import PlanPath
     from ros_support import RosClient, wait_future, wait_planner_follows
+
+    from robot_pip_planner.ros.action_client import SafeActionClient
+    from robot_pip_planner.ros.qos import STATE_QOS
 
     ros = RosClient("netns_driver")
     states: list = []

@@ -18,15 +18,15 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path[:0] = [str(HERE.parent), str(HERE.parent / "app")]
 
-import rclpy  # noqa: E402
-from oracles.reference import reference_arm  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
-from scripted_arm import ScriptedArm  # noqa: E402
+import rclpy
+from oracles.reference import reference_arm
+from rclpy.executors import SingleThreadedExecutor
+from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
+from scripted_arm import ScriptedArm
 
-from robot_pip_planner.models.arms import make_arm  # noqa: E402
-from robot_pip_planner.ros.conversions import arm_state_msg, command_from_msg, status_msg  # noqa: E402
-from robot_pip_planner.ros.qos import ARM_ASSERT_PERIOD, ARM_STATE_QOS, COMMAND_QOS  # noqa: E402
-from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand  # noqa: E402
+from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.ros.conversions import arm_state_msg, command_from_msg, status_msg
+from robot_pip_planner.ros.qos import ARM_ASSERT_PERIOD, ARM_STATE_QOS, COMMAND_QOS
 
 
 class RosOutlet:

@@ -17,7 +17,6 @@ import shutil
 from pathlib import Path
 
 import pytest
-
 from bag_support import STORAGES, write_bag
 from forked_cli import ForkedCLI, contract_violation, scratch
 

@@ -14,15 +14,15 @@ import sys
 from pathlib import Path
 
 import pytest
+from bag_support import STORAGES
+from bag_support import commands as _commands
+from bag_support import write_bag as _write
 
 from robot_pip_planner.cli import main
 from robot_pip_planner.errors import InvalidInputError
 from robot_pip_planner.rosbag.bagfile import BagWriter, bag_info, read_bag
 from robot_pip_planner.rosbag.session import MOVE_COMMAND, load_session
-from robot_pip_planner.rosbag.typestore import (INTERFACES, PACKAGE_TOPICS, find_msg_file,
-                                                package_typestore)
-
-from bag_support import STORAGES, commands as _commands, write_bag as _write
+from robot_pip_planner.rosbag.typestore import INTERFACES, PACKAGE_TOPICS, find_msg_file, package_typestore
 
 
 def _share_hash(msgtype: str) -> str | None:
@@ -83,10 +83,9 @@ def test_writer_refuses_an_existing_output(tmp_path):
 
 
 def test_an_aborted_bag_leaves_nothing(tmp_path):
-    with pytest.raises(RuntimeError):
-        with BagWriter(tmp_path / "gone", typestore=package_typestore()) as bag:
-            bag.add_topic("/arm/state", f"{INTERFACES}/msg/ArmState")
-            raise RuntimeError("stop")
+    with pytest.raises(RuntimeError), BagWriter(tmp_path / "gone", typestore=package_typestore()) as bag:
+        bag.add_topic("/arm/state", f"{INTERFACES}/msg/ArmState")
+        raise RuntimeError("stop")
     assert list(tmp_path.iterdir()) == []
 
 

@@ -10,11 +10,11 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from ros_support import BIN_DIR, Execution, start_pair, wait_until
 
 from robot_pip_planner.rosbag.bagfile import BagWriter, bag_info, read_bag
 from robot_pip_planner.rosbag.session import ARM_STATE, COMMAND_STATUS, MOVE_COMMAND, load_session
 from robot_pip_planner.rosbag.typestore import PACKAGE_TOPICS, package_typestore, typestore_for
-from ros_support import BIN_DIR, Execution, start_pair, wait_until
 
 CLI = str(BIN_DIR / "robot-pip-planner")
 LINKS = 5
@@ -72,7 +72,7 @@ def _check_session(path: Path, ns: str, storage: str) -> None:
     assert session.initial_state.word == HOME and session.final_state.word == GOAL
     assert [s.word for s in session.later_states] == ["EEEEN", "EEENE", "EENEE", "ENEES", GOAL]
     # each command answered and applied, in order, and received before its answer
-    for cmd, state in zip(session.commands, session.later_states):
+    for cmd, state in zip(session.commands, session.later_states, strict=True):
         assert session.statuses[cmd.sequence].accepted
         assert state.last_command == cmd.sequence and state.timestamp > cmd.timestamp
     messages = read_bag(path)
@@ -144,7 +144,7 @@ def test_bag_record_sqlite3_stops_cleanly_on_ctrl_c(node_processes, ros, tmp_pat
     wait_until(lambda: "every topic has a publisher" in rec.output() or not rec.alive(), 20,
                what=f"the recorder\n{rec.output()}")
     assert rec.alive(), rec.output()
-    status, result = Execution(ros, pair, GOAL_LABEL).result()
+    _status, result = Execution(ros, pair, GOAL_LABEL).result()
     assert result.success, result.message + pair.logs()
     assert not out.exists()  # the bag appears only once it is complete
     wait_until(lambda: pair.word() == GOAL, 15, what=f"the goal state\n{pair.logs()}")
@@ -195,8 +195,9 @@ def test_replay_check_into_a_started_arm(demo_bag):
 @pytest.fixture(scope="module")
 def followed(follow_pair, demo_bag, ros):
     """The demo bag replayed, checked, into the running follow pair."""
-    from robot_pip_planner.ros.qos import STATE_QOS
     from robot_pip_planner_interfaces.msg import ArmState
+
+    from robot_pip_planner.ros.qos import STATE_QOS
 
     planner_states = ros.collect(ArmState, follow_pair.planner_name("state"), STATE_QOS)
     done = _run("bag", "replay", str(demo_bag), "--namespace", follow_pair.ns, "--check",
@@ -221,7 +222,7 @@ def _renumbered(source: Path, dest: Path, *, reverse: bool, first: int) -> None:
     order = list(reversed(commands)) if reverse else list(commands)
     with BagWriter(dest, typestore=ts) as bag:
         bag.add_topic("/arm/move_command", MOVE_COMMAND)
-        for k, (slot, cmd) in enumerate(zip(commands, order)):
+        for k, (slot, cmd) in enumerate(zip(commands, order, strict=True)):
             msg = dataclasses.replace(ts.deserialize_cdr(cmd.rawdata, MOVE_COMMAND), sequence=first + k,
                                       commander="")
             bag.write("/arm/move_command", slot.timestamp, ts.serialize_cdr(msg, MOVE_COMMAND))
@@ -257,7 +258,7 @@ def test_planner_executes_after_following_a_replay(followed, ros):
     its own commands when the arm applies them."""
     pair, _ = followed
     try:
-        status, result = Execution(ros, pair, "home", timeout=5).result()
+        _status, result = Execution(ros, pair, "home", timeout=5).result()
         assert result.success, result.message
     except TimeoutError:
         pass  # the goal response dropped by rclpy (see the sqlite3 recording test)

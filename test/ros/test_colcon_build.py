@@ -15,7 +15,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from ros_support import NodeProcess, Pair, RosClient, plan_request, wait_ready
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -88,8 +87,9 @@ def test_installed_nodes_start_and_answer(workspace, ros: RosClient, tmp_path):
     planner = NodeProcess([str(lib / "planner_node"), *ns, "-p", "move_duration:=0.1"],
                           tmp_path / "planner.log", env=env)
     try:
-        from robot_pip_planner.ros.qos import STATE_QOS
         from robot_pip_planner_interfaces.msg import ArmState
+
+        from robot_pip_planner.ros.qos import STATE_QOS
 
         pair = Pair("/colcon", planner, sim)
         ros.node.create_subscription(ArmState, pair.topic("arm/state"), pair.states.append, STATE_QOS)

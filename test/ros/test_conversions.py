@@ -5,14 +5,12 @@ import math
 
 import pytest
 
-from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.errors import InvalidInputError
+from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.base import Move
 from robot_pip_planner.models.geometry import ArmGeometry
 from robot_pip_planner.planning.planner import plan
-from robot_pip_planner.ros.conversions import (arm_state_msg, duration_msg, joint_angles,
-                                               move_from_msg, move_to_msg, plan_to_trajectory,
-                                               steps_to_msgs)
+from robot_pip_planner.ros.conversions import arm_state_msg, duration_msg, joint_angles, move_from_msg, move_to_msg, plan_to_trajectory, steps_to_msgs
 from robot_pip_planner.ros.markers import arm_markers, link_points
 
 HALF = math.pi / 2
@@ -113,7 +111,7 @@ def test_euclidean_trajectory_interpolates_partial_moves():
     assert list(traj.points[0].positions) == joint_angles(p.start)
     assert list(traj.points[-1].positions) == joint_angles(p.goal)
     k = e.vertices.index(False)
-    (m1, f1), (m2, f2) = e.in_progress(k)  # two corner switches half done
+    (_m1, f1), (_m2, f2) = e.in_progress(k)  # two corner switches half done
     assert (f1, f2) == pytest.approx((0.5, 0.5))
     # links 1 and 2 both at 45 degrees (the corner half switched), link 3 back to E
     assert list(traj.points[k].positions)[:3] == pytest.approx([HALF / 2, 0.0, -HALF / 2])

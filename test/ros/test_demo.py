@@ -4,9 +4,10 @@ from __future__ import annotations
 import re
 import subprocess
 
+from ros_support import BIN_DIR
+
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.planning.planner import plan
-from ros_support import BIN_DIR
 
 
 def _demo(*args: str, cwd=None) -> subprocess.CompletedProcess:

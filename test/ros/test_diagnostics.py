@@ -5,11 +5,11 @@ from __future__ import annotations
 import pytest
 from action_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from ros_support import Execution, start_pair, wait_until
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.planning.planner import plan
 from robot_pip_planner.ros.diagnostics import DIAGNOSTICS_TOPIC, values
-from ros_support import Execution, start_pair, wait_until
 
 NS = "/diag"
 ARM = make_arm("strip", links=9)
@@ -89,8 +89,9 @@ def test_counters_follow_a_goal(ros, pair, diagnostics):
 
 
 def test_a_rejected_command_warns(ros, pair, diagnostics):
-    from robot_pip_planner.ros.qos import COMMAND_QOS
     from robot_pip_planner_interfaces.msg import Move, MoveCommand
+
+    from robot_pip_planner.ros.qos import COMMAND_QOS
 
     before = values(next_status(diagnostics, f"{NS}/sim_arm"))
     pub = ros.node.create_publisher(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)

@@ -6,9 +6,10 @@ from __future__ import annotations
 
 import time
 
+from ros_support import Execution, Pair, first_execution, plan_request, start_pair, wait_planner_follows, wait_until
+
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.planning.planner import plan
-from ros_support import Execution, Pair, first_execution, plan_request, start_pair, wait_planner_follows, wait_until
 
 ARM = make_arm("strip", links=9)
 GOAL = "{1,4,7,9}"
@@ -61,7 +62,7 @@ def test_a_planner_killed_mid_goal_and_restarted_takes_over(ros, node_processes)
     client = ros._client(PlanPath, pair.planner_name("plan"))
     answer = wait_planner_follows(client, pair.check_alive)
     assert answer.start == stopped  # the new planner starts from where the arm is
-    status, result = Execution(ros, pair, GOAL).result()
+    _status, result = Execution(ros, pair, GOAL).result()
     assert result.success, pair.logs()
     assert result.final_state == ARM.parse_state(GOAL)
     wait_until(lambda: pair.word() == ARM.parse_state(GOAL), 5, what="the arm at the goal")
@@ -83,7 +84,7 @@ def test_two_arms_in_one_namespace_are_refused_with_the_count(ros, node_processe
     ok = None
     deadline = time.monotonic() + 20
     while time.monotonic() < deadline:
-        status, ok = Execution(ros, pair, "home").result()
+        _status, ok = Execution(ros, pair, "home").result()
         if ok.success or "2 arms" not in ok.message:
             break
         time.sleep(0.5)  # until DDS has told the planner that the second arm left
@@ -102,7 +103,7 @@ def test_an_arm_started_10_s_after_the_planner_is_used(ros, node_processes):
     from robot_pip_planner_interfaces.srv import PlanPath
 
     wait_planner_follows(ros._client(PlanPath, pair.planner_name("plan")), pair.check_alive)
-    status, result = Execution(ros, pair, GOAL).result()
+    _status, result = Execution(ros, pair, GOAL).result()
     assert result.success, pair.logs()
     assert result.final_state == ARM.parse_state(GOAL)
 

@@ -8,11 +8,11 @@ import random
 import threading
 
 import pytest
-
 from fuzz_inputs import metric_text, state_text
 from oracles.reference import reference_arm
-from robot_pip_planner.text import MESSAGE_CHARS
 from ros_support import start_pair, wait_future
+
+from robot_pip_planner.text import MESSAGE_CHARS
 
 SEED = 20261216
 PLAN_REQUESTS = 1600
@@ -37,7 +37,7 @@ def _replay(response) -> None:
             links = list(m.links)
             assert [word[i - 1] for i in links] == list(m.from_directions), (word, m)
             new = list(word)
-            for i, d in zip(links, m.to_directions):
+            for i, d in zip(links, m.to_directions, strict=True):
                 new[i - 1] = d
             move = (frozenset(links), "".join(new))
             assert move in singles, (word, m)
@@ -62,7 +62,7 @@ def _run_all(ros, calls) -> list:
     answers = [None] * len(calls)
     slots = threading.Semaphore(IN_FLIGHT)
     futures = []
-    for k, (client, request) in enumerate(calls):
+    for _k, (client, request) in enumerate(calls):
         slots.acquire()
         future = client.call_async(request)
         future.add_done_callback(lambda _f: slots.release())
@@ -90,7 +90,7 @@ def test_seeded_fuzz_of_plan_and_get_pip(ros, fuzz_pair):
     rng.shuffle(calls)
     answers = _run_all(ros, calls)
     planned = pips = 0
-    for (client, request), response in zip(calls, answers):
+    for (client, _request), response in zip(calls, answers, strict=True):
         assert response is not None
         if not response.success:
             _check_failure(response)

@@ -6,9 +6,9 @@ from __future__ import annotations
 import random
 
 import pytest
+from ros_support import Execution, first_execution, plan_request
 
 from robot_pip_planner.text import EXCERPT_CHARS, MESSAGE_CHARS
-from ros_support import Execution, first_execution, plan_request
 
 HUGE = 100_000
 

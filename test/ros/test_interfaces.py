@@ -9,8 +9,7 @@ from ros_support import wait_until
 
 def test_interfaces_have_the_documented_fields() -> None:
     from robot_pip_planner_interfaces.action import ExecutePlan
-    from robot_pip_planner_interfaces.msg import (ArmState, CommandStatus, Move,
-                                                  MoveCommand, Step)
+    from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, Move, MoveCommand, Step
     from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
     move = Move(links=[3, 4], from_directions="NE", to_directions="EN")

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.errors import InvalidInputError
+from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.urdf import arm_urdf, params_file_urdf
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -2,10 +2,10 @@
 from __future__ import annotations
 
 import pytest
+from ros_support import Execution, plan_request, start_pair, wait_ready, wait_until
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.planning.planner import plan
-from ros_support import Execution, plan_request, start_pair, wait_ready, wait_until
 
 STRIP = make_arm("strip", links=9)
 QUADRANT = make_arm("quadrant", links=5)

@@ -5,9 +5,9 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from ros_support import BIN_DIR, Execution, plan_request, start_pair, wait_until
 
 from robot_pip_planner.app.model_options import ARM_KINDS
-from ros_support import BIN_DIR, Execution, plan_request, start_pair, wait_until
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = ROOT / "config" / "robot_pip_planner.yaml"
@@ -18,7 +18,7 @@ def _get_parameters(ros, node: str, names: list[str]) -> dict:
     from rclpy.parameter import parameter_value_to_python
 
     answer = ros.call(GetParameters, f"{node}/get_parameters", GetParameters.Request(names=names))
-    return {n: parameter_value_to_python(v) for n, v in zip(names, answer.values)}
+    return {n: parameter_value_to_python(v) for n, v in zip(names, answer.values, strict=True)}
 
 
 def test_shipped_params_file_configures_both_nodes(ros, node_processes):
@@ -35,7 +35,7 @@ def test_shipped_params_file_configures_both_nodes(ros, node_processes):
                                                 "frame_id"])
     assert sim == {"arm": "strip", "links": 9, "time_scale": 0.0, "publish_rate": 10.0,
                    "frame_id": "world"}
-    status, result = Execution(ros, pair, "{1,4,7,9}").result()
+    _status, result = Execution(ros, pair, "{1,4,7,9}").result()
     assert result.success, pair.logs()
 
 

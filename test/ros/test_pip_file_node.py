@@ -5,10 +5,10 @@ import json
 import subprocess
 
 import pytest
+from ros_support import BIN_DIR, Execution, plan_request, start_pair, wait_until
 
 from robot_pip_planner.models.pip_file import load_pip_file
 from robot_pip_planner.planning.planner import plan
-from ros_support import BIN_DIR, Execution, plan_request, start_pair, wait_until
 
 #: a < b, a < c, b < d; c and d inconsistent (and so, upward, nothing else).
 PIP_DATA = {"elements": ["a", "b", "c", "d", "e"], "less": [["a", "b"], ["a", "c"], ["b", "d"]],

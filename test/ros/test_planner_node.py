@@ -4,15 +4,13 @@ from __future__ import annotations
 import math
 
 import pytest
+from ros_support import Execution, plan_request, wait_until
 
-from ros_support import wait_until
 from robot_pip_planner.models.arms import make_arm
-from robot_pip_planner.planning.planner import METRICS, plan
 from robot_pip_planner.models.geometry import interpolated_points
+from robot_pip_planner.planning.planner import METRICS, plan
 from robot_pip_planner.poset.reroot import reroot
 from robot_pip_planner.ros.conversions import joint_angles, point_joint_angles
-
-from ros_support import Execution, plan_request
 
 ARM = make_arm("strip", links=9)
 PAPER_STATE = "{1,4,7,9}"
@@ -45,7 +43,7 @@ def test_plan_service_answers_what_the_core_answers(ros, strip_pair, start, goal
         assert len(traj.points) == len(expected.euclidean.times)
         return
     assert len(traj.points) == len(expected.states)
-    for point, word, t in zip(traj.points, expected.states, expected.times):
+    for point, word, t in zip(traj.points, expected.states, expected.times, strict=True):
         assert list(point.positions) == pytest.approx(joint_angles(word))
         assert point.time_from_start.sec + point.time_from_start.nanosec * 1e-9 == pytest.approx(t)
 
@@ -75,7 +73,7 @@ def test_euclidean_trajectory_has_one_point_per_breakpoint_timed_by_arc_length(r
         # between states: every state's joint angles are multiples of pi/2, these are not
         assert any(abs(a - round(a / (math.pi / 2)) * (math.pi / 2)) > 0.1 for a in here)
         assert all(here != pytest.approx(joint_angles(w)) for w in e.base_states + expected.states)
-        moving, fractions = zip(*e.in_progress(k))
+        moving, fractions = zip(*e.in_progress(k), strict=True)
         pts = interpolated_points(e.base_states[k], moving, fractions)
         assert here == pytest.approx(point_joint_angles(pts))
 
@@ -113,24 +111,25 @@ def test_get_pip_returns_the_core_pip_with_the_current_ideal(ros, strip_pair):
     pip = ARM.pip
     assert response.root == ARM.home
     assert len(response.elements) == len(pip) == len(response.element_moves)
-    assert list(zip(response.cover_lower, response.cover_upper)) == [tuple(c) for c in pip.covers()]
-    assert list(zip(response.inconsistent_a, response.inconsistent_b)) == []
+    assert list(zip(response.cover_lower, response.cover_upper, strict=True)) == [tuple(c) for c in pip.covers()]
+    assert list(zip(response.inconsistent_a, response.inconsistent_b, strict=True)) == []
     assert response.element_moves == [str(ARM.describe_element(i)) for i in range(len(pip))]
     assert response.current_state == strip_pair.word()
     assert set(response.current_ideal) == set(ARM.ideal(strip_pair.word()))
 
 
 def test_get_pip_rerooted_at_a_state(ros, strip_pair):
-    from robot_pip_planner.poset.ideals import is_consistent_ideal
     from robot_pip_planner_interfaces.srv import GetPip
+
+    from robot_pip_planner.poset.ideals import is_consistent_ideal
 
     response = ros.call(GetPip, strip_pair.planner_name("get_pip"), GetPip.Request(root=PAPER_STATE))
     assert response.success, response.message
     root = ARM.parse_state(PAPER_STATE)
     rerooted = reroot(ARM.pip, ARM.ideal(root))
     assert response.root == root
-    assert list(zip(response.cover_lower, response.cover_upper)) == [tuple(c) for c in rerooted.covers()]
-    pairs = list(zip(response.inconsistent_a, response.inconsistent_b))
+    assert list(zip(response.cover_lower, response.cover_upper, strict=True)) == [tuple(c) for c in rerooted.covers()]
+    pairs = list(zip(response.inconsistent_a, response.inconsistent_b, strict=True))
     assert pairs == [tuple(p) for p in rerooted.minimal_inconsistent_pairs()] and pairs
     # The current state's ideal in P_root is the set of elements separating it from the root.
     assert is_consistent_ideal(rerooted, set(response.current_ideal))
@@ -157,15 +156,16 @@ def test_execute_reaches_the_goal_with_one_feedback_per_step(ros, strip_pair):
         assert [f.step for f in run.feedback] == list(range(1, expected.num_steps + 1))
         assert {f.num_steps for f in run.feedback} == {expected.num_steps}
         assert [f.state for f in run.feedback] == list(expected.states[1:])
-        wait_until(lambda: strip_pair.word() == expected.goal, 5, what="arm/state at the goal")
+        wait_until(lambda goal=expected.goal: strip_pair.word() == goal, 5, what="arm/state at the goal")
         assert list(strip_pair.states[-1].vertical) == list(ARM.vertical(expected.goal))
 
 
 def test_late_subscriber_gets_the_current_state(ros, strip_pair):
-    from robot_pip_planner.ros.qos import STATE_QOS
     from robot_pip_planner_interfaces.msg import ArmState
 
-    status, result = Execution(ros, strip_pair, "{2,5}").result()
+    from robot_pip_planner.ros.qos import STATE_QOS
+
+    _status, result = Execution(ros, strip_pair, "{2,5}").result()
     assert result.success, result.message
     late_arm = ros.collect(ArmState, strip_pair.topic("arm/state"), STATE_QOS)
     late_view = ros.collect(ArmState, strip_pair.planner_name("state"), STATE_QOS)

@@ -1,9 +1,10 @@
 """The planner replans from the arm's actual state when a step goes wrong."""
 from __future__ import annotations
 
+from ros_support import Execution, start_pair, wait_until
+
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.ros.qos import COMMAND_QOS
-from ros_support import Execution, start_pair, wait_until
 
 ARM = make_arm("strip", links=9)
 GOAL = "{1,4,7,9}"
@@ -20,7 +21,7 @@ def test_a_rejected_step_is_replanned(ros, node_processes):
     # short plan whose first step lasts 1.5 s, plenty for one message on a loaded machine.
     pair, statuses, intruder, run, first = _intruded_run(ros, node_processes, "/replan1")
     intruder.publish(MoveCommand(commander=first.commander, sequence=first.sequence + 1, expected_state="?"))
-    status, result = run.result()
+    _status, result = run.result()
     assert result.success, pair.logs()
     assert result.final_state == ARM.parse_state("{8}")
     assert "(1 replans)" in result.message
@@ -58,7 +59,7 @@ def _arm_hears(intruder, statuses) -> None:
     for probe in range(1, PROBES):  # tiny numbers: the planner's are microseconds since 1970
         intruder.publish(MoveCommand(sequence=probe, expected_state="?"))
         try:
-            wait_until(lambda: any(s.sequence == probe for s in statuses), 0.5, what="probe")
+            wait_until(lambda probe=probe: any(s.sequence == probe for s in statuses), 0.5, what="probe")
             return
         except AssertionError:
             continue
@@ -76,7 +77,7 @@ def test_someone_elses_duplicate_of_the_running_command_is_ignored(ros, node_pro
     from robot_pip_planner_interfaces.msg import CommandStatus
 
     intruder.publish(MoveCommand(commander=first.commander, sequence=first.sequence, expected_state="?"))
-    status, result = run.result()
+    _status, result = run.result()
     assert result.success, pair.logs()
     assert result.final_state == ARM.parse_state("{8}") and "replans" not in result.message, pair.logs()
     dup = [s for s in statuses if s.sequence == first.sequence and not s.accepted]
@@ -98,7 +99,7 @@ def test_an_arm_restarted_elsewhere_is_followed(ros, node_processes):
     elsewhere = "{2,5}"
     pair.sim = node_processes("sim_arm_node", "--ros-args", "-r", "__ns:=/replan2",
                               "-p", f"initial_state:='{elsewhere}'")
-    status, result = run.result(timeout=120)
+    _status, result = run.result(timeout=120)
     assert result.success, pair.logs()
     assert result.final_state == ARM.parse_state(GOAL)
     assert "no answer from the arm" in pair.planner.output()

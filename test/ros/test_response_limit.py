@@ -5,13 +5,12 @@ from __future__ import annotations
 import random
 
 import pytest
-
 from ros_support import Execution, plan_request, start_pair
+
 from robot_pip_planner.models.arms import make_arm
-from robot_pip_planner.systems.system_model import load_system_model
 from robot_pip_planner.planning.planner import plan
-from robot_pip_planner.ros.conversions import (DEFAULT_MAX_RESPONSE_MB, plan_to_trajectory, response_bytes,
-                                               steps_to_msgs)
+from robot_pip_planner.ros.conversions import DEFAULT_MAX_RESPONSE_MB, plan_to_trajectory, response_bytes, steps_to_msgs
+from robot_pip_planner.systems.system_model import load_system_model
 
 
 def _serialized_size(p, arm, prefix: str) -> int:

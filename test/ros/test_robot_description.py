@@ -3,12 +3,12 @@ local, in its namespace) for robot_state_publisher; a system publishes none."""
 from __future__ import annotations
 
 import pytest
+from oracles.urdf_kinematics import forward_kinematics, parse
+from ros_support import wait_until
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.geometry import UNIT
 from robot_pip_planner.models.urdf import arm_urdf
-from ros_support import wait_until
-from oracles.urdf_kinematics import forward_kinematics, parse
 
 NS = "/urdftest"
 ARM = make_arm("tunnel", 4, 2)
@@ -24,8 +24,9 @@ def _description_qos():
 
 @pytest.fixture(scope="module")
 def sim(module_processes, ros):
-    from robot_pip_planner.ros.qos import STATE_QOS
     from robot_pip_planner_interfaces.msg import ArmState
+
+    from robot_pip_planner.ros.qos import STATE_QOS
 
     proc = module_processes("sim_arm_node", "--ros-args", "-r", f"__ns:={NS}", "-p", "arm:=tunnel",
                             "-p", "links:=4", "-p", "width:=2", "-p", f"initial_state:={START}",
@@ -52,7 +53,7 @@ def test_a_late_subscriber_gets_the_urdf_and_it_matches_the_joint_states(ros, si
     # the joint states the arm publishes, put through the URDF, draw the arm's state
     joints = ros.collect(JointState, f"{NS}/joint_states")
     msg = wait_until(lambda: joints and joints[-1], 10, what="joint_states")
-    poses = forward_kinematics(parse(received[-1].data), dict(zip(msg.name, msg.position)))
+    poses = forward_kinematics(parse(received[-1].data), dict(zip(msg.name, msg.position, strict=True)))
     at = [tuple(round(c / UNIT, 9) + 0.0 for c in poses[f"link{i}"][:2, 3]) for i in range(1, 5)]
     at.append(tuple(round(c / UNIT, 9) + 0.0 for c in poses["tip"][:2, 3]))
     assert at == [(0, 0), (0, 1), (0, 2), (1, 2), (1, 1)]
@@ -74,8 +75,9 @@ def test_changing_the_joint_prefix_publishes_the_urdf_again(ros, sim):
 
 
 def test_a_system_publishes_no_robot_description_and_says_so_once(ros, node_processes):
-    from robot_pip_planner.ros.qos import STATE_QOS
     from robot_pip_planner_interfaces.msg import ArmState
+
+    from robot_pip_planner.ros.qos import STATE_QOS
 
     ns = "/urdfsys"
     proc = node_processes("sim_arm_node", "--ros-args", "-r", f"__ns:={ns}",

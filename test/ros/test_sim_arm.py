@@ -4,11 +4,11 @@ from __future__ import annotations
 import itertools
 
 import pytest
+from ros_support import wait_until
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.base import Move
 from robot_pip_planner.ros.conversions import joint_angles
-from ros_support import wait_until
 
 ARM = make_arm("strip", links=9)
 NS = "/simtest"
@@ -20,10 +20,11 @@ class ArmClient:
     """Sends commands to the simulated arm and collects what it publishes."""
 
     def __init__(self, ros, sim):
-        from robot_pip_planner.ros.qos import COMMAND_QOS, STATE_QOS
         from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
         from sensor_msgs.msg import JointState
         from visualization_msgs.msg import MarkerArray
+
+        from robot_pip_planner.ros.qos import COMMAND_QOS, STATE_QOS
 
         self.sim = sim
         self.states = ros.collect(ArmState, f"{NS}/arm/state", STATE_QOS)
@@ -46,8 +47,9 @@ class ArmClient:
 
     def send(self, moves, expected=None, duration=0.0, sequence=None, commander=""):
         """Send a command and return the arm's first answer to it."""
-        from robot_pip_planner.ros.conversions import move_to_msg
         from robot_pip_planner_interfaces.msg import MoveCommand
+
+        from robot_pip_planner.ros.conversions import move_to_msg
 
         return self.send_msg(MoveCommand(
             commander=commander, sequence=self._next(sequence),
@@ -215,9 +217,11 @@ def test_rejects_a_bad_duration_and_stays_responsive(arm, duration):
 
 
 def test_bounds_every_string_and_array_before_use(arm):
+    from robot_pip_planner_interfaces.msg import Move as MoveMsg
+    from robot_pip_planner_interfaces.msg import MoveCommand
+
     from robot_pip_planner.ros.command_rules import MAX_COMMANDER_CHARS
     from robot_pip_planner.ros.conversions import move_to_msg
-    from robot_pip_planner_interfaces.msg import Move as MoveMsg, MoveCommand
 
     n, word = len(arm.states), arm.word
     legal = [move_to_msg(ARM.moves_at(word)[0], ARM)]
@@ -257,8 +261,9 @@ def test_rejects_commands_while_moving(arm, ros):
     word = arm.word
     time_scale(1.0)
     try:
-        from robot_pip_planner.ros.conversions import move_to_msg
         from robot_pip_planner_interfaces.msg import MoveCommand
+
+        from robot_pip_planner.ros.conversions import move_to_msg
 
         move = ARM.moves_at(word)[0]
         arm.sequence += 1
@@ -270,7 +275,7 @@ def test_rejects_commands_while_moving(arm, ros):
         assert busy.code == busy.REJECTED_BUSY
         # a turning joint passes through intermediate angles
         before, after = joint_angles(word), joint_angles(ARM.apply(word, [move]))
-        j = next(i for i, (a, b) in enumerate(zip(before, after)) if a != b)
+        j = next(i for i, (a, b) in enumerate(zip(before, after, strict=True)) if a != b)
         low, high = sorted((before[j], after[j]))
         wait_until(lambda: low + 0.05 < arm.joints[-1].position[j] < high - 0.05, 5,
                    interval=0.005, what="an intermediate joint angle")

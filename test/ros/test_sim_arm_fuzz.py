@@ -11,15 +11,17 @@ the reference arm; the node is alive at the end and every status is short.
 """
 from __future__ import annotations
 
+import itertools
 import math
 import random
 import time
 
 from oracles.reference import reference_arm
-from robot_pip_planner.models.notation import max_state_chars
-from robot_pip_planner.text import EXCERPT_CHARS
-from robot_pip_planner.ros.command_rules import MAX_COMMANDER_CHARS
 from ros_support import wait_until
+
+from robot_pip_planner.models.notation import max_state_chars
+from robot_pip_planner.ros.command_rules import MAX_COMMANDER_CHARS
+from robot_pip_planner.text import EXCERPT_CHARS
 
 N = 7
 NS = "/armfuzz"
@@ -170,9 +172,9 @@ class Link:
 
     def __init__(self, ros, sim) -> None:
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
 
         from robot_pip_planner.ros.qos import COMMAND_QOS
-        from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
 
         self.sim = sim
         deep = QoSProfile(depth=10_000, reliability=ReliabilityPolicy.RELIABLE,
@@ -244,7 +246,7 @@ def _burst(rng, link: Link, model: Model, k: int) -> None:
     before = [link.finals_so_far(c) for c in seen]
     for c in cmds:
         link.pub.publish(c)
-    for c, b in zip(seen[2:], before[2:]):
+    for c, b in zip(seen[2:], before[2:], strict=True):
         _check_short(link.final_answers(c, b)[0], c)
     # the copy of the running command is a duplicate (it goes on); the original is done
     finals = link.final_answers(slow, before[0], count=2)
@@ -294,7 +296,7 @@ def _check_states(link: Link) -> None:
     words = [s.word for s in link.states]
     assert all(REF.legal(w) for w in words)
     cubes: dict[str, set[str]] = {}
-    for a, b in zip(words, words[1:]):
+    for a, b in itertools.pairwise(words):
         if a != b:
             near = cubes.setdefault(a, {far for _, far in REF.cubes_at(a)})
             assert b in near, (a, b)

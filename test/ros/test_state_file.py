@@ -7,10 +7,10 @@ import re
 import subprocess
 
 import pytest
+from ros_support import BIN_DIR, wait_until
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.ros.state_file import FORMAT, MAX_STATE_FILE_BYTES, StateFileError, load_state, save_state
-from ros_support import BIN_DIR, wait_until
 
 ARM = make_arm("strip", links=9)
 NS = "/statefile"
@@ -75,8 +75,9 @@ def _start(node_processes, state_file, *extra):
 
 
 def _client(ros):
-    from robot_pip_planner.ros.qos import COMMAND_QOS, STATE_QOS
     from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
+
+    from robot_pip_planner.ros.qos import COMMAND_QOS, STATE_QOS
 
     states = ros.collect(ArmState, f"{NS}/arm/state", STATE_QOS)
     statuses = ros.collect(CommandStatus, f"{NS}/arm/command_status", COMMAND_QOS)
@@ -86,9 +87,10 @@ def _client(ros):
 
 def _drive(ros, sim, states, statuses, pub, word, goal, first_seq):
     """Send the steps of a plan from ``word`` to ``goal``; return the final state."""
+    from robot_pip_planner_interfaces.msg import MoveCommand
+
     from robot_pip_planner.planning.planner import plan
     from robot_pip_planner.ros.conversions import move_to_msg
-    from robot_pip_planner_interfaces.msg import MoveCommand
 
     wait_until(lambda: not sim.alive() or (states and pub.get_subscription_count()
                                            and statuses.subscription.get_publisher_count()),
@@ -99,7 +101,7 @@ def _drive(ros, sim, states, statuses, pub, word, goal, first_seq):
         seq = first_seq + k
         pub.publish(MoveCommand(commander="test", sequence=seq, expected_state=word,
                                 moves=[move_to_msg(m, ARM) for m in step]))
-        done = wait_until(lambda: [s for s in statuses if s.sequence == seq], 10, what=f"command {seq}")
+        done = wait_until(lambda seq=seq: [s for s in statuses if s.sequence == seq], 10, what=f"command {seq}")
         assert done[0].code == done[0].DONE, done[0].message
         word = ARM.apply(word, list(step))
     assert word == p.goal

@@ -4,10 +4,10 @@ from __future__ import annotations
 import subprocess
 
 import pytest
+from ros_support import BIN_DIR, Execution, plan_request, start_pair, wait_until
 
 from robot_pip_planner.planning.planner import plan
 from robot_pip_planner.systems.system_model import load_system_model
-from ros_support import BIN_DIR, Execution, plan_request, start_pair, wait_until
 
 SYSTEM = load_system_model("hexagonal_robot")
 GOAL = "000000110000011100000000"

@@ -2,11 +2,11 @@
 from __future__ import annotations
 
 import pytest
+from ros_support import plan_request, start_pair
 
+from robot_pip_planner.app.requests import MAX_DESCRIBED_ELEMENTS
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.planning.planner import plan
-from robot_pip_planner.app.requests import MAX_DESCRIBED_ELEMENTS
-from ros_support import plan_request, start_pair
 
 LINKS = 100
 ARM = make_arm("tunnel", LINKS, 2)

@@ -18,9 +18,9 @@ import time
 from pathlib import Path
 
 import pytest
+from ros_support import BIN_DIR, wait_until
 
 from robot_pip_planner.models.arms import make_arm
-from ros_support import BIN_DIR, wait_until
 
 ARM = make_arm("strip", links=9)
 GOAL = "{1,4,7,9}"

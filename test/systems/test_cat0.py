@@ -6,8 +6,19 @@ import itertools
 import pytest
 
 from robot_pip_planner.systems import (
-    ExplicitCubeComplex, arm_system, decide, explore, extract_pip, gromov_decision, hexagonal_robot,
-    hopping_particles, hyperplane_decision, link_flag_witness, load_system_text, repellent_particles, snake,
+    ExplicitCubeComplex,
+    arm_system,
+    decide,
+    explore,
+    extract_pip,
+    gromov_decision,
+    hexagonal_robot,
+    hopping_particles,
+    hyperplane_decision,
+    link_flag_witness,
+    load_system_text,
+    repellent_particles,
+    snake,
 )
 from robot_pip_planner.systems.cat0 import NotCAT0Error
 
@@ -54,7 +65,7 @@ def test_snake_rejected_by_both_with_witness(links, m, n):
         assert w is not None and w.states and str(w)
         cyc = list(w.states)
         assert cyc[0] == cyc[-1] == 0  # a closed edge path through home
-        for a, b in zip(cyc, cyc[1:]):
+        for a, b in itertools.pairwise(cyc):
             assert b in X.neighbors(a)[0].tolist()
     assert g.witness.kind in ("unfilled cycle", "odd cycle")
     with pytest.raises(NotCAT0Error, match="is not CAT\\(0\\), so it has no PIP"):
@@ -80,9 +91,9 @@ def _cube_faces(dim_cube: int, *, hollow: bool) -> list[dict]:
             cube = {}
             for c in itertools.product((0, 1), repeat=len(free)):
                 v = [0] * d
-                for i, b in zip(fixed, vals):
+                for i, b in zip(fixed, vals, strict=True):
                     v[i] = b
-                for i, b in zip(free, c):
+                for i, b in zip(free, c, strict=True):
                     v[i] = b
                 cube["".join(map(str, v))] = c
             out.append(cube)

@@ -18,7 +18,7 @@ KEYS = {"f_vector", "euler_characteristic", "cat0", "witness", "pip_size", "stat
 
 def test_complex_tunnel_json():
     out = json.loads(cli("complex", "--arm", "tunnel", "--links", "6", "--width", "2", "--json").stdout)
-    assert KEYS <= set(out)
+    assert set(out) >= KEYS
     assert out["cat0"] is True and out["witness"] is None and out["euler_characteristic"] == 1
     assert out["pip_size"] == 24 and out["states"] == 53 and out["width"] == 2
 

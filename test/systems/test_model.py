@@ -5,7 +5,12 @@ import pytest
 
 from robot_pip_planner.errors import InvalidStateError
 from robot_pip_planner.systems import (
-    Generator, ReconfigurableSystem, SystemDefinitionError, explore, hexagonal_robot, hopping_particles,
+    Generator,
+    ReconfigurableSystem,
+    SystemDefinitionError,
+    explore,
+    hexagonal_robot,
+    hopping_particles,
     load_system,
 )
 from robot_pip_planner.systems.yaml_io import example_path
@@ -57,13 +62,13 @@ def test_admissibility_action_commuting():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(name="g", cells=("a", "a"), local0=(0, 1), local1=(1, 1)), "vertex 'a' appears twice"),
-    (dict(name="g", cells=("a",), local0=(0, 1), local1=(1,)), "first local state has 2 labels for 1 support"),
-    (dict(name="g", cells=("a", "b"), local0=(0, 0), local1=(0, 0)), "equal, so it moves nothing"),
-    (dict(name="g", cells=("a", "b"), local0=(0, 0), local1=(1, 1), trace=("a",)), "differ at 'b', outside the trace"),
-    (dict(name="g", cells=("a",), local0=(0,), local1=(1,), trace=("z",)), "trace vertex 'z' is not in its support"),
-    (dict(name="g", cells=("a",), local0=(0,), local1=(1,), guard={"b": {0}}), "allows 1 label"),
-    (dict(name="", cells=("a",), local0=(0,), local1=(1,)), "needs a non-empty name"),
+    ({"name": "g", "cells": ("a", "a"), "local0": (0, 1), "local1": (1, 1)}, "vertex 'a' appears twice"),
+    ({"name": "g", "cells": ("a",), "local0": (0, 1), "local1": (1,)}, "first local state has 2 labels for 1 support"),
+    ({"name": "g", "cells": ("a", "b"), "local0": (0, 0), "local1": (0, 0)}, "equal, so it moves nothing"),
+    ({"name": "g", "cells": ("a", "b"), "local0": (0, 0), "local1": (1, 1), "trace": ("a",)}, "differ at 'b', outside the trace"),
+    ({"name": "g", "cells": ("a",), "local0": (0,), "local1": (1,), "trace": ("z",)}, "trace vertex 'z' is not in its support"),
+    ({"name": "g", "cells": ("a",), "local0": (0,), "local1": (1,), "guard": {"b": {0}}}, "allows 1 label"),
+    ({"name": "", "cells": ("a",), "local0": (0,), "local1": (1,)}, "needs a non-empty name"),
 ])
 def test_ill_formed_generators(kwargs, message):
     with pytest.raises(SystemDefinitionError, match=message):
@@ -123,7 +128,7 @@ def test_malformed_yaml(tmp_path, text, message):
 
 
 def test_missing_file():
-    with pytest.raises(SystemDefinitionError, match="system file '/nonexistent/x.yaml' does not exist"):
+    with pytest.raises(SystemDefinitionError, match=r"system file '/nonexistent/x\.yaml' does not exist"):
         load_system("/nonexistent/x.yaml")
 
 

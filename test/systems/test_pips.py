@@ -5,9 +5,9 @@ import networkx as nx
 import pytest
 
 from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.models.tunnel import CoralPIP, TunnelArm
 from robot_pip_planner.poset.ideals import maximal_elements
 from robot_pip_planner.systems import arm_system, explore, extract_pip, hopping_particles, repellent_particles
-from robot_pip_planner.models.tunnel import CoralPIP, TunnelArm
 
 
 def _graph(pip) -> nx.DiGraph:
@@ -76,7 +76,7 @@ def test_tunnel_of_width_one_is_the_strip():
     for n in range(1, 9):
         t, s = TunnelArm(n, 1), make_arm("strip", n)
         assert isomorphic(t.pip, s.pip)
-        for word in {X for X in _words(s)}:
+        for word in set(_words(s)):
             assert len(t.ideal(word)) == len(s.ideal(word))
             assert t.parse_state(",".join(map(str, s.vertical(word))) or "home") == word
             assert t.moves_at(word) == s.moves_at(word)

@@ -6,13 +6,13 @@ import random
 
 import pytest
 
-from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.errors import IllegalMoveError
+from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.base import Move
 from robot_pip_planner.planning.planner import plan
-from robot_pip_planner.systems.system_model import SystemModel
 from robot_pip_planner.systems import hexagonal_robot, repellent_particles, shorten
 from robot_pip_planner.systems.shorten import complex_loop_rewrites_to_nothing
+from robot_pip_planner.systems.system_model import SystemModel
 
 
 def random_walk(arm, start: str, length: int, rng: random.Random) -> list[list]:
@@ -46,7 +46,7 @@ def test_shorten_reaches_normal_cube_path(build):
         assert r.num_steps == best.num_steps and r.num_moves == best.num_moves
         assert r.input_moves == len(walk)
         w = r.start
-        for step, nxt in zip(r.steps, r.states[1:]):
+        for step, nxt in zip(r.steps, r.states[1:], strict=True):
             w = arm.apply(w, list(step))  # every step is a real cube
             assert w == nxt
 

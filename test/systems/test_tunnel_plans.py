@@ -2,15 +2,16 @@
 against breadth-first search on the explicit state graph for all pairs."""
 from __future__ import annotations
 
+import contextlib
 import itertools
 import random
-from functools import lru_cache
+from functools import cache
 
 import pytest
 from oracles.search import bfs
 
-from robot_pip_planner.planning.planner import plan
 from robot_pip_planner.models.tunnel import TunnelArm
+from robot_pip_planner.planning.planner import plan
 
 STEP = {"E": (1, 0), "N": (0, 1), "S": (0, -1)}
 
@@ -26,7 +27,7 @@ def joints(word: str) -> list[tuple[int, int]]:
 
 def legal(pts: list[tuple[int, int]], w: int) -> bool:
     """Unit links, never west, inside the tunnel, no point visited twice."""
-    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+    for (x0, y0), (x1, y1) in itertools.pairwise(pts):
         if (x1 - x0, y1 - y0) not in STEP.values():
             return False
     return all(0 <= y <= w for _, y in pts) and len(set(pts)) == len(pts)
@@ -73,7 +74,7 @@ def simulate(arm: TunnelArm, p) -> list:
 
 
 # --------------------------------------------------------------- brute force
-@lru_cache(maxsize=None)
+@cache
 def graphs(n: int, w: int):
     arm = TunnelArm(n, w)
     words, todo = {arm.home}, [arm.home]
@@ -85,10 +86,8 @@ def graphs(n: int, w: int):
         far = set()
         for r in range(1, len(ms) + 1):
             for sub in itertools.combinations(ms, r):
-                try:
+                with contextlib.suppress(Exception):
                     far.add(arm.apply(u, list(sub)))
-                except Exception:
-                    pass
         cube[u] = sorted(far)
         for v in single[u]:
             if v not in words:
