@@ -8,6 +8,13 @@ the command's sequence number), answers ``DONE``, or rejects it.  A rejection as
 while the original goes on, so :func:`deliver` keeps waiting for the original.  What was
 heard of a number before it is sent is forgotten first: it was someone else's.
 
+Anyone on the network can send commands in a commander's name.  A command accepted in
+the planner's name with a huge sequence number (2**64 - 1) would leave every later number
+of that name stale; so when the arm answers ``REJECTED_STALE`` to a number this commander
+never used, :class:`Commander` takes a fresh identity — its name followed by ``~`` and a
+random nonce that nobody can have used — and sends the step again, at most
+:data:`MAX_RENEWALS` times a step: a planner recovers by itself within the step.
+
 Examples
 --------
 >>> from robot_pip_planner.app.links import InProcessLink
@@ -26,6 +33,7 @@ Examples
 """
 from __future__ import annotations
 
+import secrets
 import time
 from collections.abc import Callable, Sequence
 from typing import NamedTuple
@@ -35,7 +43,32 @@ from .links import ArmLink
 from .protocol import Code, Command, Status
 from .tracker import ArmTracker
 
-__all__ = ["Commander", "Delivery", "answer_timeout", "deliver"]
+__all__ = ["MAX_RENEWALS", "Commander", "Delivery", "addressed_to", "answer_timeout", "deliver", "renewed_name"]
+
+#: Fresh identities a commander takes in one step after stale rejections before the step fails.
+MAX_RENEWALS = 3
+
+#: Hex digits of the random nonce of a renewed identity.
+NONCE_DIGITS = 8
+
+
+def addressed_to(base: str, commander: str) -> bool:
+    """Whether ``commander`` is the commander ``base`` under one of its identities.
+
+    >>> addressed_to("/p", "/p"), addressed_to("/p", "/p~1a2b3c4d"), addressed_to("/p", "/p2")
+    (True, True, False)
+    """
+    return commander == base or commander.startswith(base + "~")
+
+
+def renewed_name(base: str, nonce: str | None = None) -> str:
+    """A fresh identity of the commander ``base``: ``base~nonce`` (random by default).
+
+    >>> renewed_name("/robot1/robot_pip_planner", "1a2b3c4d")
+    '/robot1/robot_pip_planner~1a2b3c4d'
+    """
+    return f"{base}~{nonce or secrets.token_hex(NONCE_DIGITS // 2)}"
+
 
 
 class Delivery(NamedTuple):
@@ -93,11 +126,26 @@ class Commander:
     microseconds of the wall clock, so that they increase across restarts)."""
 
     def __init__(self, name: str, link: ArmLink, tracker: ArmTracker, *,
-                 first_sequence: int | None = None) -> None:
+                 first_sequence: int | None = None, warn: Callable[[str], None] = lambda _text: None) -> None:
+        #: The commander's own name; :attr:`name` is the identity it sends as now.
+        self.base = name
         self.name = name
         self.link = link
         self.tracker = tracker
         self.last_sequence = time.time_ns() // 1000 if first_sequence is None else first_sequence
+        self.warn = warn
+        #: Fresh identities taken so far.
+        self.renewals = 0
+
+    def accepts(self, commander: str) -> bool:
+        """Whether a status is addressed to this commander (under any identity it took)."""
+        return addressed_to(self.base, commander)
+
+    def _renew(self, seq: int) -> None:
+        old, self.name = self.name, renewed_name(self.base)
+        self.renewals += 1
+        self.warn(f"command {seq} as {old} was stale: the arm has heard larger numbers in that name "
+                  f"(someone else used it); continuing as {self.name}")
 
     def step(self, before: str, moves: Sequence[WireMove], after: str, duration: float, *,
              step_timeout: float, stop: Callable[[], bool] = lambda: False) -> str | None:
@@ -109,11 +157,16 @@ class Commander:
             if tracker.closed:
                 return "the planner is shutting down"
             return f"no arm subscribed to {self.link.command_topic}"
-        self.last_sequence += 1
-        seq = self.last_sequence
         timeout = answer_timeout(duration, step_timeout)
-        done = deliver(self.link, tracker, Command(self.name, seq, before, tuple(moves), float(duration)), timeout,
-                       stop=stop)
+        for renewal in range(MAX_RENEWALS + 1):
+            self.last_sequence += 1
+            seq = self.last_sequence
+            done = deliver(self.link, tracker, Command(self.name, seq, before, tuple(moves), float(duration)), timeout,
+                           stop=stop)
+            stale = not done.applied and done.status is not None and done.status.code == Code.REJECTED_STALE
+            if not stale or renewal == MAX_RENEWALS:
+                break
+            self._renew(seq)
         if not done.answered:
             if tracker.closed:
                 return "the planner is shutting down"

@@ -64,7 +64,7 @@ from robot_pip_planner_interfaces.action import ExecutePlan
 from robot_pip_planner_interfaces.msg import ArmState
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
-from ..app.commander import Commander
+from ..app.commander import Commander, addressed_to
 from ..app.executor import ANOTHER_GOAL, ExecutionLimits, GoalExecutor, GoalOutcome
 from ..app.tracker import ArmTracker
 from ..errors import PipPlannerError
@@ -105,10 +105,11 @@ class PlannerNode(PlanningServices, ServedNode):
         self._goals_in_progress = 0  # action callbacks not yet returned (results unsent)
         self._goals_lock = threading.Lock()
         name = self.get_fully_qualified_name()
-        self.tracker = ArmTracker(initial, accepts=lambda who: who == name)
+        self.tracker = ArmTracker(initial, accepts=lambda who: addressed_to(name, who))
         self._create_entities()
+        commander = Commander(name, self._link, self.tracker, warn=self.get_logger().warning)
         self._executor = GoalExecutor(
-            Commander(name, self._link, self.tracker), plan=self._goal_plan,
+            commander, plan=self._goal_plan,
             encode=lambda step: [wire_move(m, self.model) for m in step],
             limits=self._limits, warn=self.get_logger().warning)
         self._publish_state()

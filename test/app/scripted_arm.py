@@ -31,12 +31,13 @@ class ScriptedArm:
 
     def __init__(self, link, model: GeometricArm, word: str, *,
                  script: dict[int, str] | None = None, time_scale: float = 0.0,
-                 busy_for: float = 0.2) -> None:
+                 busy_for: float = 0.2, book: dict[str, int] | None = None) -> None:
         self.link, self.model, self.word = link, model, word
         self.script = dict(script or {})
         self.time_scale, self.busy_for = time_scale, busy_for
         self.received = 0
-        self.last: dict[str, int] = {}
+        #: The last sequence number of each commander (``book``: what a spoofer left there).
+        self.last: dict[str, int] = dict(book or {})
         self.last_command = 0
         self.lock = threading.Lock()
         self.statuses: list[Status] = []

@@ -10,7 +10,7 @@ import pytest
 from oracles.reference import reference_arm
 from scripted_arm import ScriptedArm, wait_until
 
-from robot_pip_planner.app.commander import Commander
+from robot_pip_planner.app.commander import MAX_RENEWALS, Commander, addressed_to
 from robot_pip_planner.app.executor import ANOTHER_GOAL, ExecutionLimits, GoalExecutor
 from robot_pip_planner.app.links import InProcessLink
 from robot_pip_planner.app.tracker import ArmTracker
@@ -23,15 +23,15 @@ HOME = ARM.home
 GOAL = ARM.parse_state("{1,4,7,9}")  # 19 moves in 10 steps from home
 
 
-def rig(script=None, *, word=HOME, time_scale=0.0, limits=None, start=True):
+def rig(script=None, *, word=HOME, time_scale=0.0, limits=None, start=True, book=None):
     link = InProcessLink()
-    tracker = ArmTracker(HOME, accepts=lambda who: who == "planner")
+    tracker = ArmTracker(HOME, accepts=lambda who: addressed_to("planner", who))
     link.attach(tracker)
-    arm = ScriptedArm(link, reference_arm("strip", 9), word, script=script, time_scale=time_scale)
+    arm = ScriptedArm(link, reference_arm("strip", 9), word, script=script, time_scale=time_scale, book=book)
     if start:
         arm.start()
-    commander = Commander("planner", link, tracker, first_sequence=100)
     warnings: list[str] = []
+    commander = Commander("planner", link, tracker, first_sequence=100, warn=warnings.append)
     executor = GoalExecutor(
         commander, plan=lambda a, b, metric: plan(ARM, a, b, metric, move_duration=0.05),
         encode=lambda step: [WireMove(*ARM.encode_move(m)) for m in step],
@@ -164,3 +164,28 @@ def test_closing_the_tracker_ends_a_waiting_goal():
     t.join(5.0)
     assert not t.is_alive() and time.monotonic() - t0 < 1.0
     assert out["r"].message == "the planner is shutting down after 0 steps"
+
+
+def test_a_name_spoofed_with_the_largest_number_is_left_for_a_fresh_one_within_the_step():
+    """Someone sent a command in the planner's name with sequence 2**64 - 1, and the arm
+    carried it out: every later number of that name is stale.  The commander takes a
+    fresh identity at the first stale answer and the goal goes on without a replan."""
+    executor, arm, link, warnings = rig(book={"planner": 2**64 - 1})
+    out = executor.execute(GOAL, "steps")
+    assert out.success and out.message == f"reached {GOAL} in 10 steps", out
+    assert len(warnings) == 1 and "was stale" in warnings[0] and "continuing as planner~" in warnings[0]
+    names = [c.commander for c in link.sent]
+    assert names[0] == "planner" and len(set(names[1:])) == 1 and names[1].startswith("planner~")
+    assert arm.word == GOAL and executor.commander.renewals == 1
+
+
+def test_a_commander_renews_at_most_max_renewals_times_a_step():
+    class EveryNameIsTaken(dict):
+        def get(self, _commander, _default=None):
+            return 2**64 - 1
+
+    executor, arm, link, warnings = rig()
+    arm.last = EveryNameIsTaken()
+    out = executor.execute(GOAL, "steps")
+    assert not out.success and "stale" in out.message
+    assert len(link.sent) == (MAX_RENEWALS + 1) * (3 + 1)  # every step tried as 1 + MAX_RENEWALS names; 3 replans

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from ros_support import wait_until
 
-from robot_pip_planner.app.commander import Commander
+from robot_pip_planner.app.commander import Commander, addressed_to
 from robot_pip_planner.app.executor import ExecutionLimits, GoalExecutor
 from robot_pip_planner.app.tracker import ArmTracker
 from robot_pip_planner.models.arms import make_arm
@@ -43,7 +43,7 @@ class DdsRig:
                              json.dumps({str(k): v for k, v in script.items()}), str(time_scale))
         self.ros = BackgroundNode("executor_test", namespace=self.ns, threads=2)
         name = self.ros.node.get_fully_qualified_name()
-        self.tracker = ArmTracker(HOME, accepts=lambda who: who == name)
+        self.tracker = ArmTracker(HOME, accepts=lambda who: addressed_to(name, who))
         self.link = RosArmLink(self.ros.node, [self.tracker], callback_group=MutuallyExclusiveCallbackGroup())
         self.warnings: list[str] = []
         self.executor = GoalExecutor(
