@@ -3,7 +3,8 @@
 For ``robot_state_publisher`` and RViz: the links, the revolute joints named like the
 simulated arm's ``joint_states`` and the walls around the grid
 (:mod:`robot_pip_planner.models.urdf`).  Reconfigurable systems (``--system``, the snake) have
-no arm geometry and no URDF: one ``error:`` line, exit status 2.
+no arm geometry and no URDF, and a ``--frame`` named like a link of the model would make
+it invalid: one ``error:`` line, exit status 2.
 """
 from __future__ import annotations
 
@@ -18,9 +19,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser("urdf", help="print a URDF robot model of the arm (links, joints, walls)")
     add_arm_arguments(p)
     p.add_argument("--joint-prefix", default=DEFAULT_JOINT_PREFIX,
-                   help=f"joints are <prefix>1..n, as in joint_states (default: {DEFAULT_JOINT_PREFIX})")
+                   help="joints are <prefix><i>_ne, <prefix><i>_nw (i < n) and <prefix><n>_roll, _pitch, _yaw, "
+                        f"as in joint_states (default: {DEFAULT_JOINT_PREFIX})")
     p.add_argument("--frame", default=DEFAULT_FRAME,
-                   help=f"name of the root link, the frame of the markers (default: {DEFAULT_FRAME})")
+                   help="name of the root link, the frame of the markers; not a link of the model such as "
+                        f"base_link (default: {DEFAULT_FRAME})")
     p.set_defaults(func=run)
 
 

@@ -6,6 +6,8 @@
 ``arms``      the quadrant and strip arms (QR_n, SR_n) and the registry of arms
 ``tunnel``    the arm in a tunnel of width w and its lazy coral PIP
 ``geometry``  plane geometry of an arm: joints, grid, partial moves, particles, sizes, walls
+``motion``    the arm in space: the pose of every link at rest and during moves
+``kinematics`` the robot model's chain of joints: values for a pose, rates, forward kinematics
 ``urdf``      the arm as a URDF robot model (links, joints, walls)
 ``system``    planning on any CAT(0) reconfigurable system
 ``pip_file``  planning on any PIP, read from a JSON or YAML file

@@ -66,13 +66,16 @@ def format_vertical(positions: Iterable[int]) -> str:
 
 class Geometry(Protocol):
     """An arm's plane geometry (:class:`~robot_pip_planner.models.geometry.ArmGeometry`):
-    ``links`` unit links in a grid ``width`` high."""
+    ``links`` unit links in a grid ``width`` high, facing the letters of ``directions``."""
 
     @property
     def links(self) -> int: ...
 
     @property
     def width(self) -> int: ...
+
+    @property
+    def directions(self) -> str: ...
 
     @property
     def extent(self) -> tuple[int, int, int, int]: ...

@@ -54,27 +54,30 @@ from ..errors import IllegalMoveError, InvalidInputError
 from .base import vertical_positions
 
 __all__ = [
-    "ArmGeometry",
-    "STEP",
     "HEIGHT",
-    "UNIT",
-    "LINK_WIDTH",
     "JOINT_DIAMETER",
-    "WALL_THICKNESS",
+    "LINK_WIDTH",
+    "STEP",
+    "UNIT",
     "WALL_HEIGHT",
+    "WALL_THICKNESS",
+    "ArmGeometry",
+    "MoveLike",
+    "Particle",
     "Wall",
+    "arm_points",
+    "check_move",
     "direction_angle",
+    "grid_extent",
     "grid_lines",
     "grid_walls",
-    "arm_points",
-    "grid_extent",
     "interpolated_points",
     "link_vectors",
+    "move_fractions",
     "moving_links",
-    "particle_slots",
     "particle_hop",
     "particle_positions",
-    "Particle",
+    "particle_slots",
 ]
 
 #: Unit vector of each direction.
@@ -95,7 +98,7 @@ WALL_THICKNESS = 0.1
 WALL_HEIGHT = 0.5
 
 
-class _MoveLike(Protocol):
+class MoveLike(Protocol):
     """What the geometry reads of a move: its links and their directions before and after."""
 
     @property
@@ -111,15 +114,18 @@ class _MoveLike(Protocol):
 @dataclass(frozen=True)
 class ArmGeometry:
     """The plane geometry of an arm of ``links`` unit links in a grid ``width`` high
-    (what :attr:`~robot_pip_planner.models.base.Model.geometry` is for an arm).
+    whose links face the ``directions`` (what
+    :attr:`~robot_pip_planner.models.base.Model.geometry` is for an arm).
 
     >>> g = ArmGeometry(links=3, width=1)
-    >>> g.extent, g.points("NES")
-    ((0, 3, 0, 1), [(0, 0), (0, 1), (1, 1), (1, 0)])
+    >>> g.extent, g.points("NES"), g.directions
+    ((0, 3, 0, 1), [(0, 0), (0, 1), (1, 1), (1, 0)], 'ENS')
     """
 
     links: int
     width: int
+    #: The letters a link may face: ``EN`` for the quadrant arm, ``ENS`` for the others.
+    directions: str = "ENS"
 
     def __post_init__(self) -> None:
         for what, v in (("links", self.links), ("width", self.width)):
@@ -183,8 +189,14 @@ def grid_extent(arm: HasGeometry | int, width: int | None = None) -> tuple[int, 
     return geometry.extent
 
 
-def _fractions(moves: Sequence[_MoveLike], fraction: float | Sequence[float]) -> list[float]:
-    """One fraction per move: ``fraction`` itself, or its entries (one per move)."""
+def move_fractions(moves: Sequence[MoveLike], fraction: float | Sequence[float]) -> list[float]:
+    """One fraction per move: ``fraction`` itself, or its entries (one per move), each
+    checked to be in ``[0, 1]``.
+
+    >>> from robot_pip_planner.models.base import Move
+    >>> move_fractions([Move((1,), "E", "N"), Move((3, 4), "NE", "EN")], 0.5)
+    [0.5, 0.5]
+    """
     if isinstance(fraction, (int, float, np.floating, np.integer)):
         if not 0.0 <= fraction <= 1.0:
             raise InvalidInputError(f"fraction must be between 0 and 1, got {fraction!r}")
@@ -199,7 +211,7 @@ def _fractions(moves: Sequence[_MoveLike], fraction: float | Sequence[float]) ->
     return out
 
 
-def link_vectors(word: str, moves: Iterable[_MoveLike] = (), fraction: float | Sequence[float] = 0.0) -> np.ndarray:
+def link_vectors(word: str, moves: Iterable[MoveLike] = (), fraction: float | Sequence[float] = 0.0) -> np.ndarray:
     """The ``len(word) x 2`` array of link vectors with ``moves`` done to ``fraction``
     (one number for all, or one per move: a point of the geodesic runs its moves at
     different paces).
@@ -209,13 +221,11 @@ def link_vectors(word: str, moves: Iterable[_MoveLike] = (), fraction: float | S
     Raises :class:`ValueError` if a move does not fit ``word``.
     """
     moves = list(moves)
-    fracs = _fractions(moves, fraction)
+    fracs = move_fractions(moves, fraction)
     n = len(word)
     vec = np.array([_step(d) for d in word], dtype=float).reshape(n, 2)
-    for m, f in zip(moves, fracs):
-        have = "".join(word[i - 1] for i in m.links if 1 <= i <= n)
-        if have != m.from_dirs or len(m.to_dirs) != len(m.links):
-            raise IllegalMoveError(f"move {m} does not fit the state {word!r}")
+    for m, f in zip(moves, fracs, strict=True):
+        check_move(word, m)
         if len(m.links) == 2:
             i = m.links[0] - 1
             a = np.array(_step(m.from_dirs[0]), dtype=float)
@@ -229,17 +239,40 @@ def link_vectors(word: str, moves: Iterable[_MoveLike] = (), fraction: float | S
             a0, a1 = _step(m.from_dirs)
             b0, b1 = _step(m.to_dirs)
             cross = a0 * b1 - a1 * b0  # +1: counter-clockwise
-            if cross == 0:
-                raise IllegalMoveError(f"move {m} is not a quarter turn")
             t = cross * f * math.pi / 2
             c, s = math.cos(t), math.sin(t)
             vec[i] = (c * a0 - s * a1, s * a0 + c * a1)
-        else:
-            raise IllegalMoveError(f"move {m} must change one or two links")
     return vec
 
 
-def interpolated_points(word: str, moves: Iterable[_MoveLike] = (),
+def check_move(word: str, move: MoveLike) -> None:
+    """Raise :class:`IllegalMoveError` unless ``move`` is a corner switch or an end flip
+    whose letters before fit ``word`` (what the geometry can draw; legality in the grid
+    is the arm's business).
+
+    >>> from robot_pip_planner.models.base import Move
+    >>> check_move("EN", Move((1, 2), "EN", "NE"))
+    >>> check_move("EN", Move((2,), "E", "N"))
+    Traceback (most recent call last):
+    ...
+    robot_pip_planner.errors.IllegalMoveError: move links 2 E->N does not fit the state 'EN'
+    """
+    n = len(word)
+    have = "".join(word[i - 1] for i in move.links if 1 <= i <= n)
+    if have != move.from_dirs or len(move.to_dirs) != len(move.links):
+        raise IllegalMoveError(f"move {move} does not fit the state {word!r}")
+    if len(move.links) == 2:
+        a, b = move.from_dirs[0], move.from_dirs[1]
+        if move.links[1] != move.links[0] + 1 or move.to_dirs != b + a or a == b or "E" not in (a, b):
+            raise IllegalMoveError(f"move {move} is not a corner switch")
+    elif len(move.links) == 1:
+        if move.links[0] != n or {move.from_dirs, move.to_dirs} not in ({"E", "N"}, {"E", "S"}):
+            raise IllegalMoveError(f"move {move} is not a quarter turn of the last link")
+    else:
+        raise IllegalMoveError(f"move {move} must change one or two links")
+
+
+def interpolated_points(word: str, moves: Iterable[MoveLike] = (),
                         fraction: float | Sequence[float] = 0.0) -> list[tuple[float, float]]:
     """Joint coordinates of ``word`` with the simultaneous ``moves`` done to ``fraction``
     (``0``: ``word`` itself; ``1``: the state after the step; or one fraction per move).
@@ -254,7 +287,7 @@ def interpolated_points(word: str, moves: Iterable[_MoveLike] = (),
     return [(float(x), float(y)) for x, y in pts]
 
 
-def moving_links(moves: Iterable[_MoveLike]) -> set[int]:
+def moving_links(moves: Iterable[MoveLike]) -> set[int]:
     """The links (1-based) that ``moves`` change.
 
     >>> from robot_pip_planner.models.base import Move
@@ -268,7 +301,7 @@ def moving_links(moves: Iterable[_MoveLike]) -> set[int]:
 particle_slots = vertical_positions
 
 
-def particle_hop(move: _MoveLike, n: int) -> tuple[int, int]:
+def particle_hop(move: MoveLike, n: int) -> tuple[int, int]:
     """The slots a move carries its particle from and to on a board of ``n`` slots
     (``n + 1``: off the board, where a particle enters or leaves by an end flip).
 
@@ -289,7 +322,7 @@ class Particle(NamedTuple):
     direction: str
 
 
-def particle_positions(word: str, moves: Sequence[_MoveLike] = (),
+def particle_positions(word: str, moves: Sequence[MoveLike] = (),
                        fraction: float | Sequence[float] = 0.0) -> list[Particle]:
     """The particles of ``word`` with the ``moves`` done to ``fraction`` (one number,
     or one per move).
@@ -305,10 +338,10 @@ def particle_positions(word: str, moves: Sequence[_MoveLike] = (),
     [Particle(slot=2.5, direction='S')]
     """
     moves = list(moves)
-    fracs = _fractions(moves, fraction)
+    fracs = move_fractions(moves, fraction)
     n = len(word)
     moved: dict[int, Particle] = {}  # keyed by the particle's slot in ``word`` (n + 1: entering)
-    for m, f in zip(moves, fracs):
+    for m, f in zip(moves, fracs, strict=True):
         if len(m.links) == 2:
             i = m.links[0]
             if m.from_dirs[0] == "E":  # E V -> V E: particle at i + 1 hops to i

@@ -89,7 +89,7 @@ class Arm:
     @property
     def geometry(self) -> ArmGeometry:
         """The arm's joints and grid."""
-        return ArmGeometry(self.links, self.width)
+        return ArmGeometry(self.links, self.width, self.alphabet)
 
     @classmethod
     def own_width(cls, links: int) -> int:

@@ -1,4 +1,4 @@
-"""The planar arm as a URDF robot model (for ``robot_state_publisher``, RViz, MoveIt).
+"""The arm as a URDF robot model (for ``robot_state_publisher``, RViz, MoveIt).
 
 :func:`arm_urdf` writes the model of an arm (a model whose
 :attr:`~robot_pip_planner.models.base.Model.geometry` is an
@@ -10,19 +10,26 @@
 * ``link1 .. linkN``: unit links (:data:`~robot_pip_planner.models.geometry.UNIT`
   metres) lying along their frame's ``+x``, a box each (visual and collision) and a
   cylinder at the joint;
-* revolute joints ``<joint_prefix>1 .. <joint_prefix>N`` about ``+z``, named like the
-  simulated arm's ``joint_states``: joint ``i`` sits at the end of link ``i - 1`` (joint 1
-  on the base) and turns link ``i`` relative to link ``i - 1``, so all angles zero is the
-  horizontal arm (every link facing E), and the angles of a state are
-  :func:`robot_pip_planner.ros.conversions.joint_angles` (``N - E = +pi/2``);
+* between link ``i - 1`` (``base_link`` for ``i = 1``) and link ``i``, at the end of link
+  ``i - 1``, the revolute joints of the chain of
+  :mod:`robot_pip_planner.models.kinematics`, joined by massless links
+  ``link<i>_<axis>``: ``<joint_prefix><i>_ne`` and ``<joint_prefix><i>_nw`` (about the
+  two diagonals of link ``i - 1``'s frame) for ``i < N``, and ``<joint_prefix>N_roll``,
+  ``_pitch``, ``_yaw`` for the last one, named like the simulated arm's
+  ``joint_states``; a joint that no move of the arm turns is left out (the quadrant arm
+  never turns about ``nw``);
 * a fixed ``tip`` frame at the end of link ``N``.
 
-Joint limits are what the arm allows (:func:`joint_limits`): joint 1 in ``[0, pi/2]`` (the
-first link leaves the floor facing E or N), every other joint in ``[-pi/2, pi/2]`` (a link
-never folds back onto the previous one).  Sizes and walls come from
+All values zero is the horizontal arm (every link facing E).  The values of a state and
+during every move are :func:`robot_pip_planner.models.kinematics.joint_values`; their
+forward kinematics puts every link where the motion model
+(:mod:`robot_pip_planner.models.motion`) has it, the joints of a state on their lattice
+points.  Limits are the range of the values over every state and move
+(:func:`~robot_pip_planner.models.kinematics.joint_limits`).  Sizes and walls come from
 :mod:`robot_pip_planner.models.geometry`, like the markers'.  Models without a
 geometry (reconfigurable systems) have no URDF: :func:`arm_urdf` refuses them with
-:class:`~robot_pip_planner.errors.InvalidInputError`.
+:class:`~robot_pip_planner.errors.InvalidInputError`, as it refuses a root frame named
+like one of the model's own links.
 
 :func:`params_file_urdf` builds the model the simulated arm would publish from a ROS 2
 parameters file (what the launch file hands to ``robot_state_publisher``).
@@ -33,10 +40,10 @@ Examples
 >>> text = arm_urdf(make_arm("strip", 3), joint_prefix="j")
 >>> text.splitlines()[1]
 '<robot name="strip_arm_3x1">'
->>> [line.strip() for line in text.splitlines() if '<joint name="j' in line]
-['<joint name="j1" type="revolute">', '<joint name="j2" type="revolute">', '<joint name="j3" type="revolute">']
->>> joint_limits(make_arm("quadrant", 2).geometry) == [(0.0, math.pi / 2), (-math.pi / 2, math.pi / 2)]
-True
+>>> [j.get("name") for j in ET.fromstring(text).iter("joint") if j.get("type") == "revolute"]
+['j1_ne', 'j2_ne', 'j3_roll', 'j3_pitch', 'j3_yaw']
+>>> link_names(make_arm("strip", 3).geometry)
+['walls', 'base_link', 'link1', 'link2', 'link3_roll', 'link3_pitch', 'link3', 'tip']
 """
 from __future__ import annotations
 
@@ -48,11 +55,22 @@ from typing import Any
 from ..errors import InvalidInputError
 from .arms import make_arm
 from .base import AnyModel, Geometry
-from .geometry import (HEIGHT, JOINT_DIAMETER, LINK_WIDTH, STEP, UNIT, WALL_HEIGHT, direction_angle, grid_walls)
+from .geometry import JOINT_DIAMETER, LINK_WIDTH, UNIT, WALL_HEIGHT, grid_walls
+from .kinematics import AXIS_VECTORS, ChainJoint, movable_joints
 from .notation import excerpt
 
-__all__ = ["arm_urdf", "joint_limits", "robot_name", "params_file_urdf", "SIM_ARM_NODE",
-           "JOINT_EFFORT", "JOINT_VELOCITY", "BASE_DIAMETER", "DEFAULT_FRAME", "DEFAULT_JOINT_PREFIX"]
+__all__ = [
+    "BASE_DIAMETER",
+    "DEFAULT_FRAME",
+    "DEFAULT_JOINT_PREFIX",
+    "JOINT_EFFORT",
+    "JOINT_VELOCITY",
+    "SIM_ARM_NODE",
+    "arm_urdf",
+    "link_names",
+    "params_file_urdf",
+    "robot_name",
+]
 
 #: Nominal effort limit of every joint (N m): the model is kinematic, URDF needs one.
 JOINT_EFFORT = 1.0
@@ -82,15 +100,20 @@ def robot_name(name: str, geometry: Geometry) -> str:
     return f"{name}_arm_{geometry.links}x{geometry.width}"
 
 
-def joint_limits(geometry: Geometry) -> list[tuple[float, float]]:
-    """``(lower, upper)`` of every joint (radians): joint 1 turns the first link from the
-    base (facing E) to a direction that does not go below the floor; joint ``i > 1`` turns
-    link ``i`` from link ``i - 1``'s direction to any but the opposite one (no folding
-    back).  The tests check that every bound is the angle of some state, for each arm."""
-    first = [direction_angle(d) for d in STEP if HEIGHT[d] >= 0]
-    turns = [direction_angle(b) - direction_angle(a) for a in STEP for b in STEP
-             if (STEP[a][0] + STEP[b][0], STEP[a][1] + STEP[b][1]) != (0, 0)]
-    return [(min(first), max(first))] + [(min(turns), max(turns))] * (geometry.links - 1)
+def _links_of(geometry: Geometry) -> list[tuple[int, list[ChainJoint]]]:
+    """Every joint ``i`` with its movable joints, in the order of the chain."""
+    joints = movable_joints(geometry)
+    return [(i, [j for j in joints if j.joint == i]) for i in range(1, geometry.links + 1)]
+
+
+def link_names(geometry: Geometry) -> list[str]:
+    """The links of the model under its root frame, in the order they are written: the
+    walls, the base, every link (after the massless links of its joint's chain) and the
+    tip."""
+    names = ["walls", "base_link"]
+    for i, joints in _links_of(geometry):
+        names += [f"link{i}_{j.axis}" for j in joints[:-1]] + [f"link{i}"]
+    return names + ["tip"]
 
 
 def arm_urdf(model: AnyModel, *, joint_prefix: str = DEFAULT_JOINT_PREFIX,
@@ -108,6 +131,9 @@ def arm_urdf(model: AnyModel, *, joint_prefix: str = DEFAULT_JOINT_PREFIX,
     for what, value in (("joint prefix", joint_prefix), ("frame", frame)):
         if not value or any(c.isspace() for c in value):
             raise InvalidInputError(f"the {what} must be a non-empty name without spaces, got {excerpt(value)}")
+    if frame in link_names(geometry):
+        raise InvalidInputError(f"the frame {excerpt(frame)} is the name of a link of the robot model: "
+                                "choose another root frame (default world)")
     return _urdf(name, geometry, joint_prefix, frame)
 
 
@@ -147,7 +173,8 @@ def params_file_urdf(path: str | os.PathLike[str], *, node: str = SIM_ARM_NODE) 
 def _urdf(name: str, geometry: Geometry, joint_prefix: str, frame: str) -> str:
     robot = ET.Element("robot", name=robot_name(name, geometry))
     robot.append(ET.Comment(f" {name} arm, {geometry.links} links in a {geometry.links} x {geometry.width} grid; "
-                            "joints turn each link relative to the previous one (0: all facing E) "))
+                            "the joints at the end of each link turn the next one about the diagonals of its frame "
+                            "(the last one: roll, pitch, yaw); all zero: every link facing E "))
     for name, rgba in _COLOURS.items():
         ET.SubElement(ET.SubElement(robot, "material", name=name), "color", rgba=rgba)
     ET.SubElement(robot, "link", name=frame)
@@ -157,20 +184,29 @@ def _urdf(name: str, geometry: Geometry, joint_prefix: str, frame: str) -> str:
     _shape(base, "visual", "base", ("cylinder", BASE_DIAMETER * UNIT / 2, LINK_WIDTH * UNIT), (0.0, 0.0))
     _fixed(robot, "base_joint", frame, "base_link", 0.0)
     parent = "base_link"
-    for i, (lower, upper) in enumerate(joint_limits(geometry), 1):
+    for i, joints in _links_of(geometry):
         _unit_link(robot, f"link{i}")
-        joint = ET.SubElement(robot, "joint", name=f"{joint_prefix}{i}", type="revolute")
-        ET.SubElement(joint, "parent", link=parent)
-        ET.SubElement(joint, "child", link=f"link{i}")
-        ET.SubElement(joint, "origin", xyz=_xyz(0.0 if i == 1 else UNIT, 0.0), rpy="0 0 0")
-        ET.SubElement(joint, "axis", xyz="0 0 1")
-        ET.SubElement(joint, "limit", lower=repr(lower), upper=repr(upper),
-                      effort=repr(JOINT_EFFORT), velocity=repr(JOINT_VELOCITY))
-        parent = f"link{i}"
+        for k, j in enumerate(joints):
+            child = f"link{i}" if k == len(joints) - 1 else f"link{i}_{j.axis}"
+            if child != f"link{i}":
+                ET.SubElement(robot, "link", name=child)  # massless, between two joints
+            _revolute(robot, j, joint_prefix, parent, child, UNIT if k == 0 and i > 1 else 0.0)
+            parent = child
     ET.SubElement(robot, "link", name="tip")
     _fixed(robot, "tip_joint", parent, "tip", UNIT)
     ET.indent(robot)
     return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
+
+
+def _revolute(robot: ET.Element, j: ChainJoint, prefix: str, parent: str, child: str, x: float) -> None:
+    """The revolute joint ``j`` from ``parent`` to ``child``, ``x`` along the parent."""
+    joint = ET.SubElement(robot, "joint", name=j.name(prefix), type="revolute")
+    ET.SubElement(joint, "parent", link=parent)
+    ET.SubElement(joint, "child", link=child)
+    ET.SubElement(joint, "origin", xyz=_xyz(x, 0.0), rpy="0 0 0")
+    ET.SubElement(joint, "axis", xyz=" ".join(repr(v) if v % 1 else str(int(v)) for v in AXIS_VECTORS[j.axis]))
+    ET.SubElement(joint, "limit", lower=repr(j.lower), upper=repr(j.upper), effort=repr(JOINT_EFFORT),
+                  velocity=repr(JOINT_VELOCITY))
 
 
 def _unit_link(robot: ET.Element, name: str) -> None:

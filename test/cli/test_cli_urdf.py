@@ -9,7 +9,8 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from robot_pip_planner.models.arms import MAX_LINKS, make_arm
-from robot_pip_planner.models.urdf import arm_urdf
+from robot_pip_planner.models.kinematics import joint_names
+from robot_pip_planner.models.urdf import arm_urdf, link_names
 
 
 def cli(*args: str) -> subprocess.CompletedProcess:
@@ -29,9 +30,9 @@ def test_prints_the_model_of_the_arm(args, arm, width):
     assert done.stdout == arm_urdf(model, joint_prefix="p", frame="map")
     root = ET.fromstring(done.stdout)
     revolute = [j.get("name") for j in root.iter("joint") if j.get("type") == "revolute"]
-    assert revolute == [f"p{i}" for i in range(1, model.links + 1)]
-    assert {link.get("name") for link in root.iter("link")} == (
-        {"map", "walls", "base_link", "tip"} | {f"link{i}" for i in range(1, model.links + 1)})
+    assert revolute == joint_names("p", model.geometry) and revolute[0] == "p1_ne" and revolute[-1] == f"p{model.links}_yaw"
+    assert {link.get("name") for link in root.iter("link")} == {"map"} | set(link_names(model.geometry))
+    assert {f"link{i}" for i in range(1, model.links + 1)} <= set(link_names(model.geometry))
 
 
 @pytest.mark.parametrize("args,message", [
@@ -39,6 +40,8 @@ def test_prints_the_model_of_the_arm(args, arm, width):
     (["--system", "hexagonal_robot"], "is a reconfigurable system without arm geometry (no joints, no grid)"),
     (["--links", "4", "--joint-prefix", ""], "the joint prefix must be a non-empty name without spaces, got ''"),
     (["--links", "4", "--frame", "my frame"], "the frame must be a non-empty name without spaces"),
+    (["--links", "4", "--frame", "base_link"], "the frame 'base_link' is the name of a link of the robot model"),
+    (["--links", "4", "--frame", "link3"], "the frame 'link3' is the name of a link of the robot model"),
     (["--links", str(MAX_LINKS + 1)], f"links must be between 1 and {MAX_LINKS}"),
     (["--arm", "hexapod"], "unknown arm 'hexapod'"),
     (["--arm", "tunnel", "--links", "3", "--width", "0"], "width"),
