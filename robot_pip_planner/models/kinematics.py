@@ -38,11 +38,10 @@ number of links facing ``N`` and ``S`` among links ``i - 1`` and ``i`` (the base
   (a_n - a_{n-1})`` with ``a`` the direction's angle (``E = 0``, ``N = pi/2``,
   ``S = -pi/2``) and ``t`` whether link ``n`` is turned over.
 
-*During moves* the values are the closed-form inverse of the chain (``atan2`` and
-``asin``) at the pose of the motion model, on the branch nearest to the rest values
-interpolated by the moves' fractions; they are continuous in the fractions and meet the
-rest values of the next state.  :func:`joint_rates` gives their time derivatives and
-:func:`chain_pose` the forward kinematics.
+:func:`joint_inverse` gives a joint's values for its relative rotation in closed form
+(``atan2`` and ``asin``), :func:`joint_rate_inverse` its rates for an angular velocity,
+:func:`chain_pose` the forward kinematics; the values during moves are
+:mod:`robot_pip_planner.models.joint_motion`'s.
 
 Examples
 --------
@@ -50,9 +49,8 @@ Examples
 ['ne', 'nw', 'roll', 'pitch', 'yaw']
 >>> np.round(rest_joint_values("NE") / math.pi, 12) + 0.0
 array([-1. ,  0. ,  0. ,  0. ,  0.5])
->>> from robot_pip_planner.models.base import Move
->>> half = joint_values("EEN", [Move((2, 3), "EN", "NE")], 0.5)
->>> bool(np.allclose(chain_pose(half).points, arm_pose("EEN", [Move((2, 3), "EN", "NE")], 0.5).points))
+>>> from robot_pip_planner.models.motion import rest_pose
+>>> bool(np.allclose(chain_pose(rest_joint_values("NES")).points, rest_pose("NES").points))
 True
 """
 from __future__ import annotations
@@ -64,8 +62,8 @@ from typing import NamedTuple
 import numpy as np
 
 from .base import Geometry
-from .geometry import HEIGHT, STEP, MoveLike, move_fractions
-from .motion import ArmPose, MoveMotion, arm_pose, move_motions, rotation, turned_over
+from .geometry import HEIGHT, STEP
+from .motion import ArmPose, rotation
 
 __all__ = [
     "AXIS_VECTORS",
@@ -76,12 +74,14 @@ __all__ = [
     "ChainJoint",
     "chain_axes",
     "chain_pose",
+    "diagonal_rest",
+    "joint_inverse",
     "joint_limits",
     "joint_names",
-    "joint_rates",
-    "joint_values",
+    "joint_rate_inverse",
+    "joint_rest",
+    "joint_slots",
     "movable_joints",
-    "moved_joints",
     "relative_rotations",
     "rest_joint_values",
 ]
@@ -124,26 +124,45 @@ def chain_axes(links: int) -> list[tuple[str, int]]:
     return [(a, i) for i in range(1, links) for a in DIAGONAL_AXES] + [(a, links) for a in LAST_AXES]
 
 
-def _diagonal_rest(before: str, here: str) -> tuple[float, float]:
-    """``ne``, ``nw`` at rest of a joint between links facing ``before`` and ``here``."""
+def joint_slots(j: int, links: int) -> list[int]:
+    """The positions in the chain's values of the 0-based joint ``j`` of an arm of
+    ``links`` links (two, or three for the last joint)."""
+    return [2 * j, 2 * j + 1] if j < links - 1 else [2 * j, 2 * j + 1, 2 * j + 2]
+
+
+def diagonal_rest(before: str, here: str) -> list[float]:
+    """The rest values ``ne``, ``nw`` of a joint between links facing ``before`` and ``here``
+    (not the last joint).
+
+    >>> [v / math.pi for v in diagonal_rest("N", "N")], [v / math.pi for v in diagonal_rest("E", "S")]
+    ([-2.0, 0.0], [0.0, -1.0])
+    """
     pair = before + here
-    return (-math.pi * pair.count("N"), -math.pi * pair.count("S"))
+    return [-math.pi * pair.count("N") + 0.0, -math.pi * pair.count("S") + 0.0]
 
 
-def _last_rest(word: str) -> tuple[float, float, float]:
-    """``roll``, ``pitch``, ``yaw`` of the last joint of ``word`` at rest."""
-    n = len(word)
-    height = sum(HEIGHT[d] for d in word[: max(0, n - 2)])
-    before = word[-2] if n > 1 else "E"
-    sign = -1.0 if turned_over(word)[-1] else 1.0
-    return (math.pi * height, 0.0, sign * (_ANGLE[word[-1]] - _ANGLE[before]) + 0.0)
+def joint_rest(letters: Sequence[str], j: int, height: float | None = None) -> list[float]:
+    """The rest values of the 0-based joint ``j`` of the state spelt by ``letters``
+    (``height``: that of joint ``n - 2``, for the last joint, if known)."""
+    n = len(letters)
+    before = letters[j - 1] if j else "E"
+    if j < n - 1:
+        return diagonal_rest(before, letters[j])
+    if height is None:
+        height = sum(HEIGHT[d] for d in letters[: max(0, n - 2)])
+    turned = sum(d != "E" for d in letters[:-1]) % 2 == 1
+    return [math.pi * height, 0.0, (-1.0 if turned else 1.0) * (_ANGLE[letters[-1]] - _ANGLE[before]) + 0.0]
 
 
 def rest_joint_values(word: str) -> np.ndarray:
     """The ``2n + 1`` values of the chain at the state ``word`` at rest (the formulas of
     the module docstring)."""
-    pairs = [_diagonal_rest(word[i - 1] if i else "E", word[i]) for i in range(len(word) - 1)]
-    return np.array([v for pair in pairs for v in pair] + list(_last_rest(word)), dtype=float)
+    n = len(word)
+    letters = np.frombuffer(word.encode(), dtype=np.uint8)[: max(0, n - 1)]
+    north, south = (np.asarray(letters == ord(d), dtype=float) for d in "NS")
+    pairs = np.stack([north + np.concatenate([[0.0], north[:-1]]), south + np.concatenate([[0.0], south[:-1]])], axis=1)
+    out: np.ndarray = np.concatenate([-math.pi * pairs.ravel(), joint_rest(word, n - 1)]) + 0.0
+    return out
 
 
 def relative_rotations(frames: np.ndarray) -> np.ndarray:
@@ -154,97 +173,39 @@ def relative_rotations(frames: np.ndarray) -> np.ndarray:
     return out
 
 
-def _inverse(m: np.ndarray, last: bool) -> list[float]:
-    """The joint values of one joint (``last``: roll, pitch, yaw; else ne, nw) whose
-    relative rotation is ``m``, on the ``atan2`` branches."""
+def joint_inverse(m: np.ndarray, last: bool) -> np.ndarray:
+    """The values of joints (``last``: roll, pitch, yaw; else ne, nw) whose relative
+    rotations are ``m`` (``... x 3 x 3``), in closed form on the ``atan2`` branches in
+    ``(-pi, pi]``: ``Rot(ne, a) Rot(nw, b)`` turns ``nw`` into ``cos a nw + sin a z`` and
+    its transpose ``ne`` into ``cos b ne + sin b z``.
+
+    >>> bool(np.allclose(joint_inverse(rotation(_NE, -1.0) @ rotation(_NW, 0.5), last=False), [-1.0, 0.5]))
+    True
+    """
+    m = np.asarray(m, dtype=float)
     if last:
-        return [math.atan2(-m[1, 2], m[2, 2]), math.asin(max(-1.0, min(1.0, m[0, 2]))),
-                math.atan2(-m[0, 1], m[0, 0])]
-    turned, back = m @ _NW, m.T @ _NE  # Rot(ne, a) nw, and Rot(nw, -b) ne
-    return [math.atan2(float(_Z @ turned), float(_NW @ turned)), math.atan2(float(_Z @ back), float(_NE @ back))]
+        return np.stack([np.arctan2(-m[..., 1, 2], m[..., 2, 2]), np.arcsin(np.clip(m[..., 0, 2], -1.0, 1.0)),
+                         np.arctan2(-m[..., 0, 1], m[..., 0, 0])], axis=-1)
+    turned, back = m @ _NW, np.swapaxes(m, -1, -2) @ _NE
+    return np.stack([np.arctan2(turned[..., 2], turned @ _NW), np.arctan2(back[..., 2], back @ _NE)], axis=-1)
 
 
-def _slots(j: int, n: int) -> list[int]:
-    """The positions in the chain's values of joint ``j`` (0-based)."""
-    return [2 * j, 2 * j + 1] if j < n - 1 else [2 * j, 2 * j + 1, 2 * j + 2]
+def joint_rate_inverse(omega: np.ndarray, values: np.ndarray, last: bool) -> np.ndarray:
+    """The rates of joints' values (at ``values``, ``... x 2`` or ``... x 3``) that turn
+    the links after them at the angular velocities ``omega`` (``... x 3``, in the frames
+    of the links before them), in closed form: the diagonal axes ``ne`` and ``Rot(ne,
+    a) nw`` are perpendicular, and the last joint's ``cos(pitch) >= cos(pi/4)``.
 
-
-def moved_joints(motions: Sequence[MoveMotion], links: int) -> list[int]:
-    """The 0-based joints whose values the moves change: those between a moving link and
-    a link that does not move with it (a corner's two links turn together)."""
-    moving = {i: k for k, m in enumerate(motions) for i in m.links}
-    return [j for j in range(links) if (j - 1 in moving or j in moving) and moving.get(j - 1) != moving.get(j, -1)]
-
-
-def _reference(word: str, moves: Sequence[MoveLike], fractions: Sequence[float], rest: np.ndarray) -> np.ndarray:
-    """The rest values plus every move's change of them, times its fraction."""
-    ref = rest.copy()
-    for m, f in zip(moves, fractions, strict=True):
-        after = list(word)
-        for i, d in zip(m.links, m.to_dirs, strict=True):
-            after[i - 1] = d
-        ref += f * (rest_joint_values("".join(after)) - rest)
-    return ref
-
-
-def joint_values(word: str, moves: Sequence[MoveLike] = (), fraction: float | Sequence[float] = 0.0) -> np.ndarray:
-    """The ``2n + 1`` values of the chain at ``word`` with ``moves`` done to ``fraction``
-    (one number, or one per move): the inverse of the chain at the pose of
-    :func:`~robot_pip_planner.models.motion.arm_pose`, on the branch of the continuous
-    motion from the rest values of ``word``.
-
-    >>> from robot_pip_planner.models.base import Move
-    >>> q = joint_values("EE", [Move((2,), "E", "N")], 0.5)
-    >>> bool(np.allclose(q, [0.0, 0.0, 0.0, 0.0, math.pi / 4]))
-    True
+    >>> joint_rate_inverse(np.array([0.0, 0.0, 2.0]), np.zeros(3), last=True).tolist()
+    [0.0, 0.0, 2.0]
     """
-    fractions = move_fractions(moves, fraction)
-    n = len(word)
-    values = rest_joint_values(word)
-    joints = moved_joints(move_motions(word, moves), n)
-    if not joints:
-        return values
-    rel = relative_rotations(arm_pose(word, moves, fractions).frames)
-    ref = _reference(word, moves, fractions, values)
-    for j in joints:
-        slots = _slots(j, n)
-        raw = np.array(_inverse(rel[j], j == n - 1))
-        turns = [0, 1] if j < n - 1 else [0, 2]  # the atan2 values; the pitch is an asin
-        near = raw[turns] + 2.0 * math.pi * np.round((ref[slots][turns] - raw[turns]) / (2.0 * math.pi))
-        raw[turns] = near
-        values[slots] = raw
-    return values
-
-
-def joint_rates(word: str, moves: Sequence[MoveLike], fraction: float | Sequence[float],
-                rates: float | Sequence[float]) -> np.ndarray:
-    """The time derivatives of :func:`joint_values` when every move's fraction grows at
-    its rate (per second; one number for all, or one per move).
-
-    >>> from robot_pip_planner.models.base import Move
-    >>> bool(np.allclose(joint_rates("EE", [Move((2,), "E", "N")], 0.3, 2.0), [0, 0, 0, 0, math.pi]))
-    True
-    """
-    fractions = move_fractions(moves, fraction)
-    per = [float(rates)] * len(fractions) if isinstance(rates, (int, float)) else [float(r) for r in rates]
-    motions, n = move_motions(word, moves), len(word)
-    out = np.zeros(2 * n + 1)
-    frames = arm_pose(word, moves, fractions).frames
-    spin = np.zeros((n + 1, 3))  # the angular velocity of every link (index 0: the base)
-    for motion, rate in zip(motions, per, strict=True):
-        for i in motion.links:
-            spin[i + 1] = rate * motion.angle * motion.axis
-    q = joint_values(word, moves, fractions)
-    for j in moved_joints(motions, n):
-        omega = (frames[j - 1] if j else np.eye(3)).T @ (spin[j + 1] - spin[j])  # in the frame before the joint
-        s = _slots(j, n)
-        if j < n - 1:  # omega = a' ne + b' Rot(ne, a) nw, two perpendicular axes
-            out[s] = [omega @ _NE, omega @ (rotation(_NE, q[s[0]]) @ _NW)]
-            continue
-        c1, s1, c2, s2 = math.cos(q[s[0]]), math.sin(q[s[0]]), math.cos(q[s[1]]), math.sin(q[s[1]])
-        yaw = (c1 * omega[2] - s1 * omega[1]) / c2
-        out[s] = [omega[0] - yaw * s2, c1 * omega[1] + s1 * omega[2], yaw]
-    return out
+    omega, values = np.asarray(omega, dtype=float), np.asarray(values, dtype=float)
+    if not last:
+        a = values[..., 0]
+        return np.stack([omega @ _NE, np.cos(a) * (omega @ _NW) + np.sin(a) * omega[..., 2]], axis=-1)
+    c1, s1, c2, s2 = np.cos(values[..., 0]), np.sin(values[..., 0]), np.cos(values[..., 1]), np.sin(values[..., 1])
+    yaw = (c1 * omega[..., 2] - s1 * omega[..., 1]) / c2
+    return np.stack([omega[..., 0] - yaw * s2, c1 * omega[..., 1] + s1 * omega[..., 2], yaw], axis=-1)
 
 
 def chain_pose(values: np.ndarray) -> ArmPose:

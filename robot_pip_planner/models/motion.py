@@ -160,7 +160,8 @@ def move_motions(word: str, moves: Iterable[MoveLike]) -> list[MoveMotion]:
             a, c = points[i - 1], points[i + 1]
             axis = (c - a) / math.sqrt(2.0)
             # the sense that lifts the middle joint to the FLIP_SIDE of the plane
-            sense = math.copysign(1.0, float(np.cross(axis, points[i] - (a + c) / 2)[2]) * FLIP_SIDE)
+            r = points[i] - (a + c) / 2
+            sense = math.copysign(1.0, float(axis[0] * r[1] - axis[1] * r[0]) * FLIP_SIDE)  # (axis x r) . z
             out.append(MoveMotion((i - 1, i), a, sense * axis, math.pi))
         else:
             i = m.links[0]

@@ -1,10 +1,11 @@
-"""Conversions between core values and ROS messages, and the arm's joint angles.
+"""Conversions between core values and ROS messages, and the arm's joint trajectories.
 
-Link directions map to absolute angles ``E = 0``, ``N = +pi/2``, ``S = -pi/2``; joint
-``i`` turns link ``i`` relative to link ``i - 1`` (the base faces east), so its angle is
-``direction(link i) - direction(link i - 1)``.  Between states (a move partly done)
-the direction of a link is ``atan2`` of its vector in the plane, computed from
-:func:`robot_pip_planner.models.geometry.interpolated_points` (:func:`point_joint_angles`).
+The arm's joints are those of its robot model (:mod:`robot_pip_planner.models.kinematics`:
+``<joint_prefix><i>_ne``, ``<joint_prefix><i>_nw`` and ``<joint_prefix><n>_roll``,
+``_pitch``, ``_yaw``, the movable ones only); :func:`plan_to_trajectory` fills a
+``trajectory_msgs/JointTrajectory`` from the arrays of
+:func:`robot_pip_planner.planning.trajectory.plan_trajectory`: per step
+``points_per_step`` points with positions, velocities and ``time_from_start``.
 
 Reconfigurable systems (a :class:`~robot_pip_planner.systems.SystemArm`, the
 planner's ``system_file``) have states that are words of labels, not directions, and
@@ -16,83 +17,44 @@ cells (as :class:`~robot_pip_planner.systems.SystemMove` writes them).
 
 Examples
 --------
->>> joint_angles("NES")
-[1.5707963267948966, -1.5707963267948966, -1.5707963267948966]
->>> joint_names("joint", 3)
-['joint1', 'joint2', 'joint3']
+>>> from robot_pip_planner.models.arms import make_arm
+>>> from robot_pip_planner.planning.planner import plan
+>>> traj = plan_to_trajectory(plan(make_arm("strip", 3), "home", "{3}"), "joint", points_per_step=2)
+>>> list(traj.joint_names), len(traj.points), traj.points[-1].time_from_start.sec
+(['joint1_ne', 'joint2_ne', 'joint3_roll', 'joint3_pitch', 'joint3_yaw'], 3, 1)
 >>> from robot_pip_planner.models.base import Move
 >>> move_from_msg(move_to_msg(Move((3, 4), "NE", "EN")))
 Move(links=(3, 4), from_dirs='NE', to_dirs='EN')
 """
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Sequence
 from typing import Any
 
 from builtin_interfaces.msg import Duration
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from robot_pip_planner_interfaces.msg import ArmState, Move as MoveMsg, Step
+from robot_pip_planner_interfaces.msg import ArmState, Step
+from robot_pip_planner_interfaces.msg import Move as MoveMsg
 
-from ..errors import InvalidInputError
 from ..models.base import Model, Move, vertical_positions
-from ..models.geometry import interpolated_points
+from ..models.kinematics import movable_joints
 from ..planning.planner import Plan
+from ..planning.trajectory import DEFAULT_POINTS_PER_STEP, plan_trajectory, trajectory_points
 
 __all__ = [
-    "DIRECTION_ANGLE",
+    "DEFAULT_MAX_RESPONSE_MB",
     "IN_PROGRESS",
-    "direction_angles",
-    "joint_angles",
-    "point_joint_angles",
-    "joint_names",
-    "duration_msg",
-    "move_to_msg",
-    "move_from_msg",
-    "steps_to_msgs",
-    "plan_to_trajectory",
-    "arm_state_msg",
     "NO_WIDTH",
+    "arm_state_msg",
+    "duration_msg",
+    "move_from_msg",
+    "move_to_msg",
+    "plan_to_trajectory",
     "response_bytes",
     "response_too_large",
-    "DEFAULT_MAX_RESPONSE_MB",
+    "steps_to_msgs",
 ]
-
-#: Absolute angle (radians) of a link facing each direction.
-DIRECTION_ANGLE = {"E": 0.0, "N": math.pi / 2, "S": -math.pi / 2}
-
-
-def direction_angles(word: str) -> list[float]:
-    """Absolute angle of every link of ``word``."""
-    try:
-        return [DIRECTION_ANGLE[d] for d in word]
-    except KeyError as exc:
-        raise InvalidInputError(f"{exc.args[0]!r} in {word!r} is not a direction (E, N or S)") from None
-
-
-def joint_angles(word: str) -> list[float]:
-    """Relative joint angles (radians) of ``word``: link ``i`` minus link ``i - 1``."""
-    absolute = direction_angles(word)
-    return [a - b for a, b in zip(absolute, [0.0] + absolute[:-1])]
-
-
-def point_joint_angles(points: Sequence[tuple[float, float]]) -> list[float]:
-    """Relative joint angles (radians) of an arm drawn through ``points`` (the base,
-    every joint and the tip): the ``atan2`` direction of link ``i`` minus that of link
-    ``i - 1``.  On the points of a state this is :func:`joint_angles` exactly.
-
-    >>> point_joint_angles([(0, 0), (0, 1), (1, 1), (1, 0)]) == joint_angles("NES")
-    True
-    """
-    absolute = [math.atan2(y1 - y0, x1 - x0) for (x0, y0), (x1, y1) in zip(points, points[1:])]
-    return [a - b for a, b in zip(absolute, [0.0] + absolute[:-1])]
-
-
-def joint_names(prefix: str, links: int) -> list[str]:
-    """``<prefix>1 .. <prefix><links>``."""
-    return [f"{prefix}{i}" for i in range(1, links + 1)]
-
 
 def duration_msg(seconds: float) -> Duration:
     """A ``builtin_interfaces/Duration`` of ``seconds`` (rounded to nanoseconds)."""
@@ -123,37 +85,21 @@ def steps_to_msgs(steps: Iterable[Sequence[Any]], states: Sequence[str],
             for k, step in enumerate(steps)]
 
 
-def plan_to_trajectory(plan: Plan, joint_prefix: str, *, geometry: bool = True) -> JointTrajectory:
-    """The plan as a ``JointTrajectory`` of relative joint angles.
-
-    Metrics ``moves``, ``steps``, ``time``: one point per state (the first is the
-    start), ``time_from_start`` from the plan's schedule (``k * move_duration``).
-
-    Metric ``euclidean``: one point per breakpoint of the geodesic
-    (:attr:`Plan.euclidean`), where the moves in progress are partly done (joint angles
-    from :func:`point_joint_angles`), and ``time_from_start`` proportional to arc
-    length: breakpoint ``k`` at ``times[k] * plan.duration``, so the geodesic takes the
-    plan's duration (``num_steps * move_duration``) at constant speed.
+def plan_to_trajectory(plan: Plan, joint_prefix: str, *, geometry: bool = True,
+                       points_per_step: int = DEFAULT_POINTS_PER_STEP) -> JointTrajectory:
+    """The plan as a ``JointTrajectory`` of the robot model's movable joints: the points
+    of :func:`~robot_pip_planner.planning.trajectory.plan_trajectory` (``points_per_step``
+    per step, positions, velocities, ``time_from_start``; for the euclidean metric the
+    geodesic at constant speed over the plan's duration).
 
     ``geometry=False`` (a reconfigurable system): no joints, no points.
     """
     if not geometry:
         return JointTrajectory()
-    traj = JointTrajectory(joint_names=joint_names(joint_prefix, plan.size))
-    e = plan.euclidean
-    if e is None:
-        traj.points = [
-            JointTrajectoryPoint(positions=joint_angles(word), time_from_start=duration_msg(t))
-            for word, t in zip(plan.states, plan.times)
-        ]
-        return traj
-    points = []
-    for k, t in enumerate(e.times):
-        moving = e.in_progress(k)
-        pts = interpolated_points(e.base_states[k], [m for m, _ in moving], [f for _, f in moving])
-        points.append(JointTrajectoryPoint(positions=point_joint_angles(pts),
-                                           time_from_start=duration_msg(t * plan.duration)))
-    traj.points = points
+    t = plan_trajectory(plan, points_per_step=points_per_step)
+    traj = JointTrajectory(joint_names=[j.name(joint_prefix) for j in t.joints])
+    traj.points = [JointTrajectoryPoint(positions=q, velocities=v, time_from_start=duration_msg(float(s)))
+                   for s, q, v in zip(t.times, t.positions.tolist(), t.velocities.tolist(), strict=True)]
     return traj
 
 
@@ -171,17 +117,19 @@ def _cdr_string(length: int) -> int:
     return (4 + length + 1 + 3) // 4 * 4
 
 
-def response_bytes(plan: Plan, joint_prefix: str, arm: Model[Any]) -> int:
+def response_bytes(plan: Plan, joint_prefix: str, arm: Model[Any],
+                   points_per_step: int = DEFAULT_POINTS_PER_STEP) -> int:
     """The size (bytes) of the serialized PlanPath response for ``plan``, from its
     counts alone (no message is built): an upper bound, exceeding the true size by at
     most the alignment padding and the length of the message text.  ``arm``: the
-    plan's model (a system's moves are counted by their cells).
+    plan's model (a system's moves are counted by their cells); ``points_per_step``: the
+    trajectory's (:func:`plan_to_trajectory`).
 
     >>> from robot_pip_planner.models.arms import make_arm
     >>> from robot_pip_planner.planning.planner import plan
     >>> arm = make_arm("strip", links=9)
     >>> response_bytes(plan(arm, "home", "{1,4,7,9}"), "joint", arm)
-    2436
+    38596
     """
     word = _cdr_string(len(plan.start))
     fixed = 4 + 3 * word + 256  # success, message, metric, start, goal, counts, lengths
@@ -194,15 +142,18 @@ def response_bytes(plan: Plan, joint_prefix: str, arm: Model[Any]) -> int:
     counted = plan.course.links_moved()
     links = 2 * plan.num_moves if counted is None else counted  # an arm's move: one or two links
     steps += plan.num_moves * 20 + 4 * links  # per move: links, from and to (<= 2 letters each)
-    points = len(plan.euclidean.times) if plan.euclidean is not None else n_steps + 1
-    names = 4 + sum(_cdr_string(len(joint_prefix) + len(str(i))) for i in range(1, plan.size + 1))
-    return fixed + steps + 16 + names + 4 + points * (8 * plan.size + 44)
+    points = trajectory_points(plan, points_per_step)
+    joints = movable_joints(plan.geometry)
+    names = 4 + sum(_cdr_string(len(j.name(joint_prefix))) for j in joints)
+    # per point: positions and velocities (8-aligned), empty accelerations and effort, a time
+    return fixed + steps + 16 + names + 4 + points * (16 * len(joints) + 36)
 
 
-def response_too_large(plan: Plan, joint_prefix: str, max_mb: float, arm: Model[Any]) -> str | None:
+def response_too_large(plan: Plan, joint_prefix: str, max_mb: float, arm: Model[Any],
+                       points_per_step: int = DEFAULT_POINTS_PER_STEP) -> str | None:
     """Why the PlanPath response for ``plan`` is not sent (more than ``max_mb`` MB),
     or ``None`` if it fits."""
-    size = response_bytes(plan, joint_prefix, arm)
+    size = response_bytes(plan, joint_prefix, arm, points_per_step)
     if size <= max_mb * 1e6:
         return None
     return (f"the plan's response would be {size / 1e6:.1f} MB ({plan.num_moves} moves in "

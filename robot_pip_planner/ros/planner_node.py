@@ -17,14 +17,17 @@ Node ``robot_pip_planner``.  Interfaces (all relative names):
 It follows the arm on ``arm/state`` and ``arm/command_status``.  Parameters: ``arm``,
 ``links``, ``width``, ``system_file``, ``initial_state`` (see
 :mod:`robot_pip_planner.ros.params`), ``move_duration`` (s per move), ``joint_prefix``,
-``max_replans``, ``step_timeout``, ``max_response_mb`` (a plan whose PlanPath response
+``max_replans``, ``step_timeout``, ``points_per_step`` (of the trajectories, default
+:data:`~robot_pip_planner.planning.trajectory.DEFAULT_POINTS_PER_STEP`), ``max_response_mb`` (a plan whose PlanPath response
 would be larger, estimated by :func:`~robot_pip_planner.ros.conversions.response_bytes`, is
 answered ``success: false``, also by ``~/execute``), ``arm_lost_timeout``.
 
-Trajectories: for ``moves``/``steps``/``time`` one point per state at ``k *
-move_duration``; for ``euclidean`` one point per breakpoint of the geodesic, partial
-moves interpolated, at times proportional to arc length with the whole path taking the
-plan's ``duration`` (see :func:`~robot_pip_planner.ros.conversions.plan_to_trajectory`).
+Trajectories: the robot model's movable joints, ``points_per_step`` points per step
+with positions and velocities, step ``k`` during ``[k, k + 1] * move_duration``; for
+``euclidean`` the geodesic at times proportional to arc length, the whole path taking
+the plan's ``duration`` (see :func:`~robot_pip_planner.ros.conversions.plan_to_trajectory`).
+The joint values of a state depend on the state only, so every trajectory starts from
+the arm's joint values.
 
 With ``system_file`` the node plans on a reconfigurable system: states are the
 system's words of labels, moves are encoded as described in
@@ -75,6 +78,7 @@ from ..poset.pip import PIP
 from ._main import ServedNode, run_node
 from .arm_watch import ArmWatch
 from .command_rules import is_rejection
+from ..planning.trajectory import DEFAULT_POINTS_PER_STEP, MAX_POINTS_PER_STEP
 from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, move_to_msg
 from .diagnostics import DiagnosticsPublisher, PlannerCounters, hardware_id, planner_status
 from .guard import callback, quote, short
@@ -143,7 +147,7 @@ class PlannerNode(PlanningServices, ServedNode):
         self._move_duration = declare_float(self, "move_duration", 1.0, "Seconds per move",
                                             low=1e-3, high=3600.0)
         self._joint_prefix = declare_string(self, "joint_prefix", "joint",
-                                            "Trajectory joint names are <joint_prefix>1..n")
+                                            "Trajectory joint names are <joint_prefix><i>_<axis>")
         if not self._joint_prefix:
             raise ParameterError("parameter 'joint_prefix' must not be empty")
         self._step_timeout = declare_float(
@@ -155,6 +159,9 @@ class PlannerNode(PlanningServices, ServedNode):
             description="Replans allowed per goal after a rejected or unexpected step",
             integer_range=[IntegerRange(from_value=0, to_value=1000, step=1)]))
         self._max_replans = int(self.get_parameter("max_replans").value)
+        self.declare_parameter("points_per_step", DEFAULT_POINTS_PER_STEP, ParameterDescriptor(
+            type=ParameterType.PARAMETER_INTEGER, description="Trajectory points per step of a plan",
+            integer_range=[IntegerRange(from_value=1, to_value=MAX_POINTS_PER_STEP, step=1)]))
         declare_float(self, "max_response_mb", DEFAULT_MAX_RESPONSE_MB,
                       "Largest plan answered (MB of its PlanPath response); larger ones: success false",
                       low=0.001, high=1e6)

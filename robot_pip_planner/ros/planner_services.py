@@ -129,7 +129,8 @@ class PlanningServices(Node):
 
     def _check_size(self, p: Plan) -> None:
         """Refuse a plan whose response would exceed ``max_response_mb``."""
-        why = response_too_large(p, self._joint_prefix, self.get_parameter("max_response_mb").value, self.arm)
+        why = response_too_large(p, self._joint_prefix, self.get_parameter("max_response_mb").value, self.arm,
+                                 int(self.get_parameter("points_per_step").value))
         if why:
             raise InvalidInputError(why)
 
@@ -176,8 +177,8 @@ class PlanningServices(Node):
         euclidean = p.euclidean_length
         response.euclidean_length = math.nan if euclidean is None else float(euclidean)
         response.steps = steps_to_msgs(p.steps, p.states, self.arm)
-        response.trajectory = plan_to_trajectory(p, self._joint_prefix,
-                                                 geometry=self.arm.geometry is not None)
+        response.trajectory = plan_to_trajectory(p, self._joint_prefix, geometry=self.arm.geometry is not None,
+                                                 points_per_step=int(self.get_parameter("points_per_step").value))
 
     def _rooted_pip(self, root: str) -> PIP:
         with self._pips_lock:  # worker threads share the cache

@@ -12,7 +12,8 @@ from oracles.plan_moves import SMALL_ARMS, plan_segments, reference, small_arm
 
 from robot_pip_planner.errors import IllegalMoveError, InvalidInputError
 from robot_pip_planner.models.base import Move
-from robot_pip_planner.models.kinematics import chain_pose, joint_limits, joint_rates, joint_values, rest_joint_values
+from robot_pip_planner.models.joint_motion import joint_rates, joint_values
+from robot_pip_planner.models.kinematics import chain_pose, joint_limits, rest_joint_values
 from robot_pip_planner.models.motion import arm_pose, rest_pose, turned_over
 
 FRACTIONS = np.linspace(0.0, 1.0, 41)

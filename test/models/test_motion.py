@@ -15,11 +15,13 @@ import math
 import numpy as np
 import pytest
 from oracles.boxes import corners, penetration, urdf_boxes
+from oracles.flip_motion import expected_motion, reference_points
 from oracles.plan_moves import SMALL_ARMS, plan_segments, small_arm
-from oracles.urdf_kinematics import forward_kinematics, parse, rotation
+from oracles.urdf_kinematics import forward_kinematics, parse
 
 from robot_pip_planner.models.geometry import UNIT
-from robot_pip_planner.models.kinematics import joint_values, movable_joints, rest_joint_values
+from robot_pip_planner.models.joint_motion import joint_values
+from robot_pip_planner.models.kinematics import movable_joints, rest_joint_values
 from robot_pip_planner.models.motion import arm_pose
 from robot_pip_planner.models.urdf import arm_urdf
 
@@ -27,40 +29,6 @@ from robot_pip_planner.models.urdf import arm_urdf
 SAMPLES = 21
 #: Tolerance of positions, in link lengths, and of angles.
 TOL = 1e-9
-UP = np.array([0.0, 0.0, 1.0])
-VECTOR = {"E": (1.0, 0.0, 0.0), "N": (0.0, 1.0, 0.0), "S": (0.0, -1.0, 0.0)}
-
-
-def expected_motion(word, moves, fractions):
-    """The joints (grid units) and, per moving link, the rotation from its rest frame,
-    from the issue's description alone."""
-    points = np.array([(x, y, 0.0) for x, y in reference_points(word)])
-    turns = {}
-    for m, f in zip(moves, fractions, strict=True):
-        if len(m.links) == 2:
-            i = m.links[0]
-            a, c = points[i - 1], points[i + 1]
-            centre, r = (a + c) / 2, points[i] - (a + c) / 2
-            points[i] = centre + math.cos(math.pi * f) * r + math.sin(math.pi * f) * np.linalg.norm(r) * UP
-            d = (c - a) / np.linalg.norm(c - a)
-            sense = 1.0 if np.cross(d, r)[2] > 0 else -1.0  # the sense that lifts the joint
-            turns[i - 1] = turns[i] = rotation((0, 0, 0), sense * d, math.pi * f)
-        else:
-            (n,) = m.links
-            sense = np.cross(VECTOR[m.from_dirs], VECTOR[m.to_dirs])[2]
-            turn = rotation((0, 0, 0), UP, sense * math.pi / 2 * f)
-            points[n] = points[n - 1] + turn @ (points[n] - points[n - 1])
-            turns[n - 1] = turn
-    return points, turns
-
-
-def reference_points(word):
-    x = y = 0
-    out = [(0, 0)]
-    for d in word:
-        x, y = x + int(VECTOR[d][0]), y + int(VECTOR[d][1])
-        out.append((x, y))
-    return out
 
 
 def urdf_pose(robot, arm, values, joints):

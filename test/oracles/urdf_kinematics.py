@@ -12,7 +12,7 @@ import math
 import numpy as np
 from urdf_parser_py.urdf import URDF
 
-__all__ = ["rotation", "forward_kinematics", "parse"]
+__all__ = ["forward_kinematics", "parse", "rotation"]
 
 
 def parse(text: str) -> URDF:

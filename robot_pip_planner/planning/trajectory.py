@@ -1,0 +1,160 @@
+"""A plan as a joint trajectory a controller can follow: times, positions and velocities
+of the robot model's movable joints, as arrays (no ROS; :mod:`robot_pip_planner.ros.conversions`
+fills a ``trajectory_msgs/JointTrajectory`` from them).
+
+The arm goes through a plan as the motion model says
+(:mod:`robot_pip_planner.models.motion`): with the metrics ``moves``, ``steps`` and
+``time``, step ``k`` runs its moves together, each from fraction 0 to 1 during ``[k, k +
+1] * move_duration``; with the metric ``euclidean`` the plan's time is its arc length
+(:attr:`Plan.duration` for the whole geodesic) and each move of ``B`` runs evenly through
+its interval, so between two breakpoints of the geodesic some moves are in progress, each
+at its own pace (:func:`plan_segments`).
+
+Every segment is sampled at ``ceil(points_per_step * f)`` equal intervals of time, ``f``
+the largest change of a move's fraction in it (``points_per_step`` for a whole step).
+The joints about the diagonals move linearly in time (:mod:`robot_pip_planner.models.kinematics`),
+so linear interpolation between the points is exact for every link but the last, and
+with :data:`DEFAULT_POINTS_PER_STEP` = 12 it keeps every point of the arm within
+:data:`INTERPOLATION_TOLERANCE` (1% of a link length) of the true motion, on any arm
+(the worst, a corner switch under the last link, strays by 0.85%; tested on the plans
+between all pairs of states of small arms of each kind).  Velocities are the derivatives
+of the motion; where it has two (a state between two steps, a breakpoint where a move
+starts or ends) the point carries their mean.
+
+Examples
+--------
+>>> from robot_pip_planner.models.arms import make_arm
+>>> from robot_pip_planner.planning.planner import plan
+>>> t = plan_trajectory(plan(make_arm("strip", 9), "home", "{1,4,7,9}", move_duration=0.5))
+>>> len(t.times), float(t.times[12]), [j.name("joint") for j in t.joints][:3]
+(121, 0.5, ['joint1_ne', 'joint2_ne', 'joint3_ne'])
+>>> t.positions.shape == t.velocities.shape == (121, len(t.joints))
+True
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from typing import NamedTuple
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from ..models.base import Move
+from ..models.joint_motion import MovingChain
+from ..models.kinematics import ChainJoint, movable_joints, rest_joint_values
+from .planner import Plan
+
+__all__ = ["DEFAULT_POINTS_PER_STEP", "INTERPOLATION_TOLERANCE", "MAX_POINTS_PER_STEP", "Segment",
+           "TrajectoryArrays", "check_points_per_step", "plan_segments", "plan_trajectory", "trajectory_points"]
+
+#: Points per step of a trajectory when none is asked for: enough for linear
+#: interpolation to stay within :data:`INTERPOLATION_TOLERANCE` of the motion.
+DEFAULT_POINTS_PER_STEP = 12
+#: Most points per step a trajectory may ask for.
+MAX_POINTS_PER_STEP = 1000
+#: What :data:`DEFAULT_POINTS_PER_STEP` guarantees: the distance, in link lengths, between
+#: the arm moved by linearly interpolated joint values and the arm's true motion.
+INTERPOLATION_TOLERANCE = 0.01
+
+
+class Segment(NamedTuple):
+    """A stretch of a plan's motion: the state ``word``, the moves in progress, each from
+    fraction ``begin[i]`` to ``end[i]`` at a constant pace, from time ``t0`` to ``t1``."""
+
+    word: str
+    moves: tuple[Move, ...]
+    begin: tuple[float, ...]
+    end: tuple[float, ...]
+    t0: float
+    t1: float
+
+    def intervals(self, points_per_step: int) -> int:
+        """How many equal intervals of time the segment is sampled at."""
+        change = max((abs(b - a) for a, b in zip(self.begin, self.end, strict=True)), default=0.0)
+        return max(1, math.ceil(points_per_step * change - 1e-9))
+
+
+class TrajectoryArrays(NamedTuple):
+    """A trajectory: ``times`` (seconds from the start, ``P``), the movable ``joints`` of
+    the robot model and their ``positions`` and ``velocities`` (``P x J``)."""
+
+    joints: list[ChainJoint]
+    times: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+
+
+def check_points_per_step(points_per_step: int) -> int:
+    """``points_per_step`` if it is an integer in ``1 .. MAX_POINTS_PER_STEP``."""
+    if isinstance(points_per_step, bool) or not isinstance(points_per_step, int) or not (
+            1 <= points_per_step <= MAX_POINTS_PER_STEP):
+        raise InvalidInputError(f"points per step must be an integer from 1 to MAX_POINTS_PER_STEP = "
+                                f"{MAX_POINTS_PER_STEP}, got {points_per_step!r}")
+    return points_per_step
+
+
+def plan_segments(plan: Plan) -> Iterator[Segment]:
+    """The stretches of ``plan``'s motion, in order (see the module docstring)."""
+    e = plan.euclidean
+    if e is None:
+        d = plan.move_duration
+        for k, (word, step) in enumerate(zip(plan.states, plan.steps, strict=False)):
+            yield Segment(word, tuple(step), (0.0,) * len(step), (1.0,) * len(step), k * d, (k + 1) * d)
+        return
+    starts, ends = np.array(e.starts), np.array(e.ends)
+    for k in range(len(e.times) - 1):
+        t0, t1 = e.times[k], e.times[k + 1]
+        running = np.flatnonzero((starts <= t0) & (ends >= t1))
+        begin, end = (np.clip((t - starts[running]) / (ends[running] - starts[running]), 0.0, 1.0) for t in (t0, t1))
+        yield Segment(e.base_states[k], tuple(e.moves[i] for i in running), tuple(begin.tolist()),
+                      tuple(end.tolist()), t0 * plan.duration, t1 * plan.duration)
+
+
+def trajectory_points(plan: Plan, points_per_step: int = DEFAULT_POINTS_PER_STEP) -> int:
+    """How many points :func:`plan_trajectory` gives ``plan`` (without building them)."""
+    check_points_per_step(points_per_step)
+    if plan.euclidean is None:
+        return 1 + len(plan.steps) * points_per_step
+    return 1 + sum(s.intervals(points_per_step) for s in plan_segments(plan))
+
+
+def _sample(segment: Segment, points_per_step: int, slots: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Times, positions and velocities of ``segment``'s samples (both ends included)."""
+    n = segment.intervals(points_per_step)
+    chain = MovingChain(segment.word, segment.moves)
+    begin, end = np.array(segment.begin), np.array(segment.end)
+    span = segment.t1 - segment.t0
+    rates = ((end - begin) / span).tolist() if span > 0 else [0.0] * len(begin)
+    shares = np.linspace(0.0, 1.0, n + 1)
+    fractions = np.clip(begin + shares[:, None] * (end - begin), 0.0, 1.0).reshape(n + 1, len(begin))
+    positions = chain.values_at(fractions)[:, slots]
+    velocities = chain.rates_at(fractions, rates)[:, slots]
+    return segment.t0 + shares * span, positions, velocities
+
+
+def plan_trajectory(plan: Plan, *, points_per_step: int = DEFAULT_POINTS_PER_STEP) -> TrajectoryArrays:
+    """The joint trajectory of ``plan`` (see the module docstring).  Raises
+    :class:`~robot_pip_planner.errors.InvalidInputError` for a plan without arm geometry
+    or a ``points_per_step`` outside ``1 .. MAX_POINTS_PER_STEP``."""
+    check_points_per_step(points_per_step)
+    if plan.geometry is None:
+        raise InvalidInputError("a plan without arm geometry has no joint trajectory")
+    joints = movable_joints(plan.geometry)
+    slots = np.array([j.slot for j in joints], dtype=int)
+    times, positions, velocities = [np.zeros(1)], [np.zeros((0, len(slots)))], [np.zeros((0, len(slots)))]
+    last = None
+    for segment in plan_segments(plan):
+        t, q, v = _sample(segment, points_per_step, slots)
+        if last is None:
+            times[0], positions[0], velocities[0] = t[:1], q[:1], v[:1]
+        else:
+            velocities[-1][-1] = (last + v[0]) / 2  # the motion's two derivatives there
+        times.append(t[1:])
+        positions.append(q[1:])
+        velocities.append(v[1:])
+        last = v[-1]
+    if last is None:  # no move: the start, at rest
+        positions[0] = rest_joint_values(plan.start)[slots][None]
+        velocities[0] = np.zeros((1, len(slots)))
+    return TrajectoryArrays(joints, np.concatenate(times), np.vstack(positions), np.vstack(velocities))
