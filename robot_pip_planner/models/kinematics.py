@@ -84,6 +84,7 @@ __all__ = [
     "movable_joints",
     "relative_rotations",
     "rest_joint_values",
+    "state_positions",
 ]
 
 #: The two joints of joint ``i < n``, in the order of the chain.
@@ -256,6 +257,18 @@ def movable_joints(geometry: Geometry) -> list[ChainJoint]:
     return [ChainJoint(k, joint, axis, float(lo), float(hi))
             for k, ((axis, joint), (lo, hi)) in enumerate(zip(chain_axes(geometry.links), joint_limits(geometry),
                                                               strict=True)) if hi > lo]
+
+
+def state_positions(word: str, geometry: Geometry) -> np.ndarray:
+    """The values of the movable joints (:func:`movable_joints`) at the state ``word``:
+    what ``joint_states`` carries at rest.
+
+    >>> from robot_pip_planner.models.geometry import ArmGeometry
+    >>> (state_positions("NE", ArmGeometry(2, 1)) / math.pi).tolist()
+    [-1.0, 0.5]
+    """
+    out: np.ndarray = rest_joint_values(word)[[j.slot for j in movable_joints(geometry)]]
+    return out
 
 
 def joint_names(prefix: str, geometry: Geometry) -> list[str]:

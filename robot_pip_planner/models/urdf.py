@@ -67,6 +67,7 @@ __all__ = [
     "JOINT_VELOCITY",
     "SIM_ARM_NODE",
     "arm_urdf",
+    "check_frame",
     "link_names",
     "params_file_urdf",
     "robot_name",
@@ -128,13 +129,31 @@ def arm_urdf(model: AnyModel, *, joint_prefix: str = DEFAULT_JOINT_PREFIX,
     if geometry is None:
         raise InvalidInputError(f"{excerpt(name)} is a reconfigurable system without arm geometry "
                                 "(no joints, no grid): it has no URDF")
-    for what, value in (("joint prefix", joint_prefix), ("frame", frame)):
-        if not value or any(c.isspace() for c in value):
-            raise InvalidInputError(f"the {what} must be a non-empty name without spaces, got {excerpt(value)}")
-    if frame in link_names(geometry):
-        raise InvalidInputError(f"the frame {excerpt(frame)} is the name of a link of the robot model: "
-                                "choose another root frame (default world)")
+    if not joint_prefix or any(c.isspace() for c in joint_prefix):
+        raise InvalidInputError(f"the joint prefix must be a non-empty name without spaces, got {excerpt(joint_prefix)}")
+    check_frame(geometry, frame)
     return _urdf(name, geometry, joint_prefix, frame)
+
+
+def check_frame(geometry: Geometry, frame: str) -> str:
+    """``frame`` if it can be the root link of the model of ``geometry``: a non-empty name
+    without spaces that is not one of the model's own links (:func:`link_names`), or the
+    model would not be a tree; else an :class:`InvalidInputError`.
+
+    >>> from robot_pip_planner.models.geometry import ArmGeometry
+    >>> check_frame(ArmGeometry(2, 1), "map")
+    'map'
+    >>> check_frame(ArmGeometry(2, 1), "base_link")
+    Traceback (most recent call last):
+    ...
+    robot_pip_planner.errors.InvalidInputError: the frame 'base_link' is a link of the robot model: choose another root frame (default world)
+    """
+    if not frame or any(c.isspace() for c in frame):
+        raise InvalidInputError(f"the frame must be a non-empty name without spaces, got {excerpt(frame)}")
+    if frame in link_names(geometry):
+        raise InvalidInputError(f"the frame {excerpt(frame)} is a link of the robot model: "
+                                "choose another root frame (default world)")
+    return frame
 
 
 def params_file_urdf(path: str | os.PathLike[str], *, node: str = SIM_ARM_NODE) -> str | None:

@@ -129,7 +129,7 @@ def response_bytes(plan: Plan, joint_prefix: str, arm: Model[Any],
     >>> from robot_pip_planner.planning.planner import plan
     >>> arm = make_arm("strip", links=9)
     >>> response_bytes(plan(arm, "home", "{1,4,7,9}"), "joint", arm)
-    38596
+    39564
     """
     word = _cdr_string(len(plan.start))
     fixed = 4 + 3 * word + 256  # success, message, metric, start, goal, counts, lengths
@@ -146,7 +146,7 @@ def response_bytes(plan: Plan, joint_prefix: str, arm: Model[Any],
     joints = movable_joints(plan.geometry)
     names = 4 + sum(_cdr_string(len(j.name(joint_prefix))) for j in joints)
     # per point: positions and velocities (8-aligned), empty accelerations and effort, a time
-    return fixed + steps + 16 + names + 4 + points * (16 * len(joints) + 36)
+    return fixed + steps + 16 + names + 4 + points * (16 * len(joints) + 44)
 
 
 def response_too_large(plan: Plan, joint_prefix: str, max_mb: float, arm: Model[Any],

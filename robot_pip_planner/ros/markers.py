@@ -1,12 +1,17 @@
-"""RViz markers of an arm: its links as a line strip, its joints, the grid it lives in
-and the walls around it.
+"""RViz markers of an arm: its links in space, its joints, its shadow on the plane, the
+grid it lives in and the walls around it.
 
-The geometry is :mod:`robot_pip_planner.models.geometry`'s (the pictures and the URDF robot
-model, :mod:`robot_pip_planner.models.urdf`, use the same code and sizes): the base sits at the
-origin of ``frame_id``, the lower-left corner of the grid; a link facing E goes +x, N +y,
-S -y, one unit (``scale`` metres, :data:`~robot_pip_planner.models.geometry.UNIT` by default)
-each.  Partly done moves (``moves`` with their ``fraction``) draw the arm between two
-states.
+The poses are the motion model's (:mod:`robot_pip_planner.models.motion`: the robot
+model, :mod:`robot_pip_planner.models.urdf`, and the pictures use the same code and
+sizes): the base sits at the origin of ``frame_id``, the lower-left corner of the grid; a
+link facing E goes +x, N +y, S -y, one unit (``scale`` metres,
+:data:`~robot_pip_planner.models.geometry.UNIT` by default) each.  Partly done moves
+(``moves`` with their ``fraction``) draw the arm between two states, in 3D: the middle
+joint of a corner switch rises over the plane.
+
+Markers (namespace ``ns``): 0 the arm (a line strip through the base, the joints and the
+tip, in space), 1 the joints (spheres), 2 the grid, 3 the walls, 4 the arm's shadow on
+the plane (a flat line strip).
 
 Examples
 --------
@@ -22,26 +27,30 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ..models.base import Geometry, Move
-from ..models.geometry import JOINT_DIAMETER, LINK_WIDTH, UNIT, arm_points, grid_lines, grid_walls, interpolated_points
+from ..models.base import Geometry
+from ..models.geometry import JOINT_DIAMETER, LINK_WIDTH, UNIT, MoveLike, arm_points, grid_lines, grid_walls
+from ..models.motion import arm_pose
 
-__all__ = ["link_points", "arm_markers", "GRID_LINE_WIDTH"]
+__all__ = ["GRID_LINE_WIDTH", "SHADOW_LINE_WIDTH", "arm_markers", "link_points"]
 
 #: Width of the grid's lines, in grid units.
 GRID_LINE_WIDTH = 0.03
+#: Width of the shadow's line, in grid units.
+SHADOW_LINE_WIDTH = 0.06
 
 #: The base, every joint and the tip of a direction word (the shared geometry).
 link_points = arm_points
 
 
-def _point(x: float, y: float, scale: float) -> Point:
-    return Point(x=float(x) * scale, y=float(y) * scale, z=0.0)
+def _point(x: float, y: float, scale: float, z: float = 0.0) -> Point:
+    return Point(x=float(x) * scale, y=float(y) * scale, z=float(z) * scale)
 
 
 def arm_markers(word: str, geometry: Geometry, *, frame_id: str, stamp: Time, ns: str = "arm",
-                scale: float = UNIT, moves: Sequence[Move] = (),
+                scale: float = UNIT, moves: Sequence[MoveLike] = (),
                 fraction: float | Sequence[float] = 0.0) -> MarkerArray:
-    """The arm (line strip + joint spheres), its grid and its walls (flat rectangles).
+    """The arm (line strip and joint spheres, in space), its grid, its walls (flat
+    rectangles) and its shadow on the plane.
 
     ``geometry`` is the arm's (:attr:`Model.geometry <robot_pip_planner.models.base.Model.geometry>`,
     or an :class:`~robot_pip_planner.models.geometry.ArmGeometry`): the grid is its
@@ -49,9 +58,9 @@ def arm_markers(word: str, geometry: Geometry, *, frame_id: str, stamp: Time, ns
     ``fraction`` (one number, or one per move) draw the arm in motion.
     """
     extent = geometry.extent
-    pts = interpolated_points(word, moves, fraction) if moves else arm_points(word)
+    points = arm_pose(word, moves, fraction).points if moves else [(x, y, 0.0) for x, y in arm_points(word)]
     arm = _marker(ns, 0, Marker.LINE_STRIP, LINK_WIDTH * scale, (0.1, 0.4, 0.9, 1.0),
-                  [_point(x, y, scale) for x, y in pts])
+                  [_point(x, y, scale, z) for x, y, z in points])
     joints = _marker(ns, 1, Marker.SPHERE_LIST, JOINT_DIAMETER * scale, (0.9, 0.5, 0.1, 1.0),
                      arm.points[:-1])
     joints.scale.y = joints.scale.z = joints.scale.x
@@ -62,7 +71,9 @@ def arm_markers(word: str, geometry: Geometry, *, frame_id: str, stamp: Time, ns
                      for x, y in ((w.xmin, w.ymin), (w.xmax, w.ymin), (w.xmax, w.ymax),
                                   (w.xmin, w.ymin), (w.xmax, w.ymax), (w.xmin, w.ymax))])
     walls.scale.y = walls.scale.z = 1.0
-    out = MarkerArray(markers=[arm, joints, grid, walls])
+    shadow = _marker(ns, 4, Marker.LINE_STRIP, SHADOW_LINE_WIDTH * scale, (0.2, 0.2, 0.2, 0.4),
+                     [_point(x, y, scale) for x, y, _z in points])
+    out = MarkerArray(markers=[arm, joints, grid, walls, shadow])
     for m in out.markers:
         m.header.frame_id = frame_id
         m.header.stamp = stamp

@@ -17,17 +17,14 @@ Node ``robot_pip_planner``.  Interfaces (all relative names):
 It follows the arm on ``arm/state`` and ``arm/command_status``.  Parameters: ``arm``,
 ``links``, ``width``, ``system_file``, ``initial_state`` (see
 :mod:`robot_pip_planner.ros.params`), ``move_duration`` (s per move), ``joint_prefix``,
-``max_replans``, ``step_timeout``, ``points_per_step`` (of the trajectories, default
-:data:`~robot_pip_planner.planning.trajectory.DEFAULT_POINTS_PER_STEP`), ``max_response_mb`` (a plan whose PlanPath response
+``max_replans``, ``step_timeout``, ``points_per_step``, ``max_response_mb`` (a plan whose PlanPath response
 would be larger, estimated by :func:`~robot_pip_planner.ros.conversions.response_bytes`, is
 answered ``success: false``, also by ``~/execute``), ``arm_lost_timeout``.
 
-Trajectories: the robot model's movable joints, ``points_per_step`` points per step
-with positions and velocities, step ``k`` during ``[k, k + 1] * move_duration``; for
-``euclidean`` the geodesic at times proportional to arc length, the whole path taking
-the plan's ``duration`` (see :func:`~robot_pip_planner.ros.conversions.plan_to_trajectory`).
-The joint values of a state depend on the state only, so every trajectory starts from
-the arm's joint values.
+Trajectories (:func:`~robot_pip_planner.ros.conversions.plan_to_trajectory`): the robot
+model's movable joints, ``points_per_step`` points per step with positions and
+velocities, from the arm's joint values (a function of its state); for ``euclidean``
+the geodesic timed by arc length, the whole path taking the plan's ``duration``.
 
 With ``system_file`` the node plans on a reconfigurable system: states are the
 system's words of labels, moves are encoded as described in
@@ -74,11 +71,11 @@ from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveComman
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
 from ..errors import PipPlannerError
+from ..planning.trajectory import DEFAULT_POINTS_PER_STEP, MAX_POINTS_PER_STEP
 from ..poset.pip import PIP
 from ._main import ServedNode, run_node
 from .arm_watch import ArmWatch
 from .command_rules import is_rejection
-from ..planning.trajectory import DEFAULT_POINTS_PER_STEP, MAX_POINTS_PER_STEP
 from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, move_to_msg
 from .diagnostics import DiagnosticsPublisher, PlannerCounters, hardware_id, planner_status
 from .guard import callback, quote, short

@@ -12,8 +12,11 @@ A rejected command leaves the state untouched.  An unexpected failure while hand
 command or a timer is logged and answered ``REJECTED_INTERNAL``; the node goes on.
 
 Publishes ``arm/state`` (ArmState; reliable, transient-local, depth 1),
-``joint_states`` (interpolated while moving), ``arm/markers`` (drawn with
-:mod:`robot_pip_planner.models.geometry`, on every state change) and ``robot_description``
+``joint_states`` (the robot model's movable joints, positions and velocities of the motion
+model's pose: :mod:`robot_pip_planner.models.joint_motion`, the same values as the
+planner's trajectories at the same times), ``arm/markers`` (the arm in space,
+:mod:`robot_pip_planner.ros.markers`, on every state change and at every
+``joint_states`` while moving) and ``robot_description``
 (std_msgs/String, reliable, transient-local: the URDF of :mod:`robot_pip_planner.models.urdf`,
 joints named like ``joint_states``, root link ``frame_id``; published again when
 ``joint_prefix`` or ``frame_id`` changes), and ``/diagnostics`` once a second (state,
@@ -22,7 +25,8 @@ busy/idle, commands accepted and rejected, the last command; see
 
 Parameters: ``arm``, ``links``, ``width``, ``system_file``, ``initial_state`` (see
 :mod:`robot_pip_planner.ros.params`), ``time_scale`` (0: instantaneous),
-``joint_prefix``, ``frame_id``, ``publish_rate`` (Hz of ``joint_states``),
+``joint_prefix``, ``frame_id`` (not a link of the robot model, such as ``base_link``),
+``publish_rate`` (Hz of ``joint_states``),
 ``max_command_duration`` (s, default 60), ``state_file`` (empty: none; else the arm
 resumes from it and rewrites it after every completed command, see
 :mod:`robot_pip_planner.ros.state_file`).
@@ -56,13 +60,15 @@ from visualization_msgs.msg import MarkerArray
 from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
 
 from ..errors import PipPlannerError
+from ..models.joint_motion import MovingChain
+from ..models.kinematics import joint_names, movable_joints, state_positions
 from ..models.notation import excerpt
-from ..models.urdf import arm_urdf
+from ..models.urdf import arm_urdf, check_frame
 from ._main import ServedNode, run_node
 from .guard import callback
 from .command_rules import (DEFAULT_MAX_COMMAND_DURATION, MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS, Rejection,
                             SequenceBook, check_duration, check_shape)
-from .conversions import IN_PROGRESS, arm_state_msg, joint_angles, joint_names, move_from_msg
+from .conversions import IN_PROGRESS, arm_state_msg, move_from_msg
 from .diagnostics import ArmCounters, DiagnosticsPublisher, arm_status, hardware_id
 from .markers import arm_markers
 from .params import ParameterError, declare_arm, declare_float, declare_string
@@ -83,6 +89,8 @@ class _Motion:
     target: str
     t0: float
     duration: float
+    #: The joint values while moving (an arm's moves; ``None`` for a system).
+    chain: MovingChain | None = None
 
 
 class SimArmNode(ServedNode):
@@ -97,7 +105,9 @@ class SimArmNode(ServedNode):
             self, "time_scale", 1.0, "Commands take duration * time_scale seconds (0: at once)",
             low=0.0, high=1000.0)
         self._joint_prefix = declare_string(self, "joint_prefix", "joint", "Joint names are <joint_prefix>1..n")
-        self._frame_id = declare_string(self, "frame_id", "world", "Frame of the markers")
+        self._frame_id = declare_string(self, "frame_id", "world", "Frame of the markers, root of the robot model")
+        if self._geometry:
+            self._check_frame(self._frame_id)
         rate = declare_float(self, "publish_rate", 10.0, "joint_states per second",
                              low=0.1, high=1000.0)
         self._declare_command_limits()
@@ -108,7 +118,7 @@ class SimArmNode(ServedNode):
         self._book = SequenceBook()
         self._motion: _Motion | None = None
         self._counters = ArmCounters()  # for /diagnostics
-        self._names = joint_names(self._joint_prefix, self.arm.size)
+        self._names = self._joint_names()
         self._resumed = False
         #: An arm's moves turn one or two links; a system's are bounded like states.
         self._move_bounds = {"move_links": 2, "move_chars": 2} if self._geometry else {}
@@ -164,6 +174,11 @@ class SimArmNode(ServedNode):
                 return SetParametersResult(successful=False, reason="state_file is read at start only")
             if p.name == "joint_prefix" and not p.value:
                 return SetParametersResult(successful=False, reason="joint_prefix must not be empty")
+            if p.name == "frame_id" and self._geometry:
+                try:
+                    self._check_frame(str(p.value))
+                except ParameterError as exc:
+                    return SetParametersResult(successful=False, reason=str(exc))
         for p in params:
             if p.name == "time_scale":
                 self._time_scale = float(p.value)
@@ -173,10 +188,23 @@ class SimArmNode(ServedNode):
                 self._frame_id = str(p.value)
             elif p.name == "joint_prefix":
                 self._joint_prefix = str(p.value)
-                self._names = joint_names(self._joint_prefix, self.arm.size)
+                self._names = self._joint_names()
         if any(p.name in ("frame_id", "joint_prefix") for p in params):
             self._publish_description()
         return SetParametersResult(successful=True)
+
+    def _joint_names(self) -> list[str]:
+        geometry = self.arm.geometry
+        return [] if geometry is None else joint_names(self._joint_prefix, geometry)
+
+    def _check_frame(self, frame: str) -> None:
+        """A ``frame_id`` that is not a link of the robot model (or a ParameterError)."""
+        geometry = self.arm.geometry
+        try:
+            if geometry is not None:
+                check_frame(geometry, frame)
+        except PipPlannerError as exc:
+            raise ParameterError(f"parameter 'frame_id': {exc}") from None
 
     @callback("liveliness")
     def _assert_alive(self) -> None:
@@ -229,7 +257,8 @@ class SimArmNode(ServedNode):
         if seconds <= 0.0:
             self._finish_locked(msg, target)
             return
-        self._motion = _Motion(commander, seq, self._word, target, time.monotonic(), seconds)
+        chain = MovingChain(self._word, [move_from_msg(m) for m in msg.moves]) if self._geometry else None
+        self._motion = _Motion(commander, seq, self._word, target, time.monotonic(), seconds, chain)
         self._status(msg, CommandStatus.ACCEPTED, f"accepted: moving for {seconds:g} s")
         timer = threading.Timer(seconds, self._finish, args=(msg, target))
         timer.daemon = True
@@ -328,16 +357,23 @@ class SimArmNode(ServedNode):
                                         throttle_duration_sec=5.0)
 
     def _publish_joints_locked(self) -> None:
-        if self._joint_pub is None:  # a system: no joints
+        """The joints of the arm's pose now (and, while it moves, its markers)."""
+        geometry = self.arm.geometry
+        if self._joint_pub is None or geometry is None:  # a system: no joints
             return
-        positions = joint_angles(self._word)
+        slots = [j.slot for j in movable_joints(geometry)]
+        positions, velocities = state_positions(self._word, geometry), [0.0] * len(slots)
         motion = self._motion
-        if motion is not None:
+        now = self.get_clock().now().to_msg()
+        if motion is not None and motion.chain is not None:
             f = min(1.0, (time.monotonic() - motion.t0) / motion.duration)
-            goal = joint_angles(motion.target)
-            positions = [a + f * (b - a) for a, b in zip(positions, goal)]
-        msg = JointState(name=self._names, position=positions)
-        msg.header.stamp = self.get_clock().now().to_msg()
+            positions = motion.chain.values(f)[slots]
+            velocities = motion.chain.rates(f, 1.0 / motion.duration)[slots].tolist() if f < 1.0 else velocities
+            if self._marker_pub is not None:
+                self._marker_pub.publish(arm_markers(motion.start, geometry, frame_id=self._frame_id, stamp=now,
+                                                     moves=motion.chain.moves, fraction=f))
+        msg = JointState(name=self._names, position=positions.tolist(), velocity=velocities)
+        msg.header.stamp = now
         self._joint_pub.publish(msg)
 
 

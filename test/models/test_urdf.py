@@ -161,6 +161,6 @@ def test_a_system_has_no_urdf():
 def test_a_root_frame_named_like_a_link_of_the_model_is_refused(frame):
     arm = make_arm("strip", 3)
     assert frame in link_names(arm.geometry)
-    with pytest.raises(InvalidInputError, match=f"the frame '{frame}' is the name of a link of the robot model"):
+    with pytest.raises(InvalidInputError, match=f"the frame '{frame}' is a link of the robot model"):
         arm_urdf(arm, frame=frame)
     assert parse(arm_urdf(arm, frame="link4")).get_root() == "link4"  # not a link of this arm

@@ -96,7 +96,7 @@ def test_installed_nodes_start_and_answer(workspace, ros: RosClient, tmp_path):
         wait_ready(ros, pair)
         response = plan_request(ros, pair, "{1,2,3}")
         assert response.success, response.message
-        assert response.goal == "NNNEEE" and len(response.trajectory.joint_names) == 6
+        assert response.goal == "NNNEEE" and len(response.trajectory.joint_names) == 5 + 3  # ne of joints 1..5, the last roll, pitch, yaw
     finally:
         planner.stop()
         sim.stop()

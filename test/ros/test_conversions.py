@@ -1,4 +1,4 @@
-"""Core values -> messages: joint angles, trajectories, steps and arm states."""
+"""Core values -> messages: trajectories, steps, arm states and markers."""
 from __future__ import annotations
 
 import math
@@ -10,34 +10,12 @@ from robot_pip_planner.errors import InvalidInputError
 from robot_pip_planner.models.base import Move
 from robot_pip_planner.models.geometry import ArmGeometry
 from robot_pip_planner.planning.planner import plan
-from robot_pip_planner.ros.conversions import (arm_state_msg, duration_msg, joint_angles,
-                                               move_from_msg, move_to_msg, plan_to_trajectory,
-                                               steps_to_msgs)
+from robot_pip_planner.models.kinematics import joint_names, state_positions
+from robot_pip_planner.planning.trajectory import plan_trajectory, trajectory_points
+from robot_pip_planner.ros.conversions import (arm_state_msg, duration_msg, move_from_msg, move_to_msg,
+                                               plan_to_trajectory, steps_to_msgs)
 from robot_pip_planner.ros.markers import arm_markers, link_points
 
-HALF = math.pi / 2
-
-
-@pytest.mark.parametrize("word, angles", [
-    ("EEE", [0.0, 0.0, 0.0]),
-    ("NEE", [HALF, -HALF, 0.0]),
-    ("ENE", [0.0, HALF, -HALF]),
-    ("NES", [HALF, -HALF, -HALF]),
-    ("ESEN", [0.0, -HALF, HALF, HALF]),
-])
-def test_joint_angle_is_the_turn_from_the_previous_link(word, angles):
-    assert joint_angles(word) == pytest.approx(angles)
-    # summing the turns gives back every link's direction
-    total, directions = 0.0, []
-    for a in joint_angles(word):
-        total += a
-        directions.append(total)
-    assert directions == pytest.approx([{"E": 0, "N": HALF, "S": -HALF}[d] for d in word])
-
-
-def test_bad_directions_are_reported():
-    with pytest.raises(InvalidInputError, match=r"'W' in 'ENW' is not a direction"):
-        joint_angles("ENW")
 
 
 def test_duration_msg_splits_seconds_and_nanoseconds():
@@ -54,17 +32,19 @@ def test_moves_round_trip():
 
 
 @pytest.mark.parametrize("name, links, goal", [("strip", 9, "{1,4,7,9}"), ("quadrant", 6, "{2,3,6}")])
-def test_trajectory_and_steps_follow_the_plan(name, links, goal):
+@pytest.mark.parametrize("metric", ["time", "euclidean"])
+def test_trajectory_and_steps_follow_the_plan(name, links, goal, metric):
     arm = make_arm(name, links)
-    p = plan(arm, "home", goal, "time", move_duration=0.5)
-    traj = plan_to_trajectory(p, "arm_joint_")
-    assert traj.joint_names == [f"arm_joint_{i}" for i in range(1, links + 1)]
-    assert len(traj.points) == len(p.steps) + 1
-    assert list(traj.points[0].positions) == [0.0] * links
-    for k, point in enumerate(traj.points):
-        assert list(point.positions) == pytest.approx(joint_angles(p.states[k]))
-        t = point.time_from_start
-        assert t.sec + t.nanosec * 1e-9 == pytest.approx(0.5 * k)
+    p = plan(arm, "home", goal, metric, move_duration=0.5)
+    traj = plan_to_trajectory(p, "arm_joint_", points_per_step=6)
+    arrays = plan_trajectory(p, points_per_step=6)
+    assert traj.joint_names == joint_names("arm_joint_", arm.geometry) == [j.name("arm_joint_") for j in arrays.joints]
+    assert len(traj.points) == len(arrays.times) == trajectory_points(p, 6)
+    assert list(traj.points[0].positions) == state_positions(p.start, arm.geometry).tolist()
+    for point, t, q, v in zip(traj.points, arrays.times, arrays.positions, arrays.velocities, strict=True):
+        assert list(point.positions) == q.tolist() and list(point.velocities) == v.tolist()
+        assert point.time_from_start.sec + point.time_from_start.nanosec * 1e-9 == pytest.approx(t, abs=1e-9)
+    assert list(traj.points[-1].positions) == pytest.approx(state_positions(p.goal, arm.geometry).tolist(), abs=1e-12)
     steps = steps_to_msgs(p.steps, p.states)
     assert [s.state for s in steps] == list(p.states[1:])
     assert [[move_from_msg(m) for m in s.moves] for s in steps] == [list(step) for step in p.steps]
@@ -84,38 +64,12 @@ def test_markers_draw_the_arm_inside_its_grid():
     assert link_points(word)[-1] == (5, 0)
     assert all(0 <= y <= 1 for _x, y in link_points(word))
     markers = arm_markers(word, ArmGeometry(len(word), 1), frame_id="world", stamp=Time(sec=1)).markers
-    assert [m.id for m in markers] == [0, 1, 2, 3]
+    assert [m.id for m in markers] == [0, 1, 2, 3, 4]
+    assert [(q.x, q.y) for q in markers[4].points] == [(q.x, q.y) for q in markers[0].points]  # the shadow
     assert len(markers[0].points) == len(word) + 1
     assert all(m.header.frame_id == "world" for m in markers)
     grid = markers[2].points
     assert len(grid) == 2 * ((len(word) + 1) + (1 + 1))
-
-
-def test_point_joint_angles_agree_with_the_direction_words():
-    from robot_pip_planner.models.geometry import arm_points
-    from robot_pip_planner.ros.conversions import point_joint_angles
-
-    for word in ("EEE", "NES", "ESEN", "NEESEENES"):
-        assert point_joint_angles(arm_points(word)) == joint_angles(word)
-
-
-def test_euclidean_trajectory_interpolates_partial_moves():
-    from robot_pip_planner.ros.conversions import point_joint_angles
-
-    p = plan(make_arm("strip", 9), "home", "{1,4,7,9}", "euclidean", move_duration=0.5)
-    e = p.euclidean
-    traj = plan_to_trajectory(p, "j")
-    assert len(traj.points) == len(e.times)
-    times = [pt.time_from_start.sec + pt.time_from_start.nanosec * 1e-9 for pt in traj.points]
-    assert times == pytest.approx([t * p.duration for t in e.times], abs=1e-9)
-    assert list(traj.points[0].positions) == joint_angles(p.start)
-    assert list(traj.points[-1].positions) == joint_angles(p.goal)
-    k = e.vertices.index(False)
-    (m1, f1), (m2, f2) = e.in_progress(k)  # two corner switches half done
-    assert (f1, f2) == pytest.approx((0.5, 0.5))
-    # links 1 and 2 both at 45 degrees (the corner half switched), link 3 back to E
-    assert list(traj.points[k].positions)[:3] == pytest.approx([HALF / 2, 0.0, -HALF / 2])
-    assert point_joint_angles([(0, 0), (1, 1)]) == pytest.approx([HALF / 2])
 
 
 def test_a_system_has_no_trajectory_and_its_moves_round_trip():
@@ -154,3 +108,22 @@ def test_markers_use_the_shared_geometry():
     moving = arm_markers(word, arm.geometry, frame_id="map", stamp=Time(), moves=[move], fraction=0.5).markers
     expected = [c for xy in interpolated_points(word, [move], 0.5) for c in xy]
     assert [c / 0.1 for q in moving[0].points for c in (q.x, q.y)] == pytest.approx(expected)
+
+
+def test_markers_draw_a_corner_switch_in_space_and_its_shadow_flat():
+    from builtin_interfaces.msg import Time
+
+    from robot_pip_planner.models.geometry import interpolated_points
+    from robot_pip_planner.models.motion import arm_pose
+
+    arm = make_arm("strip", 4)
+    move = Move((2, 3), "EN", "NE")
+    markers = arm_markers("EENE", arm.geometry, frame_id="map", stamp=Time(), moves=[move], fraction=0.5).markers
+    pose = arm_pose("EENE", [move], 0.5).points
+    assert [c / 0.1 for q in markers[0].points for c in (q.x, q.y, q.z)] == pytest.approx(pose.ravel().tolist())
+    assert markers[0].points[2].z == pytest.approx(0.1 * math.sqrt(0.5))  # the middle joint, over the plane
+    assert [q.z for q in markers[1].points] == [q.z for q in markers[0].points[:-1]]  # the joints' spheres
+    shadow = markers[4]
+    assert all(q.z == 0.0 for q in shadow.points)
+    assert [c / 0.1 for q in shadow.points for c in (q.x, q.y)] == pytest.approx(
+        [c for xy in interpolated_points("EENE", [move], 0.5) for c in xy])

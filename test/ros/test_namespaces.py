@@ -4,6 +4,7 @@ from __future__ import annotations
 import pytest
 
 from robot_pip_planner.models.arms import make_arm
+from robot_pip_planner.models.kinematics import joint_names
 from robot_pip_planner.planning.planner import plan
 from ros_support import Execution, plan_request, start_pair, wait_ready, wait_until
 
@@ -41,8 +42,8 @@ def test_each_planner_plans_for_its_own_arm(ros, pairs):
     r1 = plan_request(ros, robot1, "{1,4,7,9}")
     r2 = plan_request(ros, robot2, "{1,2,5}")
     assert r1.success and r2.success, (r1.message, r2.message)
-    assert r1.goal == STRIP.parse_state("{1,4,7,9}") and len(r1.trajectory.joint_names) == 9
-    assert r2.goal == QUADRANT.parse_state("{1,2,5}") and len(r2.trajectory.joint_names) == 5
+    assert r1.goal == STRIP.parse_state("{1,4,7,9}") and list(r1.trajectory.joint_names) == joint_names("joint", STRIP.geometry)
+    assert r2.goal == QUADRANT.parse_state("{1,2,5}") and list(r2.trajectory.joint_names) == joint_names("joint", QUADRANT.geometry)
     assert r2.num_moves == plan(QUADRANT, "home", "{1,2,5}").num_moves
     # a strip vertical set the quadrant cannot have
     bad = plan_request(ros, robot2, "ENENENENE")

@@ -58,7 +58,7 @@ def test_a_params_file_sets_the_arm(ros, node_processes, tmp_path):
     response = plan_request(ros, pair, "home")
     assert response.success, response.message
     assert response.start == "ENEN"
-    assert response.trajectory.joint_names == ["q1", "q2", "q3", "q4"]
+    assert response.trajectory.joint_names == ["q1_ne", "q2_ne", "q3_ne", "q4_roll", "q4_pitch", "q4_yaw"]
     assert response.duration == pytest.approx(0.5 * len(response.steps))
 
 

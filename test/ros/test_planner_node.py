@@ -8,14 +8,20 @@ import pytest
 from ros_support import wait_until
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.planning.planner import METRICS, plan
-from robot_pip_planner.models.geometry import interpolated_points
+from robot_pip_planner.models.joint_motion import joint_values
+from robot_pip_planner.models.kinematics import joint_names, movable_joints, state_positions
+from robot_pip_planner.planning.trajectory import DEFAULT_POINTS_PER_STEP, trajectory_points
 from robot_pip_planner.poset.reroot import reroot
-from robot_pip_planner.ros.conversions import joint_angles, point_joint_angles
 
 from ros_support import Execution, plan_request
 
 ARM = make_arm("strip", links=9)
 PAPER_STATE = "{1,4,7,9}"
+SLOTS = [j.slot for j in movable_joints(ARM.geometry)]
+
+
+def positions(word):
+    return state_positions(word, ARM.geometry).tolist()
 
 
 def _as_core(response):
@@ -40,44 +46,42 @@ def test_plan_service_answers_what_the_core_answers(ros, strip_pair, start, goal
     else:
         assert response.euclidean_length == pytest.approx(expected.euclidean_length)
     traj = response.trajectory
-    assert traj.joint_names == [f"joint{i}" for i in range(1, 10)]
-    if metric == "euclidean":  # one point per breakpoint: test_euclidean_trajectory_...
-        assert len(traj.points) == len(expected.euclidean.times)
+    assert traj.joint_names == joint_names("joint", ARM.geometry)
+    assert len(traj.points) == trajectory_points(expected)
+    if metric == "euclidean":  # test_euclidean_trajectory_...
         return
-    assert len(traj.points) == len(expected.states)
-    for point, word, t in zip(traj.points, expected.states, expected.times):
-        assert list(point.positions) == pytest.approx(joint_angles(word))
+    for k, (word, t) in enumerate(zip(expected.states, expected.times, strict=True)):
+        point = traj.points[k * DEFAULT_POINTS_PER_STEP]  # every state, at its time
+        assert list(point.positions) == pytest.approx(positions(word), abs=1e-12)
         assert point.time_from_start.sec + point.time_from_start.nanosec * 1e-9 == pytest.approx(t)
+    assert all(len(p.velocities) == len(SLOTS) for p in traj.points)
 
 
 def _seconds(duration):
     return duration.sec + duration.nanosec * 1e-9
 
 
-def test_euclidean_trajectory_has_one_point_per_breakpoint_timed_by_arc_length(ros, strip_pair):
+def test_euclidean_trajectory_passes_every_breakpoint_timed_by_arc_length(ros, strip_pair):
     response = plan_request(ros, strip_pair, PAPER_STATE, start="home", metric="euclidean")
     assert response.success, response.message
     expected = plan(ARM, "home", PAPER_STATE, "euclidean", move_duration=0.02)
     e = expected.euclidean
     points = response.trajectory.points
-    assert len(points) == len(e.times) > 2
+    assert len(points) == trajectory_points(expected) > len(e.times) > 2
     times = [_seconds(p.time_from_start) for p in points]
-    assert times == sorted(times)
-    # proportional to the core's breakpoint times (arc length), the whole path in duration
-    assert times == pytest.approx([t * response.duration for t in e.times], abs=2e-9)
-    assert times[-1] == pytest.approx(response.duration)
-    assert list(points[0].positions) == joint_angles(expected.start)
-    assert list(points[-1].positions) == pytest.approx(joint_angles(expected.goal))
+    assert times == sorted(times) and times[-1] == pytest.approx(response.duration)
+    assert list(points[0].positions) == positions(expected.start)
+    assert list(points[-1].positions) == pytest.approx(positions(expected.goal), abs=1e-12)
     partial = [k for k, vertex in enumerate(e.vertices) if not vertex]
     assert partial, "the geodesic of this plan crosses a square diagonally"
-    for k in partial:
-        here = list(points[k].positions)
-        # between states: every state's joint angles are multiples of pi/2, these are not
-        assert any(abs(a - round(a / (math.pi / 2)) * (math.pi / 2)) > 0.1 for a in here)
-        assert all(here != pytest.approx(joint_angles(w)) for w in e.base_states + expected.states)
-        moving, fractions = zip(*e.in_progress(k))
-        pts = interpolated_points(e.base_states[k], moving, fractions)
-        assert here == pytest.approx(point_joint_angles(pts))
+    for k, s in enumerate(e.times):  # every breakpoint is a point, at its time (arc length)
+        i = min(range(len(times)), key=lambda i: abs(times[i] - s * response.duration))
+        assert times[i] == pytest.approx(s * response.duration, abs=2e-9)
+        moving = e.in_progress(k)
+        want = joint_values(e.base_states[k], [m for m, _ in moving], [f for _, f in moving])[SLOTS]
+        assert list(points[i].positions) == pytest.approx(want.tolist(), abs=1e-9)
+        if k in partial:  # between states: not any state's values
+            assert all(list(points[i].positions) != pytest.approx(positions(w)) for w in e.base_states)
 
 
 def test_empty_start_means_the_arms_current_state(ros, strip_pair):

@@ -47,9 +47,9 @@ def test_the_estimate_of_a_system_plan():
 
 @pytest.fixture(scope="module")
 def small_pair(module_processes, ros):
-    """A quadrant arm of 40 links whose planner answers at most 0.2 MB."""
+    """A quadrant arm of 40 links whose planner answers at most 1 MB."""
     return start_pair(module_processes, ros, ns="/small", arm="quadrant", links=40,
-                      planner_args=("-p", "max_response_mb:=0.2"))
+                      planner_args=("-p", "max_response_mb:=1.0"))
 
 
 def test_the_default_bound(ros, strip_pair):
@@ -65,10 +65,10 @@ def test_a_plan_over_the_bound_is_refused_with_its_size(ros, small_pair):
     arm = make_arm("quadrant", 40)
     big = plan(arm, "home", "N" * 40, "moves")
     size = response_bytes(big, "joint", arm)
-    assert size > 0.2e6 > response_bytes(plan(arm, "home", "N" * 40, "steps"), "joint", arm)
+    assert size > 1e6 > response_bytes(plan(arm, "home", "N" * 40, "steps"), "joint", arm)
     r = plan_request(ros, small_pair, "N" * 40, metric="moves")
     assert not r.success and list(r.steps) == [] and list(r.trajectory.points) == []
-    assert f"{size / 1e6:.1f} MB" in r.message and "max_response_mb = 0.2" in r.message
+    assert f"{size / 1e6:.1f} MB" in r.message and "max_response_mb = 1" in r.message
     assert "steps metric" in r.message and "robot-pip-planner plan" in r.message
     ok = plan_request(ros, small_pair, "N" * 40, metric="steps")
     assert ok.success and len(ok.steps) == ok.num_steps == 79

@@ -1,11 +1,13 @@
 """The simulated arm publishes its URDF on ``robot_description`` (reliable, transient
-local, in its namespace) for robot_state_publisher; a system publishes none."""
+local, in its namespace) for robot_state_publisher; a system publishes none; a
+``frame_id`` named like a link of the model is refused, at start and when set."""
 from __future__ import annotations
 
 import pytest
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.geometry import UNIT
+from robot_pip_planner.models.kinematics import joint_names
 from robot_pip_planner.models.urdf import arm_urdf
 from ros_support import wait_until
 from oracles.urdf_kinematics import forward_kinematics, parse
@@ -70,7 +72,28 @@ def test_changing_the_joint_prefix_publishes_the_urdf_again(ros, sim):
     assert answer.results[0].successful
     wanted = arm_urdf(ARM, joint_prefix="k")
     wait_until(lambda: any(m.data == wanted for m in received), 10, what="the new robot_description")
-    assert [j.name for j in parse(wanted).joints if j.type == "revolute"] == ["k1", "k2", "k3", "k4"]
+    assert [j.name for j in parse(wanted).joints if j.type == "revolute"] == joint_names("k", ARM.geometry)
+    assert joint_names("k", ARM.geometry)[:3] == ["k1_ne", "k2_ne", "k3_ne"]
+
+
+def test_a_frame_id_named_like_a_link_of_the_model_is_refused(ros, sim):
+    import subprocess
+
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+
+    from ros_support import BIN_DIR
+
+    done = subprocess.run([str(BIN_DIR / "sim_arm_node"), "--ros-args", "-p", "frame_id:=base_link"],
+                          capture_output=True, text=True, timeout=30)
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.strip().splitlines()[-1] == (
+        "error: parameter 'frame_id': the frame 'base_link' is a link of the robot model: "
+        "choose another root frame (default world)")
+    pv = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value="link2")
+    answer = ros.call(SetParameters, f"{NS}/sim_arm/set_parameters",
+                      SetParameters.Request(parameters=[Parameter(name="frame_id", value=pv)]))
+    assert not answer.results[0].successful and "'link2' is a link of the robot model" in answer.results[0].reason
 
 
 def test_a_system_publishes_no_robot_description_and_says_so_once(ros, node_processes):

@@ -7,11 +7,17 @@ import pytest
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.base import Move
-from robot_pip_planner.ros.conversions import joint_angles
+from robot_pip_planner.models.kinematics import joint_names, state_positions
 from ros_support import wait_until
 
 ARM = make_arm("strip", links=9)
 NS = "/simtest"
+
+
+def joint_positions(word):
+    return state_positions(word, ARM.geometry).tolist()
+
+
 #: A state with two moves that are legal alone but fold the arm together.
 START = "EEEEEENEE"
 
@@ -160,9 +166,9 @@ def test_accepts_a_cube_and_publishes_state_joints_and_markers(arm):
     assert status.code == status.DONE  # at time_scale 0: done at once, no ACCEPTED first
     wait_until(lambda: arm.word == target, 5, what="the new state")
     assert arm.states[-1].last_command == status.sequence
-    wait_until(lambda: arm.joints and list(arm.joints[-1].position) == pytest.approx(joint_angles(target)),
+    wait_until(lambda: arm.joints and list(arm.joints[-1].position) == pytest.approx(joint_positions(target)),
                5, what="joint_states of the new state")
-    assert list(arm.joints[-1].name) == [f"j{i}" for i in range(1, 10)]
+    assert list(arm.joints[-1].name) == joint_names("j", ARM.geometry)
     wait_until(lambda: arm.markers and len(arm.markers[-1].markers[0].points) == 10, 5, what="markers")
     tip = arm.markers[-1].markers[0].points[-1]
     assert (round(tip.x / 0.1), round(tip.y / 0.1)) == link_points(target)[-1]
@@ -269,7 +275,7 @@ def test_rejects_commands_while_moving(arm, ros):
         assert not busy.accepted and busy.message == f"busy: still carrying out command {slow}"
         assert busy.code == busy.REJECTED_BUSY
         # a turning joint passes through intermediate angles
-        before, after = joint_angles(word), joint_angles(ARM.apply(word, [move]))
+        before, after = joint_positions(word), joint_positions(ARM.apply(word, [move]))
         j = next(i for i, (a, b) in enumerate(zip(before, after)) if a != b)
         low, high = sorted((before[j], after[j]))
         wait_until(lambda: low + 0.05 < arm.joints[-1].position[j] < high - 0.05, 5,
