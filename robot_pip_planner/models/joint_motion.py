@@ -38,7 +38,7 @@ from .geometry import HEIGHT, MoveLike, move_fractions
 from .kinematics import diagonal_rest, joint_inverse, joint_rate_inverse, joint_rest, joint_slots, rest_joint_values
 from .motion import MoveMotion, move_motions, rest_frames
 
-__all__ = ["MovingChain", "joint_rates", "joint_values", "moved_joints", "rotations"]
+__all__ = ["MovingChain", "joint_rates", "joint_values", "moved_joints"]
 
 
 def moved_joints(motions: Sequence[MoveMotion], links: int) -> list[int]:
@@ -70,7 +70,9 @@ class MovingChain:
         inner = self.joints[:-1] if self._last else self.joints
         self._inner = np.array([s for j in inner for s in joint_slots(j, n)], dtype=int).reshape(-1, 2)
         self._tail = np.array(joint_slots(n - 1, n) if self._last else [], dtype=int)
-        self._change = self._changes()
+        change = self._changes()  # moves x values, zero but at the moved joints: keep their columns
+        self._change_inner = change[:, self._inner.ravel()]
+        self._change_tail = change[:, self._tail]
         self._angles = np.array([m.angle for m in self.motions])
         self._axes = np.array([m.axis for m in self.motions]).reshape(-1, 3)
         x, y, z = self._axes.T
@@ -120,15 +122,16 @@ class MovingChain:
     def _values(self, f: np.ndarray, before: np.ndarray, after: np.ndarray) -> np.ndarray:
         out = np.tile(self.rest, (len(f), 1))
         rel = np.swapaxes(before, -1, -2) @ after
-        ref = self.rest + f @ self._change
         k = len(self._inner)
         if k:
+            ref = self.rest[self._inner] + (f @ self._change_inner).reshape(len(f), k, 2)
             raw = joint_inverse(rel[:, :k], last=False)
-            out[:, self._inner] = raw + 2.0 * math.pi * np.round((ref[:, self._inner] - raw) / (2.0 * math.pi))
+            out[:, self._inner] = raw + 2.0 * math.pi * np.round((ref - raw) / (2.0 * math.pi))
         if self._last:
+            ref = self.rest[self._tail] + f @ self._change_tail
             raw = joint_inverse(rel[:, k], last=True)
             turns = np.array([True, False, True])  # the atan2 values; the pitch is an asin
-            raw[:, turns] += 2.0 * math.pi * np.round((ref[:, self._tail][:, turns] - raw[:, turns]) / (2.0 * math.pi))
+            raw[:, turns] += 2.0 * math.pi * np.round((ref[:, turns] - raw[:, turns]) / (2.0 * math.pi))
             out[:, self._tail] = raw
         return out
 
@@ -172,20 +175,6 @@ class MovingChain:
         """The time derivatives of :meth:`values` (see :meth:`rates_at`)."""
         one: np.ndarray = self.rates_at(fraction, rates)[0]
         return one
-
-
-def rotations(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
-    """Rotations by each of ``angles`` about the unit vector ``axis``: ``len(angles) x 3 x 3``
-    (Rodrigues' formula).
-
-    >>> bool(np.allclose(rotations(np.array([0.0, 0.0, 1.0]), np.array([0.3]))[0], rotation(np.array([0.0, 0.0, 1.0]), 0.3)))
-    True
-    """
-    k = np.asarray(axis, dtype=float)
-    cross = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    a = np.asarray(angles, dtype=float)[:, None, None]
-    out: np.ndarray = np.eye(3) + np.sin(a) * cross + (1.0 - np.cos(a)) * (cross @ cross)
-    return out
 
 
 def joint_values(word: str, moves: Sequence[MoveLike] = (), fraction: float | Sequence[float] = 0.0) -> np.ndarray:

@@ -75,8 +75,10 @@ __all__ = [
 
 #: Nominal effort limit of every joint (N m): the model is kinematic, URDF needs one.
 JOINT_EFFORT = 1.0
-#: Nominal velocity limit of every joint (rad/s).
-JOINT_VELOCITY = math.pi
+#: Velocity limit of every joint (rad/s): the fastest joint turns by at most 2 pi per
+#: move, so a plan whose moves take a second (the planner's default ``move_duration``)
+#: stays within it; shorter moves are proportionally faster.
+JOINT_VELOCITY = 2 * math.pi
 #: Diameter of the base's disc, in grid units.
 BASE_DIAMETER = 0.5
 #: Name of the root link when none is given (the simulated arm's default ``frame_id``).

@@ -21,7 +21,7 @@ from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.geometry import UNIT
 from robot_pip_planner.models.joint_motion import joint_values
 from robot_pip_planner.models.kinematics import joint_names, rest_joint_values
-from robot_pip_planner.models.urdf import arm_urdf
+from robot_pip_planner.models.urdf import JOINT_VELOCITY, arm_urdf
 from robot_pip_planner.planning.planner import plan
 from robot_pip_planner.planning.trajectory import (
     DEFAULT_POINTS_PER_STEP,
@@ -85,6 +85,18 @@ def test_linear_interpolation_stays_within_one_percent_of_a_link(name, links, wi
                 want, _ = expected_motion(word, moves, fractions)
                 worst = max(worst, float(np.linalg.norm(got - want, axis=1).max()))
     assert len(seen) > 200 and worst <= INTERPOLATION_TOLERANCE, worst
+
+
+@pytest.mark.parametrize("name,links,width", SMALL_ARMS)
+def test_moves_of_a_second_keep_every_joint_within_the_urdf_velocity_limit(name, links, width):
+    arm = small_arm(name, links, width)
+    limits = {j.name: j.limit.velocity for j in parse(arm_urdf(arm)).joints if j.type == "revolute"}
+    assert set(limits.values()) == {JOINT_VELOCITY}
+    fastest = 0.0
+    for a, b in itertools.product(reference(arm).states(), repeat=2):
+        t = plan_trajectory(plan(arm, a, b, "steps", move_duration=1.0))
+        fastest = max(fastest, float(np.abs(t.velocities).max(initial=0.0)))
+    assert math.pi <= fastest <= JOINT_VELOCITY + 1e-9, fastest
 
 
 def test_the_points_pass_every_state_and_carry_the_motions_velocities():
