@@ -3,7 +3,9 @@
 Pure functions of direction words (no plotting library): the pictures
 (:mod:`robot_pip_planner.draw.render`) and the RViz markers of the simulated arm use the
 same code.  The base sits at ``(0, 0)``, the lower-left corner of the grid; a link
-facing ``E`` goes one unit in ``+x``, ``N`` in ``+y``, ``S`` in ``-y``.
+facing ``E`` goes one unit in ``+x``, ``N`` in ``+y``, ``S`` in ``-y``.  The arm in
+space (a corner switch lifts its middle joint over the plane) is
+:mod:`robot_pip_planner.models.motion`; its shadow on the plane is what this module draws.
 
 Partial moves (the ``time`` metric lets every move of a step run at once, and a
 point inside a cube of the state complex is a set of partially done moves):

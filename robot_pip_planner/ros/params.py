@@ -32,7 +32,7 @@ from ..models.arms import ARM_NAMES, MAX_LINKS, make_arm
 from ..models.base import AnyModel
 from ..errors import InvalidInputError, PipPlannerError
 
-__all__ = ["ParameterError", "declare_arm", "declare_float", "declare_string"]
+__all__ = ["ParameterError", "declare_arm", "declare_float", "declare_int", "declare_string"]
 
 
 class ParameterError(InvalidInputError):
@@ -129,6 +129,13 @@ def declare_float(node: Node, name: str, default: float, description: str, *,
     return float(_declare(node, name, float(default), ParameterDescriptor(
         type=ParameterType.PARAMETER_DOUBLE, description=description,
         floating_point_range=[FloatingPointRange(from_value=float(low), to_value=float(high))])))
+
+
+def declare_int(node: Node, name: str, default: int, description: str, *, low: int, high: int) -> int:
+    """Declare an integer parameter with a closed range."""
+    return int(_declare(node, name, int(default), ParameterDescriptor(
+        type=ParameterType.PARAMETER_INTEGER, description=description,
+        integer_range=[IntegerRange(from_value=int(low), to_value=int(high), step=1)])))
 
 
 def declare_string(node: Node, name: str, default: str, description: str) -> str:

@@ -80,7 +80,7 @@ from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, move_to_msg
 from .diagnostics import DiagnosticsPublisher, PlannerCounters, hardware_id, planner_status
 from .guard import callback, quote, short
 from .offload import Offload
-from .params import ParameterError, declare_arm, declare_float, declare_string
+from .params import ParameterError, declare_arm, declare_float, declare_int, declare_string
 from .planner_services import (DEFAULT_METRIC, GET_PIP_LIMIT, MAX_METRIC_CHARS, PlanningServices,
                                state_chars_limit)
 from .qos import COMMAND_QOS, PLANNER_ARM_STATE_QOS, SERVICE_QOS, STATE_QOS
@@ -156,9 +156,8 @@ class PlannerNode(PlanningServices, ServedNode):
             description="Replans allowed per goal after a rejected or unexpected step",
             integer_range=[IntegerRange(from_value=0, to_value=1000, step=1)]))
         self._max_replans = int(self.get_parameter("max_replans").value)
-        self.declare_parameter("points_per_step", DEFAULT_POINTS_PER_STEP, ParameterDescriptor(
-            type=ParameterType.PARAMETER_INTEGER, description="Trajectory points per step of a plan",
-            integer_range=[IntegerRange(from_value=1, to_value=MAX_POINTS_PER_STEP, step=1)]))
+        declare_int(self, "points_per_step", DEFAULT_POINTS_PER_STEP, "Trajectory points per step of a plan",
+                    low=1, high=MAX_POINTS_PER_STEP)
         declare_float(self, "max_response_mb", DEFAULT_MAX_RESPONSE_MB,
                       "Largest plan answered (MB of its PlanPath response); larger ones: success false",
                       low=0.001, high=1e6)

@@ -124,3 +124,23 @@ def test_the_arms_joint_states_are_the_motion_of_the_model(ros, pair):
     assert inside >= 50 and len(steps_seen) == len(expected.steps), (inside, steps_seen)
     # the markers drew the arm in space while it moved
     assert any(p.z > 0.5 * UNIT for m in list(markers) for p in m.markers[0].points)
+
+
+@pytest.mark.parametrize("value", ["0", "1001", "2.5"])
+def test_points_per_step_is_bounded(value):
+    import subprocess
+
+    from ros_support import BIN_DIR
+
+    done = subprocess.run([str(BIN_DIR / "planner_node"), "--ros-args", "-p", f"points_per_step:={value}"],
+                          capture_output=True, text=True, timeout=30)
+    assert done.returncode == 2 and "error: parameter 'points_per_step'" in done.stderr.strip().splitlines()[-1]
+
+
+def test_the_planner_samples_its_trajectories_at_points_per_step(ros, node_processes):
+    pair = start_pair(node_processes, ros, ns="/jointpoints", arm="strip", links=5,
+                      planner_args=("-p", "points_per_step:=3"))
+    answer = plan_request(ros, pair, "{2,5}", start="home")
+    assert answer.success, answer.message
+    assert len(answer.trajectory.points) == 1 + 3 * answer.num_steps
+    assert all(len(p.velocities) == len(answer.trajectory.joint_names) for p in answer.trajectory.points)
