@@ -15,10 +15,9 @@ digits, or expand YAML aliases.  Every refusal is an
     at most :data:`MAX_NUMBER_DIGITS` digits, no ``NaN``/``Infinity``/``1e400``.
 ``load_yaml(text, where)``
     YAML with the same bounds, at most :data:`MAX_YAML_NODES` nodes and no aliases.
-``show(value)``
-    a short excerpt (:data:`~robot_pip_planner.models.notation.EXCERPT_CHARS` characters) of
-    a parsed value for an error message (strings as
-    :func:`~robot_pip_planner.models.notation.excerpt` quotes them).
+``show_path(path)``
+    a file name quoted for an error message (:func:`~robot_pip_planner.text.excerpt`,
+    at most :data:`PATH_EXCERPT_CHARS` characters).
 
 Examples
 --------
@@ -32,8 +31,8 @@ robot_pip_planner.errors.InvalidInputError: moves: nested deeper than MAX_NESTIN
 Traceback (most recent call last):
 ...
 robot_pip_planner.errors.InvalidInputError: system.yaml: YAML aliases (*x) are not allowed (line 2, column 4)
->>> show(list(range(1000)))
-'[0, 1, 2, 3, 4, 5, ...]'
+>>> show_path("/tmp/" + "x" * 300)[-20:]
+'... (305 characters)'
 """
 from __future__ import annotations
 
@@ -41,28 +40,25 @@ import json
 import math
 import os
 import re
-import reprlib
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from .errors import InvalidInputError
-from .models.notation import EXCERPT_CHARS, excerpt
+from .text import EXCERPT_CHARS, excerpt
 
 __all__ = [
     "MAX_INPUT_BYTES",
     "MAX_NESTING",
     "MAX_NUMBER_DIGITS",
     "MAX_YAML_NODES",
-    "EXCERPT_CHARS",
     "PATH_EXCERPT_CHARS",
     "check_path",
     "read_text",
     "read_stream",
     "load_json",
     "load_yaml",
-    "show",
     "show_path",
 ]
 
@@ -80,22 +76,9 @@ PATH_EXCERPT_CHARS = 200
 _STRINGS = re.compile(r'"(?:[^"\\]|\\.)*"', re.DOTALL)
 _BRACKETS = re.compile(r"[^\[\]{}]+")
 _YAML_NUMBER = re.compile(r"[-+]?(?:0x[0-9a-fA-F_]+|0b[01_]+|[0-9][0-9_:.]*(?:[eE][-+]?[0-9]+)?)")
-_REPR = reprlib.Repr()
-_REPR.maxstring = _REPR.maxother = 40
-_REPR.maxlevel = 3
-
-
-def show(value: Any, limit: int = EXCERPT_CHARS) -> str:
-    """``repr(value)`` cut to at most ``limit`` characters (never building the whole
-    repr of a large value)."""
-    if isinstance(value, str):
-        return excerpt(value, limit)
-    return _cut(_REPR.repr(value), limit)
-
-
 def show_path(path: str) -> str:
     """A file name for a message: quoted, at most :data:`PATH_EXCERPT_CHARS` characters."""
-    return show(path, PATH_EXCERPT_CHARS)
+    return excerpt(path, PATH_EXCERPT_CHARS)
 
 
 def _cut(text: str, limit: int = EXCERPT_CHARS) -> str:
@@ -183,7 +166,7 @@ def _json_float(where: str) -> Callable[[str], float]:
                                     f"MAX_NUMBER_DIGITS = {MAX_NUMBER_DIGITS}")
         x = float(text)
         if not math.isfinite(x):
-            raise InvalidInputError(f"{where}: the number {show(text)} is out of range")
+            raise InvalidInputError(f"{where}: the number {excerpt(text)} is out of range")
         return x
     return parse
 
@@ -194,12 +177,23 @@ def _json_constant(where: str) -> Callable[[str], None]:
     return parse
 
 
+def _json_object(where: str) -> Callable[[list[tuple[str, Any]]], dict[str, Any]]:
+    def build(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key, value in pairs:
+            if key in out:
+                raise InvalidInputError(f"{where}: the key {excerpt(key)} appears twice in one object")
+            out[key] = value
+        return out
+    return build
+
+
 def load_json(text: str, where: str) -> Any:
     """Parse JSON text from an input (see the module docstring)."""
     _check_nesting(text, where)
     try:
         return json.loads(text, parse_int=_json_int(where), parse_float=_json_float(where),
-                          parse_constant=_json_constant(where))
+                          parse_constant=_json_constant(where), object_pairs_hook=_json_object(where))
     except json.JSONDecodeError as exc:
         raise InvalidInputError(
             f"{where}: not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})") from None
@@ -212,13 +206,49 @@ def _yaml_error(exc: Exception, where: str) -> InvalidInputError:
     return InvalidInputError(f"{where}: not valid YAML{at}: {_cut(problem)}")
 
 
+class _YamlKeys:
+    """Follows the mappings of a YAML event stream and refuses a key that a mapping
+    already has (PyYAML would keep the last one silently)."""
+
+    def __init__(self, where: str) -> None:
+        self.where = where
+        #: per open collection: ``None`` for a sequence, else the keys seen and whether
+        #: the next node is a key
+        self.frames: list[tuple[set[str], list[bool]] | None] = []
+
+    def see(self, event: Any) -> None:
+        import yaml
+
+        top = self.frames[-1] if self.frames else None
+        is_node = isinstance(event, (yaml.ScalarEvent, yaml.MappingStartEvent, yaml.SequenceStartEvent,
+                                     yaml.AliasEvent))
+        if top is not None and is_node:
+            seen, next_is_key = top
+            if next_is_key[0] and isinstance(event, yaml.ScalarEvent):
+                key = event.value
+                if key in seen:
+                    m = event.start_mark
+                    raise InvalidInputError(f"{self.where}: the key {excerpt(event.value)} appears twice in one "
+                                            f"mapping (line {m.line + 1}, column {m.column + 1})")
+                seen.add(key)
+            next_is_key[0] = not next_is_key[0]
+        if isinstance(event, yaml.MappingStartEvent):
+            self.frames.append((set(), [True]))
+        elif isinstance(event, yaml.SequenceStartEvent):
+            self.frames.append(None)
+        elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            self.frames.pop()
+
+
 def _check_yaml_events(text: str, where: str, loader: type) -> None:
     """Walk the YAML events (no recursion, nothing constructed): bound the nesting, the
-    number of nodes and the length of numbers, and refuse aliases."""
+    number of nodes and the length of numbers, refuse aliases and repeated keys."""
     import yaml
 
     depth = nodes = 0
+    keys = _YamlKeys(where)
     for event in yaml.parse(text, Loader=loader):
+        keys.see(event)
         if isinstance(event, yaml.AliasEvent):
             m = event.start_mark
             raise InvalidInputError(f"{where}: YAML aliases (*{_cut(event.anchor)}) are not allowed "

@@ -9,13 +9,15 @@ an ordinary :class:`~robot_pip_planner.poset.pip.PIP` or the lazy coral PIP of t
 tunnel arm), the bijection between states and consistent order ideals (Theorem
 ``th:poset``), and a plane geometry or none.  The arms
 (:mod:`~robot_pip_planner.models.arms`, :mod:`~robot_pip_planner.models.tunnel`) and
-the systems (:mod:`~robot_pip_planner.models.system`) implement it; the registry of
-arms is :data:`robot_pip_planner.models.arms.ARMS`.
+the systems (:mod:`~robot_pip_planner.systems.system_model`) and PIP files
+(:mod:`~robot_pip_planner.models.pip_model`) implement it; the registry of arms is
+:data:`robot_pip_planner.models.arms.ARMS`.
 
 A :class:`Move` of an arm names the links it changes (1-based, consecutive) and their
 directions before and after, e.g. the corner switch ``NE -> EN`` of links 3, 4 or the
 end flip ``E -> N`` of link 9.  A system's move is a
-:class:`~robot_pip_planner.models.system.SystemMove`; both are :class:`ModelMove`.
+:class:`~robot_pip_planner.systems.system_model.SystemMove`, a PIP file's a
+:class:`~robot_pip_planner.models.pip_moves.PipMove`; all are :class:`ModelMove`.
 
 An arm's state is labelled in the paper by its *vertical set*, the positions of its vertical links
 (:func:`vertical_positions`), written ``{1,4,7,9}`` (:func:`format_vertical`).
@@ -34,15 +36,19 @@ Move(links=(3, 4), from_dirs='EN', to_dirs='NE')
 """
 from __future__ import annotations
 
+import enum
 from collections.abc import Iterable, Sequence
 from typing import Any, Protocol, TypeVar
 
+from ..errors import InvalidInputError
 from ..poset.pip import PIP, PIPView
+from ..text import excerpt
 from ..poset.intervals import Interval
 from ..poset.reroot import reroot
-from .moves import Move, MoveArrays
+from .moves import Move, MoveArrays, MoveTable, WireMove
 
-__all__ = ["Move", "MoveArrays", "ModelMove", "Model", "Geometry", "AnyModel", "PIPView", "vertical_positions", "format_vertical", "rooted_pip"]
+__all__ = ["Move", "MoveArrays", "MoveTable", "WireMove", "ModelMove", "Model", "Feature", "Geometry", "AnyModel",
+           "PIPView", "vertical_positions", "format_vertical", "require_geometry", "rooted_pip"]
 
 
 def vertical_positions(word: str) -> tuple[int, ...]:
@@ -62,6 +68,23 @@ def format_vertical(positions: Iterable[int]) -> str:
     ('{2,5}', '{}')
     """
     return "{" + ",".join(map(str, positions)) + "}"
+
+
+class Feature(enum.Flag):
+    """What a model can do besides planning (:attr:`Model.features`): consumers ask
+    for the feature they need, never whether a model is an arm.
+
+    >>> Feature.JOINTS in Feature.GRID | Feature.JOINTS, Feature.GRID in Feature.NONE
+    (True, False)
+    """
+
+    NONE = 0
+    #: Unit links in a plane grid with walls (:attr:`Model.geometry`): states written as
+    #: direction words and vertical sets, the arm's pictures, markers and particle view,
+    #: a grid's width in ``ArmState``.
+    GRID = enum.auto()
+    #: Joints: a URDF robot model, ``joint_states`` and joint trajectories.
+    JOINTS = enum.auto()
 
 
 class Geometry(Protocol):
@@ -144,12 +167,26 @@ class Model(Protocol[M]):
         ...
 
     @property
+    def features(self) -> Feature:
+        """What the model can do besides planning (:class:`Feature`)."""
+        ...
+
+    @property
     def geometry(self) -> Geometry | None:
-        """The arm's plane geometry (joints, grid), or ``None`` for a model without one."""
+        """The arm's plane geometry (joints, grid): present exactly when
+        :attr:`features` has :attr:`Feature.GRID` (use :func:`require_geometry`)."""
+        ...
+
+    @property
+    def max_state_chars(self) -> int:
+        """The longest state text :meth:`parse_state` accepts: longer text is refused
+        with :class:`InvalidStateError` before it is read (an arm's:
+        :func:`~robot_pip_planner.models.notation.max_state_chars` of its links)."""
         ...
 
     def parse_state(self, text: str) -> str:
-        """A state in any accepted notation, as its word; :class:`InvalidStateError` if none."""
+        """A state in any accepted notation, as its word; :class:`InvalidStateError` if
+        none (at most :attr:`max_state_chars` characters)."""
         ...
 
     def is_legal(self, word: str) -> bool:
@@ -217,23 +254,39 @@ class Model(Protocol[M]):
         ``prop:reroot``): the ideal of ``b`` in the PIP rerooted at ``a``."""
         ...
 
-    def move_arrays(self, iv: Interval) -> MoveArrays | None:
-        """The moves adding the elements of ``iv`` as arrays, in ``iv``'s order, or
-        ``None`` for a model whose moves are not arm moves."""
+    def move_arrays(self, iv: Interval) -> MoveTable | None:
+        """The moves adding the elements of ``iv`` as arrays, in ``iv``'s order (an arm's
+        :class:`MoveArrays`, a PIP file's toggles), or ``None`` for a model that plans
+        with move objects (a system)."""
         ...
 
-    def encode_move(self, move: M) -> Move:
-        """The move as links (1-based positions of the letters it changes) and the
-        letters there before and after: how a move travels in a ROS message."""
+    def encode_move(self, move: M) -> WireMove:
+        """The move's wire form: the 1-based positions of the letters it changes and the
+        letters there before and after (how a move travels in messages and bags)."""
         ...
 
-    def decode_move(self, move: Move) -> M:
+    def decode_move(self, move: WireMove) -> M:
         """Inverse of :meth:`encode_move` (:class:`IllegalMoveError` if no move matches)."""
         ...
 
 
 #: A model with any move type (what consumers take).
 AnyModel = Model[Any]
+
+
+def require_geometry(model: AnyModel, what: str) -> Geometry:
+    """The plane geometry of ``model``, which ``what`` needs; an
+    :class:`~robot_pip_planner.errors.InvalidInputError` for a model without one.
+
+    >>> from robot_pip_planner.models.arms import make_arm
+    >>> require_geometry(make_arm("strip", 3), "a picture").extent
+    (0, 3, 0, 1)
+    """
+    geometry = model.geometry
+    if geometry is None or Feature.GRID not in model.features:
+        raise InvalidInputError(f"{excerpt(model.title)} has no arm geometry (no joints, no grid): "
+                                f"{what} needs one")
+    return geometry
 
 
 def rooted_pip(model: AnyModel, word: str) -> PIP:

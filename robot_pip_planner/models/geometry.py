@@ -126,7 +126,7 @@ class ArmGeometry:
 
     links: int
     width: int
-    #: The letters a link may face: ``EN`` for the quadrant arm, ``ENS`` for the others.
+    #: The directions a link may face (``EN`` in the quadrant, ``ENS`` in a strip or tunnel).
     directions: str = "ENS"
 
     def __post_init__(self) -> None:

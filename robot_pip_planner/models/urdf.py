@@ -55,9 +55,9 @@ from typing import Any
 from ..errors import InvalidInputError
 from .arms import make_arm
 from .base import AnyModel, Geometry
+from ..text import excerpt
 from .geometry import JOINT_DIAMETER, LINK_WIDTH, UNIT, WALL_HEIGHT, grid_walls
 from .kinematics import AXIS_VECTORS, ChainJoint, movable_joints
-from .notation import excerpt
 
 __all__ = [
     "BASE_DIAMETER",

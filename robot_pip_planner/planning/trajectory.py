@@ -33,6 +33,7 @@ True
 """
 from __future__ import annotations
 
+import heapq
 import math
 from collections.abc import Iterator
 from typing import NamedTuple
@@ -43,6 +44,7 @@ from ..errors import InvalidInputError
 from ..models.base import Move
 from ..models.joint_motion import MovingChain
 from ..models.kinematics import ChainJoint, movable_joints, rest_joint_values
+from .euclidean import EuclideanPath
 from .planner import Plan
 
 __all__ = ["DEFAULT_POINTS_PER_STEP", "INTERPOLATION_TOLERANCE", "MAX_POINTS_PER_STEP", "Segment",
@@ -71,8 +73,8 @@ class Segment(NamedTuple):
 
     def intervals(self, points_per_step: int) -> int:
         """How many equal intervals of time the segment is sampled at."""
-        change = max((abs(b - a) for a, b in zip(self.begin, self.end, strict=True)), default=0.0)
-        return max(1, math.ceil(points_per_step * change - 1e-9))
+        return _intervals(points_per_step, max((abs(b - a) for a, b in zip(self.begin, self.end, strict=True)),
+                                               default=0.0))
 
 
 class TrajectoryArrays(NamedTuple):
@@ -94,6 +96,31 @@ def check_points_per_step(points_per_step: int) -> int:
     return points_per_step
 
 
+def _stretches(e: EuclideanPath) -> Iterator[tuple[int, list[int], float]]:
+    """For every stretch ``k`` between two breakpoints of the geodesic: the moves running
+    through it (``start <= times[k]``, ``end >= times[k + 1]``) and the shortest of their
+    intervals, found by one sweep over the moves sorted by start and by end."""
+    starts, ends, times = np.asarray(e.starts), np.asarray(e.ends), e.times
+    by_start, by_end = np.argsort(starts, kind="stable").tolist(), np.argsort(ends, kind="stable").tolist()
+    running: dict[int, None] = {}
+    widths: list[tuple[float, int]] = []  # a heap of the running moves' intervals (stale ones skipped)
+    i = j = 0
+    for k in range(len(times) - 1):
+        t0, t1 = times[k], times[k + 1]
+        while j < len(by_end) and ends[by_end[j]] < t1:
+            running.pop(by_end[j], None)
+            j += 1
+        while i < len(by_start) and starts[by_start[i]] <= t0:
+            m = by_start[i]
+            if ends[m] >= t1:
+                running[m] = None
+                heapq.heappush(widths, (float(ends[m] - starts[m]), m))
+            i += 1
+        while widths and widths[0][1] not in running:
+            heapq.heappop(widths)
+        yield k, list(running), widths[0][0] if widths else math.inf
+
+
 def plan_segments(plan: Plan) -> Iterator[Segment]:
     """The stretches of ``plan``'s motion, in order (see the module docstring)."""
     e = plan.euclidean
@@ -102,21 +129,30 @@ def plan_segments(plan: Plan) -> Iterator[Segment]:
         for k, (word, step) in enumerate(zip(plan.states, plan.steps, strict=False)):
             yield Segment(word, tuple(step), (0.0,) * len(step), (1.0,) * len(step), k * d, (k + 1) * d)
         return
-    starts, ends = np.array(e.starts), np.array(e.ends)
-    for k in range(len(e.times) - 1):
+    starts, ends = np.asarray(e.starts), np.asarray(e.ends)
+    for k, running, _ in _stretches(e):
         t0, t1 = e.times[k], e.times[k + 1]
-        running = np.flatnonzero((starts <= t0) & (ends >= t1))
-        begin, end = (np.clip((t - starts[running]) / (ends[running] - starts[running]), 0.0, 1.0) for t in (t0, t1))
+        ids = np.array(running, dtype=int)
+        begin, end = (np.clip((t - starts[ids]) / (ends[ids] - starts[ids]), 0.0, 1.0) for t in (t0, t1))
         yield Segment(e.base_states[k], tuple(e.moves[i] for i in running), tuple(begin.tolist()),
                       tuple(end.tolist()), t0 * plan.duration, t1 * plan.duration)
 
 
 def trajectory_points(plan: Plan, points_per_step: int = DEFAULT_POINTS_PER_STEP) -> int:
-    """How many points :func:`plan_trajectory` gives ``plan`` (without building them)."""
+    """How many points :func:`plan_trajectory` gives ``plan``, counted without building
+    them (nor, for the euclidean metric, the stretches' states)."""
     check_points_per_step(points_per_step)
-    if plan.euclidean is None:
+    e = plan.euclidean
+    if e is None:
         return 1 + len(plan.steps) * points_per_step
-    return 1 + sum(s.intervals(points_per_step) for s in plan_segments(plan))
+    return 1 + sum(_intervals(points_per_step, (e.times[k + 1] - e.times[k]) / shortest)
+                   for k, _, shortest in _stretches(e))
+
+
+def _intervals(points_per_step: int, change: float) -> int:
+    """The equal intervals a stretch is sampled at when its fastest move's fraction
+    changes by ``change``."""
+    return max(1, math.ceil(points_per_step * change - 1e-9))
 
 
 def _sample(segment: Segment, points_per_step: int, slots: np.ndarray) -> tuple[np.ndarray, ...]:

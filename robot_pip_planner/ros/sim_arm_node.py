@@ -32,7 +32,7 @@ resumes from it and rewrites it after every completed command, see
 :mod:`robot_pip_planner.ros.state_file`).
 
 With ``system_file`` the node simulates a reconfigurable system: it checks commands
-with the system's :meth:`~robot_pip_planner.systems.SystemArm.apply` (moves decoded as
+with the system's :meth:`~robot_pip_planner.systems.SystemModel.apply` (moves decoded as
 in :mod:`robot_pip_planner.ros.conversions`), its states are the system's words of
 labels (``ArmState.arm`` is the system's name, ``links`` its number of vertices,
 ``width`` 0, ``vertical`` empty), and as a system has no arm geometry it publishes no
@@ -60,18 +60,18 @@ from visualization_msgs.msg import MarkerArray
 from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
 
 from ..errors import PipPlannerError
+from ..text import bounded_message, excerpt
 from ..models.joint_motion import MovingChain
 from ..models.kinematics import joint_names, movable_joints, state_positions
-from ..models.notation import excerpt
 from ..models.urdf import arm_urdf, check_frame
 from ._main import ServedNode, run_node
 from .guard import callback
 from .command_rules import (DEFAULT_MAX_COMMAND_DURATION, MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS, Rejection,
                             SequenceBook, check_duration, check_shape)
 from .conversions import IN_PROGRESS, arm_state_msg, move_from_msg
-from .diagnostics import ArmCounters, DiagnosticsPublisher, arm_status, hardware_id
+from .diagnostics import ArmCounters, DiagnosticsPublisher, arm_status
 from .markers import arm_markers
-from .params import ParameterError, declare_arm, declare_float, declare_string
+from .params import ParameterError, declare_float, declare_model, declare_string
 from .qos import ARM_ASSERT_PERIOD, ARM_STATE_QOS, COMMAND_QOS, STATE_QOS
 from .state_file import load_state, save_state
 
@@ -98,7 +98,7 @@ class SimArmNode(ServedNode):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("sim_arm", **kwargs)
-        self.arm, self._word = declare_arm(self)
+        self.arm, self._word = declare_model(self)
         #: Joints and a grid (an arm of direction words), or none (a system).
         self._geometry = self.arm.geometry is not None
         self._time_scale = declare_float(
@@ -242,7 +242,7 @@ class SimArmNode(ServedNode):
     def _handle(self, msg: MoveCommand) -> None:
         seq = int(msg.sequence)
         try:
-            check_shape(msg, self.arm.size, **self._move_bounds)
+            check_shape(msg, self.arm.size, state_chars=self.arm.max_state_chars, **self._move_bounds)
             commander = str(msg.commander)
             running = self._motion
             if running is not None and (running.commander, running.sequence) == (commander, seq):
@@ -257,7 +257,7 @@ class SimArmNode(ServedNode):
         if seconds <= 0.0:
             self._finish_locked(msg, target)
             return
-        chain = MovingChain(self._word, [move_from_msg(m) for m in msg.moves]) if self._geometry else None
+        chain = MovingChain(self._word, [move_from_msg(m, self.arm) for m in msg.moves]) if self._geometry else None
         self._motion = _Motion(commander, seq, self._word, target, time.monotonic(), seconds, chain)
         self._status(msg, CommandStatus.ACCEPTED, f"accepted: moving for {seconds:g} s")
         timer = threading.Timer(seconds, self._finish, args=(msg, target))
@@ -277,7 +277,7 @@ class SimArmNode(ServedNode):
         try:
             return self.arm.apply(self._word, [move_from_msg(m, self.arm) for m in msg.moves])
         except PipPlannerError as exc:
-            raise Rejection("REJECTED_ILLEGAL_MOVE", _short(str(exc))) from None
+            raise Rejection("REJECTED_ILLEGAL_MOVE", bounded_message(str(exc), MAX_STATUS_CHARS)) from None
 
     def _finish(self, msg: MoveCommand, target: str) -> None:
         with self._lock:
@@ -320,7 +320,7 @@ class SimArmNode(ServedNode):
 
     def _status(self, msg: MoveCommand, code: int, message: str) -> None:
         commander = msg.commander if len(msg.commander) <= MAX_COMMANDER_CHARS else ""
-        accepted, message = code in (CommandStatus.ACCEPTED, CommandStatus.DONE), _short(message)
+        accepted, message = code in (CommandStatus.ACCEPTED, CommandStatus.DONE), bounded_message(message, MAX_STATUS_CHARS)
         if code != CommandStatus.ACCEPTED:  # count each command once, by its final answer
             self._counters.record(int(msg.sequence), accepted, message)
         self._status_pub.publish(CommandStatus(
@@ -343,7 +343,7 @@ class SimArmNode(ServedNode):
     def _diagnostics(self) -> DiagnosticStatus:
         """The arm's status on ``/diagnostics`` (:mod:`robot_pip_planner.ros.diagnostics`)."""
         with self._lock:
-            return arm_status(self.get_fully_qualified_name(), hardware_id(self.arm),
+            return arm_status(self.get_fully_qualified_name(), self.arm.title,
                               state=self._word, busy=self._motion is not None,
                               counters=self._counters)
 
@@ -376,10 +376,6 @@ class SimArmNode(ServedNode):
         msg.header.stamp = now
         self._joint_pub.publish(msg)
 
-
-def _short(message: str) -> str:
-    """A status message of at most :data:`MAX_STATUS_CHARS` characters."""
-    return message if len(message) <= MAX_STATUS_CHARS else message[: MAX_STATUS_CHARS - 3] + "..."
 
 
 def main(args: Sequence[str] | None = None) -> int:

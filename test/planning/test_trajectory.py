@@ -27,6 +27,7 @@ from robot_pip_planner.planning.trajectory import (
     DEFAULT_POINTS_PER_STEP,
     INTERPOLATION_TOLERANCE,
     MAX_POINTS_PER_STEP,
+    plan_segments,
     plan_trajectory,
     trajectory_points,
 )
@@ -144,3 +145,24 @@ def test_a_plan_without_moves_and_bad_points_per_step():
             plan_trajectory(p, points_per_step=bad)
     assert trajectory_points(p, MAX_POINTS_PER_STEP) == 1 + MAX_POINTS_PER_STEP * len(p.steps)
     assert math.isclose(plan_trajectory(p, points_per_step=1).times[-1], p.duration)
+
+
+@pytest.mark.parametrize("name,links,width,goal", [("strip", 9, None, "{1,4,7,9}"), ("tunnel", 8, 3, "NNNEESSS"),
+                                                   ("quadrant", 7, None, "NENNENN")])
+def test_the_geodesics_stretches_are_the_moves_running_through_them(name, links, width, goal):
+    arm = make_arm(name, links, width)
+    p = plan(arm, "home", goal, "euclidean", move_duration=0.5)
+    e = p.euclidean
+    got = [(s.word, s.moves, s.begin, s.end) for s in plan_segments(p)]
+    want = []
+    for k in range(len(e.times) - 1):  # every move against every stretch
+        t0, t1 = e.times[k], e.times[k + 1]
+        ids = [i for i, (a, b) in enumerate(zip(e.starts, e.ends, strict=True)) if a <= t0 and b >= t1]
+        want.append((e.base_states[k], tuple(e.moves[i] for i in ids),
+                     tuple(min(1.0, max(0.0, (t0 - e.starts[i]) / (e.ends[i] - e.starts[i]))) for i in ids),
+                     tuple(min(1.0, max(0.0, (t1 - e.starts[i]) / (e.ends[i] - e.starts[i]))) for i in ids)))
+    assert [(w, set(m)) for w, m, _, _ in got] == [(w, set(m)) for w, m, _, _ in want]
+    for (_, m1, b1, e1), (_, m2, b2, e2) in zip(got, want, strict=True):
+        order = {m: k for k, m in enumerate(m2)}
+        assert [b2[order[m]] for m in m1] == pytest.approx(list(b1)) and [e2[order[m]] for m in m1] == pytest.approx(list(e1))
+    assert trajectory_points(p) == 1 + sum(s.intervals(DEFAULT_POINTS_PER_STEP) for s in plan_segments(p))

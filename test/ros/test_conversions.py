@@ -26,9 +26,10 @@ def test_duration_msg_splits_seconds_and_nanoseconds():
 
 def test_moves_round_trip():
     for move in (Move((3, 4), "NE", "EN"), Move((9,), "E", "S")):
-        msg = move_to_msg(move)
+        arm = make_arm("strip", 9)
+        msg = move_to_msg(move, arm)
         assert list(msg.links) == list(move.links)
-        assert move_from_msg(msg) == move
+        assert move_from_msg(msg, arm) == move
 
 
 @pytest.mark.parametrize("name, links, goal", [("strip", 9, "{1,4,7,9}"), ("quadrant", 6, "{2,3,6}")])
@@ -36,7 +37,7 @@ def test_moves_round_trip():
 def test_trajectory_and_steps_follow_the_plan(name, links, goal, metric):
     arm = make_arm(name, links)
     p = plan(arm, "home", goal, metric, move_duration=0.5)
-    traj = plan_to_trajectory(p, "arm_joint_", points_per_step=6)
+    traj = plan_to_trajectory(p, "arm_joint_", arm, points_per_step=6)
     arrays = plan_trajectory(p, points_per_step=6)
     assert traj.joint_names == joint_names("arm_joint_", arm.geometry) == [j.name("arm_joint_") for j in arrays.joints]
     assert len(traj.points) == len(arrays.times) == trajectory_points(p, 6)
@@ -45,9 +46,9 @@ def test_trajectory_and_steps_follow_the_plan(name, links, goal, metric):
         assert list(point.positions) == q.tolist() and list(point.velocities) == v.tolist()
         assert point.time_from_start.sec + point.time_from_start.nanosec * 1e-9 == pytest.approx(t, abs=1e-9)
     assert list(traj.points[-1].positions) == pytest.approx(state_positions(p.goal, arm.geometry).tolist(), abs=1e-12)
-    steps = steps_to_msgs(p.steps, p.states)
+    steps = steps_to_msgs(p.steps, p.states, arm)
     assert [s.state for s in steps] == list(p.states[1:])
-    assert [[move_from_msg(m) for m in s.moves] for s in steps] == [list(step) for step in p.steps]
+    assert [[move_from_msg(m, arm) for m in s.moves] for s in steps] == [list(step) for step in p.steps]
 
 
 def test_arm_state_carries_the_vertical_set():
@@ -73,11 +74,11 @@ def test_markers_draw_the_arm_inside_its_grid():
 
 
 def test_a_system_has_no_trajectory_and_its_moves_round_trip():
-    from robot_pip_planner.models.system import load_system_arm
+    from robot_pip_planner.systems.system_model import load_system_model
 
-    arm = load_system_arm("hexagonal_robot")
+    arm = load_system_model("hexagonal_robot")
     p = plan(arm, "home", "000000110000011100000000", "euclidean")
-    traj = plan_to_trajectory(p, "j", geometry=False)
+    traj = plan_to_trajectory(p, "j", arm)
     assert list(traj.joint_names) == [] and list(traj.points) == []
     steps = steps_to_msgs(p.steps, p.states, arm)
     assert [[move_from_msg(m, arm) for m in s.moves] for s in steps] == [list(s) for s in p.steps]

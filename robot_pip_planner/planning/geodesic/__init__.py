@@ -39,35 +39,45 @@ Lagrange multipliers of the program (they form a flow of value ``L^2``).
 
 Method
 ------
-1. *Primal-dual interior point* on the barrier problems
-   ``min f(s, t) - mu sum log(slacks)`` in the event times ``(s, t = s + w)``, started
-   from a strictly feasible point built from the heights of the elements, ``mu``
-   divided by 10 per stage.  Each Newton direction solves the ``2|B| x 2|B|`` system
-   ``H + G^T diag(z/r) G`` (``H`` block diagonal, ``G`` the incidence matrix of the
-   Hasse diagram), a dense Cholesky factorisation for ``|B| <= 50`` and a sparse LU
-   (SuperLU) beyond; an Armijo line search on the barrier function keeps it robust
-   against the strong curvature of ``1/w`` (plain Mehrotra steps were not).  The
-   multipliers ``z`` are a flow on the Hasse diagram extended by a source and a sink.
-2. *Active-set polish.*  Constraints whose multiplier exceeds their slack are taken
-   as equalities.  They merge event times into groups pinned at 0, at 1 or free; the
-   objective is then a strictly convex function of the free group times,
-   ``sum_e 1/(T_end(e) - T_start(e))``, minimised by damped Newton to machine
-   precision.  A constraint the polished point violates joins the active set and the
-   polish is redone.  Ties come out exactly equal, so a geodesic through a vertex of
-   the complex (several elements starting as others end) is represented exactly.
-3. *Certificate.*  Per group, the multipliers are projected onto the flow
-   conservation constraints (least squares, nonnegativity restored by clipping); any
-   nonnegative edge weights define a random walk from the source to the sink whose
-   visiting probabilities are an exact unit flow, hence a valid lower bound
+0. *Levels.*  For a graded ``B`` (all maximal chains of one length) the levels of the
+   normal cube path are tried first as the active set of step 2
+   (:func:`~robot_pip_planner.planning.geodesic.solver.chain_guess`); if the
+   certificate closes the gap, nothing else runs.
+1. *Interior point* (:mod:`~robot_pip_planner.planning.geodesic.interior`):
+   Mehrotra's predictor-corrector with Gondzio's centrality correctors on the
+   event times ``(s, t = s + w)``, from a strictly feasible start built from chain
+   lengths.  Each Newton system ``H + G^T diag(z/r) G`` is the grounded Laplacian of
+   the split Hasse diagram; its ``s`` nodes are eliminated and the Schur complement is
+   factorised by SuperLU in symmetric mode, the ordering computed once
+   (:mod:`~robot_pip_planner.planning.geodesic.laplacian`; dense LAPACK Cholesky where
+   the factor fills in).  The multipliers ``z`` are a flow on the Hasse diagram
+   extended by a source and a sink.
+2. *Active-set polish* (:mod:`~robot_pip_planner.planning.geodesic.polish`), tried
+   at relative gaps from ``1e-3`` down: constraints whose multiplier exceeds their
+   slack are taken as equalities.  They merge event times into groups pinned at 0, at
+   1 or free; the objective is then a strictly convex function of the free group
+   times, ``sum_e 1/(T_end(e) - T_start(e))``, minimised by damped Newton to machine
+   precision (its Hessian is again a grounded Laplacian).  A Newton step stops at the
+   first inactive constraint it reaches, which joins the active set.  Ties come out
+   exactly equal, so a geodesic through a vertex of the complex (several elements
+   starting as others end) is represented exactly.
+3. *Certificate* (:mod:`~robot_pip_planner.planning.geodesic.certificate`): the
+   multipliers projected onto the flow conservation constraints (least norm, a
+   Laplacian solve; negative parts dropped and projected again); any nonnegative edge
+   weights define a random walk from the source to the sink whose visiting
+   probabilities are an exact unit flow, hence a valid lower bound
    ``sum_e sqrt(nu_e)``.  The reported length is that of the actual path given by the
    returned intervals; ``certified_gap`` is length minus lower bound (both evaluated
    in floating point, so each is exact up to rounding of order ``|B|`` ulps).
 
-Why this and not a generic solver: the program is tiny and highly structured, the
-interior point needs only numpy and scipy's linear algebra, and the polish gives
-machine-precision answers with exactly tied event times that a conic solver's
-``1e-8`` tolerances would not; the dual certificate checks the whole result
-independently of how it was found.  It does not enumerate corridors of cubes.
+The work is bounded by :data:`MAX_SOLVE_SECONDS` and :data:`MAX_FACTOR_NONZEROS`
+(:mod:`~robot_pip_planner.planning.geodesic.limits`).
+
+Why this and not a generic solver: the program is highly structured, the solver
+needs only numpy and scipy's linear algebra, and the polish gives machine-precision
+answers with exactly tied event times that a conic solver's ``1e-8`` tolerances
+would not; the dual certificate checks the whole result independently of how it was
+found.  It does not enumerate corridors of cubes.
 
 Example
 -------
@@ -95,18 +105,22 @@ from functools import cached_property
 
 import numpy as np
 
-from ...errors import InvalidInputError, NoPlanError
+from ...errors import InvalidInputError
 from .certificate import flow_lower_bound, lower_bound
-from .problem import Problem, hasse_covers
-from .solver import EXACT, interior_point, polish
+from .limits import MAX_FACTOR_NONZEROS, MAX_SOLVE_SECONDS, Budget, GeodesicLimitError
+from .problem import Problem, hasse_covers, program_relations
+from .solver import solve
 
 __all__ = [
+    "DEFAULT_RTOL",
+    "MAX_FACTOR_NONZEROS",
+    "MAX_SOLVE_SECONDS",
     "Geodesic",
-    "geodesic",
+    "GeodesicLimitError",
     "euclidean_length_of_steps",
     "flow_lower_bound",
+    "geodesic",
     "hasse_covers",
-    "DEFAULT_RTOL",
 ]
 
 #: Relative accuracy the solver certifies: ``certified_gap <= DEFAULT_RTOL * length``.
@@ -197,20 +211,25 @@ def _result(x: np.ndarray, n: int, lower: float) -> Geodesic:
 
 def geodesic(
     num_elements: int,
-    covers: Iterable[Sequence[int]],
+    covers: Iterable[Sequence[int]] | np.ndarray,
     *,
     names: Sequence[object] | None = None,
     rtol: float = DEFAULT_RTOL,
+    max_seconds: float | None = None,
+    max_fill: int | None = None,
 ) -> Geodesic:
     """The CAT(0) geodesic from the empty ideal to the whole poset in ``K(B)``.
 
     ``B`` has elements ``0 .. num_elements - 1`` and the order generated by
-    ``covers``, pairs ``(lower, upper)`` (relations implied by transitivity are
-    allowed and ignored).  ``names``, if given, are used in error messages.  The
-    solver aims at machine precision (relative gap ``1e-12``, usually reached with
-    gap 0 up to rounding) and certifies at least ``certified_gap <= rtol * length``;
-    should it fall short of ``rtol``, the result still holds a valid path and bound
-    and a :class:`RuntimeWarning` is issued.
+    ``covers``, pairs ``(lower, upper)`` (a list of pairs or a ``(k, 2)`` integer
+    array; relations implied by transitivity are allowed and ignored).  ``names``, if
+    given, are used in error messages.  The solver aims at machine precision (relative
+    gap ``1e-12``, usually reached with gap 0 up to rounding) and certifies at least
+    ``certified_gap <= rtol * length``; should it fall short of ``rtol``, the result
+    still holds a valid path and bound and a :class:`RuntimeWarning` is issued.
+    Work is bounded by ``max_seconds`` and ``max_fill`` (nonzeros of a sparse
+    factorisation; defaults :data:`MAX_SOLVE_SECONDS`, :data:`MAX_FACTOR_NONZEROS`):
+    beyond either, :class:`GeodesicLimitError`.
 
     >>> geodesic(3, [(0, 1), (1, 2)]).length          # a chain: L = k
     3.0
@@ -219,39 +238,24 @@ def geodesic(
     >>> geodesic(0, []).length
     0.0
     """
-    cov, order = hasse_covers(num_elements, covers, names)
-    n = int(num_elements)
+    budget = Budget(seconds=max_seconds, fill=max_fill)
+    n, pairs = program_relations(num_elements, covers, names)
     if n == 0:
         return Geodesic(0.0, 0.0, 0.0, _frozen(np.zeros(0)), _frozen(np.zeros(0)),
                         _frozen(np.zeros(1)))
-    prob = Problem(n, cov, order)
-    if not cov:  # antichain: every element moves throughout, L = sqrt(n)
+    prob = Problem(n, pairs)
+    if not len(pairs):  # antichain: every element moves throughout, L = sqrt(n)
         x = np.concatenate([np.zeros(n), np.ones(n)])
         return _result(x, n, lower_bound(prob, np.zeros(prob.m)))
-    candidates: list[tuple[float, np.ndarray]] = []
-    lowers: list[float] = []
-    length, lower = math.inf, 0.0
-    for x, z in interior_point(prob, [1e-7, 1e-9, 1e-11, 1e-13]):
-        candidates.append((prob.objective(x), x))
-        lowers.append(lower_bound(prob, z))
-        polished = polish(prob, x, z)
-        if polished is not None:
-            xp, flow = polished
-            candidates.append((prob.objective(xp), xp))
-            lowers.append(lower_bound(prob, flow))
-        best_f, best_x = min(candidates, key=lambda c: c[0])
-        length, lower = math.sqrt(best_f), max(lowers)
-        if length - lower <= EXACT * length:
-            break
-    if not candidates:  # pragma: no cover - the interior point always yields
-        raise NoPlanError("geodesic: the interior point method failed")
+    x, lower = solve(prob, budget)
+    length = math.sqrt(prob.objective(x))
     if not length - lower <= rtol * length:
         warnings.warn(
             f"geodesic: certified relative gap {(length - lower) / length:.2e} exceeds {rtol:.0e}",
             RuntimeWarning,
             stacklevel=2,
         )
-    return _result(best_x, n, max(lowers))
+    return _result(x, n, lower)
 
 
 def euclidean_length_of_steps(steps: Iterable[object]) -> float:
