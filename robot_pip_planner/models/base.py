@@ -103,7 +103,7 @@ class Feature(enum.Flag):
 
 class Geometry(Protocol):
     """An arm's plane geometry (:class:`~robot_pip_planner.models.geometry.ArmGeometry`):
-    ``links`` unit links in a grid ``width`` high."""
+    ``links`` unit links in a grid ``width`` high, facing the letters of ``directions``."""
 
     @property
     def links(self) -> int: ...

@@ -18,9 +18,14 @@ Node ``robot_pip_planner``.  Interfaces (all relative names):
 It follows the arm on ``arm/state`` and ``arm/command_status``
 (:class:`~robot_pip_planner.ros.arm_link.RosArmLink`).  Parameters: the model's
 (:mod:`robot_pip_planner.ros.params`), ``move_duration`` (s per move), ``joint_prefix``,
-``max_replans``, ``step_timeout``, ``max_response_mb`` (a plan whose PlanPath response
+``max_replans``, ``step_timeout``, ``points_per_step``, ``max_response_mb`` (a plan whose PlanPath response
 would be larger, estimated by :func:`~robot_pip_planner.ros.conversions.response_bytes`,
 is answered ``success: false``, also by ``~/execute``), ``arm_lost_timeout``.
+
+Trajectories (:func:`~robot_pip_planner.ros.conversions.plan_to_trajectory`): the robot
+model's movable joints, ``points_per_step`` points per step with positions and
+velocities, from the arm's joint values (a function of its state); for ``euclidean``
+the geodesic timed by arc length, the whole path taking the plan's ``duration``.
 
 The node is thin: requests are parsed, bounded and planned by the application layer
 (:mod:`robot_pip_planner.app.requests`), and a goal is executed by the transport-free
@@ -69,13 +74,14 @@ from ..app.executor import ANOTHER_GOAL, ExecutionLimits, GoalExecutor, GoalOutc
 from ..app.tracker import ArmTracker
 from ..errors import PipPlannerError
 from ..planning.planner import Plan
+from ..planning.trajectory import DEFAULT_POINTS_PER_STEP, MAX_POINTS_PER_STEP
 from ..text import bounded_message, excerpt
 from ._main import ServedNode, run_node
 from .arm_link import RosArmLink
 from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, wire_move
 from .diagnostics import DiagnosticsPublisher, PlannerCounters, planner_status
 from .offload import Offload
-from .params import ParameterError, declare_float, declare_model, declare_string
+from .params import ParameterError, declare_float, declare_int, declare_model, declare_string
 from .planner_services import PlanningServices
 from .qos import SERVICE_QOS, STATE_QOS
 
@@ -121,7 +127,7 @@ class PlannerNode(PlanningServices, ServedNode):
         self._move_duration = declare_float(self, "move_duration", 1.0, "Seconds per move",
                                             low=1e-3, high=3600.0)
         self._joint_prefix = declare_string(self, "joint_prefix", "joint",
-                                            "Trajectory joint names are <joint_prefix>1..n")
+                                            "Trajectory joint names are <joint_prefix><i>_<axis>")
         if not self._joint_prefix:
             raise ParameterError("parameter 'joint_prefix' must not be empty")
         defaults = ExecutionLimits()
@@ -134,6 +140,8 @@ class PlannerNode(PlanningServices, ServedNode):
             description="Replans allowed per goal after a rejected or unexpected step",
             integer_range=[IntegerRange(from_value=0, to_value=1000, step=1)]))
         self._max_replans = int(self.get_parameter("max_replans").value)
+        declare_int(self, "points_per_step", DEFAULT_POINTS_PER_STEP, "Trajectory points per step of a plan",
+                    low=1, high=MAX_POINTS_PER_STEP)
         declare_float(self, "max_response_mb", DEFAULT_MAX_RESPONSE_MB,
                       "Largest plan answered (MB of its PlanPath response); larger ones: success false",
                       low=0.001, high=1e6)

@@ -184,7 +184,7 @@ def test_a_commander_renews_at_most_max_renewals_times_a_step():
         def get(self, _commander, _default=None):
             return 2**64 - 1
 
-    executor, arm, link, warnings = rig()
+    executor, arm, link, _warnings = rig()
     arm.last = EveryNameIsTaken()
     out = executor.execute(GOAL, "steps")
     assert not out.success and "stale" in out.message

@@ -11,10 +11,10 @@ GOAL = "{1,4,7,9}"
 PROBES = 50  # sequence numbers below this are the tests' probes
 
 
-def test_a_rejected_step_is_replanned(ros, node_processes):
+def test_a_spoofed_sequence_number_costs_the_planner_one_round_trip(ros, node_processes):
     """Someone else takes the planner's next sequence number under the planner's name:
-    the arm rejects the planner's second command as stale, and the planner replans and
-    arrives."""
+    the arm rejects the planner's second command as stale, and the planner takes a fresh
+    identity and sends the step again at once: no replan, the goal arrives."""
     from robot_pip_planner_interfaces.msg import CommandStatus, MoveCommand
 
     # The intruder's command must reach the arm before the planner's second one: a
@@ -24,14 +24,13 @@ def test_a_rejected_step_is_replanned(ros, node_processes):
     _status, result = run.result()
     assert result.success, pair.logs()
     assert result.final_state == ARM.parse_state("{8}")
-    assert "(1 replans)" in result.message
-    rejected = [s for s in statuses if s.sequence == first.sequence + 1]
-    assert rejected[-1].code == CommandStatus.REJECTED_STALE
-    assert rejected[-1].message == (f"stale sequence number {first.sequence + 1}: commander "
-                                    f"{first.commander!r} already sent {first.sequence + 1}")
-    assert "replanning" in pair.planner.output()
-    # After the replan the feedback starts again at step 1 of the new plan.
-    assert [f.step for f in run.feedback].count(1) == 2
+    assert result.message == "reached EEEEEEENE in 2 steps", result.message
+    mine = [s for s in statuses if s.commander.startswith(first.commander)]
+    stale = [s for s in mine if s.code == CommandStatus.REJECTED_STALE]
+    assert stale and stale[0].commander == first.commander, [(s.commander, s.code) for s in mine]
+    renewed = {s.commander for s in mine if s.code == CommandStatus.DONE} - {first.commander}
+    assert len(renewed) == 1 and next(iter(renewed)).startswith(first.commander + "~")
+    assert "continuing as" in pair.planner.output() and "replanning" not in pair.planner.output()
 
 
 def _intruded_run(ros, node_processes, ns: str):
