@@ -55,6 +55,8 @@ class Code(enum.IntEnum):
     REJECTED_MALFORMED = 16
     #: The arm failed unexpectedly (it keeps running).
     REJECTED_INTERNAL = 17
+    #: The arm cannot save its state (its ``state_file``): it takes no command until it can.
+    REJECTED_CANNOT_PERSIST = 18
 
     @property
     def is_rejection(self) -> bool:

@@ -7,7 +7,11 @@ arm's DDS liveliness and the graph (:class:`~.arm_watch.ArmWatch`): the planner 
 bag replay use it, and so do the executor's tests over DDS.  ``accept(msg)`` may refuse
 a state report (the planner ignores reports of an arm of another kind), and
 ``on_report(changed)`` runs after each accepted one.  Its callbacks run in
-``callback_group`` (one at a time, when it is mutually exclusive).
+``callback_group`` (one at a time, when it is mutually exclusive).  ``copies_to`` are
+further command topics every command is published on as well: the planner sends a copy
+on the arm's ``arm/planner/move_command``, a queue of its own that a flood of the shared
+topic does not fill (the arm carries out whichever copy comes first,
+:mod:`robot_pip_planner.ros.command_intake`).
 """
 from __future__ import annotations
 
@@ -36,7 +40,8 @@ class RosArmLink:
                  state_qos: QoSProfile = PLANNER_ARM_STATE_QOS,
                  accept: Callable[[ArmState], bool] = lambda _msg: True,
                  on_report: Callable[[bool], None] = lambda _changed: None,
-                 topics: tuple[str, str, str] = ("arm/move_command", "arm/state", "arm/command_status")) -> None:
+                 topics: tuple[str, str, str] = ("arm/move_command", "arm/state", "arm/command_status"),
+                 copies_to: tuple[str, ...] = ()) -> None:
         self.node = node
         self.trackers = list(trackers)
         self._accept = accept
@@ -44,6 +49,7 @@ class RosArmLink:
         command, state, status = topics
         self._watch = ArmWatch(node, node.resolve_topic_name(state), node.resolve_topic_name(command))
         self._publisher = node.create_publisher(MoveCommand, command, COMMAND_QOS)
+        self._copies = [node.create_publisher(MoveCommand, t, COMMAND_QOS) for t in copies_to]
         node.create_subscription(ArmState, state, self._on_state, state_qos, callback_group=callback_group,
                                  event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_liveliness))
         node.create_subscription(CommandStatus, status, self._on_status, COMMAND_QOS,
@@ -91,6 +97,8 @@ class RosArmLink:
     def send(self, command: Command) -> None:
         msg = command_msg(command)
         msg.header.stamp = self.node.get_clock().now().to_msg()
+        for publisher in self._copies:  # first the own queue, then the shared topic
+            publisher.publish(msg)
         self._publisher.publish(msg)
 
     def listening(self) -> bool:

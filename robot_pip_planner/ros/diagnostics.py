@@ -6,21 +6,24 @@ seconds on the absolute topic :data:`DIAGNOSTICS_TOPIC` (where ``rqt_robot_monit
 node's namespace; the status ``name`` is the node's fully qualified name
 (``/robot1/sim_arm``), so the nodes of several namespaces stay apart.
 
-The arm (:func:`arm_status`): level OK, or WARN after a rejected command; keys ``state``,
-``activity`` (``idle`` or ``busy``), ``commands accepted``, ``commands rejected``,
-``last command`` (its sequence number) and ``last command result``.
+The arm (:func:`arm_status`): level OK, WARN after a rejected command, ERROR while it
+cannot save its state; keys ``state``, ``activity`` (``idle`` or ``busy``), ``commands
+accepted``, ``commands rejected``, ``rejections unanswered`` (beyond the answer budget),
+``last command`` (its sequence number), ``last command result`` and ``state saved``.
 
 The planner (:func:`planner_status`): level OK while a live arm reports, WARN before the
 first report or when the arm's liveliness lapsed; keys ``arm state topic``, ``arm alive``,
 ``arm last report age (s)``, ``goals run``, ``goals succeeded``, ``goals aborted``,
 ``goals canceled``, ``plans``, ``last plan latency (s)``, ``max plan latency (s)``.
 
->>> counters = ArmCounters()
->>> counters.record(7, False, "busy: still carrying out command 6")
->>> s = arm_status("/sim_arm", "strip arm, 9 links", state="EEEEEEEEE", busy=False,
-...                counters=counters)
+>>> from robot_pip_planner.app.protocol import Command
+>>> from robot_pip_planner.app.simulated_arm import SimulatedArm
+>>> from robot_pip_planner.models.arms import make_arm
+>>> arm = SimulatedArm(make_arm("strip", 9), "EEEEEEEEE", status=lambda s: None, report=lambda w, c: None)
+>>> arm.handle(Command("me", 7, "NEEEEEEEE", (), 1.0))
+>>> s = arm_status("/sim_arm", "strip arm, 9 links", arm)
 >>> s.level == DiagnosticStatus.WARN, s.message
-(True, 'idle; last command 7 rejected: busy: still carrying out command 6')
+(True, "idle; last command 7 rejected: expected state 'NEEEEEEEE' is not the arm's state 'EEEEEEEEE'")
 >>> values(s)["commands rejected"]
 '1'
 """
@@ -35,6 +38,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.callback_groups import CallbackGroup
 from rclpy.node import Node
 
+from ..app.protocol import is_rejection
+from ..app.simulated_arm import SimulatedArm
 from ..text import bounded_message
 from .guard import callback
 
@@ -42,7 +47,6 @@ __all__ = [
     "DIAGNOSTICS_DEPTH",
     "DIAGNOSTICS_PERIOD",
     "DIAGNOSTICS_TOPIC",
-    "ArmCounters",
     "DiagnosticsPublisher",
     "PlannerCounters",
     "arm_status",
@@ -76,44 +80,26 @@ def values(status: DiagnosticStatus) -> dict[str, str]:
     return {kv.key: kv.value for kv in status.values}
 
 
-@dataclass
-class ArmCounters:
-    """What the arm did with the commands it received."""
-
-    accepted: int = 0
-    rejected: int = 0
-    last_sequence: int | None = None
-    last_accepted: bool = True
-    last_message: str = ""
-
-    def record(self, sequence: int, accepted: bool, message: str) -> None:
-        """Count one answered command (its ``CommandStatus``).
-
-        >>> c = ArmCounters(); c.record(3, True, "ok"); (c.accepted, c.last_sequence)
-        (1, 3)
-        """
-        if accepted:
-            self.accepted += 1
-        else:
-            self.rejected += 1
-        self.last_sequence, self.last_accepted, self.last_message = sequence, accepted, message
-
-
-def arm_status(name: str, hardware_id: str, *, state: str, busy: bool,
-               counters: ArmCounters) -> DiagnosticStatus:
-    """The simulated arm's status (see the module's docstring)."""
-    activity = "busy" if busy else "idle"
+def arm_status(name: str, hardware_id: str, arm: SimulatedArm) -> DiagnosticStatus:
+    """The simulated arm's status (see the module's docstring); ERROR while it cannot
+    save its state, WARN after a rejected command."""
+    activity = "busy" if arm.motion is not None else "idle"
+    last = arm.last_answer
     message, level = activity, DiagnosticStatus.OK
-    if counters.last_sequence is not None and not counters.last_accepted:
-        message = f"{activity}; last command {counters.last_sequence} rejected: {counters.last_message}"
+    if last is not None and is_rejection(last.code):
+        message = f"{activity}; last command {last.sequence} rejected: {last.message}"
         level = DiagnosticStatus.WARN
-    last = "none" if counters.last_sequence is None else counters.last_sequence
-    result = ("none" if counters.last_sequence is None
-              else "accepted" if counters.last_accepted else f"rejected: {counters.last_message}")
+    if arm.persist_error is not None:
+        message = f"cannot save the state ({arm.persist_error}): commands are refused"
+        level = DiagnosticStatus.ERROR
+    result = ("none" if last is None
+              else "accepted" if not is_rejection(last.code) else f"rejected: {last.message}")
     return _status(name, hardware_id, level, message, {
-        "state": state, "activity": activity, "commands accepted": counters.accepted,
-        "commands rejected": counters.rejected, "last command": last,
-        "last command result": bounded_message(result)})
+        "state": arm.word, "activity": activity, "commands accepted": arm.accepted,
+        "commands rejected": arm.rejected, "rejections unanswered": arm.unanswered,
+        "last command": "none" if last is None else last.sequence,
+        "last command result": bounded_message(result),
+        "state saved": "yes" if arm.persist_error is None else f"no: {arm.persist_error}"})
 
 
 @dataclass

@@ -78,6 +78,7 @@ from ..planning.trajectory import DEFAULT_POINTS_PER_STEP, MAX_POINTS_PER_STEP
 from ..text import bounded_message, excerpt
 from ._main import ServedNode, run_node
 from .arm_link import RosArmLink
+from .command_intake import PLANNER_COMMAND_TOPIC
 from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, wire_move
 from .diagnostics import DiagnosticsPublisher, PlannerCounters, planner_status
 from .offload import Offload
@@ -160,7 +161,8 @@ class PlannerNode(PlanningServices, ServedNode):
         self._goal_thread = Offload(self, 1, tracking, nice=0)  # a goal waits more than it computes
         self._state_pub = self.create_publisher(ArmState, "~/state", STATE_QOS)
         self._link = RosArmLink(self, [self.tracker], callback_group=tracking, accept=self._accept_state,
-                                on_report=lambda changed: self._publish_state() if changed else None)
+                                on_report=lambda changed: self._publish_state() if changed else None,
+                                copies_to=(PLANNER_COMMAND_TOPIC,))
         self.create_service(PlanPath, "~/plan", self._on_plan, qos_profile=SERVICE_QOS,
                             callback_group=parallel)
         self.create_service(GetPip, "~/get_pip", self._on_get_pip, qos_profile=SERVICE_QOS,

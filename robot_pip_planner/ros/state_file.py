@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import json
 import os
+import stat
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -33,7 +34,8 @@ from typing import Any
 from ..errors import InvalidInputError
 from ..text import EXCERPT_CHARS, excerpt
 
-__all__ = ["FORMAT", "MAX_STATE_FILE_BYTES", "StateFileError", "load_state", "save_state"]
+__all__ = ["FORMAT", "MAX_STATE_FILE_BYTES", "StateFileError", "check_state_path", "load_state", "open_state",
+           "save_state"]
 
 #: The ``format`` key of a state file.
 FORMAT = "robot_pip_planner/sim_arm_state/1"
@@ -72,10 +74,50 @@ def save_state(path: str | Path, arm: Any, word: str, last_command: int) -> None
         os.close(dir_fd)
 
 
+def check_state_path(path: str | Path) -> bool:
+    """Whether a state file is at ``path``; a :class:`StateFileError` if something else is
+    there (a directory, a FIFO, a device: reading one could block or never end).
+
+    >>> check_state_path("/nonexistent/arm.json")
+    False
+    >>> check_state_path("/dev/null")
+    Traceback (most recent call last):
+    ...
+    robot_pip_planner.ros.state_file.StateFileError: state file /dev/null: not a regular file
+    """
+    path = Path(path)
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        if path.is_symlink():
+            raise StateFileError(f"state file {path}: a dangling symbolic link") from None
+        return False
+    except OSError as exc:
+        raise StateFileError(f"state file {path}: cannot look at it: {exc.strerror}") from None
+    if not stat.S_ISREG(mode):
+        raise StateFileError(f"state file {path}: not a regular file")
+    return True
+
+
+def open_state(path: str | Path, arm: Any, word: str) -> tuple[str, int, bool]:
+    """Where the arm starts: the state and last command in the file at ``path`` (read only:
+    a full or read-only disk does not matter), or ``word`` and 0 written into a new file
+    there.  Returns ``(word, last_command, resumed)``; a :class:`StateFileError` for a file
+    that is no state file of ``arm``, or one that cannot be created."""
+    if check_state_path(path):
+        return (*load_state(path, arm), True)
+    try:
+        save_state(path, arm, word, 0)
+    except OSError as exc:
+        raise StateFileError(f"state file {path}: cannot create it: {exc.strerror}") from None
+    return word, 0, False
+
+
 def load_state(path: str | Path, arm: Any) -> tuple[str, int]:
     """The state and last command stored in ``path`` for ``arm``; raises
     :class:`StateFileError` saying what is wrong."""
     path = Path(path)
+    check_state_path(path)
     try:
         with open(path, "rb") as f:
             raw = f.read(MAX_STATE_FILE_BYTES + 1)

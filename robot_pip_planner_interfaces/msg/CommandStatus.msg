@@ -23,6 +23,8 @@ uint8 REJECTED_BAD_DURATION=15
 uint8 REJECTED_MALFORMED=16
 # The arm failed unexpectedly while handling the command (it keeps running).
 uint8 REJECTED_INTERNAL=17
+# The arm cannot save its state (its state file): it takes no command until a save succeeds.
+uint8 REJECTED_CANNOT_PERSIST=18
 
 uint64 sequence
 # The commander of the command answered (see MoveCommand).

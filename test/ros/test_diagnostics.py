@@ -13,8 +13,8 @@ from robot_pip_planner.ros.diagnostics import DIAGNOSTICS_TOPIC, values
 
 NS = "/diag"
 ARM = make_arm("strip", links=9)
-ARM_KEYS = {"state", "activity", "commands accepted", "commands rejected", "last command",
-            "last command result"}
+ARM_KEYS = {"state", "activity", "commands accepted", "commands rejected", "rejections unanswered", "last command",
+            "last command result", "state saved"}
 PLANNER_KEYS = {"arm state topic", "arm alive", "arm last report age (s)", "goals run",
                 "goals succeeded", "goals aborted", "goals canceled", "plans",
                 "last plan latency (s)", "max plan latency (s)"}

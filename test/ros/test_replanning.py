@@ -1,7 +1,7 @@
 """The planner replans from the arm's actual state when a step goes wrong."""
 from __future__ import annotations
 
-from ros_support import Execution, start_pair, wait_until
+from ros_support import Execution, start_pair, wait_planner_follows, wait_until
 
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.ros.qos import COMMAND_QOS
@@ -9,28 +9,63 @@ from robot_pip_planner.ros.qos import COMMAND_QOS
 ARM = make_arm("strip", links=9)
 GOAL = "{1,4,7,9}"
 PROBES = 50  # sequence numbers below this are the tests' probes
+MAX_SEQUENCE = 2**64 - 1
 
 
-def test_a_spoofed_sequence_number_costs_the_planner_one_round_trip(ros, node_processes):
-    """Someone else takes the planner's next sequence number under the planner's name:
-    the arm rejects the planner's second command as stale, and the planner takes a fresh
-    identity and sends the step again at once: no replan, the goal arrives."""
+def test_a_garbage_command_in_the_planners_name_changes_nothing(ros, node_processes):
+    """Someone sends a command the arm rejects (wrong state, no moves, NaN duration) in the
+    planner's name with the largest sequence number, while the planner's goal runs: the
+    arm records nothing for it, the planner's next command is accepted as it is."""
     from robot_pip_planner_interfaces.msg import CommandStatus, MoveCommand
 
-    # The intruder's command must reach the arm before the planner's second one: a
-    # short plan whose first step lasts 1.5 s, plenty for one message on a loaded machine.
     pair, statuses, intruder, run, first = _intruded_run(ros, node_processes, "/replan1")
-    intruder.publish(MoveCommand(commander=first.commander, sequence=first.sequence + 1, expected_state="?"))
+    intruder.publish(MoveCommand(commander=first.commander, sequence=MAX_SEQUENCE, expected_state="?",
+                                 duration=float("nan")))
+    wait_until(lambda: any(s.sequence == MAX_SEQUENCE for s in statuses), 10, what="the garbage's rejection")
     _status, result = run.result()
     assert result.success, pair.logs()
     assert result.final_state == ARM.parse_state("{8}")
     assert result.message == "reached EEEEEEENE in 2 steps", result.message
-    mine = [s for s in statuses if s.commander.startswith(first.commander)]
-    stale = [s for s in mine if s.code == CommandStatus.REJECTED_STALE]
-    assert stale and stale[0].commander == first.commander, [(s.commander, s.code) for s in mine]
-    renewed = {s.commander for s in mine if s.code == CommandStatus.DONE} - {first.commander}
-    assert len(renewed) == 1 and next(iter(renewed)).startswith(first.commander + "~")
-    assert "continuing as" in pair.planner.output() and "replanning" not in pair.planner.output()
+    mine = [s for s in statuses if s.commander.startswith(first.commander) and s.sequence != MAX_SEQUENCE]
+    assert {s.commander for s in mine} == {first.commander}, [(s.commander, s.code) for s in mine]
+    assert [s.code for s in mine].count(CommandStatus.DONE) == 2
+    assert all(s.code in (CommandStatus.ACCEPTED, CommandStatus.DONE) for s in mine), [s.code for s in mine]
+    assert "replanning" not in pair.planner.output() and "continuing as" not in pair.planner.output()
+
+
+def test_a_legal_command_in_the_planners_name_costs_one_round_trip_also_after_a_restart(ros, node_processes):
+    """Someone moves the idle arm legally in the planner's name with sequence 2**64-1: the
+    arm carries it out and records the number, the planner's next goal meets a stale
+    rejection, takes a fresh identity within the step and arrives without a replan; a
+    restarted planner (same name, same clock) does the same."""
+    from robot_pip_planner_interfaces.msg import CommandStatus, Move, MoveCommand
+
+    pair = start_pair(node_processes, ros, ns="/replan4", move_duration=0.05)
+    statuses = ros.collect(CommandStatus, pair.topic("arm/command_status"), COMMAND_QOS)
+    intruder = ros.node.create_publisher(MoveCommand, pair.topic("arm/move_command"), COMMAND_QOS)
+    _arm_hears(intruder, statuses, subscribers=1)
+    name = f"{pair.ns}/robot_pip_planner"
+    home = pair.word()
+    intruder.publish(MoveCommand(commander=name, sequence=MAX_SEQUENCE, expected_state=home,
+                                 moves=[Move(links=[9], from_directions="E", to_directions="N")], duration=0.0))
+    wait_until(lambda: any(s.sequence == MAX_SEQUENCE and s.code == CommandStatus.DONE for s in statuses), 10,
+               what="the spoofed command carried out")
+    for round_ in range(2):
+        goal = ("{1,4,7,9}", "home")[round_]
+        _status, result = Execution(ros, pair, goal).result()
+        assert result.success, pair.logs()
+        assert result.final_state == ARM.parse_state(goal)
+        output = pair.planner.output()
+        assert "continuing as" in output and "replanning" not in output, output[-2000:]
+        stale = [s for s in statuses if s.commander == name and s.code == CommandStatus.REJECTED_STALE]
+        assert len(stale) == round_ + 1, [(s.commander, s.code) for s in statuses]
+        if round_ == 0:  # the same name again, from a new process
+            pair.planner.stop()
+            pair.planner = node_processes("planner_node", "--ros-args", "-r", "__ns:=/replan4",
+                                          "-p", "move_duration:=0.05")
+            from robot_pip_planner_interfaces.srv import PlanPath
+
+            wait_planner_follows(ros._client(PlanPath, pair.planner_name("plan")), pair.check_alive)
 
 
 def _intruded_run(ros, node_processes, ns: str):
@@ -50,11 +85,12 @@ def _intruded_run(ros, node_processes, ns: str):
     return pair, statuses, intruder, run, first
 
 
-def _arm_hears(intruder, statuses) -> None:
-    """Wait until the arm answers the intruder (discovery is not symmetric)."""
+def _arm_hears(intruder, statuses, subscribers: int = 2) -> None:
+    """Wait until the arm answers the intruder (discovery is not symmetric); the arm and
+    the test subscribe to the intruder's topic unless ``subscribers`` says otherwise."""
     from robot_pip_planner_interfaces.msg import MoveCommand
 
-    wait_until(lambda: intruder.get_subscription_count() >= 2, 10, what="discovery")
+    wait_until(lambda: intruder.get_subscription_count() >= subscribers, 10, what="discovery")
     for probe in range(1, PROBES):  # tiny numbers: the planner's are microseconds since 1970
         intruder.publish(MoveCommand(sequence=probe, expected_state="?"))
         try:

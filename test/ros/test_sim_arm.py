@@ -69,7 +69,7 @@ class ArmClient:
         return sequence
 
     def answers(self, msg):
-        from robot_pip_planner.ros.command_rules import MAX_COMMANDER_CHARS
+        from robot_pip_planner.app.arm_rules import MAX_COMMANDER_CHARS
 
         # a commander too long to be one is answered as ""
         commander = msg.commander if len(msg.commander) <= MAX_COMMANDER_CHARS else ""
@@ -226,7 +226,7 @@ def test_bounds_every_string_and_array_before_use(arm):
     from robot_pip_planner_interfaces.msg import Move as MoveMsg
     from robot_pip_planner_interfaces.msg import MoveCommand
 
-    from robot_pip_planner.ros.command_rules import MAX_COMMANDER_CHARS
+    from robot_pip_planner.app.arm_rules import MAX_COMMANDER_CHARS
     from robot_pip_planner.ros.conversions import move_to_msg
 
     n, word = len(arm.states), arm.word

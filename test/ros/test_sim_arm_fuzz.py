@@ -19,8 +19,8 @@ import time
 from oracles.reference import reference_arm
 from ros_support import wait_until
 
+from robot_pip_planner.app.arm_rules import MAX_COMMANDER_CHARS
 from robot_pip_planner.models.notation import max_state_chars
-from robot_pip_planner.ros.command_rules import MAX_COMMANDER_CHARS
 from robot_pip_planner.text import EXCERPT_CHARS
 
 N = 7
@@ -54,12 +54,14 @@ class Model:
         last = self.last.get(cmd.commander)
         if last is not None and cmd.sequence <= last:
             return "REJECTED_STALE"
-        self.last[cmd.commander] = cmd.sequence
         if cmd.expected_state != self.word:
             return "REJECTED_WRONG_STATE"
         if not (math.isfinite(cmd.duration) and 0 <= cmd.duration <= 60.0):
             return "REJECTED_BAD_DURATION"
-        return "DONE" if self.target(cmd) is not None else "REJECTED_ILLEGAL_MOVE"
+        if self.target(cmd) is None:
+            return "REJECTED_ILLEGAL_MOVE"
+        self.last[cmd.commander] = cmd.sequence  # only an accepted command counts
+        return "DONE"
 
     def target(self, cmd) -> str | None:
         """The reference arm's state after the command's moves, or None if illegal."""
@@ -236,7 +238,7 @@ def _burst(rng, link: Link, model: Model, k: int) -> None:
 
     links, new = rng.choice(REF.single_moves(model.word))
     ls = sorted(links)
-    slow = MoveCommand(commander=f"burst{k}", sequence=1, expected_state=model.word, duration=10.0,
+    slow = MoveCommand(commander=f"burst{k}", sequence=1, expected_state=model.word, duration=60.0,  # 120 ms
                        moves=[Move(links=ls, from_directions="".join(model.word[i - 1] for i in ls),
                                    to_directions="".join(new[i - 1] for i in ls))])
     cmds = [slow, slow] + [_command(rng, Model()) for _ in range(BURST_SIZE)]

@@ -152,7 +152,7 @@ def test_a_bad_state_file_stops_the_node_with_one_error_line(tmp_path, kind):
                "with 9 links (width 9), not this strip arm with 9 links (width 1)")
     else:
         path = tmp_path / "no_such_dir" / "arm.json"
-        why = f"error: parameter 'state_file': cannot write {path}"
+        why = f"error: parameter 'state_file': state file {path}: cannot create it"
     done = _run_arm(path)
     assert done.returncode == 2, done.stderr
     errors = [line for line in done.stderr.splitlines() if "error" in line.lower()]
