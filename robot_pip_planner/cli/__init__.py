@@ -3,24 +3,33 @@
 Each subcommand lives in its own module ``robot_pip_planner.cli.cmd_<name>`` that
 defines ``register(subparsers)``; the module adds its parser and sets ``func`` (a
 callable taking the parsed namespace and returning an exit code).  Library errors
-become one ``error: ...`` line on stderr and exit status 2.
+become one ``error: ...`` line on stderr and exit status 2, and so does a failure to
+write the output (a full disk, a stdout closed or opened read-only: the command's stdout
+is a :class:`~robot_pip_planner.cli.stdout.GuardedOutput`, flushed before :func:`main`
+returns, so that Python's own flush at exit has nothing left to fail on); a closed pipe
+(``| head``) ends the command quietly with status 141, as a shell's SIGPIPE would.
 """
 from __future__ import annotations
 
 import argparse
 import importlib
-import os
 import re
 import sys
 from collections.abc import Sequence
-from typing import NoReturn
+from typing import NoReturn, TextIO, cast
 
 from ..errors import PipPlannerError
 from ..text import EXCERPT_CHARS, bounded_message, excerpt
+from .stdout import GuardedOutput, OutputError, say_error
 
-__all__ = ["EXIT_USAGE", "build_parser", "main"]
+__all__ = ["EXIT_BROKEN_PIPE", "EXIT_INTERRUPTED", "EXIT_USAGE", "build_parser", "main"]
 
+#: Exit status of bad input, of a library error and of output that cannot be written.
 EXIT_USAGE = 2
+#: Exit status after Ctrl-C.
+EXIT_INTERRUPTED = 130
+#: Exit status when the reader of the output went away (128 + SIGPIPE).
+EXIT_BROKEN_PIPE = 141
 
 #: Subcommand modules, in the order they appear in ``--help``.
 SUBCOMMANDS: tuple[str, ...] = (
@@ -62,18 +71,39 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; return the exit status."""
-    argv = sys.argv[1:] if argv is None else list(argv)
+    """Run the CLI; return the exit status (see the module docstring)."""
+    real = sys.stdout
+    out = GuardedOutput(real)
+    sys.stdout = cast(TextIO, out)
+    try:
+        try:
+            status = _run(sys.argv[1:] if argv is None else list(argv))
+        except SystemExit:  # argparse: --help, or a usage error (on stderr)
+            out.flush()
+            raise
+        out.flush()
+        return status
+    except OutputError as exc:
+        out.discard()
+        say_error(str(exc))
+        return EXIT_USAGE
+    except BrokenPipeError:  # e.g. piped into head: stop quietly
+        out.discard()
+        return EXIT_BROKEN_PIPE
+    finally:
+        sys.stdout = real
+
+
+def _run(argv: list[str]) -> int:
+    """Parse ``argv`` and run its command; a library error becomes one ``error:`` line."""
     parser = build_parser(argv[0] if argv and argv[0] in SUBCOMMANDS else None)
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
+    except OutputError:
+        raise
     except PipPlannerError as exc:
-        print(f"error: {bounded_message(str(exc))}", file=sys.stderr)
+        say_error(bounded_message(str(exc)))
         return EXIT_USAGE
     except KeyboardInterrupt:
-        return 130
-    except BrokenPipeError:  # e.g. piped into head: stop quietly
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        return 141
+        return EXIT_INTERRUPTED

@@ -37,6 +37,9 @@ MIN_RATE, MAX_RATE = 1e-3, 1e3
 #: Longest ``bag replay --arm-wait`` and ``bag record --duration``, in seconds.
 MAX_ARM_WAIT = 3600.0
 MAX_DURATION = 7 * 24 * 3600.0
+#: Largest ``bag replay --max-gap``, in seconds (the default is the replay's
+#: ``DEFAULT_MAX_GAP``, 10 s).
+MAX_GAP_LIMIT = 3600.0
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -75,6 +78,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     rep.add_argument("--arm-wait", type=float, default=None, metavar="S",
                      help="seconds to look for a running arm before starting a simulated one "
                           f"(default: 3; at most {MAX_ARM_WAIT:g})")
+    rep.add_argument("--max-gap", type=float, default=None, metavar="S",
+                     help="cut every longer pause between two commands (after --rate) to S seconds "
+                          f"(default: 10; at most {MAX_GAP_LIMIT:g})")
     rep.add_argument("--arm", default=None,
                      help="arm model of a started arm when the bag records no state (default: strip)")
     rep.add_argument("--width", type=int, default=None,
@@ -214,11 +220,16 @@ def run_replay(args: argparse.Namespace) -> int:
     if args.arm_wait is not None and not 0 <= args.arm_wait <= MAX_ARM_WAIT:
         raise InvalidInputError(f"--arm-wait must be between 0 and MAX_ARM_WAIT = {MAX_ARM_WAIT:g} s, "
                                 f"got {args.arm_wait:g}")
-    from ..ros.bag_replay import DEFAULT_ARM_WAIT, replay  # (the help of --arm-wait says 3)
+    if args.max_gap is not None and not 0 <= args.max_gap <= MAX_GAP_LIMIT:
+        raise InvalidInputError(f"--max-gap must be between 0 and MAX_GAP_LIMIT = {MAX_GAP_LIMIT:g} s, "
+                                f"got {args.max_gap:g}")
+    # (the help of --arm-wait says 3, that of --max-gap 10)
+    from ..ros.bag_replay import DEFAULT_ARM_WAIT, DEFAULT_MAX_GAP, replay
 
     with progress_for(args, "replay") as progress:
         result = replay(args.bag, rate=args.rate, check=args.check, namespace=args.namespace,
                         arm_wait=DEFAULT_ARM_WAIT if args.arm_wait is None else args.arm_wait,
+                        max_gap=DEFAULT_MAX_GAP if args.max_gap is None else args.max_gap,
                         arm=args.arm, width=args.width, report=progress.line,
                         progress=lambda k, n: progress.count(k, n, "commands sent", now=True))
     return result.status

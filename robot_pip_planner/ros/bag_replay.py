@@ -2,22 +2,33 @@
 
 :func:`replay` publishes the recorded ``MoveCommand`` bytes on the bag's command topic
 (or the same topic in another namespace) with their recorded relative timing divided by
-the rate.  A command is never sent before the arm has answered the previous one: a slow
-arm delays the rest of the replay instead of receiving a command it would reject as busy.
+the rate; a pause longer than ``max_gap`` seconds (after the rate) is cut to
+``max_gap`` (:data:`DEFAULT_MAX_GAP`).  A command is never sent before the arm has
+answered the previous one: a slow arm delays the rest of the replay instead of receiving
+a command it would reject as busy.
 
 If no arm publishes its state within ``arm_wait`` seconds, a ``sim_arm_node`` is
-started, configured from the bag's state at the first command (or, for a bag with only
-commands, from the first command's ``expected_state`` and the ``arm``/``width``
-options), with ``time_scale`` 1/rate; it is stopped at the end.
+started (:mod:`.replay_arm`), with ``time_scale`` 1/rate; it is stopped at the end.
 
 The replay is a commander of its own: every command goes out as commander
-:data:`REPLAY_COMMANDER` (followed by ``:`` and the recorded commander, if the bag names
-one; bags recorded before commands had commanders name none), with its recorded sequence
-number, expected state, moves and duration.  Every command's final answer
-(``arm/command_status``, code ``DONE`` or a rejection) is reported.  The arm's own
-validation keeps the replay safe: a command replayed twice carries a sequence number
-the arm has seen from that commander (stale), one into an arm in another state has the
-wrong ``expected_state``, and both are rejected with the state left untouched.
+:func:`replay_commander` of the recorded one (:data:`REPLAY_COMMANDER`, ``:`` and the
+recorded commander; bags recorded before commands had commanders name none), with its
+recorded sequence number, expected state, moves and duration.  A commander the arm
+could not name in its answer (longer than
+:data:`~robot_pip_planner.ros.command_rules.MAX_COMMANDER_CHARS`) is cut and ends in a
+digest of the whole, so every answer is matched to its command exactly.
+
+Each command is counted by the arm's final answer to it, by its code alone: ``DONE`` is
+*accepted*, a rejection code (``REJECTED_*``, whatever answer came before) *rejected*, and
+no final answer within the wait *unanswered*.  The wait is twice the motion's duration
+(``duration`` times the ``time_scale`` of a started arm) plus :data:`ANSWER_MARGIN`; a duration
+the arm must refuse (not finite, negative, above
+:data:`~robot_pip_planner.ros.command_rules.MAX_COMMAND_DURATION_LIMIT`) adds nothing.
+The arm's own validation keeps the replay safe: a command replayed twice carries a
+sequence number the arm has seen from that commander (stale), one into an arm in another
+state has the wrong ``expected_state``, and both are rejected with the state left
+untouched.  Every line reported is at most :data:`MAX_LINE_CHARS` characters, with
+control characters escaped.
 
 With ``check``, the live arm's states are compared with the recorded ones - its state
 before the first command, and its state after each command - and the replay stops at
@@ -25,26 +36,31 @@ the first divergence.
 """
 from __future__ import annotations
 
-import signal
-import subprocess
-import sys
-import tempfile
+import hashlib
+import math
 import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, NamedTuple
 
-from ..app.commander import Delivery, answer_timeout, deliver
-from ..app.protocol import Code, Command
+from rclpy.exceptions import InvalidTopicNameException
+from rclpy.validate_full_topic_name import validate_full_topic_name
+
+from ..app.commander import answer_timeout
+from ..app.protocol import Code, Command, Status, is_rejection
 from ..app.tracker import ArmTracker
 from ..errors import InvalidInputError
-from ..models.base import format_vertical
 from ..models.moves import WireMove
 from ..rosbag.session import RecordedCommand, RecordedState, Session, load_session, state_from_msg
+from ..text import excerpt
+from .command_rules import MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS
+from .replay_arm import StartedArm, arm_config
+from .replay_check import Divergence, ReplayCheck
 from .runtime import BackgroundNode, join_name
 
-__all__ = ["DEFAULT_ARM_WAIT", "REPLAY_COMMANDER", "ReplayResult", "replay", "replay_commander"]
+__all__ = ["ANSWER_MARGIN", "DEFAULT_ARM_WAIT", "DEFAULT_MAX_GAP", "MAX_LINE_CHARS", "REPLAY_COMMANDER",
+           "ReplayResult", "one_line", "replay", "replay_commander"]
 
 #: The commander a replay sends its commands as.
 REPLAY_COMMANDER = "bag_replay"
@@ -53,11 +69,21 @@ REPLAY_COMMANDER = "bag_replay"
 #: usually takes well under a second, but can take a few).
 DEFAULT_ARM_WAIT = 3.0
 
-#: Seconds to wait for the arm's answer beyond twice a command's duration.
+#: Longest pause between two commands, in seconds of the replay (after the rate): a
+#: longer recorded pause is cut to it.
+DEFAULT_MAX_GAP = 10.0
+
+#: Seconds to wait for the arm's answer beyond twice a command's motion.
 ANSWER_MARGIN = 10.0
 
 #: Seconds for a started arm to come up.
 ARM_START_TIMEOUT = 30.0
+
+#: Characters of a line the replay reports at most.
+MAX_LINE_CHARS = 400
+
+#: Hexadecimal digits of the digest that ends a cut commander.
+DIGEST_CHARS = 16
 
 EXIT_OK = 0
 EXIT_FAILED = 1
@@ -76,18 +102,48 @@ class ReplayResult(NamedTuple):
     started_arm: bool
 
 
-class _Divergence(Exception):
-    pass
-
-
 class _Stop(Exception):
     pass
 
 
+def _is_final(code: int) -> bool:
+    """Whether a status code ends a command: ``DONE`` or a rejection."""
+    return code == Code.DONE or is_rejection(code)
+
+
+class _Answers(ArmTracker):
+    """The replay's view of the arm: an :class:`ArmTracker` that also keeps the arm's
+    first final answer to the one command awaited (:meth:`expect`), as the arm sent it."""
+
+    def __init__(self) -> None:
+        super().__init__("", accepts=lambda who: who.startswith(REPLAY_COMMANDER))
+        self._lock = threading.Lock()
+        self._awaited: tuple[str, int] | None = None
+        self._final: Status | None = None
+
+    def expect(self, commander: str, sequence: int) -> None:
+        """Await the answer to ``(commander, sequence)`` (forgetting any other)."""
+        with self._lock:
+            self._awaited, self._final = (commander, sequence), None
+
+    def final(self) -> Status | None:
+        """The final answer to the awaited command, if it came."""
+        with self._lock:
+            return self._final
+
+    def answer(self, status: Status) -> None:
+        super().answer(status)
+        if not _is_final(status.code):
+            return
+        with self._lock:
+            if self._final is None and (status.commander, status.sequence) == self._awaited:
+                self._final = status
+        self.notify()
+
+
 class _Live:
-    """The replay's node: the command protocol's ROS link to the arm (its commands go
-    out and are answered through :func:`~robot_pip_planner.app.commander.deliver`, as the
-    planner's), and every state the arm reports, in order."""
+    """The replay's node: the command protocol's ROS link to the arm, its answers
+    (:class:`_Answers`), and every state the arm reports, in order."""
 
     def __init__(self, command_topic: str, state_topic: str, status_topic: str) -> None:
         from .arm_link import RosArmLink
@@ -95,7 +151,7 @@ class _Live:
 
         self.states: list[RecordedState] = []
         self.lock = threading.Lock()  # the states are appended in the node's thread
-        self.tracker = ArmTracker("", accepts=lambda who: who.startswith(REPLAY_COMMANDER))
+        self.tracker = _Answers()
         self.ros = BackgroundNode("bag_replay")
         self.link = RosArmLink(self.ros.node, [self.tracker], state_qos=STATE_QOS, accept=self._record,
                                topics=(command_topic, state_topic, status_topic))
@@ -106,11 +162,15 @@ class _Live:
             self.states.append(state_from_msg(time.time_ns(), msg))
         return True
 
-    def send(self, cmd: RecordedCommand, timeout: float) -> Delivery:
-        """Send the recorded command as the replay's commander and wait for its answer."""
+    def send(self, cmd: RecordedCommand, timeout: float) -> Status | None:
+        """Send the recorded command as the replay's commander and wait (at most
+        ``timeout`` seconds) for its final answer."""
         command = Command(replay_commander(cmd.commander), cmd.sequence, cmd.expected_state,
-                          tuple(WireMove(tuple(links), a, b) for links, a, b in cmd.move_list), cmd.duration)
-        return deliver(self.link, self.tracker, command, timeout)
+                          tuple(WireMove(links, a, b) for links, a, b in cmd.move_list), cmd.duration)
+        self.tracker.expect(command.commander, command.sequence)
+        self.link.send(command)
+        self.tracker.wait(lambda: self.tracker.final() is not None, timeout)
+        return self.tracker.final()
 
     def wait(self, predicate: Callable[[], Any], timeout: float) -> bool:
         return self.tracker.wait(lambda: bool(predicate()), timeout)
@@ -126,57 +186,18 @@ class _Live:
         self.ros.close()
 
 
-class _StartedArm:
-    """A ``sim_arm_node`` process started for the replay, with its log in a temp dir."""
-
-    def __init__(self, namespace: str, arm: str, links: int, width: int, word: str,
-                 time_scale: float) -> None:
-        self._dir = tempfile.TemporaryDirectory(prefix="pip_replay_")
-        params = Path(self._dir.name) / "sim_arm.yaml"
-        # A parameters file quotes the word, so that no word is read as a number or a boolean.
-        params.write_text(
-            "/**:\n  ros__parameters:\n"
-            f"    arm: \"{arm}\"\n    links: {int(links)}\n    width: {int(width)}\n"
-            f"    initial_state: \"{word}\"\n    time_scale: {float(time_scale)!r}\n",
-            encoding="utf-8")
-        self.log = Path(self._dir.name) / "sim_arm.log"
-        argv = [sys.executable, "-m", "robot_pip_planner.ros.sim_arm_node", "--ros-args",
-                "--params-file", str(params)]
-        if namespace:
-            argv += ["-r", f"__ns:={namespace}"]
-        with open(self.log, "wb") as out:
-            self.proc = subprocess.Popen(argv, stdout=out, stderr=subprocess.STDOUT,
-                                         stdin=subprocess.DEVNULL)
-
-    def check_alive(self) -> None:
-        if self.proc.poll() is not None:
-            text = self.log.read_text(errors="replace").strip()
-            raise InvalidInputError(f"the simulated arm exited with status {self.proc.returncode}: "
-                                    f"{text.splitlines()[-1] if text else 'no output'}")
-
-    def stop(self) -> None:
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-            try:
-                self.proc.wait(5)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait(5)
-        self._dir.cleanup()
-
-
 def replay(path: str | Path, *, rate: float = 1.0, check: bool = False,
            namespace: str | None = None, arm_wait: float = DEFAULT_ARM_WAIT,
-           arm: str | None = None, width: int | None = None,
+           max_gap: float = DEFAULT_MAX_GAP, arm: str | None = None, width: int | None = None,
            report: Callable[[str], None] = print,
            progress: Callable[[int, int], None] | None = None) -> ReplayResult:
     """Replay the bag at ``path`` into a live arm; see the module's description.
 
     ``namespace`` replays into another namespace than the recorded one; ``arm`` and
     ``width`` configure a started arm when the bag has no state to take them from.
-    Lines for the user go to ``report``; ``progress(commands sent, commands)`` is called
-    before each command and after the last one (for a progress display).  Raises
-    :class:`~robot_pip_planner.errors.InvalidInputError` (a
+    Lines for the user go to ``report`` (each :func:`one_line`); ``progress(commands
+    sent, commands)`` is called before each command and after the last one (for a
+    progress display).  Raises :class:`~robot_pip_planner.errors.InvalidInputError` (a
     :class:`~robot_pip_planner.rosbag.bagfile.BagError` for the bag) before anything is
     published if the bag or the options are unusable.
     """
@@ -184,20 +205,28 @@ def replay(path: str | Path, *, rate: float = 1.0, check: bool = False,
         raise InvalidInputError(f"rate must be a positive number, got {rate}")
     if not arm_wait >= 0:
         raise InvalidInputError(f"arm wait must not be negative, got {arm_wait}")
+    if not max_gap >= 0:
+        raise InvalidInputError(f"the longest pause must not be negative, got {max_gap}")
+
+    def say(line: str) -> None:
+        report(one_line(line))
+
     session = load_session(path)
     if check and not session.states:
         raise InvalidInputError(f"bag {session.path}: no {session.state_topic} messages to check against")
     ns = session.namespace if namespace is None else join_name(namespace, "").rstrip("/")
     topics = (f"{ns}/arm/move_command", f"{ns}/arm/state", f"{ns}/arm/command_status")
+    for topic in topics:
+        _check_topic(topic, "the bag's namespace" if namespace is None else "--namespace")
     live = _Live(*topics)
-    started: _StartedArm | None = None
+    started: StartedArm | None = None
     try:
         # An arm already running answers at once with its (transient-local) state.
         if not live.wait(lambda: live.states, arm_wait) and live.arm_publishers() == 0:
-            arm_name, links, arm_width, word = _arm_config(session, arm, width)
-            started = _StartedArm(ns, arm_name, links, arm_width, word, time_scale=1.0 / rate)
-            report(f"replay: no arm on {topics[1]}; started a simulated {arm_name} arm with "
-                   f"{links} links in state {word}")
+            arm_name, links, arm_width, word = arm_config(session, arm, width)
+            started = StartedArm(ns, arm_name, links, arm_width, word, time_scale=1.0 / rate)
+            say(f"replay: no arm on {topics[1]}; started a simulated {arm_name} arm with "
+                f"{links} links in state {word}")
         deadline = time.monotonic() + ARM_START_TIMEOUT
         while not live.wait(lambda: live.states and live.all_subscribers_matched(), 0.1):
             if started is not None:
@@ -207,7 +236,7 @@ def replay(path: str | Path, *, rate: float = 1.0, check: bool = False,
         if live.arm_publishers() > 1:
             raise InvalidInputError(f"{live.arm_publishers()} arms publish on {topics[1]}; "
                                     "replay needs exactly one")
-        return _Replay(session, live, rate=rate, check=check, report=report,
+        return _Replay(session, live, rate=rate, check=check, report=say, max_gap=max_gap,
                        started=started is not None, progress=progress).run()
     finally:
         live.close()
@@ -215,39 +244,29 @@ def replay(path: str | Path, *, rate: float = 1.0, check: bool = False,
             started.stop()
 
 
-def _arm_config(session: Session, arm: str | None, width: int | None) -> tuple[str, int, int, str]:
-    """(arm, links, width, word) of an arm to start for the session."""
-    from ..errors import PipPlannerError
-    from ..models.arms import make_arm
-
-    first = session.initial_state or (session.states[0] if session.states else None)
-    word = session.initial_state.word if session.initial_state else session.commands[0].expected_state
-    if first is not None:
-        name, links, w = first.arm, first.links, first.width
-        if arm is not None and arm != name:
-            raise InvalidInputError(f"the bag records a {name} arm, not {arm}")
-    else:
-        name, links, w = arm or "strip", len(word), width or 0
+def _check_topic(topic: str, what: str) -> None:
+    """Refuse a topic name ROS would refuse (rclpy raises on it)."""
     try:
-        model = make_arm(name, links, w or None)
-        word = model.parse_state(word)
-    except PipPlannerError as exc:
-        raise InvalidInputError(f"bag {session.path}: cannot configure an arm from it: {exc}") from None
-    return name, links, model.width, word
+        validate_full_topic_name(topic)
+    except InvalidTopicNameException as exc:
+        why = str(exc).splitlines()[0].removeprefix("Invalid topic name: ").rstrip(":")
+        raise InvalidInputError(f"{what} makes the topic {excerpt(topic)}, which is not a ROS topic "
+                                f"name ({why})") from None
 
 
 class _Replay:
     def __init__(self, session: Session, live: _Live, *, rate: float, check: bool,
-                 report: Callable[[str], None], started: bool,
+                 report: Callable[[str], None], started: bool, max_gap: float = DEFAULT_MAX_GAP,
                  progress: Callable[[int, int], None] | None = None) -> None:
-        self.session, self.live, self.rate, self.check = session, live, rate, check
-        self.report, self.started = report, started
+        self.session, self.live, self.rate = session, live, rate
+        self.report, self.started, self.max_gap = report, started, max_gap
         self.progress = progress or (lambda _sent, _total: None)
         self.accepted = self.rejected = self.unanswered = 0
-        self.seen_states = 0  # live states compared so far
+        self.checker = ReplayCheck(session, live) if check else None
         self.first_sent: float | None = None  # monotonic times of the first and last command
         self.last_sent: float | None = None
-        self.replayed: set[int] = set()
+        self.planned = 0.0  # seconds from the first command to the last one sent, as scheduled
+        self.cut = 0  # pauses cut to max_gap
 
     def run(self) -> ReplayResult:
         s, live = self.session, self.live
@@ -255,12 +274,12 @@ class _Replay:
         self.report(f"replay: {len(s.commands)} commands from {s.path} on {live.command_topic} "
                     f"at rate {self.rate:g}; the arm is in {initial.describe()}")
         try:
-            if self.check:
-                self._check_initial()
+            if self.checker is not None:
+                self.checker.initial()
             self._send_all()
-            if self.check:
-                self._check_rest()
-        except _Divergence as exc:
+            if self.checker is not None:
+                self.checker.rest()
+        except Divergence as exc:
             self.report(f"divergence: {exc}")
             return self._result(EXIT_FAILED, str(exc))
         except _Stop as exc:
@@ -278,16 +297,19 @@ class _Replay:
             cmds = self.session.commands
             recorded = (cmds[sent - 1].timestamp - cmds[0].timestamp) / 1e9
             summary += (f" over {self.last_sent - self.first_sent:.2f} s (recorded over "
-                        f"{recorded:.2f} s; at rate {self.rate:g}: {recorded / self.rate:.2f} s)")
+                        f"{recorded:.2f} s; at rate {self.rate:g}: {recorded / self.rate:.2f} s")
+            if self.cut:
+                summary += f"; {self.cut} pauses cut to {self.max_gap:g} s: {self.planned:.2f} s"
+            summary += ")"
         summary += f": {self.accepted} accepted, {self.rejected} rejected"
         if self.unanswered:
             summary += f", {self.unanswered} unanswered"
         if final is not None:
             summary += f"; the arm is in {final.describe()}"
         self.report(summary)
-        if self.check and divergence is None:
+        if self.checker is not None and divergence is None:
             rec = self.session.final_state
-            self.report(f"check: {self.seen_states} states match the recording"
+            self.report(f"check: {self.checker.seen} states match the recording"
                         + (f"; final state {rec.describe()} as recorded" if rec else ""))
         return ReplayResult(status, self.accepted, self.rejected, self.unanswered, final,
                             divergence, self.started)
@@ -295,12 +317,13 @@ class _Replay:
     # ------------------------------------------------------------------- sending
     def _send_all(self) -> None:
         s, live = self.session, self.live
-        t_bag0 = s.commands[0].timestamp
+        total = len(s.commands)
         t0 = time.monotonic()
         for i, cmd in enumerate(s.commands):
-            self.progress(i, len(s.commands))
-            due = t0 + (cmd.timestamp - t_bag0) / 1e9 / self.rate
-            delay = due - time.monotonic()
+            self.progress(i, total)
+            if i:
+                self._schedule(i, s.commands[i - 1], cmd)
+            delay = t0 + self.planned - time.monotonic()
             if delay > 0:
                 time.sleep(delay)
             if self.started and live.arm_publishers() > 1:
@@ -310,103 +333,84 @@ class _Replay:
             self.last_sent = time.monotonic()
             if self.first_sent is None:
                 self.first_sent = self.last_sent
-            self.replayed.add(cmd.sequence)
             # the arm answers one command before the next goes out
-            done = live.send(cmd, answer_timeout(cmd.duration, ANSWER_MARGIN))
-            self._count(i, cmd, done)
-        self.progress(len(s.commands), len(s.commands))
+            timeout = self._answer_wait(cmd.duration)
+            self._count(i, cmd, live.send(cmd, timeout), timeout)
+        self.progress(total, total)
 
-    def _count(self, i: int, cmd: RecordedCommand, done: Delivery) -> None:
-        """Report and count the answer to the ``i``-th command (checking it with ``check``)."""
+    def _schedule(self, i: int, before: RecordedCommand, cmd: RecordedCommand) -> None:
+        """Plan command ``i`` after ``before``: their recorded pause over the rate, at most
+        :attr:`max_gap` seconds (saying so when it is cut)."""
+        pause = max(0, cmd.timestamp - before.timestamp) / 1e9 / self.rate
+        if pause > self.max_gap:
+            self.cut += 1
+            self.report(f"command {i + 1}: the recorded pause of {pause * self.rate:.2f} s before it "
+                        f"({pause:.2f} s at rate {self.rate:g}) is cut to {self.max_gap:g} s")
+            pause = self.max_gap
+        self.planned += pause
+
+    def _answer_wait(self, duration: float) -> float:
+        """Seconds to wait for the final answer to a command of ``duration`` seconds."""
+        motion = duration if math.isfinite(duration) and 0.0 <= duration <= MAX_COMMAND_DURATION_LIMIT else 0.0
+        return answer_timeout(motion / self.rate if self.started else motion, ANSWER_MARGIN)
+
+    def _count(self, i: int, cmd: RecordedCommand, answer: Status | None, timeout: float) -> None:
+        """Report and count the arm's ``answer`` to the ``i``-th command (checking it with
+        ``check``)."""
         s = self.session
         head = f"command {i + 1:>{len(str(len(s.commands)))}}/{len(s.commands)} (sequence {cmd.sequence}, {cmd.moves})"
-        if not done.answered:
+        if answer is None:
             self.unanswered += 1
-            self.report(f"{head}: no answer from the arm within {answer_timeout(cmd.duration, ANSWER_MARGIN):g} s")
-            if self.check:
-                raise _Divergence(f"command {cmd.sequence}: no answer from the live arm")
+            self.report(f"{head}: no answer from the arm within {timeout:g} s")
+            if self.checker is not None:
+                raise Divergence(f"command {cmd.sequence}: no answer from the live arm")
             return
-        if done.applied:
+        accepted = answer.code == Code.DONE
+        if accepted:
             self.accepted += 1
-            # the DONE status names the state; applied by the state report first, that report does
-            status = done.status
-            state = status.state if status is not None and status.code == Code.DONE else self.live.tracker.word
-            self.report(f"{head}: accepted -> {state}")
+            self.report(f"{head}: accepted -> {answer.state}")
         else:
-            assert done.status is not None
             self.rejected += 1
-            recorded = s.statuses.get(cmd.sequence)
+            recorded = s.answer_to(cmd)
             note = ""
             if recorded is not None:
                 note = " (as recorded)" if not recorded.accepted else " (the recorded arm accepted it)"
-            self.report(f"{head}: rejected: {done.status.message}{note}")
-        if self.check:
-            self._check_command(cmd.sequence, done.applied, "" if done.status is None else done.status.message)
-
-    # ------------------------------------------------------------------ checking
-    def _check_initial(self) -> None:
-        rec = self.session.initial_state
-        live = self.live.states[0]
-        self.seen_states = 1
-        if rec is None:
-            first = self.session.commands[0].expected_state
-            if live.word != first:
-                raise _Divergence(f"the live arm is in {live.describe()}, the first recorded command "
-                                  f"expects {first}")
-            return
-        if live.config() != rec.config():
-            raise _Divergence(f"before the first command the live arm is a {_what(live)}, "
-                              f"the recorded one a {_what(rec)}")
-
-    def _check_command(self, seq: int, accepted: bool, message: str) -> None:
-        rec = self.session.state_after(seq)
-        if not accepted:
-            if rec is not None:
-                raise _Divergence(f"command {seq} was rejected by the live arm ({message}); the "
-                                  f"recorded arm accepted it and reported {rec.describe()}")
-            return
-        live = self.live
-        got = live.wait(lambda: any(x.last_command == seq for x in live.states[self.seen_states:]), 5.0)
-        if not got:
-            raise _Divergence(f"command {seq}: accepted, but the live arm reported no state for it")
-        if rec is None:
-            raise _Divergence(f"command {seq} was accepted by the live arm; the recorded arm did not "
-                              "report a state for it")
-        self._compare_new_states(upto=seq, expect=rec)
-
-    def _compare_new_states(self, *, upto: int, expect: RecordedState) -> None:
-        with self.live.lock:
-            state = self.live.states[self.seen_states]
-        self.seen_states += 1
-        if state.last_command != upto:
-            raise _Divergence(f"the live arm reported {state.describe()} after command "
-                              f"{state.last_command}, which this replay did not send at that point")
-        if state.config() != expect.config():
-            raise _Divergence(f"after command {upto} the live arm is a {_what(state)}, "
-                              f"the recorded one a {_what(expect)}")
-
-    def _check_rest(self) -> None:
-        time.sleep(0.05)  # a state published out of turn would show now
-        with self.live.lock:
-            extra = self.live.states[self.seen_states:]
-        if extra:
-            raise _Divergence(f"the live arm reported {extra[0].describe()} (last command "
-                              f"{extra[0].last_command}) after the replay's last command")
-        live_final = self.live.states[-1]
-        rec_final = self.session.final_state
-        if rec_final is not None and live_final.config() != rec_final.config():
-            raise _Divergence(f"the live arm ends as a {_what(live_final)}, the recorded one as "
-                              f"a {_what(rec_final)}")
+            self.report(f"{head}: rejected: {answer.message}{note}")
+        if self.checker is not None:
+            self.checker.command(cmd, accepted, answer.message)
 
 
 def replay_commander(recorded: str) -> str:
-    """The commander a recorded command is replayed as.
+    """The commander a recorded command is replayed as: :data:`REPLAY_COMMANDER`, ``:``
+    and the recorded one.  If that is longer than ``MAX_COMMANDER_CHARS`` (the arm names
+    no longer commander in its answers), its beginning, ``~`` and a digest of the whole
+    recorded commander, ``MAX_COMMANDER_CHARS`` characters in all: distinct commanders
+    stay distinct, and one commander is always replayed as the same.
 
     >>> replay_commander(""), replay_commander("/robot_pip_planner")
     ('bag_replay', 'bag_replay:/robot_pip_planner')
+    >>> long = replay_commander("c" * 300)
+    >>> len(long), long[-17:]
+    (256, '~b9defaed1cf0009e')
     """
-    return f"{REPLAY_COMMANDER}:{recorded}" if recorded else REPLAY_COMMANDER
+    name = f"{REPLAY_COMMANDER}:{recorded}" if recorded else REPLAY_COMMANDER
+    if len(name) <= MAX_COMMANDER_CHARS:
+        return name
+    digest = hashlib.sha256(recorded.encode("utf-8")).hexdigest()[:DIGEST_CHARS]
+    return f"{name[:MAX_COMMANDER_CHARS - DIGEST_CHARS - 1]}~{digest}"
 
 
-def _what(s: RecordedState) -> str:
-    return f"{s.arm} arm with {s.links} links in {s.word} {format_vertical(s.vertical)}"
+def one_line(text: str, limit: int = MAX_LINE_CHARS) -> str:
+    """``text`` as one line of at most ``limit`` characters: control characters (a
+    newline, a terminal's escape) escaped, and cut with ``...``.
+
+    >>> one_line("a\\nb\\x1b[2J"), one_line("x" * 50, limit=10)
+    ('a\\\\nb\\\\x1b[2J', 'xxxxxxx...')
+    """
+    cut = len(text) > limit
+    text = text[:limit]
+    if not text.isprintable():
+        text = "".join(ch if ch.isprintable() else ascii(ch)[1:-1] for ch in text)
+    if cut or len(text) > limit:
+        text = text[:limit - 3] + "..."
+    return text

@@ -197,9 +197,10 @@ def _disagreements(info: BagInfo, listed: dict[str, int], count: int, start: int
     return tuple(out)
 
 
-def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> list[BagMessage]:
-    """Every message of the bag at ``path`` (or only those of ``topics``), decoded, in
-    the order of their timestamps.
+def read_bag(path: str | Path, topics: Iterable[str] | None = None,
+             msgtypes: Iterable[str] | None = None) -> list[BagMessage]:
+    """Every message of the bag at ``path`` (or only those of ``topics``, and of
+    ``msgtypes``), decoded, in the order of their timestamps.
 
     Decoding everything up front means a damaged bag is reported before anything is
     done with its messages.
@@ -207,10 +208,12 @@ def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> list[BagM
     path = Path(path)
     _check_bag_dir(path)
     wanted = None if topics is None else set(topics)
+    types = None if msgtypes is None else set(msgtypes)
     out: list[BagMessage] = []
     try:
         with AnyReader([path], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
-            conns = [c for c in reader.connections if wanted is None or c.topic in wanted]
+            conns = [c for c in reader.connections
+                     if (wanted is None or c.topic in wanted) and (types is None or c.msgtype in types)]
             counts = dict.fromkeys((c.id for c in conns), 0)
             for conn, timestamp, raw in reader.messages(connections=conns):
                 data = bytes(raw)
