@@ -79,9 +79,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             status = _run(sys.argv[1:] if argv is None else list(argv))
         except SystemExit:  # argparse: --help, or a usage error (on stderr)
-            out.flush()
+            out.check()
             raise
-        out.flush()
+        out.check()
         return status
     except OutputError as exc:
         out.discard()

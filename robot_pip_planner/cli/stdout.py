@@ -44,23 +44,27 @@ class GuardedOutput:
 
     def __init__(self, target: TextIO | None) -> None:
         self.target = target
+        #: The first failure, kept: code that catches ``OSError`` around its writes (as
+        #: ``argparse`` does) cannot hide it from :meth:`check`.
+        self.error: OutputError | BrokenPipeError | None = None
 
-    def _failed(self, exc: OSError | ValueError | None) -> OutputError:
-        if exc is None:
-            why = "it is closed"
-        elif isinstance(exc, OSError):
-            why = exc.strerror or str(exc) or type(exc).__name__
-        else:
-            why = str(exc)  # I/O on a closed file
-        return OutputError(f"cannot write to standard output: {why}")
+    def _failed(self, exc: OSError | ValueError | None) -> OutputError | BrokenPipeError:
+        if isinstance(exc, BrokenPipeError):
+            error: OutputError | BrokenPipeError = exc
+        elif exc is None:
+            error = OutputError("cannot write to standard output: it is closed")
+        else:  # (a ValueError: I/O on a closed file)
+            why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc) or type(exc).__name__
+            error = OutputError(f"cannot write to standard output: {why}")
+        if self.error is None:
+            self.error = error
+        return error
 
     def write(self, text: str) -> int:
         if self.target is None:
             raise self._failed(None)
         try:
             return self.target.write(text)
-        except BrokenPipeError:
-            raise
         except (OSError, ValueError) as exc:
             raise self._failed(exc) from None
 
@@ -69,10 +73,14 @@ class GuardedOutput:
             return
         try:
             self.target.flush()
-        except BrokenPipeError:
-            raise
         except (OSError, ValueError) as exc:
             raise self._failed(exc) from None
+
+    def check(self) -> None:
+        """Flush, and raise the first failure to write, if there was one."""
+        self.flush()
+        if self.error is not None:
+            raise self.error
 
     def writable(self) -> bool:
         return True

@@ -299,7 +299,8 @@ class _Replay:
             summary += (f" over {self.last_sent - self.first_sent:.2f} s (recorded over "
                         f"{recorded:.2f} s; at rate {self.rate:g}: {recorded / self.rate:.2f} s")
             if self.cut:
-                summary += f"; {self.cut} pauses cut to {self.max_gap:g} s: {self.planned:.2f} s"
+                summary += (f"; {self.cut} pause{'s' if self.cut > 1 else ''} cut to {self.max_gap:g} s: "
+                            f"{self.planned:.2f} s")
             summary += ")"
         summary += f": {self.accepted} accepted, {self.rejected} rejected"
         if self.unanswered:
@@ -344,8 +345,10 @@ class _Replay:
         pause = max(0, cmd.timestamp - before.timestamp) / 1e9 / self.rate
         if pause > self.max_gap:
             self.cut += 1
-            self.report(f"command {i + 1}: the recorded pause of {pause * self.rate:.2f} s before it "
-                        f"({pause:.2f} s at rate {self.rate:g}) is cut to {self.max_gap:g} s")
+            if self.cut == 1:
+                self.report(f"command {i + 1}: the recorded pause of {pause * self.rate:.2f} s before it "
+                            f"({pause:.2f} s at rate {self.rate:g}) is cut to {self.max_gap:g} s, as is "
+                            "every longer pause after it")
             pause = self.max_gap
         self.planned += pause
 
