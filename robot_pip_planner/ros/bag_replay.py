@@ -20,9 +20,11 @@ digest of the whole, so every answer is matched to its command exactly.
 
 Each command is counted by the arm's final answer to it, by its code alone: ``DONE`` is
 *accepted*, a rejection code (``REJECTED_*``, whatever answer came before) *rejected*, and
-no final answer within the wait *unanswered*.  The wait is twice the motion's duration
-(``duration`` times the ``time_scale`` of a started arm) plus :data:`ANSWER_MARGIN`; a duration
-the arm must refuse (not finite, negative, above
+no final answer within the wait *unanswered*; ``REJECTED_DUPLICATE`` is no final answer,
+as it refuses someone else's copy while the replay's command goes on.  The wait is twice the motion's duration
+(``duration`` times the ``time_scale`` of a started arm) plus :data:`ANSWER_MARGIN` and a
+second per :data:`COMMAND_BYTES_PER_SECOND` bytes of the command; a duration the arm must
+refuse (not finite, negative, above
 :data:`~robot_pip_planner.ros.command_rules.MAX_COMMAND_DURATION_LIMIT`) adds nothing.
 The arm's own validation keeps the replay safe: a command replayed twice carries a
 sequence number the arm has seen from that commander (stale), one into an arm in another
@@ -59,7 +61,7 @@ from .replay_arm import StartedArm, arm_config
 from .replay_check import Divergence, ReplayCheck
 from .runtime import BackgroundNode, join_name
 
-__all__ = ["ANSWER_MARGIN", "DEFAULT_ARM_WAIT", "DEFAULT_MAX_GAP", "MAX_LINE_CHARS", "REPLAY_COMMANDER",
+__all__ = ["ANSWER_MARGIN", "COMMAND_BYTES_PER_SECOND", "DEFAULT_ARM_WAIT", "DEFAULT_MAX_GAP", "MAX_LINE_CHARS", "REPLAY_COMMANDER",
            "ReplayResult", "one_line", "replay", "replay_commander"]
 
 #: The commander a replay sends its commands as.
@@ -76,11 +78,19 @@ DEFAULT_MAX_GAP = 10.0
 #: Seconds to wait for the arm's answer beyond twice a command's motion.
 ANSWER_MARGIN = 10.0
 
+#: Bytes of a command an arm is assumed to take in per second at least: the answer to a
+#: big command is awaited longer (a second more per megabyte).
+COMMAND_BYTES_PER_SECOND = 1_000_000
+
 #: Seconds for a started arm to come up.
 ARM_START_TIMEOUT = 30.0
 
-#: Characters of a line the replay reports at most.
-MAX_LINE_CHARS = 400
+#: Characters of a line the replay reports at most: more than a line with two states of
+#: the largest arm (QR_2000: words of 2000 letters and vertical sets of up to 2000
+#: numbers), so that only huge states (of a system, of a hostile bag) are cut.  What the
+#: bag says otherwise is bounded on its own (its moves: ``MOVES_TEXT_CHARS``; quoted
+#: strings: ``EXCERPT_CHARS``).
+MAX_LINE_CHARS = 1 << 16
 
 #: Hexadecimal digits of the digest that ends a cut commander.
 DIGEST_CHARS = 16
@@ -107,8 +117,10 @@ class _Stop(Exception):
 
 
 def _is_final(code: int) -> bool:
-    """Whether a status code ends a command: ``DONE`` or a rejection."""
-    return code == Code.DONE or is_rejection(code)
+    """Whether a status code ends the replay's command: ``DONE`` or a rejection, but not
+    ``REJECTED_DUPLICATE``, which refuses a copy while the original goes on (the replay
+    sends one copy of each command, and awaits its answer before the next)."""
+    return code == Code.DONE or (is_rejection(code) and code != Code.REJECTED_DUPLICATE)
 
 
 class _Answers(ArmTracker):
@@ -335,7 +347,7 @@ class _Replay:
             if self.first_sent is None:
                 self.first_sent = self.last_sent
             # the arm answers one command before the next goes out
-            timeout = self._answer_wait(cmd.duration)
+            timeout = self._answer_wait(cmd)
             self._count(i, cmd, live.send(cmd, timeout), timeout)
         self.progress(total, total)
 
@@ -352,10 +364,12 @@ class _Replay:
             pause = self.max_gap
         self.planned += pause
 
-    def _answer_wait(self, duration: float) -> float:
-        """Seconds to wait for the final answer to a command of ``duration`` seconds."""
-        motion = duration if math.isfinite(duration) and 0.0 <= duration <= MAX_COMMAND_DURATION_LIMIT else 0.0
-        return answer_timeout(motion / self.rate if self.started else motion, ANSWER_MARGIN)
+    def _answer_wait(self, cmd: RecordedCommand) -> float:
+        """Seconds to wait for the final answer to ``cmd`` (see the module docstring)."""
+        d = cmd.duration
+        motion = d if math.isfinite(d) and 0.0 <= d <= MAX_COMMAND_DURATION_LIMIT else 0.0
+        return answer_timeout(motion / self.rate if self.started else motion,
+                              ANSWER_MARGIN + len(cmd.rawdata) / COMMAND_BYTES_PER_SECOND)
 
     def _count(self, i: int, cmd: RecordedCommand, answer: Status | None, timeout: float) -> None:
         """Report and count the arm's ``answer`` to the ``i``-th command (checking it with
@@ -364,7 +378,7 @@ class _Replay:
         head = f"command {i + 1:>{len(str(len(s.commands)))}}/{len(s.commands)} (sequence {cmd.sequence}, {cmd.moves})"
         if answer is None:
             self.unanswered += 1
-            self.report(f"{head}: no answer from the arm within {timeout:g} s")
+            self.report(f"{head}: no answer from the arm within {timeout:.1f} s")
             if self.checker is not None:
                 raise Divergence(f"command {cmd.sequence}: no answer from the live arm")
             return

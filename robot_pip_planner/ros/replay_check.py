@@ -17,6 +17,7 @@ from typing import Any, Protocol
 
 from ..models.base import format_vertical
 from ..rosbag.session import RecordedCommand, RecordedState, Session
+from ..text import excerpt
 
 __all__ = ["STATE_WAIT", "Divergence", "LiveStates", "ReplayCheck"]
 
@@ -57,7 +58,7 @@ class ReplayCheck:
             first = self.session.commands[0].expected_state
             if live.word != first:
                 raise Divergence(f"the live arm is in {live.describe()}, the first recorded command "
-                                 f"expects {first}")
+                                 f"expects {excerpt(first)}")
             return
         if live.config() != rec.config():
             raise Divergence(f"before the first command the live arm is a {_what(live)}, "

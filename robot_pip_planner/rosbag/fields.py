@@ -57,13 +57,15 @@ def _get(msg: Any, name: str) -> Any:
 
 
 def _kind(value: Any) -> str:
-    return type(value).__name__
+    """``a float``, ``an int``: what ``value`` is, for a message."""
+    name = type(value).__name__
+    return f"{'an' if name[0] in 'aeiou' else 'a'} {name}"
 
 
 def _integer(value: Any, name: str, bits: int) -> int:
     """``value`` as an int in ``[0, 2**bits)``, or :class:`FieldError`."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise FieldError(f"field {name!r} is a {_kind(value)}, not a uint{bits}")
+        raise FieldError(f"field {name!r} is {_kind(value)}, not a uint{bits}")
     number = operator.index(value)
     if not 0 <= number < 1 << bits:
         raise FieldError(f"field {name!r} is {excerpt(number)}, not a uint{bits}")
@@ -86,11 +88,13 @@ def uints(msg: Any, name: str, bits: int) -> tuple[int, ...]:
     if isinstance(value, np.ndarray):
         if value.ndim != 1 or value.dtype.kind not in "ui":
             raise FieldError(f"field {name!r} is an array of {value.dtype}, not of uint{bits}")
+        if value.dtype.kind == "u" and value.dtype.itemsize * 8 <= bits:
+            return tuple(value.tolist())  # (every value fits)
         numbers = value.tolist()
     elif isinstance(value, (list, tuple)) or hasattr(value, "typecode"):  # array.array of rclpy
         numbers = list(value)
     else:
-        raise FieldError(f"field {name!r} is a {_kind(value)}, not an array of uint{bits}")
+        raise FieldError(f"field {name!r} is {_kind(value)}, not an array of uint{bits}")
     return tuple(_integer(v, name, bits) for v in numbers)
 
 
@@ -98,7 +102,7 @@ def text(msg: Any, name: str) -> str:
     """Field ``name`` of ``msg``: a string (without NUL)."""
     value = _get(msg, name)
     if not isinstance(value, str):
-        raise FieldError(f"field {name!r} is a {_kind(value)}, not a string")
+        raise FieldError(f"field {name!r} is {_kind(value)}, not a string")
     if "\0" in value:
         raise FieldError(f"field {name!r} holds a NUL character, which ROS cannot send: "
                          f"{excerpt(value)}")
@@ -114,7 +118,7 @@ def real(msg: Any, name: str) -> float:
     """Field ``name`` of ``msg``: a float (any value, inf and nan included)."""
     value = _get(msg, name)
     if not isinstance(value, (float, np.floating)):
-        raise FieldError(f"field {name!r} is a {_kind(value)}, not a float64")
+        raise FieldError(f"field {name!r} is {_kind(value)}, not a float64")
     return float(value)
 
 
@@ -122,5 +126,5 @@ def flag(msg: Any, name: str) -> bool:
     """Field ``name`` of ``msg``: a bool."""
     value = _get(msg, name)
     if not isinstance(value, (bool, np.bool_)):
-        raise FieldError(f"field {name!r} is a {_kind(value)}, not a bool")
+        raise FieldError(f"field {name!r} is {_kind(value)}, not a bool")
     return bool(value)

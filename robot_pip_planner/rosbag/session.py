@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from ..models.base import format_vertical
-from ..text import bounded_message
+from ..text import bounded_message, excerpt
 from .bagfile import BagError, BagMessage, read_bag
 from .fields import FieldError, flag, optional_text, optional_uint, real, text, uint, uints
 from .typestore import INTERFACES
@@ -252,10 +252,9 @@ def _status(m: BagMessage) -> RecordedStatus | None:
 
 def _command(m: BagMessage) -> RecordedCommand:
     msg = m.msg
-    moves = _get_moves(msg)
-    return RecordedCommand(m.timestamp, uint(msg, "sequence", 64), text(msg, "expected_state"),
-                           real(msg, "duration"), moves_text(moves), m.rawdata,
-                           optional_text(msg, "commander"), moves)
+    sequence, commander = uint(msg, "sequence", 64), optional_text(msg, "commander")
+    expected, duration, moves = text(msg, "expected_state"), real(msg, "duration"), _get_moves(msg)
+    return RecordedCommand(m.timestamp, sequence, expected, duration, moves_text(moves), m.rawdata, commander, moves)
 
 
 def _get_moves(msg: Any) -> tuple[tuple[tuple[int, ...], str, str], ...]:
@@ -263,7 +262,7 @@ def _get_moves(msg: Any) -> tuple[tuple[tuple[int, ...], str, str], ...]:
     moves = getattr(msg, "moves", None)
     if not isinstance(moves, (list, tuple)):
         raise FieldError("no field 'moves'" if moves is None else
-                         f"field 'moves' is a {type(moves).__name__}, not an array of Move")
+                         f"field 'moves' is not an array of Move: {excerpt(moves)}")
     out = []
     for k, mv in enumerate(moves, 1):
         try:
