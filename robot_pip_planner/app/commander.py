@@ -1,5 +1,5 @@
 """The commander's side of the command protocol: send a command and wait for its
-answer (:func:`deliver`, what the planner and a bag replay share), and number one
+answer (:func:`deliver`, the planner's: was it carried out?), and number one
 commander's commands and run one step of a plan (:class:`Commander`).
 
 A command is *answered* once the arm reports it as carried out (its state report names
