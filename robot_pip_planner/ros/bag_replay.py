@@ -21,11 +21,8 @@ digest of the whole, so every answer is matched to its command exactly.
 Each command is counted by the arm's final answer to it, by its code alone: ``DONE`` is
 *accepted*, a rejection code (``REJECTED_*``, whatever answer came before) *rejected*, and
 no final answer within the wait *unanswered*; ``REJECTED_DUPLICATE`` is no final answer,
-as it refuses someone else's copy while the replay's command goes on.  The wait is twice the motion's duration
-(``duration`` times the ``time_scale`` of a started arm) plus :data:`ANSWER_MARGIN` and a
-second per :data:`COMMAND_BYTES_PER_SECOND` bytes of the command; a duration the arm must
-refuse (not finite, negative, above
-:data:`~robot_pip_planner.ros.command_rules.MAX_COMMAND_DURATION_LIMIT`) adds nothing.
+as it refuses someone else's copy while the replay's command goes on.  The wait is
+bounded (:func:`answer_wait`), also for an infinite duration.
 The arm's own validation keeps the replay safe: a command replayed twice carries a
 sequence number the arm has seen from that commander (stale), one into an arm in another
 state has the wrong ``expected_state``, and both are rejected with the state left
@@ -62,7 +59,7 @@ from .replay_check import Divergence, ReplayCheck
 from .runtime import BackgroundNode, join_name
 
 __all__ = ["ANSWER_MARGIN", "COMMAND_BYTES_PER_SECOND", "DEFAULT_ARM_WAIT", "DEFAULT_MAX_GAP", "MAX_LINE_CHARS", "REPLAY_COMMANDER",
-           "ReplayResult", "one_line", "replay", "replay_commander"]
+           "ReplayResult", "answer_wait", "one_line", "replay", "replay_commander"]
 
 #: The commander a replay sends its commands as.
 REPLAY_COMMANDER = "bag_replay"
@@ -347,7 +344,7 @@ class _Replay:
             if self.first_sent is None:
                 self.first_sent = self.last_sent
             # the arm answers one command before the next goes out
-            timeout = self._answer_wait(cmd)
+            timeout = answer_wait(cmd.duration, len(cmd.rawdata), 1.0 / self.rate if self.started else 1.0)
             self._count(i, cmd, live.send(cmd, timeout), timeout)
         self.progress(total, total)
 
@@ -364,12 +361,6 @@ class _Replay:
             pause = self.max_gap
         self.planned += pause
 
-    def _answer_wait(self, cmd: RecordedCommand) -> float:
-        """Seconds to wait for the final answer to ``cmd`` (see the module docstring)."""
-        d = cmd.duration
-        motion = d if math.isfinite(d) and 0.0 <= d <= MAX_COMMAND_DURATION_LIMIT else 0.0
-        return answer_timeout(motion / self.rate if self.started else motion,
-                              ANSWER_MARGIN + len(cmd.rawdata) / COMMAND_BYTES_PER_SECOND)
 
     def _count(self, i: int, cmd: RecordedCommand, answer: Status | None, timeout: float) -> None:
         """Report and count the arm's ``answer`` to the ``i``-th command (checking it with
@@ -395,6 +386,20 @@ class _Replay:
             self.report(f"{head}: rejected: {answer.message}{note}")
         if self.checker is not None:
             self.checker.command(cmd, accepted, answer.message)
+
+
+def answer_wait(duration: float, size: int, time_scale: float = 1.0) -> float:
+    """Seconds to wait for the final answer to a command of ``duration`` seconds and
+    ``size`` bytes sent to an arm of ``time_scale``: twice its motion plus
+    :data:`ANSWER_MARGIN` and a second per :data:`COMMAND_BYTES_PER_SECOND` bytes; a
+    duration the arm must refuse (not finite, negative, above
+    :data:`~robot_pip_planner.ros.command_rules.MAX_COMMAND_DURATION_LIMIT`) has no motion.
+
+    >>> answer_wait(2.5, 100), answer_wait(float("inf"), 3_000_000), answer_wait(1e308, 0)
+    (15.0001, 13.0, 10.0)
+    """
+    motion = duration if math.isfinite(duration) and 0.0 <= duration <= MAX_COMMAND_DURATION_LIMIT else 0.0
+    return answer_timeout(motion * time_scale, ANSWER_MARGIN + size / COMMAND_BYTES_PER_SECOND)
 
 
 def replay_commander(recorded: str) -> str:

@@ -28,9 +28,18 @@ from ros_support import BIN_DIR, wait_until
 
 from robot_pip_planner.cli import main
 from robot_pip_planner.cli.cmd_bag import MAX_GAP_LIMIT
-from robot_pip_planner.ros.bag_replay import DEFAULT_MAX_GAP, MAX_LINE_CHARS
+from robot_pip_planner.ros.bag_replay import (
+    ANSWER_MARGIN,
+    COMMAND_BYTES_PER_SECOND,
+    DEFAULT_MAX_GAP,
+    MAX_LINE_CHARS,
+    answer_wait,
+    one_line,
+    replay_commander,
+)
+from robot_pip_planner.ros.command_rules import MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS
 from robot_pip_planner.rosbag.bagfile import BagWriter
-from robot_pip_planner.rosbag.session import ARM_STATE, COMMAND_STATUS, MOVE_COMMAND
+from robot_pip_planner.rosbag.session import ARM_STATE, COMMAND_STATUS, MOVE_COMMAND, MOVES_TEXT_CHARS, moves_text
 from robot_pip_planner.rosbag.typestore import INTERFACES, package_typestore, typestore_for
 
 CLI = str(BIN_DIR / "robot-pip-planner")
@@ -205,6 +214,25 @@ def test_max_gap_is_bounded(tmp_path, capsys):
         assert main(["bag", "replay", str(bag), "--max-gap", gap]) == 2
         err = capsys.readouterr().err
         assert err.startswith("error: --max-gap must be between 0 and MAX_GAP_LIMIT = 3600 s") and err.count("\n") == 1
+
+
+def test_the_limits():
+    """The named limits, on their own: the wait for an answer, the commanders, the lines."""
+    assert answer_wait(1.0, 0) == 2.0 + ANSWER_MARGIN
+    assert answer_wait(1.0, 0, time_scale=4.0) == 8.0 + ANSWER_MARGIN  # a started arm at rate 1/4
+    assert answer_wait(1.0, 5 * COMMAND_BYTES_PER_SECOND) == 2.0 + ANSWER_MARGIN + 5
+    for refused in (float("inf"), float("nan"), -1.0, 1e308, MAX_COMMAND_DURATION_LIMIT * 1.01):
+        assert answer_wait(refused, 0) == ANSWER_MARGIN
+    assert answer_wait(MAX_COMMAND_DURATION_LIMIT, 0) == 2 * MAX_COMMAND_DURATION_LIMIT + ANSWER_MARGIN
+    names = {replay_commander(c) for c in ("x" * 245, "x" * 246, "x" * 300, "x" * 300 + "1", "x" * 10**6)}
+    assert len(names) == 5 and max(map(len, names)) == MAX_COMMANDER_CHARS
+    assert replay_commander("x" * 245) == "bag_replay:" + "x" * 245  # 256: fits as it is
+    assert len(one_line("x" * (MAX_LINE_CHARS + 1))) == MAX_LINE_CHARS
+    assert one_line("x" * MAX_LINE_CHARS) == "x" * MAX_LINE_CHARS
+    assert len(one_line("\x1b" * MAX_LINE_CHARS)) == MAX_LINE_CHARS  # (escaped, then cut)
+    text = moves_text([((3,), "E", "N")] * 10**6)
+    assert len(text) <= MOVES_TEXT_CHARS + 30 and text.endswith("... (1000000 moves)")
+    assert len(moves_text([((1, 2), "N" * 10**6, "E")])) <= MOVES_TEXT_CHARS
 
 
 # -------------------------------------------------------------------- answers
