@@ -3,11 +3,14 @@ rooted at a state.
 
 :func:`plan_request` reads a :class:`PlanRequest` (the metric bounded and checked, the
 states read by :func:`~.states.read_state`, an empty start meaning the state the caller
-gives as ``current``) and plans it; :func:`describe_rooted_pip` describes the PIP rooted
-at a state — each element's name and the move it stands for (undone where the root's
-ideal holds it), the covers, the minimal inconsistent pairs and the ideal of a current
-state — for ``pip`` on the command line and ``~/get_pip`` alike, refusing a PIP of more
-than :data:`MAX_DESCRIBED_ELEMENTS` elements before anything is built.
+gives as ``current``) and plans it, with the moves' own durations when the request has
+them (metric ``time``: the earliest-start schedule,
+:attr:`~robot_pip_planner.planning.planner.Plan.timed`); :func:`describe_rooted_pip`
+describes the PIP rooted at a state — each element's name and the move it stands for
+(undone where the root's ideal holds it), the covers, the minimal inconsistent pairs
+and the ideal of a current state — for ``pip`` on the command line and ``~/get_pip``
+alike, refusing a PIP of more than :data:`MAX_DESCRIBED_ELEMENTS` elements before
+anything is built.
 
 Examples
 --------
@@ -16,6 +19,11 @@ Examples
 >>> p = plan_request(arm, PlanRequest(goal="{2}"), current=arm.home)
 >>> p.num_moves, p.metric
 (3, 'steps')
+>>> from robot_pip_planner.planning.duration_forms import parse_durations
+>>> t = plan_request(arm, PlanRequest(goal="{2}", metric="time", durations=parse_durations("linear:2..1")),
+...                  current=arm.home)
+>>> t.duration, t.timed.schedule.step_by_step_time
+(4.0, 4.0)
 >>> d = describe_rooted_pip(arm, "{2}")
 >>> d.root, d.names[0], str(d.moves[0]), d.covers[:2]
 ('ENEE', '(1,1)', 'links 4 N->E', [(1, 0), (2, 1)])
@@ -29,6 +37,7 @@ from typing import Any
 
 from ..errors import InvalidInputError
 from ..models.base import AnyModel, rooted_pip
+from ..planning.durations import Durations
 from ..planning.planner import Plan, check_metric, plan
 from ..poset.pip import PIP
 from ..text import excerpt
@@ -59,13 +68,16 @@ MAX_DESCRIBED_ELEMENTS = 200_000
 @dataclass(frozen=True)
 class PlanRequest:
     """A plan request: states in any notation of the model (``start`` ``None`` or
-    blank: the caller's current state), a metric name (empty: :data:`DEFAULT_METRIC`)
-    and the seconds of a move."""
+    blank: the caller's current state), a metric name (empty: :data:`DEFAULT_METRIC`),
+    the seconds of a move, and ``durations``: how long each move takes instead
+    (metric ``time`` only; read with :mod:`~robot_pip_planner.planning.duration_forms`;
+    ``None``: every move ``move_duration``)."""
 
     goal: str
     start: str | None = None
     metric: str = ""
     move_duration: float = 1.0
+    durations: Durations | None = None
 
 
 def read_metric(text: object) -> str:
@@ -88,7 +100,7 @@ def plan_request(model: AnyModel, request: PlanRequest, *, current: str) -> Plan
     metric = read_metric(request.metric)
     goal = read_state(model, request.goal, what="goal")
     start = current if is_blank(model, request.start) else read_state(model, request.start, what="start")
-    p = plan(model, start, goal, metric, move_duration=request.move_duration)
+    p = plan(model, start, goal, metric, move_duration=request.move_duration, durations=request.durations)
     if not math.isfinite(p.duration):
         raise InvalidInputError(f"the plan's duration, {p.num_steps} steps of {request.move_duration:g} s, "
                                 "is out of range: choose a smaller move duration")

@@ -7,7 +7,11 @@ takes the ideal ``B`` of the goal, and returns a :class:`Plan` for one metric:
 ``steps``  fewest steps of simultaneous moves: the normal cube path, ``d(B)`` steps.
 ``time``   least time with partial moves allowed (the l-infinity metric): the same
            ``d(B)`` steps, as a timed schedule where each move of step ``k`` runs
-           during ``[k-1, k] * move_duration``.
+           during ``[k-1, k] * move_duration``; with ``durations``
+           (:mod:`robot_pip_planner.planning.durations`), the earliest-start schedule
+           of moves of their own durations (:attr:`Plan.timed`,
+           :mod:`robot_pip_planner.planning.timed`), the steps staying those of the
+           normal cube path.
 ``euclidean``  the CAT(0) geodesic of the state complex (:mod:`robot_pip_planner.planning.euclidean`):
            ``euclidean_length`` and :attr:`Plan.euclidean`, every move with its interval
            of the path parameter; ``steps`` stay those of the normal cube path.
@@ -20,6 +24,10 @@ Examples
 (19, 10, 'NEESEENES')
 >>> [str(m) for m in p.steps[0]]
 ['links 9 E->N']
+>>> from robot_pip_planner.planning.duration_forms import parse_durations
+>>> t = plan(make_arm("strip", links=9), "home", "{1,4,7,9}", "time", durations=parse_durations("linear:2..1"))
+>>> t.duration, t.timed.schedule.step_by_step_time, t.to_json()["schedule"][0]
+(13.5, 14.5, {'links': [9], 'from': 'E', 'to': 'N', 'start': 0.0, 'end': 1.0})
 """
 from __future__ import annotations
 
@@ -27,7 +35,7 @@ import json
 import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
@@ -35,20 +43,16 @@ from ..errors import InvalidInputError
 from ..models.base import AnyModel, Feature, Geometry, Move
 from ..poset.intervals import Interval, count_linear_extensions, cube_path_arrays, normal_cube_path
 from .course import ArmCourse, ListCourse, StatesView, StepsView
+from .durations import Durations
 from .euclidean import EuclideanPath, euclidean_path
+from .timed import ScheduledMove, TimedPlan, timed_plan
 
-__all__ = ["METRICS", "Plan", "ScheduledMove", "check_metric", "plan", "plan_interval"]
+__all__ = ["METRICS", "TIMED_METRIC", "Plan", "ScheduledMove", "check_metric", "plan", "plan_interval"]
 
 #: The metrics :func:`plan` accepts.
 METRICS: tuple[str, ...] = ("moves", "steps", "time", "euclidean")
-
-
-class ScheduledMove(NamedTuple):
-    """A move and the time interval (seconds) during which it runs."""
-
-    move: Move
-    start: float
-    end: float
+#: The metric whose plans take ``durations``: the others count moves, steps or length.
+TIMED_METRIC = "time"
 
 
 @dataclass(frozen=True)
@@ -87,6 +91,9 @@ class Plan:
     features: Feature = Feature.NONE
     #: A state as JSON (the model's ``state_json``; default: the state's text).
     state_json: Callable[[str], object] | None = field(default=None, repr=False, compare=False)
+    #: The earliest-start schedule with the moves' own durations (metric ``time`` with
+    #: ``durations`` only; :attr:`steps` stay the normal cube path's).
+    timed: TimedPlan | None = field(default=None, repr=False, compare=False)
 
     @property
     def steps(self) -> StepsView:
@@ -105,17 +112,27 @@ class Plan:
 
     @property
     def duration(self) -> float:
-        """Seconds the returned schedule takes: one ``move_duration`` per step."""
+        """Seconds the returned schedule takes: one ``move_duration`` per step (with
+        :attr:`timed`: the least time, the length of its schedule)."""
+        if self.timed is not None:
+            return self.timed.schedule.length
         return len(self.steps) * self.move_duration
 
     @property
     def times(self) -> list[float]:
-        """Time (seconds from the start) at which each of :attr:`states` is reached."""
+        """Time (seconds from the start) at which each of :attr:`states` is reached when
+        the steps are executed one after the other (with :attr:`timed`: each step as long
+        as its slowest move)."""
+        if self.timed is not None:
+            return [0.0, *np.cumsum(self.timed.schedule.step_seconds).tolist()]
         return [k * self.move_duration for k in range(len(self.states))]
 
     @property
     def schedule(self) -> list[ScheduledMove]:
-        """Every move with its time interval: step ``k`` runs during ``[k-1, k] * move_duration``."""
+        """Every move with its time interval: step ``k`` runs during ``[k-1, k] * move_duration``
+        (with :attr:`timed`: the earliest-start schedule, in order of start)."""
+        if self.timed is not None:
+            return list(self.timed.scheduled_moves())
         d = self.move_duration
         return [ScheduledMove(m, k * d, (k + 1) * d) for k, step in enumerate(self.steps) for m in step]
 
@@ -140,6 +157,9 @@ class Plan:
             yield "]"
         if self.euclidean is not None:
             yield ', "schedule": ' + json.dumps(self.euclidean.schedule_json(), allow_nan=False)
+        if self.timed is not None:
+            yield ", " + json.dumps(self.timed.summary_json(), allow_nan=False)[1:-1] + ', "schedule": '
+            yield from self.timed.iter_schedule_json()
         yield "}"
 
 
@@ -183,22 +203,28 @@ def check_metric(metric: str, *, shown: str | None = None) -> str:
     return metric
 
 
-def _check_options(metric: str, move_duration: float) -> None:
+def _check_options(metric: str, move_duration: float, durations: Durations | None) -> None:
     check_metric(metric)
     if isinstance(move_duration, bool) or not isinstance(move_duration, (int, float)) or not (
         math.isfinite(move_duration) and move_duration > 0
     ):
         raise InvalidInputError(f"move duration must be a positive number of seconds, got {move_duration!r}")
+    if durations is not None and metric != TIMED_METRIC:
+        raise InvalidInputError(f"durations time the moves of the least-time schedule: they go with the metric "
+                                f"{TIMED_METRIC}, not {metric} (which does not depend on how long moves take)")
 
 
-def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_duration: float = 1.0) -> Plan:
+def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_duration: float = 1.0,
+         durations: Durations | None = None) -> Plan:
     """Plan an optimal motion of ``arm`` from ``start`` to ``goal`` for ``metric``.
 
     ``start`` and ``goal`` may be in any notation :meth:`Arm.parse_state` accepts.
+    ``durations`` (metric ``time`` only) gives every move its own duration instead of
+    ``move_duration``: the plan is then the earliest-start schedule (:attr:`Plan.timed`).
     Raises :class:`~robot_pip_planner.errors.InvalidInputError` on a bad state, metric
     or duration.
     """
-    _check_options(metric, move_duration)
+    _check_options(metric, move_duration, durations)
     a, b, iv = plan_interval(arm, start, goal)
     order, bounds = cube_path_arrays(iv)
     num_steps = len(bounds) - 1
@@ -208,6 +234,7 @@ def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_du
     if course.state(course.num_steps) != b:  # pragma: no cover - would be a bug in the PIP
         raise AssertionError(f"plan ends in {course.state(course.num_steps)!r}, not the goal {b!r}")
     count = count_linear_extensions(iv)  # None when too many to count quickly
+    timed = None if durations is None else timed_plan(arm, a, b, iv, durations, layers=(order, bounds))
     euclid = None
     if metric == "euclidean":
         normal = normal_cube_path(iv)
@@ -230,6 +257,7 @@ def plan(arm: AnyModel, start: str, goal: str, metric: str = "steps", *, move_du
         features=arm.features,
         course=course,
         state_json=arm.state_json,
+        timed=timed,
     )
 
 

@@ -29,9 +29,9 @@ Examples
 from __future__ import annotations
 
 import json
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -39,13 +39,31 @@ from ..models.base import AnyModel, ModelMove
 from ..models.moves import MoveArrays, MoveTable
 from ..poset.intervals import Interval
 from .durations import Durations, move_durations, uniform_durations
-from .planner import ScheduledMove, plan_interval
 from .schedule import Schedule, least_time_schedule
 
-__all__ = ["TimedPlan", "plan_least_time", "timed_plan"]
+__all__ = ["JSON_CHUNK_MOVES", "ScheduleRow", "ScheduledMove", "TimedPlan", "plan_least_time", "timed_plan"]
 
-#: Moves gathered into one piece of JSON text by :meth:`TimedPlan.iter_schedule_json`.
+#: Moves gathered into one piece of JSON text by :meth:`TimedPlan.iter_schedule_json`
+#: (and into one chunk of :meth:`TimedPlan.iter_rows`).
 JSON_CHUNK_MOVES = 4096
+
+
+class ScheduledMove(NamedTuple):
+    """A move and the time interval (seconds) during which it runs."""
+
+    move: Any
+    start: float
+    end: float
+
+
+class ScheduleRow(NamedTuple):
+    """A move of a schedule as text (``render(move)``), its interval and whether it is on
+    the critical chain (:meth:`TimedPlan.iter_rows`)."""
+
+    text: str
+    start: float
+    end: float
+    critical: bool
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,19 +100,41 @@ class TimedPlan:
         keys of the Euclidean metric's ``schedule``)."""
         return [{**m.move.to_json(), "start": m.start, "end": m.end} for m in self.scheduled_moves()]
 
+    def _texts(self, positions: np.ndarray, render: Callable[[Any], str],
+               cache: tuple[np.ndarray, list[str]] | None) -> list[str]:
+        """``render`` of the moves at ``positions``; ``cache``: the moves' key classes
+        (:meth:`~robot_pip_planner.models.moves.MoveTable.keys`) and each class's text."""
+        if cache is None:
+            return [render(self.move(p)) for p in positions.tolist()]
+        classes, texts = cache
+        return [texts[c] for c in classes[positions].tolist()]
+
+    def iter_rows(self, render: Callable[[Any], str], *, chunk: int | None = None) -> Iterator[list[ScheduleRow]]:
+        """Every move in order of start as a :class:`ScheduleRow`, in lists of ``chunk``
+        moves (default :data:`JSON_CHUNK_MOVES`); ``render`` is called once per distinct
+        move when the moves are arrays (an arm, a PIP file), so that plans of millions of
+        moves are written in seconds."""
+        s = self.schedule
+        order = s.by_start()
+        cache = None
+        if not isinstance(self.moves, list):
+            _, first, inverse = np.unique(self.moves.keys(), return_index=True, return_inverse=True)
+            cache = inverse.ravel(), [render(self.moves.move(j)) for j in first.tolist()]
+        size = chunk or JSON_CHUNK_MOVES
+        for lo in range(0, len(order), size):
+            idx = order[lo:lo + size]
+            yield [ScheduleRow(*row) for row in zip(self._texts(idx, render, cache), s.starts[idx].tolist(),
+                                                     s.ends[idx].tolist(), s.critical[idx].tolist(), strict=True)]
+
     def iter_schedule_json(self) -> Iterator[str]:
         """The JSON text of :meth:`schedule_json`, piece by piece (for plans of millions of
         moves); the pieces join to what ``json.dumps`` writes."""
         yield "["
-        buf: list[str] = []
         sep = ""
-        for m in self.scheduled_moves():
-            buf.append(json.dumps({**m.move.to_json(), "start": m.start, "end": m.end}, allow_nan=False))
-            if len(buf) == JSON_CHUNK_MOVES:
-                yield sep + ", ".join(buf)
-                buf, sep = [], ", "
-        if buf:
-            yield sep + ", ".join(buf)
+        for rows in self.iter_rows(lambda m: json.dumps(m.to_json())[:-1]):  # the move's object, unclosed
+            # a float's repr is its JSON (json.dumps writes float.__repr__; the schedule is finite)
+            yield sep + ", ".join(f'{r.text}, "start": {r.start!r}, "end": {r.end!r}}}' for r in rows)
+            sep = ", "
         yield "]"
 
     def critical_indices(self) -> list[int]:
@@ -153,5 +193,5 @@ def plan_least_time(model: AnyModel, start: str, goal: str, durations: Durations
     """The least-time plan of ``model`` from ``start`` to ``goal`` (any notation the model
     parses) with ``durations`` (default: every move ``move_duration`` seconds)."""
     d = uniform_durations(move_duration) if durations is None else durations
-    a, b, iv = plan_interval(model, start, goal)
-    return timed_plan(model, a, b, iv, d)
+    a, b = model.parse_state(start), model.parse_state(goal)
+    return timed_plan(model, a, b, model.interval_between(a, b), d)
