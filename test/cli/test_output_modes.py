@@ -2,10 +2,12 @@
 
 ``plan``, ``pip``, ``complex`` and ``geodesic`` (where it takes the model), each in text,
 ``--json``, ``--dot`` (``pip``) and ``--render`` (``plan``, ``pip``: a picture, and an
-animation for ``plan``), over the quadrant, strip and tunnel arms, a YAML system, a PIP
-file and the snake: each run keeps the CLI's contract (exit 0, or exit 2 with one
-``error:`` line; ``forked_cli``), and the runs that must answer answer with the right
-form: JSON objects with the keys of the arms, a Graphviz digraph, a picture file.
+animation for ``plan``), ``plan --metric time --durations`` in text, JSON and a Gantt
+chart, over the quadrant, strip and tunnel arms, a YAML system, a PIP file and the
+snake: each run keeps the CLI's contract (exit 0, or exit 2 with one ``error:`` line;
+``forked_cli``), and the runs that must answer answer with the right form: JSON objects
+with the keys of the arms, a Graphviz digraph, a picture file; the schedules are the
+core's own.
 """
 from __future__ import annotations
 
@@ -26,6 +28,17 @@ MODELS = {
     "pip": (["--pip", "example_pip"], "{a,b,d,e}"),
     "snake": (["--arm", "snake", "--links", "3", "--width", "2", "--columns", "3"], "home"),
 }
+#: Each kind of model: a duration model its moves take (``plan --metric time --durations``).
+DURATIONS = {
+    "quadrant": "linear:2..1*kind:corner=1,flip=0.5",
+    "strip": "links:3,1,2,0.5,1.5*kind:corner=1,flip=2",
+    "tunnel": "linear:1..3",
+    "system": "generator:pivot1@(5,0)=2,pivot2@(4,0)=0.25,1",
+    "pip": "element:b=2,c=0.5,0.25",
+    "snake": "2",
+}
+#: The keys ``--durations`` adds to a plan's JSON.
+TIMED_KEYS = {"durations", "least_time", "step_by_step_time", "gain", "critical_chain", "schedule"}
 PLAN_KEYS = {"arm", "width", "metric", "start", "goal", "num_moves", "num_steps", "duration",
              "euclidean_length", "optimal_move_sequences", "steps", "states"}
 PIP_KEYS = {"arm", "width", "root", "elements", "covers", "inconsistent_pairs"}
@@ -41,7 +54,8 @@ NO_GEOMETRY = {"system", "pip", "snake"}
 def _cases() -> list[tuple[str, str, str]]:
     out = []
     for model in MODELS:
-        out += [(model, "plan", mode) for mode in ("text", "json", "euclidean", "png", "gif")]
+        out += [(model, "plan", mode) for mode in ("text", "json", "euclidean", "png", "gif",
+                                                   "timed", "timed-json", "timed-png", "timed-gif")]
         out += [(model, "pip", mode) for mode in ("text", "json", "dot", "png")]
         out += [(model, "complex", mode) for mode in ("text", "json")]
     out += [("pip", "geodesic", mode) for mode in ("text", "json")]
@@ -60,25 +74,37 @@ def _argv(model: str, command: str, mode: str, picture: Path) -> list[str]:
         argv = ["geodesic", *options, "--start", "{a,c}", "--goal", goal]
     elif command == "plan":
         argv += ["--goal", goal] + (["--metric", "euclidean"] if mode == "euclidean" else [])
+        if mode.startswith("timed"):
+            argv += ["--metric", "time", "--durations", DURATIONS[model]]
     elif command == "pip" and mode == "png":
         argv += ["--goal", goal]
-    if mode in ("json", "dot"):
-        argv.append(f"--{mode}")
-    if mode in ("png", "gif"):
+    kind = mode.removeprefix("timed-")
+    if kind in ("json", "dot"):
+        argv.append(f"--{kind}")
+    if kind in ("png", "gif"):
         argv += ["--render", str(picture)]
     return argv
 
 
 @pytest.mark.parametrize("model,command,mode", _cases(), ids=["-".join(c) for c in _cases()])
 def test_every_command_and_output_mode(runner, tmp_path, model, command, mode):
-    picture = tmp_path / f"out.{mode}"
+    picture = tmp_path / f"out.{mode.removeprefix('timed-')}"
     run = runner.run(_argv(model, command, mode, picture))
     assert contract_violation(run) is None, (contract_violation(run), run.argv)
     if mode == "gif" and model in NO_GEOMETRY:  # an animation needs an arm's geometry
         assert run.status == 2 and "no arm geometry" in run.stderr, run.stderr
         return
+    if mode == "timed-gif":  # the Gantt chart is a picture; animations show the plan step by step
+        assert run.status == 2 and "Gantt chart" in run.stderr and not picture.exists(), run.stderr
+        return
     assert run.status == 0, run.stderr
-    if (mode in ("json", "euclidean") and command != "geodesic") or mode == "json":
+    if mode == "timed":
+        assert "least time" in run.stdout and "step by step" in run.stdout
+    elif mode == "timed-json":
+        out = json.loads(run.stdout)
+        assert set(out) >= PLAN_KEYS | TIMED_KEYS and out["metric"] == "time"
+        assert len(out["schedule"]) == out["num_moves"] and out["duration"] == out["least_time"]
+    elif (mode in ("json", "euclidean") and command != "geodesic") or mode == "json":
         if mode == "euclidean":
             run = runner.run(_argv(model, command, mode, picture) + ["--json"])
         out = json.loads(run.stdout)
@@ -90,7 +116,7 @@ def test_every_command_and_output_mode(runner, tmp_path, model, command, mode):
             assert len(out["states"]) == len(out["steps"]) + 1
     elif mode == "dot":
         assert run.stdout.startswith("digraph PIP {") and run.stdout.rstrip().endswith("}")
-    elif mode in ("png", "gif"):
+    elif mode in ("png", "gif", "timed-png"):
         assert picture.stat().st_size > 1000 and "wrote" in run.stderr
     else:
         assert run.stdout.strip() and "Traceback" not in run.stderr
@@ -115,3 +141,43 @@ def test_system_states_are_readable(runner):
     run = runner.run(["plan", *MODELS["system"][0], "--goal", MODELS["system"][1]])
     assert run.status == 0, run.stderr
     assert run.stdout.splitlines()[1] == "start 1 at (3,0) (4,0) (5,0) (6,0) (7,0)  ->  goal 1 at (6,0) (7,0) (5,1) (6,1) (7,1)"
+
+
+def _model(kind: str):
+    from robot_pip_planner.cli import build_parser
+    from robot_pip_planner.cli.common import model_from_args
+
+    return model_from_args(build_parser("plan").parse_args(["plan", *MODELS[kind][0], "--goal", "home"]))
+
+
+def _row(line: str) -> tuple[float, float, str, bool]:
+    start, end, move = line.split(maxsplit=2)
+    return float(start), float(end), move.removesuffix(" *"), move.endswith(" *")
+
+
+@pytest.mark.parametrize("kind", list(MODELS))
+def test_schedules_are_the_cores_own(runner, kind):
+    """Text and JSON of ``--durations`` against the core: the application layer's plan,
+    and the schedule of :func:`plan_least_time` (computed apart from the plan)."""
+    from robot_pip_planner.app.requests import PlanRequest, plan_request
+    from robot_pip_planner.planning.duration_forms import parse_durations
+    from robot_pip_planner.planning.timed import plan_least_time
+
+    options, goal = MODELS[kind]
+    argv = ["plan", *options, "--goal", goal, "--metric", "time", "--durations", DURATIONS[kind]]
+    out = json.loads(runner.run(argv + ["--json"]).stdout)
+    model, durations = _model(kind), parse_durations(DURATIONS[kind])
+    core = plan_request(model, PlanRequest(goal=goal, metric="time", durations=durations), current=model.home)
+    assert out == core.to_json()
+    tp = plan_least_time(model, model.home, goal, durations)
+    assert out["schedule"] == tp.schedule_json() and out["least_time"] == tp.schedule.length
+    assert out["critical_chain"] == tp.critical_indices() and out["step_by_step_time"] == tp.schedule.step_by_step_time
+    text = runner.run(argv).stdout.splitlines()
+    head = text.index("    start        end  move")
+    assert text[head - 2] == tp.summary_lines()[0] and text[head - 3] == f"durations {durations}"
+    rows = [_row(line) for line in text[head + 1:]]
+    moves = [str(m.move) for m in tp.scheduled_moves()]
+    assert [r[2] for r in rows] == moves and len(rows) == tp.schedule.num_moves
+    assert [r[3] for r in rows] == [i in set(out["critical_chain"]) for i in range(len(rows))]
+    for (start, end, _, _), js in zip(rows, out["schedule"], strict=True):
+        assert start == pytest.approx(js["start"], rel=1e-5) and end == pytest.approx(js["end"], rel=1e-5)
