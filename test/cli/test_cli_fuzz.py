@@ -9,7 +9,12 @@ process with limits on memory, CPU and wall time (``forked_cli``).  Every run mu
 0 or exit 2 with exactly one ``error:`` line and no traceback; every exit-0 plan and
 shortened path is replayed move by move on the independent geometric model of
 ``test/oracles/reference.py`` (legal moves, cubes, optimal length by breadth-first
-search), complexes are compared with it and geodesics checked against bounds.
+search), complexes are compared with it and geodesics checked against bounds.  Plans
+with ``--durations`` (or ``--durations-file``) are checked against the test's own
+rule: every move's seconds, the step-by-step time, the critical chain, the schedule
+replayed with partial moves (``test/oracles/timing.py``) and, for small plans, its
+length against an exhaustive search over event orders; a duration model the test
+knows to be wrong for the arm must be refused.
 
 ``demo`` and ``bag record``/``replay`` are only given arguments that fail before ROS
 starts (a real session is tested in ``test/ros``).
@@ -30,6 +35,9 @@ import pytest
 from bag_support import STORAGES, write_bag
 from forked_cli import ForkedCLI, contract_violation, scratch
 from oracles.reference import GeometricArm
+from oracles.timing import arm_seconds, event_search, replay_arm
+
+from robot_pip_planner.models.base import Move
 
 SEED = int(os.environ.get("CLI_FUZZ_SEED", "20261216"))
 CASES = 1200
@@ -84,6 +92,41 @@ def check_plan(opts: dict, out: dict) -> None:
     else:
         assert len(out["steps"]) == nx.shortest_path_length(steps, states[0], states[-1])
     assert math.isfinite(out["duration"]) and out["duration"] >= 0
+
+
+#: (seconds of each link, corner factor, flip factor): the test's own duration rule.
+Rule = tuple[list[float], float, float]
+#: Plans of at most this many moves with durations are checked against the exhaustive search.
+SEARCHED_MOVES = 6
+
+
+def check_schedule(opts: dict, out: dict) -> None:
+    """``out``'s schedule against the rule ``opts["durations"]`` (a :data:`Rule`)."""
+    link_seconds, corner, flip = opts["durations"]
+    m = model(opts["arm"], opts["links"], opts["width"])
+    sched = out["schedule"]
+
+    def seconds(links) -> float:
+        return arm_seconds(tuple(links), link_seconds, corner, flip)
+
+    def key(mv: dict) -> str:
+        return json.dumps({k: mv[k] for k in ("links", "from", "to")})
+
+    assert sorted(map(key, sched)) == sorted(key(mv) for step in out["steps"] for mv in step)
+    for mv in sched:
+        assert mv["end"] - mv["start"] == pytest.approx(seconds(mv["links"]), rel=1e-9), mv
+    least = max((mv["end"] for mv in sched), default=0.0)
+    assert out["least_time"] == out["duration"] == least
+    by_steps = math.fsum(max(seconds(mv["links"]) for mv in step) for step in out["steps"])
+    assert out["step_by_step_time"] == pytest.approx(by_steps, rel=1e-9) and least <= out["step_by_step_time"] + 1e-9
+    chain = [sched[i] for i in out["critical_chain"]]
+    assert not chain or (chain[0]["start"] == 0 and chain[-1]["end"] == least)
+    assert all(a["end"] == b["start"] for a, b in itertools.pairwise(chain))
+    items = [(Move(tuple(mv["links"]), mv["from"], mv["to"]), mv["start"], mv["end"]) for mv in sched]
+    replay_arm(m, out["start"], out["goal"], items, full_cubes=False)
+    if 0 < len(sched) <= SEARCHED_MOVES:
+        best = event_search(m, out["start"], out["goal"], seconds, monotone=True, bound=least * (1 + 1e-9))
+        assert best == pytest.approx(least, rel=1e-9), (best, least)
 
 
 def check_text_plan(opts: dict, text: str) -> None:
@@ -187,13 +230,77 @@ def state(r: random.Random, opts: dict | None) -> str:
                      "N" * 100_000, "{default: 0}", "É", "\n", "NNNNNNNNNNNNNNNNNNNNNNN", "{-1}", "{0}"])
 
 
+#: Seconds the rules are made of (sums of a few stay exact enough to compare).
+SECONDS = [0.25, 0.5, 1.0, 1.5, 2.0, 3.0]
+#: Duration models refused for every arm.
+BAD_DURATIONS = ["linear:2..0", "kind:corner=1", "element:a=1", "generator:hop=1", "", "  ", "nan", "inf", "-1",
+                 "0", "1e400", HUGE, "x" * 100_001, "1,2", "links:1,,2", "kind:corner=1,flip=1,corner=2", "*", "2*",
+                 "element:a=1*2", "linear:1..2..3", "1e-7", "links:" + ",".join(["1"] * 10_001), "1_0", "0x10"]
+
+
+def durations_rule(r: random.Random, n: int) -> tuple[str, object, Rule]:
+    """A valid duration model for an arm of ``n`` links: its text, its JSON and the rule.
+    At most one per-link term (the package takes each term's slower link of a corner)."""
+    link_seconds, corner, flip = [1.0] * n, 1.0, 1.0
+    terms, data = [], {}
+    if r.random() < 0.4:
+        x = r.choice(SECONDS)
+        corner, flip = corner * x, flip * x
+        terms.append(format(x, "g"))
+        data["seconds"] = x
+    form = r.choice(["links", "linear", None])
+    if form == "links":
+        link_seconds = [r.choice(SECONDS) for _ in range(n)]
+        terms.append("links:" + ",".join(format(x, "g") for x in link_seconds))
+        data["links"] = link_seconds
+    elif form == "linear":
+        base, tip = r.choice(SECONDS), r.choice(SECONDS)
+        link_seconds = [base + (tip - base) * i / (n - 1) for i in range(n)] if n > 1 else [base]
+        terms.append(f"linear:{base:g}..{tip:g}")
+        data["linear"] = [base, tip]
+    if r.random() < 0.5 or not terms:
+        c, fl = r.choice(SECONDS), r.choice(SECONDS)
+        corner, flip = corner * c, flip * fl
+        terms.append(f"kind:flip={fl:g},corner={c:g}" if r.random() < 0.3 else f"kind:corner={c:g},flip={fl:g}")
+        data["kind"] = {"corner": c, "flip": fl}
+    r.shuffle(terms)
+    return "*".join(terms), data, (link_seconds, corner, flip)
+
+
+def durations_options(r: random.Random, f: Files, links: int) -> tuple[list[str], Rule | None]:
+    """``--durations`` or ``--durations-file`` and the rule (``None``: to be refused)."""
+    if r.random() < 0.3:
+        bad = r.choice(BAD_DURATIONS + [f"links:{','.join(['1'] * (links + 1))}"])
+        if r.random() < 0.3:
+            return ["--durations-file", r.choice([*f.hostile.values(), f.write(f"bad{r.random()}.json", json.dumps(bad))])], None
+        return ["--durations", bad], None
+    text, data, rule = durations_rule(r, links)
+    kind = r.random()
+    if kind < 0.7:
+        return ["--durations", text], rule
+    if kind < 0.85:
+        return ["--durations-file", f.write(f"d{r.random()}.json", json.dumps(data if r.random() < 0.7 else text))], rule
+    yaml = "".join(f"{k}: {json.dumps(v)}\n" for k, v in data.items())  # JSON values are YAML flow values
+    return ["--durations-file", f.write(f"d{r.random()}.yaml", yaml)], rule
+
+
 def plan_case(r: random.Random, f: Files) -> tuple[list[str], dict | None]:
     argv, opts = arm_options(r, systems=r.random() < 0.1)
     if r.random() < 0.05:
         argv, opts = ["--system", r.choice([f.system, "hexagonal_robot"] + list(f.hostile.values()))], None
     argv = ["plan", *argv, "--start", state(r, opts), "--goal", state(r, opts)]
     metric = r.choice(["steps", "moves", "time", "euclidean", "steps", "bogus"])
-    argv += ["--metric", metric, "--move-duration", _number(r, ["1", "0.5", "2.25"])]
+    if r.random() < 0.35:  # the moves' own durations
+        timing, rule = durations_options(r, f, opts["links"] if opts else 9)
+        metric = "time" if r.random() < 0.85 else metric
+        argv += ["--metric", metric, *timing]
+        refused = rule is None or metric != "time" or r.random() < 0.05
+        if refused and rule is not None and metric == "time":
+            argv += ["--move-duration", "1"]
+        if opts is not None:
+            opts = {**opts, "durations": None if refused else rule}
+    else:
+        argv += ["--metric", metric, "--move-duration", _number(r, ["1", "0.5", "2.25"])]
     if r.random() < 0.7:
         argv.append("--json")
     if r.random() < 0.2:
@@ -367,8 +474,11 @@ def _verify(kind: str, extra, run) -> None:
     if run.status != 0:
         return
     if kind == "plan" and extra is not None:
+        assert extra.get("durations", ()) is not None, "a duration model that must be refused was accepted"
         if "--json" in run.argv:
             check_plan(extra, json.loads(run.stdout))
+            if "durations" in extra:
+                check_schedule(extra, json.loads(run.stdout))
         elif "--no-states" not in run.argv:
             check_text_plan(extra, run.stdout)
     elif kind == "shorten" and extra is not None and "--json" in run.argv:
