@@ -47,7 +47,7 @@ from .durations import Durations
 from .euclidean import EuclideanPath, euclidean_path
 from .timed import ScheduledMove, TimedPlan, timed_plan
 
-__all__ = ["METRICS", "TIMED_METRIC", "Plan", "ScheduledMove", "check_metric", "plan", "plan_interval"]
+__all__ = ["JSON_CHUNK_CHARS", "METRICS", "TIMED_METRIC", "Plan", "ScheduledMove", "check_metric", "plan", "plan_interval"]
 
 #: The metrics :func:`plan` accepts.
 METRICS: tuple[str, ...] = ("moves", "steps", "time", "euclidean")
@@ -169,17 +169,22 @@ _HEAD_KEYS = ("width", "metric", "start", "goal", "num_moves", "num_steps", "dur
 
 #: Pieces of JSON text gathered before :meth:`Plan.iter_json` hands them out.
 _CHUNK = 4096
+#: Characters after which :meth:`Plan.iter_json` hands out what it gathered, however few
+#: pieces (a step of QR_2000 may hold a thousand moves): what writing a plan holds at once.
+JSON_CHUNK_CHARS = 1 << 20
 
 
 def _joined(items: Iterator[str]) -> Iterator[str]:
-    """``", ".join(items)`` in chunks of :data:`_CHUNK` items."""
+    """``", ".join(items)`` in chunks of :data:`_CHUNK` items or about
+    :data:`JSON_CHUNK_CHARS` characters, whichever comes first."""
     buf: list[str] = []
-    sep = ""
+    size, sep = 0, ""
     for item in items:
         buf.append(item)
-        if len(buf) == _CHUNK:
+        size += len(item)
+        if len(buf) == _CHUNK or size >= JSON_CHUNK_CHARS:
             yield sep + ", ".join(buf)
-            buf, sep = [], ", "
+            buf, size, sep = [], 0, ", "
     if buf:
         yield sep + ", ".join(buf)
 

@@ -100,26 +100,28 @@ class TimedPlan:
         keys of the Euclidean metric's ``schedule``)."""
         return [{**m.move.to_json(), "start": m.start, "end": m.end} for m in self.scheduled_moves()]
 
-    def _texts(self, positions: np.ndarray, render: Callable[[Any], str],
-               cache: tuple[np.ndarray, list[str]] | None) -> list[str]:
-        """``render`` of the moves at ``positions``; ``cache``: the moves' key classes
-        (:meth:`~robot_pip_planner.models.moves.MoveTable.keys`) and each class's text."""
-        if cache is None:
-            return [render(self.move(p)) for p in positions.tolist()]
-        classes, texts = cache
-        return [texts[c] for c in classes[positions].tolist()]
+    def _texts(self, positions: np.ndarray, render: Callable[[Any], str], cache: dict[int, str]) -> list[str]:
+        """``render`` of the moves at ``positions``; ``cache`` maps the keys of the moves
+        rendered so far (:meth:`~robot_pip_planner.models.moves.MoveTable.keys`: equal keys,
+        equal moves) to their texts."""
+        if isinstance(self.moves, list):
+            return [render(self.moves[p]) for p in positions.tolist()]
+        out = []
+        for p, key in zip(positions.tolist(), self.moves.take(positions).keys().tolist(), strict=True):
+            text = cache.get(key)
+            if text is None:
+                text = cache[key] = render(self.moves.move(p))
+            out.append(text)
+        return out
 
     def iter_rows(self, render: Callable[[Any], str], *, chunk: int | None = None) -> Iterator[list[ScheduleRow]]:
         """Every move in order of start as a :class:`ScheduleRow`, in lists of ``chunk``
         moves (default :data:`JSON_CHUNK_MOVES`); ``render`` is called once per distinct
         move when the moves are arrays (an arm, a PIP file), so that plans of millions of
-        moves are written in seconds."""
+        moves are written in seconds, and the work beyond the schedule is one chunk's."""
         s = self.schedule
         order = s.by_start()
-        cache = None
-        if not isinstance(self.moves, list):
-            _, first, inverse = np.unique(self.moves.keys(), return_index=True, return_inverse=True)
-            cache = inverse.ravel(), [render(self.moves.move(j)) for j in first.tolist()]
+        cache: dict[int, str] = {}
         size = chunk or JSON_CHUNK_MOVES
         for lo in range(0, len(order), size):
             idx = order[lo:lo + size]

@@ -120,3 +120,18 @@ def test_the_application_layer_plans_with_durations():
                      (parse_durations("element:a=1"), "need moves named by element")):
         with pytest.raises(InvalidInputError, match=why):
             plan_request(arm, PlanRequest(goal="ENNESE", metric="time", durations=bad), current=arm.home)
+
+
+def test_pieces_stay_short_however_big_the_steps(monkeypatch):
+    """A piece of the JSON holds at most about JSON_CHUNK_CHARS characters (plus the step
+    or the chunk of schedule that passes them), so writing a plan never holds it whole."""
+    arm = make_arm("quadrant", 60)
+    d = parse_durations("linear:2..1")
+    whole = json.dumps(plan(arm, "home", "N" * 60, TIMED_METRIC, durations=d).to_json(), allow_nan=False)
+    monkeypatch.setattr(planner_module, "JSON_CHUNK_CHARS", 2000)
+    monkeypatch.setattr(timed_module, "JSON_CHUNK_MOVES", 20)
+    p = plan(arm, "home", "N" * 60, TIMED_METRIC, durations=d)
+    longest_step = max(len(s) for s in p.course.iter_step_json())
+    pieces = list(p.iter_json())
+    assert "".join(pieces) == whole and len(whole) > 100 * 2000
+    assert max(map(len, pieces)) <= 2 * 2000 + longest_step and len(pieces) > len(whole) // 4000
