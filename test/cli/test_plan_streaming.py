@@ -16,12 +16,13 @@ README = Path(__file__).resolve().parents[2] / "README.md"
 
 def _readme_plan_examples() -> list[tuple[str, str]]:
     """``(command, output)`` of every complete ``robot-pip-planner plan`` example in
-    the README's console blocks (those without an elided ``...`` line)."""
+    the README's console blocks (those without an elided ``...`` line, a redirection or
+    a pipe: ``test_readme`` runs those in their blocks)."""
     out = []
     for block in re.findall(r"```console\n(.*?)```", README.read_text(), flags=re.S):
         for chunk in re.split(r"^(?=\$ )", block, flags=re.M):
             command, _, output = chunk.partition("\n")
-            if command.startswith("$ robot-pip-planner plan ") and "..." not in output.splitlines() and ">" not in command \
+            if command.startswith("$ robot-pip-planner plan ") and "..." not in output.splitlines() and not {">", "|"} & set(command) \
                     and not output.startswith("error:"):
                 out.append((command[2:], output))
     return out
