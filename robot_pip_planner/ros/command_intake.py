@@ -21,20 +21,22 @@ from collections import OrderedDict
 from collections.abc import Callable
 from typing import Any
 
+from rclpy.qos import QoSProfile
 from robot_pip_planner_interfaces.msg import MoveCommand
 
-from ..app.arm_rules import Rejection, check_sizes
 from ..app.protocol import Command
 from ..app.simulated_arm import AnswerBudget, SimulatedArm
-from .conversions import command_from_msg
+from .command_wire import Unreadable, read_command
+from .qos import PLANNER_COMMAND_QOS, SHARED_COMMAND_QOS
 
 __all__ = ["COMMAND_TOPICS", "DRAIN_BATCH", "KEPT_COPIES", "PLANNER_COMMAND_TOPIC", "CommandIntake", "Copies"]
 
 #: The planner's own command topic (relative), beside the shared ``arm/move_command``.
 PLANNER_COMMAND_TOPIC = "arm/planner/move_command"
 
-#: Every topic the arm takes commands from, each with a queue of its own.
-COMMAND_TOPICS: tuple[str, ...] = ("arm/move_command", PLANNER_COMMAND_TOPIC)
+#: Every topic the arm takes commands from, each with a queue of its own (its QoS).
+COMMAND_TOPICS: dict[str, QoSProfile] = {"arm/move_command": SHARED_COMMAND_QOS,
+                                         PLANNER_COMMAND_TOPIC: PLANNER_COMMAND_QOS}
 
 #: Messages a subscription's callback takes from its queue at most (the first included).
 DRAIN_BATCH = 256
@@ -44,13 +46,20 @@ KEPT_COPIES = 256
 
 
 class Copies:
-    """The last :data:`KEPT_COPIES` commands handled and the topic each came from, to drop
-    their copies from the other topics (a command sent twice on one topic is answered
-    twice, as the protocol says: the second time as a duplicate or stale).
+    """The last :data:`KEPT_COPIES` commands remembered and the topic each came from, to
+    drop their copies from the other topics (a command sent twice on one topic is
+    answered twice, as the protocol says: the second time as a duplicate or stale).
+
+    The intake remembers the commands the arm accepted and those from the planner's
+    topic: a rejected command changed nothing, so a copy of one from the shared topic is
+    simply rejected again (and answered again, from its topic's budget), and the
+    rejections of a flood cost no more than a look-up here.
 
     >>> c = Copies(); cmd = Command("p", 1, "E", (), 0.0)
-    >>> c.seen(cmd, "a"), c.seen(cmd, "b"), c.seen(cmd, "a"), c.seen(cmd._replace(duration=1.0), "b")
-    (False, True, False, False)
+    >>> c.seen(cmd, "a"), c.remember(cmd, "a"), c.seen(cmd, "b"), c.seen(cmd, "a")
+    (False, None, True, False)
+    >>> c.seen(cmd._replace(duration=1.0), "b")
+    False
     """
 
     def __init__(self, keep: int = KEPT_COPIES) -> None:
@@ -58,24 +67,24 @@ class Copies:
         self._keep = keep
 
     def seen(self, command: Command, topic: str) -> bool:
-        """Whether ``command`` is a copy, from ``topic``, of one handled from another
-        topic; remembers it if not."""
+        """Whether ``command`` is a copy, from ``topic``, of one remembered from another topic."""
+        known = self._kept.get((command.commander, command.sequence))
+        return known is not None and known[1] != topic and known[0] == command
+
+    def remember(self, command: Command, topic: str) -> None:
+        """Remember ``command``, from ``topic`` (the oldest beyond :data:`KEPT_COPIES` is forgotten)."""
         key = (command.commander, command.sequence)
-        known = self._kept.get(key)
-        if known is not None and known[0] == command and known[1] != topic:
-            return True
         self._kept[key] = (command, topic)
         self._kept.move_to_end(key)
         while len(self._kept) > self._keep:
             self._kept.popitem(last=False)
-        return False
 
 
 class CommandIntake:
     """Feeds ``arm`` from one subscription of ``node`` per topic of :data:`COMMAND_TOPICS`
     (``make_budget()``: each topic's answer budget); callbacks run under ``arm.lock``."""
 
-    def __init__(self, node: Any, arm: SimulatedArm, *, qos: Any, callback_group: Any = None,
+    def __init__(self, node: Any, arm: SimulatedArm, *, callback_group: Any = None,
                  make_budget: Callable[[], AnswerBudget] = AnswerBudget,
                  on_error: Callable[[str], None] = lambda _text: None) -> None:
         self.arm = arm
@@ -83,45 +92,43 @@ class CommandIntake:
         self.budgets: dict[str, AnswerBudget] = {}
         self._on_error = on_error
         self._subscriptions = []
-        for topic in COMMAND_TOPICS:
+        for topic, qos in COMMAND_TOPICS.items():
             budget = self.budgets[topic] = make_budget()
             holder: list[Any] = []
             sub = node.create_subscription(MoveCommand, topic, self._callback(holder, budget, topic), qos,
-                                           callback_group=callback_group)
+                                           callback_group=callback_group, raw=True)
             holder.append(sub)
             self._subscriptions.append(sub)
 
-    def _callback(self, holder: list[Any], budget: AnswerBudget, topic: str) -> Callable[[MoveCommand], None]:
-        def on_message(msg: MoveCommand) -> None:
-            self.take(msg, budget, topic)
+    def _callback(self, holder: list[Any], budget: AnswerBudget, topic: str) -> Callable[[bytes], None]:
+        def on_message(data: bytes) -> None:
+            self.take(data, budget, topic)
+            handle, msg_type = holder[0].handle, holder[0].msg_type
             for _ in range(DRAIN_BATCH - 1):
-                more = _take_one(holder[0])
-                if more is None:
+                with handle:  # what rclpy's executor does for one callback, without its overhead
+                    taken = handle.take_message(msg_type, True)
+                if taken is None:
                     return
-                self.take(more, budget, topic)
+                self.take(taken[0], budget, topic)
         return on_message
 
-    def take(self, msg: MoveCommand, budget: AnswerBudget, topic: str) -> None:
-        """One message: bounded, converted, handed to the arm (or dropped as a copy)."""
+    def take(self, data: bytes, budget: AnswerBudget, topic: str) -> None:
+        """One serialized message: read and bounded (:func:`~.command_wire.read_command`),
+        handed to the arm (or dropped as a copy)."""
         arm = self.arm
         try:
             with arm.lock:
                 try:
-                    check_sizes(msg.commander, msg.expected_state, len(msg.moves), links=arm.model.size,
-                                state_chars=arm.model.max_state_chars)
-                except Rejection as r:
-                    arm.refuse(Command(str(msg.commander), int(msg.sequence), "", (), 0.0), r, budget)
+                    command = read_command(data, links=arm.model.size, state_chars=arm.model.max_state_chars)
+                except Unreadable as r:
+                    arm.refuse(Command(r.commander, r.sequence, "", (), 0.0), r, budget)
                     return
-                command = command_from_msg(msg)
-                if not self.copies.seen(command, topic):
-                    arm.handle(command, budget)
+                if self.copies.seen(command, topic):
+                    return
+                rejected = arm.rejected
+                arm.handle(command, budget)
+                if arm.rejected == rejected or topic == PLANNER_COMMAND_TOPIC:
+                    self.copies.remember(command, topic)
         except Exception as exc:
-            self._on_error(f"command {int(msg.sequence)} failed: {exc!r}")
+            self._on_error(f"a command from {topic} failed: {exc!r}")
 
-
-def _take_one(subscription: Any) -> MoveCommand | None:
-    """The next message waiting in ``subscription``'s queue, or ``None``.  (What rclpy's
-    executor does for one callback; taking a batch in one callback spares its overhead.)"""
-    with subscription.handle:
-        taken = subscription.handle.take_message(subscription.msg_type, subscription.raw)
-    return None if taken is None else taken[0]

@@ -12,8 +12,14 @@
                    liveliness changes only to a reader that requests a finite lease, and
                    only writers that offer one at most that long match it: an arm driver
                    must offer a lease of at most ``PLANNER_LEASE`` seconds.
-``COMMAND_QOS``    reliable, volatile: commands and their statuses are never dropped
-                   between live peers, and never replayed to a late joiner.
+``COMMAND_QOS``    reliable, volatile, keep-last :data:`COMMAND_DEPTH`: commands and
+                   their statuses are not dropped between live peers that keep up,
+                   and never replayed to a late joiner.
+``SHARED_COMMAND_QOS``, ``PLANNER_COMMAND_QOS``  the arm's two command queues
+                   (:mod:`robot_pip_planner.ros.command_intake`): ``COMMAND_QOS`` with
+                   :data:`SHARED_COMMAND_DEPTH` and :data:`PLANNER_COMMAND_DEPTH`.  A
+                   flood faster than the arm fills the keep-last queue, and DDS drops
+                   its oldest commands, on that topic only.
 ``SERVICE_QOS``    the planner's services: reliable, volatile, a queue of
                    :data:`SERVICE_DEPTH` requests (rclpy's default keeps 10, and drops
                    requests of many clients calling at once).
@@ -30,11 +36,16 @@ __all__ = [
                        "ARM_ASSERT_PERIOD",
                        "ARM_LEASE",
                        "ARM_STATE_QOS",
+                       "COMMAND_DEPTH",
                        "COMMAND_QOS",
                        "PLANNER_ARM_STATE_QOS",
+                       "PLANNER_COMMAND_DEPTH",
+                       "PLANNER_COMMAND_QOS",
                        "PLANNER_LEASE",
                        "SERVICE_DEPTH",
                        "SERVICE_QOS",
+                       "SHARED_COMMAND_DEPTH",
+                       "SHARED_COMMAND_QOS",
                        "STATE_QOS",
 ]
 
@@ -70,6 +81,25 @@ SERVICE_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=SERVICE_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 
+#: Messages a command or status topic's reader and writer keep (keep-last).
+COMMAND_DEPTH = 100
+
+#: Commands the arm's queue of the shared ``arm/move_command`` holds: in a flood faster
+#: than the arm, DDS drops the oldest (and a deeper queue only delays the newest more).
+SHARED_COMMAND_DEPTH = 100
+
+#: Commands the arm's queue of the planner's own ``arm/planner/move_command`` holds
+#: (the planner has one command out at a time).
+PLANNER_COMMAND_DEPTH = 100
+
 COMMAND_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=100,
+    history=HistoryPolicy.KEEP_LAST, depth=COMMAND_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+
+SHARED_COMMAND_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=SHARED_COMMAND_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+
+PLANNER_COMMAND_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=PLANNER_COMMAND_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)

@@ -104,7 +104,7 @@ class SimArmNode(ServedNode):
         self.create_timer(ARM_ASSERT_PERIOD, self._assert_alive, callback_group=group)
         self.create_timer(REJECTION_LOG_PERIOD, self._log_rejections, callback_group=group)
         self.create_timer(PERSIST_RETRY_PERIOD, self._retry_save, callback_group=group)
-        self._intake = CommandIntake(self, self.arm, qos=COMMAND_QOS, callback_group=group,
+        self._intake = CommandIntake(self, self.arm, callback_group=group,
                                      make_budget=lambda: AnswerBudget(self._answers),
                                      on_error=lambda text: self.get_logger().error(text, throttle_duration_sec=1.0))
         DiagnosticsPublisher(self, self._diagnostics, callback_group=group)
