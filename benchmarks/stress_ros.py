@@ -23,6 +23,7 @@ import argparse
 import math
 import os
 import random
+import re
 import subprocess
 import sys
 import threading
@@ -41,6 +42,9 @@ from robot_pip_planner.models.arms import make_arm  # noqa: E402
 from robot_pip_planner.planning.planner import plan  # noqa: E402
 
 ARM = make_arm("strip", 9)
+#: The goal (from home, and back) run before and during the flood phase.
+FLOOD_GOAL = "{1,4,7,9}"
+FLOOD_STEPS = len(plan(ARM, ARM.parse_state("home"), FLOOD_GOAL).steps)
 IN_FLIGHT = 8
 STATUS_TIMEOUT = 10.0
 NS = f"/stress_{os.getpid()}"
@@ -245,6 +249,104 @@ def phase_bursts(clients: int, burst: int, rng: random.Random) -> tuple[Counter,
     return counts, times
 
 
+class ArmCounters:
+    """The sim arm's latest counters from ``/diagnostics``."""
+
+    def __init__(self, client: Client) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        from robot_pip_planner.ros.diagnostics import DIAGNOSTICS_TOPIC, values
+
+        self.latest: dict[str, str] = {}
+        self.fresh = threading.Event()
+
+        def on_array(msg) -> None:
+            for status in msg.status:
+                if status.name == f"{NS}/sim_arm":
+                    self.latest = values(status)
+                    self.fresh.set()
+
+        client.node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, on_array, 10)
+
+    def now(self) -> tuple[int, int]:
+        """(commands rejected, rejections unanswered), from a report newer than this call."""
+        self.fresh.clear()
+        if not self.fresh.wait(10):
+            raise RuntimeError("no diagnostics from the arm")
+        return int(self.latest["commands rejected"]), int(self.latest["rejections unanswered"])
+
+
+def timed_goals(client: Client, until, least: int) -> tuple[list[float], list[int], list[str]]:
+    """Goals home <-> FLOOD_GOAL through the planner's ``~/execute``, at least ``least``
+    and on while ``until()``: their seconds, replans and failures."""
+    from rclpy.action import ActionClient
+    from robot_pip_planner_interfaces.action import ExecutePlan
+
+    action = ActionClient(client.node, ExecutePlan, f"{NS}/robot_pip_planner/execute")
+    if not action.wait_for_server(timeout_sec=30):
+        raise RuntimeError("no ~/execute")
+    seconds: list[float] = []
+    replans: list[int] = []
+    failures: list[str] = []
+    while len(seconds) < least or until():
+        goal = (FLOOD_GOAL, "home")[len(seconds) % 2]
+        done = threading.Event()
+        answer: list = []
+
+        def accepted(future, done=done, answer=answer) -> None:
+            answer.append(future.result().get_result_async())
+            answer[0].add_done_callback(lambda _f: done.set())
+
+        t0 = time.monotonic()
+        action.send_goal_async(ExecutePlan.Goal(goal=goal)).add_done_callback(accepted)
+        if not done.wait(120):
+            raise RuntimeError("a goal did not end within 120 s")
+        result = answer[0].result().result
+        seconds.append(time.monotonic() - t0)
+        found = re.search(r"\((\d+) replans\)", result.message)
+        replans.append(int(found.group(1)) if found else 0)
+        if not result.success:
+            failures.append(result.message)
+    return seconds, replans, failures
+
+
+def phase_flood(client: Client, seconds: float) -> None:
+    """Goals before and during a flood of ``seconds`` s of rejected commands on the shared
+    ``arm/move_command`` from a separate process (``test/ros/flood_publisher.py``)."""
+    counters = ArmCounters(client)
+    quiet, quiet_replans, quiet_failures = timed_goals(client, lambda: False, 4)
+    rejected0, unanswered0 = counters.now()
+    flood = subprocess.Popen([sys.executable, str(ROOT / "test" / "ros" / "flood_publisher.py"),
+                              f"{NS}/arm/move_command", "--seconds", str(seconds)],
+                             stdout=subprocess.PIPE, text=True, stdin=subprocess.DEVNULL)
+    try:
+        if flood.stdout is None or flood.stdout.readline().strip() != "flooding":
+            raise RuntimeError("the flood publisher did not start")
+        t0 = time.monotonic()
+        time.sleep(1.0)
+        during, replans, failures = timed_goals(client, lambda: flood.poll() is None, 1)
+        published = flood.stdout.read()
+        took = time.monotonic() - t0
+        load = os.getloadavg()[0]
+        flood.wait(30)
+    finally:
+        if flood.poll() is None:
+            stop_process(flood)
+    rejected1, unanswered1 = counters.now()
+    rejected, unanswered = rejected1 - rejected0, unanswered1 - unanswered0
+    rate = re.search(r"(\d+)/s", published)
+    print(f"flood of {seconds:g} s on arm/move_command (load average {load:.1f}): publisher "
+          f"{rate.group(1) if rate else '?'}/s, the arm handled {rejected / seconds:.0f}/s "
+          f"({rejected} rejected: {rejected - unanswered} answered, {unanswered} unanswered)")
+    for name, times, plans, failed in (("goals before the flood", quiet, quiet_replans, quiet_failures),
+                                       ("goals during the flood", during, replans, failures)):
+        print(f"  {name}: {len(times)}, {FLOOD_STEPS} steps each, p50 {percentile(times, 0.5):.2f} s, "
+              f"max {max(times):.2f} s, {sum(plans)} replans, {len(failed)} failed"
+              + (f" ({failed[0]})" if failed else ""), flush=True)
+    if took < seconds * 0.5:
+        raise RuntimeError("the flood ended early")
+
+
 def report(name: str, counts: Counter, times: list[float], seconds: float) -> None:
     kinds = ", ".join(f"{k}: {v}" for k, v in sorted(counts.items()))
     print(f"{name:<34} {len(times):>6} {seconds:>7.1f} {percentile(times, 0.5):>8.2f} "
@@ -258,6 +360,8 @@ def main() -> int:
     ap.add_argument("--clients", type=int, default=4)
     ap.add_argument("--burst", type=int, default=200)
     ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--flood-seconds", type=float, default=25.0, help="the flood phase (0: none)")
+    ap.add_argument("--flood-only", action="store_true", help="only the flood phase")
     args = ap.parse_args()
     from domain_coordinator import domain_id
     from robot_pip_planner_interfaces.srv import PlanPath
@@ -280,7 +384,7 @@ def main() -> int:
             print(f"stress of {NS}: strip arm, 9 links; load average {os.getloadavg()[0]:.1f} "
                   f"on {os.cpu_count()} CPUs")
             print(f"{'phase':<34} {'calls':>6} {'s':>7} {'p50 ms':>8} {'p99 ms':>8} {'max ms':>8}  answers")
-            for name, run in (
+            for name, run in () if args.flood_only else (
                     (f"PlanPath/GetPip, {IN_FLIGHT} in flight", lambda: phase_requests(client, args.requests, rng)),
                     ("MoveCommands, one at a time", lambda: phase_commands(client, args.commands, rng)),
                     (f"{args.clients} clients x {args.burst} plans at once",
@@ -288,6 +392,8 @@ def main() -> int:
                 t0 = time.monotonic()
                 counts, times = run()
                 report(name, counts, times, time.monotonic() - t0)
+            if args.flood_seconds > 0:
+                phase_flood(client, args.flood_seconds)
             after = (rss_mb(planner.pid), rss_mb(arm.pid))
             alive = planner.poll() is None and arm.poll() is None
             print(f"RSS planner {before[0]:.1f} -> {after[0]:.1f} MB, sim arm {before[1]:.1f} -> "

@@ -17,7 +17,6 @@ before its moves are converted (:func:`~robot_pip_planner.app.arm_rules.check_si
 """
 from __future__ import annotations
 
-from collections import OrderedDict
 from collections.abc import Callable
 from typing import Any
 
@@ -46,38 +45,33 @@ KEPT_COPIES = 256
 
 
 class Copies:
-    """The last :data:`KEPT_COPIES` commands remembered and the topic each came from, to
-    drop their copies from the other topics (a command sent twice on one topic is
-    answered twice, as the protocol says: the second time as a duplicate or stale).
-
-    The intake remembers the commands the arm accepted and those from the planner's
-    topic: a rejected command changed nothing, so a copy of one from the shared topic is
-    simply rejected again (and answered again, from its topic's budget), and the
-    rejections of a flood cost no more than a look-up here.
+    """The last :data:`KEPT_COPIES` commands handled (at least; at most twice as many) and
+    the topic each came from, to drop their copies from the other topics (a command sent
+    twice on one topic is answered twice, as the protocol says: the second time as a
+    duplicate or stale).  Two generations of plain dictionaries, the older dropped whole
+    when the newer is full: a flood's commands cost two look-ups and a store each.
 
     >>> c = Copies(); cmd = Command("p", 1, "E", (), 0.0)
-    >>> c.seen(cmd, "a"), c.remember(cmd, "a"), c.seen(cmd, "b"), c.seen(cmd, "a")
-    (False, None, True, False)
-    >>> c.seen(cmd._replace(duration=1.0), "b")
-    False
+    >>> c.seen(cmd, "a"), c.seen(cmd, "b"), c.seen(cmd, "a"), c.seen(cmd._replace(duration=1.0), "b")
+    (False, True, False, False)
     """
 
     def __init__(self, keep: int = KEPT_COPIES) -> None:
-        self._kept: OrderedDict[tuple[str, int], tuple[Command, str]] = OrderedDict()
+        self._new: dict[tuple[str, int], tuple[Command, str]] = {}
+        self._old: dict[tuple[str, int], tuple[Command, str]] = {}
         self._keep = keep
 
     def seen(self, command: Command, topic: str) -> bool:
-        """Whether ``command`` is a copy, from ``topic``, of one remembered from another topic."""
-        known = self._kept.get((command.commander, command.sequence))
-        return known is not None and known[1] != topic and known[0] == command
-
-    def remember(self, command: Command, topic: str) -> None:
-        """Remember ``command``, from ``topic`` (the oldest beyond :data:`KEPT_COPIES` is forgotten)."""
+        """Whether ``command`` is a copy, from ``topic``, of one handled from another
+        topic; remembers it if not."""
         key = (command.commander, command.sequence)
-        self._kept[key] = (command, topic)
-        self._kept.move_to_end(key)
-        while len(self._kept) > self._keep:
-            self._kept.popitem(last=False)
+        known = self._new.get(key) or self._old.get(key)
+        if known is not None and known[1] != topic and known[0] == command:
+            return True
+        self._new[key] = (command, topic)
+        if len(self._new) >= self._keep:
+            self._old, self._new = self._new, {}
+        return False
 
 
 class CommandIntake:
@@ -123,12 +117,8 @@ class CommandIntake:
                 except Unreadable as r:
                     arm.refuse(Command(r.commander, r.sequence, "", (), 0.0), r, budget)
                     return
-                if self.copies.seen(command, topic):
-                    return
-                rejected = arm.rejected
-                arm.handle(command, budget)
-                if arm.rejected == rejected or topic == PLANNER_COMMAND_TOPIC:
-                    self.copies.remember(command, topic)
+                if not self.copies.seen(command, topic):
+                    arm.handle(command, budget)
         except Exception as exc:
             self._on_error(f"a command from {topic} failed: {exc!r}")
 
