@@ -10,7 +10,15 @@ namespace of their own, then
    state (the planner's moves), wrong expected states, illegal and empty moves, negative,
    huge and non-finite durations, repeated and stale sequence numbers; each waits for its
    ``arm/command_status``;
-3. ``--clients`` (4) client nodes, each firing ``--burst`` (200) plans at once.
+3. ``--clients`` (4) client nodes, each firing ``--burst`` (200) plans at once;
+4. a flood of ``--flood-seconds`` (25) s: a separate process
+   (``test/ros/flood_publisher.py``) publishes commands the arm rejects on the shared
+   ``arm/move_command`` as fast as it can, from 50 commanders, while goals home <->
+   ``{1,4,7,9}`` run one after another; before it, 4 such goals on the quiet arm.
+   It prints the publisher's rate, the rate the arm handled (its ``/diagnostics``
+   counters), the rejections answered and unanswered, the arm's CPU time per command,
+   and the goals' times and replans before and during the flood (``--flood-only``:
+   this phase alone).
 
 It prints per phase the answers by kind, p50 / p99 / max latency and the resident memory
 (VmRSS) of both nodes before and after, and fails if a node died or an answer was lost.
@@ -310,12 +318,20 @@ def timed_goals(client: Client, until, least: int) -> tuple[list[float], list[in
     return seconds, replans, failures
 
 
-def phase_flood(client: Client, seconds: float) -> None:
+def cpu_seconds(pid: int) -> float:
+    """User and system CPU time of process ``pid`` so far."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def phase_flood(client: Client, seconds: float, arm_pid: int) -> None:
     """Goals before and during a flood of ``seconds`` s of rejected commands on the shared
-    ``arm/move_command`` from a separate process (``test/ros/flood_publisher.py``)."""
+    ``arm/move_command`` from a separate process (``test/ros/flood_publisher.py``), and
+    the arm's CPU time per command handled."""
     counters = ArmCounters(client)
     quiet, quiet_replans, quiet_failures = timed_goals(client, lambda: False, 4)
     rejected0, unanswered0 = counters.now()
+    cpu0 = cpu_seconds(arm_pid)
     flood = subprocess.Popen([sys.executable, str(ROOT / "test" / "ros" / "flood_publisher.py"),
                               f"{NS}/arm/move_command", "--seconds", str(seconds)],
                              stdout=subprocess.PIPE, text=True, stdin=subprocess.DEVNULL)
@@ -333,11 +349,13 @@ def phase_flood(client: Client, seconds: float) -> None:
         if flood.poll() is None:
             stop_process(flood)
     rejected1, unanswered1 = counters.now()
+    cpu = cpu_seconds(arm_pid) - cpu0
     rejected, unanswered = rejected1 - rejected0, unanswered1 - unanswered0
     rate = re.search(r"(\d+)/s", published)
     print(f"flood of {seconds:g} s on arm/move_command (load average {load:.1f}): publisher "
           f"{rate.group(1) if rate else '?'}/s, the arm handled {rejected / seconds:.0f}/s "
-          f"({rejected} rejected: {rejected - unanswered} answered, {unanswered} unanswered)")
+          f"({rejected} rejected: {rejected - unanswered} answered, {unanswered} unanswered); the arm's CPU "
+          f"{cpu / took:.0%} of a core, {cpu / max(rejected, 1) * 1e6:.0f} us per command")
     for name, times, plans, failed in (("goals before the flood", quiet, quiet_replans, quiet_failures),
                                        ("goals during the flood", during, replans, failures)):
         print(f"  {name}: {len(times)}, {FLOOD_STEPS} steps each, p50 {percentile(times, 0.5):.2f} s, "
@@ -393,7 +411,7 @@ def main() -> int:
                 counts, times = run()
                 report(name, counts, times, time.monotonic() - t0)
             if args.flood_seconds > 0:
-                phase_flood(client, args.flood_seconds)
+                phase_flood(client, args.flood_seconds, arm.pid)
             after = (rss_mb(planner.pid), rss_mb(arm.pid))
             alive = planner.poll() is None and arm.poll() is None
             print(f"RSS planner {before[0]:.1f} -> {after[0]:.1f} MB, sim arm {before[1]:.1f} -> "

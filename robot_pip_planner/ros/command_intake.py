@@ -1,19 +1,30 @@
 """How the simulated arm takes its commands off DDS: one queue per command topic, each
-drained in batches, copies of a command dropped, and the strings bounded before the
-message is read further.
+drained in batches, read from its serialized bytes, copies of a command dropped.
 
 Each command topic (:data:`COMMAND_TOPICS`: the shared ``arm/move_command`` and the
-planner's own ``arm/planner/move_command``) has a subscription of its own, so a flood on
-one topic fills only that topic's queue: the planner publishes every command on both and
-the arm carries out whichever copy comes first (:class:`Copies` drops the other, when it
-is the same command to the letter; a different command under the same commander and
-number is handled as any other).  A subscription's callback takes up to
-:data:`DRAIN_BATCH` more messages from its queue before it returns — rclpy's executor
-costs far more per callback than a message costs to check — and every topic has its own
-budget of answers to rejections (:class:`~robot_pip_planner.app.simulated_arm.AnswerBudget`).
+planner's own ``arm/planner/move_command``) has a subscription of its own, with a
+keep-last queue of its own (:data:`~.qos.SHARED_COMMAND_DEPTH`,
+:data:`~.qos.PLANNER_COMMAND_DEPTH`), so a flood on one topic fills only that topic's
+queue: the planner publishes every command on both and the arm carries out whichever
+copy comes first (:class:`Copies` drops the other, when it is the same command to the
+letter; a different command under the same commander and number is handled as any
+other).  A subscription's callback takes up to :data:`DRAIN_BATCH` more messages from
+its queue before it returns — rclpy's executor costs far more per callback than a
+message costs to check — and every topic has its own budget of answers to rejections
+(:class:`~robot_pip_planner.app.simulated_arm.AnswerBudget`).
 
-A message whose commander, expected state or number of moves is too long is refused
-before its moves are converted (:func:`~robot_pip_planner.app.arm_rules.check_sizes`).
+The subscriptions are raw: a message is read from its CDR bytes
+(:func:`~.command_wire.read_command`, about 4 µs) rather than by rclpy (about 20 µs for
+its Python message object), and its commander, expected state and number of moves are
+bounded before its moves are read.  On this 2-core machine a rejected command then costs
+the arm about 20 µs of Python and 50 µs of CPU in all (with DDS's own threads), so
+one core handles about 20 000 a second; a flood faster than that, or a machine whose
+cores are busy elsewhere, fills the shared queue and DDS drops its oldest messages —
+those of the flood, and a command that someone else sends on the shared topic then
+(``benchmarks/stress_ros.py``, the flood phase; figures with the load in the README).
+The planner's own topic stays free unless it is flooded too; then its commands are
+dropped with the flood's, its steps time out and it replans or aborts with the reason,
+and it commands the arm again once the flood stops (``test/ros/test_flood.py``).
 """
 from __future__ import annotations
 

@@ -1,9 +1,10 @@
 """A ``MoveCommand`` read straight from its serialized bytes (CDR), without rclpy's
 message objects: the arm's intake under a flood.
 
-Turning a serialized ``MoveCommand`` into rclpy's Python message costs about 17 µs (the
-generated class's constructor and setters); reading the same fields from the bytes with
-:mod:`struct` costs 2 to 4 µs, and the arm's whole rejection path is then under 10 µs
+Turning a serialized ``MoveCommand`` into rclpy's Python message costs about 17 to 22 µs
+on this 2-core machine (the generated class's constructor and setters); reading the same
+fields from the bytes with :mod:`struct` costs about 4 µs, and the arm's whole path for a
+rejected command is then about 10 µs of Python on a quiet machine, 20 µs under load
 (``benchmarks/stress_ros.py``, the flood phase).  :func:`read_command` reads the
 message's fields in their order (in one function: on this machine a Python call costs
 about 0.3 µs, so the reader makes few), as plain CDR (XCDR1, either byte order) lays them out

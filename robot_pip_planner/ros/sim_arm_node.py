@@ -16,9 +16,12 @@ of :mod:`robot_pip_planner.models.urdf`, joints named like ``joint_states``, roo
 last command, whether the state can be saved; :mod:`robot_pip_planner.ros.diagnostics`).
 
 Commands come from ``arm/move_command`` and the planner's own ``arm/planner/move_command``,
-each topic a queue of its own, drained in batches (:mod:`robot_pip_planner.ros.command_intake`);
-rejections are not logged one by one: a summary line every :data:`REJECTION_LOG_PERIOD`
-seconds, and their answers spent from a budget of ``rejection_answers`` a second per topic.
+each topic a keep-last queue of its own, drained in batches and read from the serialized
+bytes (:mod:`robot_pip_planner.ros.command_intake`: what rate the arm keeps up with, and
+what is dropped beyond it); rejections are not logged one by one: a summary line every
+:data:`REJECTION_LOG_PERIOD` seconds, and their answers spent from a budget of
+``rejection_answers`` a second per topic (the others are counted in ``/diagnostics``,
+``rejections unanswered``).
 
 Parameters: the model's (:mod:`robot_pip_planner.ros.params`), ``time_scale`` (0:
 instantaneous), ``joint_prefix`` and ``frame_id`` (names of letters, digits and ``_ - . /``;
