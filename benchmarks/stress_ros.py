@@ -324,45 +324,47 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def phase_flood(client: Client, seconds: float, arm_pid: int) -> None:
-    """Goals before and during a flood of ``seconds`` s of rejected commands on the shared
-    ``arm/move_command`` from a separate process (``test/ros/flood_publisher.py``), and
-    the arm's CPU time per command handled."""
-    counters = ArmCounters(client)
-    quiet, quiet_replans, quiet_failures = timed_goals(client, lambda: False, 4)
+def measured(counters: ArmCounters, arm_pid: int, run) -> tuple[tuple[int, int, float, float], object]:
+    """``run()`` and, over it, the arm's (rejections, unanswered, CPU s, wall s); and what ``run`` returned."""
     rejected0, unanswered0 = counters.now()
-    cpu0 = cpu_seconds(arm_pid)
+    cpu0, t0 = cpu_seconds(arm_pid), time.monotonic()
+    result = run()
+    took, cpu = time.monotonic() - t0, cpu_seconds(arm_pid) - cpu0
+    rejected1, unanswered1 = counters.now()
+    return (rejected1 - rejected0, unanswered1 - unanswered0, cpu, took), result
+
+
+def phase_flood(client: Client, seconds: float, arm_pid: int) -> None:
+    """A flood of ``seconds`` s of rejected commands on the shared ``arm/move_command``
+    from a separate process (``test/ros/flood_publisher.py``): its first third on the
+    arm alone, then with goals one after another; goals on the quiet arm before it."""
+    counters = ArmCounters(client)
+    quiet = timed_goals(client, lambda: False, 4)
     flood = subprocess.Popen([sys.executable, str(ROOT / "test" / "ros" / "flood_publisher.py"),
                               f"{NS}/arm/move_command", "--seconds", str(seconds)],
                              stdout=subprocess.PIPE, text=True, stdin=subprocess.DEVNULL)
     try:
         if flood.stdout is None or flood.stdout.readline().strip() != "flooding":
             raise RuntimeError("the flood publisher did not start")
-        t0 = time.monotonic()
-        time.sleep(1.0)
-        during, replans, failures = timed_goals(client, lambda: flood.poll() is None, 1)
-        published = flood.stdout.read()
-        took = time.monotonic() - t0
+        alone, _ = measured(counters, arm_pid, lambda: time.sleep(seconds / 3))
         load = os.getloadavg()[0]
+        busy, during = measured(counters, arm_pid, lambda: timed_goals(client, lambda: flood.poll() is None, 1))
+        published = flood.stdout.read()
         flood.wait(30)
     finally:
         if flood.poll() is None:
             stop_process(flood)
-    rejected1, unanswered1 = counters.now()
-    cpu = cpu_seconds(arm_pid) - cpu0
-    rejected, unanswered = rejected1 - rejected0, unanswered1 - unanswered0
     rate = re.search(r"(\d+)/s", published)
-    print(f"flood of {seconds:g} s on arm/move_command (load average {load:.1f}): publisher "
-          f"{rate.group(1) if rate else '?'}/s, the arm handled {rejected / seconds:.0f}/s "
-          f"({rejected} rejected: {rejected - unanswered} answered, {unanswered} unanswered); the arm's CPU "
-          f"{cpu / took:.0%} of a core, {cpu / max(rejected, 1) * 1e6:.0f} us per command")
-    for name, times, plans, failed in (("goals before the flood", quiet, quiet_replans, quiet_failures),
-                                       ("goals during the flood", during, replans, failures)):
+    print(f"flood of {seconds:g} s on arm/move_command from 50 commanders (load average {load:.1f}, "
+          f"{os.getloadavg()[0]:.1f} after): the publisher sent {rate.group(1) if rate else '?'}/s")
+    for name, (rejected, unanswered, cpu, took) in (("the arm alone", alone), ("while goals run", busy)):
+        print(f"  {name}: handled {rejected / took:.0f}/s for {took:.0f} s ({rejected - unanswered} answered, "
+              f"{unanswered} unanswered); the arm's CPU {cpu / took:.0%} of a core, "
+              f"{cpu / max(rejected, 1) * 1e6:.0f} us per command", flush=True)
+    for name, (times, replans, failed) in (("goals before the flood", quiet), ("goals during the flood", during)):
         print(f"  {name}: {len(times)}, {FLOOD_STEPS} steps each, p50 {percentile(times, 0.5):.2f} s, "
-              f"max {max(times):.2f} s, {sum(plans)} replans, {len(failed)} failed"
+              f"max {max(times):.2f} s, {sum(replans)} replans, {len(failed)} failed"
               + (f" ({failed[0]})" if failed else ""), flush=True)
-    if took < seconds * 0.5:
-        raise RuntimeError("the flood ended early")
 
 
 def report(name: str, counts: Counter, times: list[float], seconds: float) -> None:

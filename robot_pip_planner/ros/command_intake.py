@@ -25,6 +25,11 @@ those of the flood, and a command that someone else sends on the shared topic th
 The planner's own topic stays free unless it is flooded too; then its commands are
 dropped with the flood's, its steps time out and it replans or aborts with the reason,
 and it commands the arm again once the flood stops (``test/ros/test_flood.py``).
+
+One executor thread serves both topics: a command of the planner waits at most for the
+batch being taken from the shared topic (:data:`DRAIN_BATCH` messages of 20 to 50 µs:
+5 to 13 ms).  Fairness per commander would not help: a commander's name is whatever the
+sender writes, and a flood from 50 names is as cheap as from one.
 """
 from __future__ import annotations
 
@@ -96,14 +101,14 @@ class CommandIntake:
         self.copies = Copies()
         self.budgets: dict[str, AnswerBudget] = {}
         self._on_error = on_error
-        self._subscriptions = []
+        self.subscriptions: list[Any] = []
         for topic, qos in COMMAND_TOPICS.items():
             budget = self.budgets[topic] = make_budget()
             holder: list[Any] = []
             sub = node.create_subscription(MoveCommand, topic, self._callback(holder, budget, topic), qos,
                                            callback_group=callback_group, raw=True)
             holder.append(sub)
-            self._subscriptions.append(sub)
+            self.subscriptions.append(sub)
 
     def _callback(self, holder: list[Any], budget: AnswerBudget, topic: str) -> Callable[[bytes], None]:
         def on_message(data: bytes) -> None:

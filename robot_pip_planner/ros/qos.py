@@ -84,9 +84,11 @@ SERVICE_QOS = QoSProfile(
 #: Messages a command or status topic's reader and writer keep (keep-last).
 COMMAND_DEPTH = 100
 
-#: Commands the arm's queue of the shared ``arm/move_command`` holds: in a flood faster
-#: than the arm, DDS drops the oldest (and a deeper queue only delays the newest more).
-SHARED_COMMAND_DEPTH = 100
+#: Commands the arm's queue of the shared ``arm/move_command`` holds: enough for 50 to
+#: 100 ms of a flood while the arm's thread waits for a core (with 100 it handled 10 to
+#: 25 % fewer); in a flood faster than the arm, DDS drops the oldest.  A command there
+#: waits at most for the queue ahead of it (1000 rejections, about 50 ms).
+SHARED_COMMAND_DEPTH = 1000
 
 #: Commands the arm's queue of the planner's own ``arm/planner/move_command`` holds
 #: (the planner has one command out at a time).
