@@ -68,8 +68,11 @@ __all__ = ["DEFAULT_ANSWERS_PER_SECOND", "IN_PROGRESS", "MAX_STATUS_CHARS", "Ans
 MAX_STATUS_CHARS = 240
 
 #: Answers to rejected commands a source gets per second at most (beyond them the
-#: rejections are only counted); and as many at once.
-DEFAULT_ANSWERS_PER_SECOND = 1000.0
+#: rejections are only counted); and as many at once.  An answer costs the arm far more
+#: than a rejection (about 200 µs of CPU with a subscriber in another process, on a
+#: loaded 2-core machine, against 50 µs): at 1000 a second a flood cut the arm's rate
+#: to a quarter (``benchmarks/stress_ros.py``).
+DEFAULT_ANSWERS_PER_SECOND = 200.0
 
 #: The end of the answer rejecting a duplicate of the command being carried out: the
 #: original goes on (so its sender keeps waiting for it).

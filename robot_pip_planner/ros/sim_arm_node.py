@@ -27,7 +27,7 @@ Parameters: the model's (:mod:`robot_pip_planner.ros.params`), ``time_scale`` (0
 instantaneous), ``joint_prefix`` and ``frame_id`` (names of letters, digits and ``_ - . /``;
 ``frame_id`` not a link of the robot model, such as ``base_link``), ``publish_rate`` (Hz
 of ``joint_states``, changed at run time too), ``max_command_duration`` (s, default 60),
-``rejection_answers`` (per second and topic, default 1000), ``state_file`` (empty: none;
+``rejection_answers`` (per second and topic, default 200), ``state_file`` (empty: none;
 else the arm resumes from it — reading it needs no space on the disk — and rewrites it
 after every completed command; a command it could not save makes the arm refuse
 commands with ``REJECTED_CANNOT_PERSIST`` until a save succeeds; see
