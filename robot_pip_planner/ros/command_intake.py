@@ -17,18 +17,19 @@ The subscriptions are raw: a message is read from its CDR bytes
 (:func:`~.command_wire.read_command`, about 4 µs) rather than by rclpy (about 20 µs for
 its Python message object), and its commander, expected state and number of moves are
 bounded before its moves are read.  On this 2-core machine a rejected command then costs
-the arm about 20 µs of Python and 50 µs of CPU in all (with DDS's own threads), so
-one core handles about 20 000 a second; a flood faster than that, or a machine whose
-cores are busy elsewhere, fills the shared queue and DDS drops its oldest messages —
-those of the flood, and a command that someone else sends on the shared topic then
+the arm 10 to 20 µs of Python and 50 to 100 µs of CPU in all (with DDS's own threads;
+an answer about 200 µs more), so one core handles 10 000 to 20 000 a second.  A flood
+faster than the arm (here, where the arm gets a quarter to a half of a core: 2 500 to
+13 000 a second) fills the shared queue and DDS drops its oldest messages — those of
+the flood, and a command that someone else sends on the shared topic then
 (``benchmarks/stress_ros.py``, the flood phase; figures with the load in the README).
 The planner's own topic stays free unless it is flooded too; then its commands are
 dropped with the flood's, its steps time out and it replans or aborts with the reason,
 and it commands the arm again once the flood stops (``test/ros/test_flood.py``).
 
 One executor thread serves both topics: a command of the planner waits at most for the
-batch being taken from the shared topic (:data:`DRAIN_BATCH` messages of 20 to 50 µs:
-5 to 13 ms).  Fairness per commander would not help: a commander's name is whatever the
+batch being taken from the shared topic (:data:`DRAIN_BATCH` messages of 50 to 100 µs:
+13 to 26 ms).  Fairness per commander would not help: a commander's name is whatever the
 sender writes, and a flood from 50 names is as cheap as from one.
 """
 from __future__ import annotations
