@@ -21,8 +21,8 @@ A string is a ``uint32`` length counting its closing NUL, then its UTF-8 bytes.
 (:func:`~robot_pip_planner.app.arm_rules.check_sizes`) before it reads any move, as the
 arm does; bytes that are not such a message (cut short, a length beyond the end, a
 string that is not UTF-8) are ``REJECTED_MALFORMED``.  Another encapsulation (XCDR2,
-which Jazzy's DDS does not use for this type) is left to rclpy
-(:data:`ENCAPSULATIONS`).
+which Jazzy's DDS does not use for this type, but a peer may) is read by rclpy, at its
+price (:func:`read_by_rclpy`); what rclpy cannot read either is ``REJECTED_MALFORMED``.
 
 >>> from rclpy.serialization import serialize_message
 >>> from robot_pip_planner_interfaces.msg import Move, MoveCommand
@@ -39,11 +39,15 @@ from __future__ import annotations
 
 import struct
 
+from rclpy.serialization import deserialize_message
+from robot_pip_planner_interfaces.msg import MoveCommand
+
 from ..app.arm_rules import Rejection, check_sizes
 from ..app.protocol import Code, Command
 from ..models.moves import WireMove
+from .conversions import command_from_msg
 
-__all__ = ["ENCAPSULATIONS", "HEADER_BYTES", "Unreadable", "read_command"]
+__all__ = ["ENCAPSULATIONS", "HEADER_BYTES", "Unreadable", "read_by_rclpy", "read_command"]
 
 #: The encapsulation headers read here and their byte orders (``struct``'s letters):
 #: plain CDR, big and little endian.
@@ -76,7 +80,7 @@ def read_command(data: bytes, *, links: int, state_chars: int) -> Command:
     try:
         order = ENCAPSULATIONS.get(bytes(data[:2]))
         if order is None:
-            raise Rejection(Code.REJECTED_MALFORMED, "the message is not plain CDR")
+            return read_by_rclpy(data, links=links, state_chars=state_chars)
         u32, u64, f64 = _STRUCTS[order]
         at = HEADER_BYTES + 8 + 4 + u32.unpack_from(data, HEADER_BYTES + 8)[0]  # stamp, frame_id
         commander, at = _string(data, at + (-at % 4), u32)
@@ -101,6 +105,19 @@ def read_command(data: bytes, *, links: int, state_chars: int) -> Command:
         raise Unreadable(Rejection(Code.REJECTED_MALFORMED, _CUT_SHORT), commander, sequence) from None
     except Rejection as r:
         raise Unreadable(r, commander, sequence) from None
+
+
+def read_by_rclpy(data: bytes, *, links: int, state_chars: int) -> Command:
+    """What :func:`read_command` reads, read by rclpy (any encapsulation it knows)."""
+    try:
+        msg = deserialize_message(data, MoveCommand)
+    except Exception:  # rclpy's errors for bytes it cannot read are of several kinds
+        raise Rejection(Code.REJECTED_MALFORMED, "the message is not a MoveCommand in CDR") from None
+    try:
+        check_sizes(msg.commander, msg.expected_state, len(msg.moves), links=links, state_chars=state_chars)
+    except Rejection as r:
+        raise Unreadable(r, str(msg.commander), int(msg.sequence)) from None
+    return command_from_msg(msg)
 
 
 def _string(data: bytes, at: int, u32: struct.Struct) -> tuple[str, int]:

@@ -13,7 +13,7 @@ from robot_pip_planner_interfaces.msg import Move, MoveCommand
 from robot_pip_planner.app.arm_rules import MAX_COMMANDER_CHARS
 from robot_pip_planner.app.protocol import Code, Command
 from robot_pip_planner.ros.command_intake import KEPT_COPIES, Copies
-from robot_pip_planner.ros.command_wire import HEADER_BYTES, Unreadable, read_command
+from robot_pip_planner.ros.command_wire import HEADER_BYTES, Unreadable, read_by_rclpy, read_command
 from robot_pip_planner.ros.conversions import command_from_msg
 
 LINKS, STATE_CHARS = 9, 9
@@ -72,15 +72,24 @@ def test_every_cut_and_every_damaged_byte_is_a_rejection_or_a_command():
             assert r.code == Code.REJECTED_MALFORMED
 
 
-def test_a_string_that_is_not_utf8_and_another_encapsulation_are_malformed():
+def test_a_string_that_is_not_utf8_is_malformed():
     data = bytearray(serialize_message(MoveCommand(commander="abc", sequence=1)))
-    at = data.index(b"abc")
-    data[at] = 0xFF
+    data[data.index(b"abc")] = 0xFF
     with pytest.raises(Unreadable, match="not UTF-8"):
         read_command(bytes(data), links=LINKS, state_chars=STATE_CHARS)
-    data[1] = 0x07  # XCDR2
-    with pytest.raises(Unreadable, match="not plain CDR"):
-        read_command(bytes(data), links=LINKS, state_chars=STATE_CHARS)
+
+
+def test_another_encapsulation_is_left_to_rclpy():
+    msg = MoveCommand(commander="abc", sequence=3, expected_state="EEN")
+    data = serialize_message(msg)
+    assert read_by_rclpy(data, links=LINKS, state_chars=STATE_CHARS) == command_from_msg(msg)
+    with pytest.raises(Unreadable, match="commander of 300"):
+        read_by_rclpy(serialize_message(MoveCommand(commander="c" * 300)), links=LINKS, state_chars=STATE_CHARS)
+    for header in (b"\x00\x07", b"\x00\x0b", b"\xff\xff"):  # XCDR2 headers on XCDR1 bytes, none
+        try:
+            assert isinstance(read_command(header + data[2:], links=LINKS, state_chars=STATE_CHARS), Command)
+        except Unreadable as r:
+            assert r.code == Code.REJECTED_MALFORMED
 
 
 def test_big_endian_cdr_is_read_too():
