@@ -19,11 +19,14 @@ and their answers are spent from a budget per source (:class:`AnswerBudget`, a t
 bucket): a flood of bad commands gets as many answers as the budget allows and is
 otherwise only counted, while accepted commands are always answered.
 
-Persistence: after every completed command the arm calls ``save(word, last_command)``.
-If it fails (a full or read-only disk), the arm keeps its state in memory, says why in
-:attr:`SimulatedArm.persist_error`, and refuses every command with
-``REJECTED_CANNOT_PERSIST`` until :meth:`SimulatedArm.retry_save` succeeds — no command
-is ever carried out that could not be remembered.
+Persistence: the arm calls ``save(word, last_command)`` before it accepts a command
+(its state now: so a disk that is full or read-only is found before the arm moves) and
+after every completed command.  If a save fails, the arm keeps its state in memory, says
+why in :attr:`SimulatedArm.persist_error`, and refuses every command with
+``REJECTED_CANNOT_PERSIST`` until :meth:`SimulatedArm.retry_save` succeeds: no command is
+accepted on a disk that cannot take its result, and a disk that fills up while the arm
+moves costs the remembering of that one command until space is back (its ``DONE`` says
+so), never silently.
 
 Examples
 --------
@@ -210,9 +213,13 @@ class SimulatedArm:
             raise Rejection(Code.REJECTED_ILLEGAL_MOVE, "the command has no moves")
         try:
             moves = [self.model.decode_move(m) for m in c.moves]
-            return self.model.apply(self.word, moves), moves
+            target = self.model.apply(self.word, moves)
         except PipPlannerError as exc:
             raise Rejection(Code.REJECTED_ILLEGAL_MOVE, bounded_message(str(exc), MAX_STATUS_CHARS)) from None
+        self._persist()  # the disk can take a state now, or nothing moves
+        if self.persist_error is not None:
+            raise Rejection(Code.REJECTED_CANNOT_PERSIST, f"the arm cannot save its state: {self.persist_error}")
+        return target, moves
 
     def _finish_later(self, command: Command, target: str) -> None:
         with self.lock:

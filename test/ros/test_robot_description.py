@@ -116,3 +116,61 @@ def test_a_system_publishes_no_robot_description_and_says_so_once(ros, node_proc
     assert f"{ns}/arm/state" in published and f"{ns}/robot_description" not in published
     wait_until(lambda: "robot_description" in proc.output(), 10, what=f"the log line\n{proc.output()}")
     assert proc.output().count("robot_description") == 1, proc.output()
+
+
+def _set(ros, name: str, value):
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+
+    pv = (ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=value) if isinstance(value, str)
+          else ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=float(value)))
+    answer = ros.call(SetParameters, f"{NS}/sim_arm/set_parameters",
+                      SetParameters.Request(parameters=[Parameter(name=name, value=pv)]))
+    return answer.results[0]
+
+
+@pytest.mark.parametrize("name", ["joint_prefix", "frame_id"])
+@pytest.mark.parametrize("value", ['j"/><joint name="x', "a<b", "a&b", "", "1st", "a b"])
+def test_names_urdf_and_xml_cannot_take_are_refused_at_start_and_when_set(ros, sim, name, value):
+    import subprocess
+
+    from ros_support import BIN_DIR
+    from std_msgs.msg import String
+
+    received = ros.collect(String, f"{NS}/robot_description", _description_qos())
+    before = wait_until(lambda: received, 10, what="robot_description")[-1].data
+    result = _set(ros, name, value)
+    assert not result.successful and "is not a name" in result.reason, result.reason
+    done = subprocess.run([str(BIN_DIR / "sim_arm_node"), "--ros-args", "-p", f"{name}:='{value}'"],
+                          capture_output=True, text=True, timeout=30)
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.strip().splitlines()[-1].startswith(f"error: parameter '{name}': "), done.stderr
+    # nothing was published again: the description is the one before
+    assert received[-1].data == before and len(received) == 1
+
+
+def test_publish_rate_set_at_run_time_changes_the_rate_of_joint_states(ros, sim):
+    import time
+
+    from sensor_msgs.msg import JointState
+
+    def rate(seconds: float = 3.0) -> float:
+        joints = ros.collect(JointState, f"{NS}/joint_states")
+        wait_until(lambda: joints, 10, what="joint_states")
+        joints.clear()
+        time.sleep(seconds)
+        return len(joints) / seconds
+
+    try:
+        assert _set(ros, "publish_rate", 2.0).successful
+        time.sleep(0.5)
+        slow = rate()
+        assert _set(ros, "publish_rate", 40.0).successful
+        time.sleep(0.5)
+        fast = rate()
+        # a loaded machine may lose a few ticks, never a factor of 20 in rate
+        assert slow <= 3.0 and fast >= 15.0, (slow, fast)
+        assert not _set(ros, "publish_rate", 0.0).successful  # out of its range: refused, rate unchanged
+        assert rate(2.0) >= 15.0
+    finally:
+        _set(ros, "publish_rate", 10.0)
