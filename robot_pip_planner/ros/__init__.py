@@ -11,9 +11,11 @@ Nothing in the core imports this package.  Modules:
 ``offload``       slow plans in worker threads, awaited by the node's coroutines.
 ``arm_watch``     the arm's DDS liveliness and the count of arms on its topics.
 ``qos``           the QoS profiles of the topics and services (the arm's liveliness lease).
-``sim_arm_node``  the simulated arm (``sim_arm_node`` entry point).
-``command_rules`` what the arm checks of a command first: bounds, duration, per-commander
-                  sequence numbers (no rclpy).
+``sim_arm_node``  the simulated arm (``sim_arm_node`` entry point) around
+                  ``app.simulated_arm``.
+``command_intake``  the arm's commands from its two topics, drained in batches.
+``arm_joints``    the arm's ``joint_states`` and markers from the motion model.
+``arm_link``      the command protocol's link over DDS (the planner's and bag replay's).
 ``state_file``    the arm's state kept across restarts, written atomically (no rclpy).
 ``markers``       RViz markers of an arm and its grid.
 ``runtime``       a node spun in a background thread (used by bag recording and replay).
