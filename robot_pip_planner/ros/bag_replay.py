@@ -15,7 +15,7 @@ The replay is a commander of its own: every command goes out as commander
 recorded commander; bags recorded before commands had commanders name none), with its
 recorded sequence number, expected state, moves and duration.  A commander the arm
 could not name in its answer (longer than
-:data:`~robot_pip_planner.ros.command_rules.MAX_COMMANDER_CHARS`) is cut and ends in a
+:data:`~robot_pip_planner.app.arm_rules.MAX_COMMANDER_CHARS`) is cut and ends in a
 digest of the whole, so every answer is matched to its command exactly.
 
 Each command is counted by the arm's final answer to it, by its code alone: ``DONE`` is
@@ -46,6 +46,7 @@ from typing import Any, NamedTuple
 from rclpy.exceptions import InvalidTopicNameException
 from rclpy.validate_full_topic_name import validate_full_topic_name
 
+from ..app.arm_rules import MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS
 from ..app.commander import answer_timeout
 from ..app.protocol import Code, Command, Status, is_rejection
 from ..app.tracker import ArmTracker
@@ -53,7 +54,6 @@ from ..errors import InvalidInputError
 from ..models.moves import WireMove
 from ..rosbag.session import RecordedCommand, RecordedState, Session, load_session, state_from_msg
 from ..text import excerpt
-from .command_rules import MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS
 from .replay_arm import StartedArm, arm_config
 from .replay_check import Divergence, ReplayCheck
 from .runtime import BackgroundNode, join_name
@@ -393,7 +393,7 @@ def answer_wait(duration: float, size: int, time_scale: float = 1.0) -> float:
     ``size`` bytes sent to an arm of ``time_scale``: twice its motion plus
     :data:`ANSWER_MARGIN` and a second per :data:`COMMAND_BYTES_PER_SECOND` bytes; a
     duration the arm must refuse (not finite, negative, above
-    :data:`~robot_pip_planner.ros.command_rules.MAX_COMMAND_DURATION_LIMIT`) has no motion.
+    :data:`~robot_pip_planner.app.arm_rules.MAX_COMMAND_DURATION_LIMIT`) has no motion.
 
     >>> answer_wait(2.5, 100), answer_wait(float("inf"), 3_000_000), answer_wait(1e308, 0)
     (15.0001, 13.0, 10.0)

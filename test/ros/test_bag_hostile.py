@@ -26,6 +26,7 @@ import numpy as np
 import pytest
 from ros_support import BIN_DIR, wait_until
 
+from robot_pip_planner.app.arm_rules import MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS
 from robot_pip_planner.cli import main
 from robot_pip_planner.cli.cmd_bag import MAX_GAP_LIMIT
 from robot_pip_planner.ros.bag_replay import (
@@ -37,7 +38,6 @@ from robot_pip_planner.ros.bag_replay import (
     one_line,
     replay_commander,
 )
-from robot_pip_planner.ros.command_rules import MAX_COMMAND_DURATION_LIMIT, MAX_COMMANDER_CHARS
 from robot_pip_planner.rosbag.bagfile import BagWriter
 from robot_pip_planner.rosbag.session import ARM_STATE, COMMAND_STATUS, MOVE_COMMAND, MOVES_TEXT_CHARS, moves_text
 from robot_pip_planner.rosbag.typestore import INTERFACES, package_typestore, typestore_for
