@@ -99,11 +99,7 @@ def build_model(options: ModelOptions, spelling: Mapping[str, str] = CLI_SPELLIN
 
         system = build_system(options)
         return SystemModel(system, max_states=options.max_states)
-    _check_arm_kind(options.arm)
-    try:
-        return make_arm(options.arm, options.links, options.width)
-    except PipPlannerError as exc:
-        raise OptionError(("arm", "links", "width"), str(exc)) from None
+    return _arm_option(options, make_arm)
 
 
 def build_system(options: ModelOptions) -> ReconfigurableSystem:
@@ -124,16 +120,17 @@ def build_arm_system(options: ModelOptions) -> ArmSystem:
     """The arm ``options.arm`` names (a registered arm) as a reconfigurable system."""
     from ..systems.library import arm_system
 
-    _check_arm_kind(options.arm)
+    return _arm_option(options, arm_system)
+
+
+def _arm_option(options: ModelOptions, build: Callable[[str, int, int | None], _T]) -> _T:
+    """``build(arm, links, width)`` for a registered arm kind; errors as :class:`OptionError`."""
+    if options.arm not in ARMS:
+        raise OptionError(("arm",), f"unknown arm {excerpt(options.arm)} (choose from: {', '.join(ARM_KINDS)})")
     try:
-        return arm_system(options.arm, options.links, options.width)
+        return build(options.arm, options.links, options.width)
     except PipPlannerError as exc:
         raise OptionError(("arm", "links", "width"), str(exc)) from None
-
-
-def _check_arm_kind(name: str) -> None:
-    if name not in ARMS:
-        raise OptionError(("arm",), f"unknown arm {excerpt(name)} (choose from: {', '.join(ARM_KINDS)})")
 
 
 def _option(key: str, build: Callable[[], _T]) -> _T:
