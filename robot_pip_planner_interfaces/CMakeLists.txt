@@ -12,6 +12,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Step.msg"
   "msg/ArmState.msg"
   "msg/MoveCommand.msg"
+  "msg/ScheduleCommand.msg"
   "msg/CommandStatus.msg"
   "srv/PlanPath.srv"
   "srv/GetPip.srv"

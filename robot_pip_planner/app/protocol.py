@@ -25,11 +25,12 @@ WireMove(positions=(2,), before='E', after='N')
 from __future__ import annotations
 
 import enum
+import math
 from typing import NamedTuple
 
 from ..models.moves import WireMove
 
-__all__ = ["ArmReport", "Code", "Command", "Status", "is_rejection"]
+__all__ = ["ArmReport", "Code", "Command", "Status", "is_rejection", "schedule_command"]
 
 
 class Code(enum.IntEnum):
@@ -57,6 +58,9 @@ class Code(enum.IntEnum):
     REJECTED_INTERNAL = 17
     #: The arm cannot save its state (its ``state_file``): it takes no command until it can.
     REJECTED_CANNOT_PERSIST = 18
+    #: A schedule's times are not one finite start and duration per move in range, or a
+    #: move starts where it is not legal or does not commute with the moves in progress.
+    REJECTED_BAD_SCHEDULE = 19
 
     @property
     def is_rejection(self) -> bool:
@@ -75,13 +79,39 @@ def is_rejection(code: int) -> bool:
 
 
 class Command(NamedTuple):
-    """Apply ``moves`` at once, from ``expected_state``, over ``duration`` seconds."""
+    """Apply ``moves`` at once, from ``expected_state``, over ``duration`` seconds.
+
+    A *schedule* (``starts`` and ``durations`` given, one per move): move ``k`` runs from
+    ``starts[k]`` for ``durations[k]`` seconds after the command starts, and ``duration``
+    is the schedule's length (:func:`schedule_command`); the arm checks the overlaps
+    (:mod:`~robot_pip_planner.app.schedule_rules`)."""
 
     commander: str
     sequence: int
     expected_state: str
     moves: tuple[WireMove, ...]
     duration: float
+    starts: tuple[float, ...] | None = None
+    durations: tuple[float, ...] | None = None
+
+    @property
+    def is_schedule(self) -> bool:
+        """Whether the moves have their own times (``ScheduleCommand``)."""
+        return self.starts is not None or self.durations is not None
+
+
+def schedule_command(commander: str, sequence: int, expected_state: str, moves: tuple[WireMove, ...],
+                     starts: tuple[float, ...], durations: tuple[float, ...]) -> Command:
+    """A schedule command; its ``duration`` is the latest end (0 without moves, NaN
+    when a time is not a number: the arm rejects such a schedule anyway).
+
+    >>> c = schedule_command("p", 3, "EE", (WireMove((2,), "E", "N"), WireMove((1,), "E", "N")), (0.0, 0.5), (1.0, 2.0))
+    >>> c.is_schedule, c.duration
+    (True, 2.5)
+    """
+    ends = [s + d for s, d in zip(starts, durations, strict=False)]
+    length = math.nan if any(math.isnan(e) for e in ends) else max(ends, default=0.0)
+    return Command(commander, sequence, expected_state, moves, float(length), tuple(starts), tuple(durations))
 
 
 class Status(NamedTuple):

@@ -9,10 +9,16 @@ checks every command on its own model and carries it out over time.
   commander's last *accepted* one (``REJECTED_STALE``), the arm cannot save its state
   (``REJECTED_CANNOT_PERSIST``), the arm is busy, ``expected_state`` is not the arm's
   state, the duration is not finite or out of range, or the moves are not legal and
-  pairwise commuting there (the model's checked ``apply``);
+  pairwise commuting there (the model's checked ``apply``); a schedule (moves with
+  their own starts and durations) when its times or its overlaps are not a legal motion
+  (``REJECTED_BAD_SCHEDULE``, :mod:`~.schedule_rules`);
 * otherwise it is **accepted**: the commander's number is recorded, the arm answers
   ``ACCEPTED`` and moves for ``duration * time_scale`` seconds, then reports its new
-  state and answers ``DONE`` (at once ``DONE`` if that is 0).
+  state and answers ``DONE`` (at once ``DONE`` if that is 0).  A schedule's moves run
+  at their own times (scaled by ``time_scale`` too); the arm reports its state (with the
+  last command still the previous one) whenever moves end before the last, and
+  :meth:`SimulatedArm.progress` tells where the motion is (the state of the moves ended,
+  the moves in progress, each at its own fraction and rate).
 
 Rejections are cheap: none is logged one by one (:class:`RejectionLog` sums them up),
 and their answers are spent from a budget per source (:class:`AnswerBudget`, a token
@@ -60,9 +66,10 @@ from .arm_rules import (
     check_sizes,
 )
 from .protocol import Code, Command, Status
+from .schedule_rules import MAX_SCHEDULE_MOVES, Timeline, check_schedule_times
 
 __all__ = ["DEFAULT_ANSWERS_PER_SECOND", "IN_PROGRESS", "MAX_STATUS_CHARS", "AnswerBudget", "Motion",
-           "RejectionLog", "SimulatedArm"]
+           "Progress", "RejectionLog", "SimulatedArm"]
 
 #: Longest answer message (the reasons quote at most 60 characters of input).
 MAX_STATUS_CHARS = 240
@@ -125,7 +132,8 @@ class RejectionLog:
 
 class Motion(NamedTuple):
     """A command being carried out: from ``start`` to ``target`` by ``moves`` (the
-    model's), from ``t0`` (the arm's clock) for ``seconds``."""
+    model's), from ``t0`` (the arm's clock) for ``seconds``; a schedule's ``timeline``
+    (its times stretched to ``seconds``)."""
 
     commander: str
     sequence: int
@@ -134,6 +142,17 @@ class Motion(NamedTuple):
     moves: list[Any]
     t0: float
     seconds: float
+    timeline: Timeline | None = None
+
+
+class Progress(NamedTuple):
+    """Where the arm's motion is: the state ``word`` of the moves ended, the ``moves`` in
+    progress, the ``fractions`` done and the ``rates`` (per second) of each."""
+
+    word: str
+    moves: list[Any]
+    fractions: list[float]
+    rates: list[float]
 
 
 class SimulatedArm:
@@ -173,7 +192,7 @@ class SimulatedArm:
         from ``budget`` (none: always answered)."""
         with self.lock:
             try:
-                target, moves = self._check(command)
+                target, moves, timeline = self._check(command)
             except Rejection as r:
                 self._reject(command, r.code, r.why, budget)
                 return
@@ -185,13 +204,28 @@ class SimulatedArm:
             if seconds <= 0.0:
                 self._finish(command, target)
                 return
-            self.motion = Motion(command.commander, command.sequence, self.word, target, moves, self._clock(), seconds)
+            motion = Motion(command.commander, command.sequence, self.word, target, moves, self._clock(), seconds,
+                            timeline)
+            self.motion = motion
             self._answer(command, Code.ACCEPTED, f"accepted: moving for {seconds:g} s")
+            if timeline is not None:
+                self._report_changes(motion, timeline, seconds / timeline.length)
             self._schedule(seconds, lambda: self._finish_later(command, target))
 
-    def _check(self, c: Command) -> tuple[str, list[Any]]:
+    def _report_changes(self, motion: Motion, timeline: Timeline, scale: float) -> None:
+        """Report the state whenever moves of ``motion``'s schedule end (but the last time)."""
+        for t in timeline.change_times[:-1]:
+            self._schedule(t * scale, lambda t=t: self._report_change(motion, timeline.state_at(t)))
+
+    def _report_change(self, motion: Motion, word: str) -> None:
+        with self.lock:
+            if self.motion is motion:
+                self._report(word, self.last_command)
+
+    def _check(self, c: Command) -> tuple[str, list[Any], Timeline | None]:
         """The state and the model's moves ``c`` leads to; :class:`Rejection` if none."""
-        check_sizes(c.commander, c.expected_state, len(c.moves), links=self.model.size,
+        check_sizes(c.commander, c.expected_state, len(c.moves),
+                    links=MAX_SCHEDULE_MOVES if c.is_schedule else self.model.size,
                     state_chars=self.model.max_state_chars)
         check_move_sizes(c.moves, move_links=self._move_links, move_chars=self._move_chars)
         running = self.motion
@@ -205,14 +239,20 @@ class SimulatedArm:
         if c.expected_state != self.word:
             raise Rejection(Code.REJECTED_WRONG_STATE, f"expected state {excerpt(c.expected_state)} is "
                                                        f"not the arm's state {excerpt(self.word)}")
-        check_duration(c.duration, self.max_duration)
+        if c.is_schedule:
+            check_schedule_times(c.starts, c.durations, len(c.moves), self.max_duration)
+        else:
+            check_duration(c.duration, self.max_duration)
         if not c.moves:
             raise Rejection(Code.REJECTED_ILLEGAL_MOVE, "the command has no moves")
         try:
             moves = [self.model.decode_move(m) for m in c.moves]
-            return self.model.apply(self.word, moves), moves
+            if not c.is_schedule:
+                return self.model.apply(self.word, moves), moves, None
         except PipPlannerError as exc:
             raise Rejection(Code.REJECTED_ILLEGAL_MOVE, bounded_message(str(exc), MAX_STATUS_CHARS)) from None
+        timeline = Timeline(self.model, self.word, moves, c.starts or (), c.durations or ())
+        return timeline.target, moves, timeline
 
     def _finish_later(self, command: Command, target: str) -> None:
         with self.lock:
@@ -274,6 +314,19 @@ class SimulatedArm:
         """How far the motion in progress is (0 when none)."""
         m = self.motion
         return 0.0 if m is None else min(1.0, (self._clock() - m.t0) / m.seconds)
+
+    def progress(self) -> Progress:
+        """Where the motion is now (at rest: the state, no moves); a schedule's moves
+        each at their own fraction."""
+        m = self.motion
+        if m is None:
+            return Progress(self.word, [], [], [])
+        if m.timeline is None:
+            return Progress(m.start, m.moves, [self.fraction()] * len(m.moves), [1.0 / m.seconds] * len(m.moves))
+        scale = m.seconds / m.timeline.length  # real seconds per schedule second
+        t = (self._clock() - m.t0) / scale
+        word, moves, fractions = m.timeline.at(t)
+        return Progress(word, moves, fractions, [r / scale for r in m.timeline.rates_at(t)])
 
 
 def _thread_timer(seconds: float, function: Callable[[], None]) -> threading.Timer:

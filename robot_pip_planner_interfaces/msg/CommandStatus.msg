@@ -1,4 +1,4 @@
-# The arm's answer to a MoveCommand.
+# The arm's answer to a MoveCommand or a ScheduleCommand.
 #
 # A command that starts a motion is answered twice: ACCEPTED when it starts and DONE when
 # the arm reached the new state; an instantaneous one only with DONE.  Every other code
@@ -25,6 +25,10 @@ uint8 REJECTED_MALFORMED=16
 uint8 REJECTED_INTERNAL=17
 # The arm cannot save its state (its state file): it takes no command until a save succeeds.
 uint8 REJECTED_CANNOT_PERSIST=18
+# A ScheduleCommand's times are not one finite start >= 0 and duration > 0 per move within
+# max_command_duration, or some move starts where it is not legal or does not commute with
+# the moves then in progress.
+uint8 REJECTED_BAD_SCHEDULE=19
 
 uint64 sequence
 # The commander of the command answered (see MoveCommand).

@@ -1,0 +1,21 @@
+# A command to the arm: carry out these moves, each over its own interval of time.
+# Move k starts starts[k] seconds after the command is accepted and takes durations[k]
+# seconds.  The arm rejects it (and stays put) unless expected_state equals its state,
+# every move is legal there and, at every instant, the moves in progress start on the
+# state the moves ended so far lead to and pairwise commute (CommandStatus codes
+# REJECTED_ILLEGAL_MOVE, REJECTED_BAD_SCHEDULE).  Answered on arm/command_status like a
+# MoveCommand, under the same sequence numbers per commander.
+
+std_msgs/Header header
+# Who sends the command (see MoveCommand).
+string commander
+# Strictly increasing per commander, shared with MoveCommand.
+uint64 sequence
+# Direction word the sender believes the arm is in.
+string expected_state
+robot_pip_planner_interfaces/Move[] moves
+# Seconds from the command's start to each move's start: finite, >= 0, one per move.
+float64[] starts
+# Seconds each move takes: finite, > 0, one per move; every start + duration at most the
+# arm's max_command_duration.
+float64[] durations
