@@ -148,10 +148,13 @@ class Commander:
                   f"(someone else used it); continuing as {self.name}")
 
     def step(self, before: str, moves: Sequence[WireMove], after: str, duration: float, *,
-             step_timeout: float, stop: Callable[[], bool] = lambda: False) -> str | None:
+             step_timeout: float, stop: Callable[[], bool] = lambda: False,
+             timing: tuple[tuple[float, ...], tuple[float, ...]] | None = None) -> str | None:
         """Carry out one step from ``before`` to ``after``; return why it failed, or
         ``None``.  Waits up to ``step_timeout`` seconds for an arm to listen, and
-        :func:`answer_timeout` for the answer; every wait ends early when ``stop()``."""
+        :func:`answer_timeout` for the answer; every wait ends early when ``stop()``.
+        With ``timing`` (the moves' starts and durations) the step is a schedule command
+        of ``duration`` seconds (its length)."""
         tracker = self.tracker
         if not tracker.wait(lambda: self.link.listening() or stop(), step_timeout) or not self.link.listening():
             if tracker.closed:
@@ -161,8 +164,9 @@ class Commander:
         for renewal in range(MAX_RENEWALS + 1):
             self.last_sequence += 1
             seq = self.last_sequence
-            done = deliver(self.link, tracker, Command(self.name, seq, before, tuple(moves), float(duration)), timeout,
-                           stop=stop)
+            starts, durations = (None, None) if timing is None else timing
+            command = Command(self.name, seq, before, tuple(moves), float(duration), starts, durations)
+            done = deliver(self.link, tracker, command, timeout, stop=stop)
             stale = not done.applied and done.status is not None and done.status.code == Code.REJECTED_STALE
             if not stale or renewal == MAX_RENEWALS:
                 break

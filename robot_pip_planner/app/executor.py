@@ -10,7 +10,11 @@ For a goal it
 2. plans from the arm's reported state to the goal (the ``plan`` function it was given,
    which also refuses plans too large to run) and sends the plan's steps one by one
    through its :class:`~.commander.Commander`, each step the moves of the normal cube
-   path (or of the plan's metric) with the step's duration;
+   path (or of the plan's metric) with the step's duration; a plan with durations
+   (metric ``time``, :attr:`Plan.timed <robot_pip_planner.planning.planner.Plan.timed>`)
+   as schedule commands instead, the moves overlapping at their own times — one command
+   for the whole goal, or per chunk of a long schedule (:mod:`~.schedule_chunks`), each
+   chunk a step of the feedback;
 3. between steps honours a cancel request and checks that exactly one live arm listens
    (waiting up to ``arm_lost_timeout`` seconds for a lost one to come back);
 4. after a rejected, unanswered or unexpected step replans from the arm's actual state,
@@ -25,13 +29,14 @@ against an in-process arm (:class:`~.links.InProcessLink`) and over DDS.
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 from ..errors import PipPlannerError
 from ..planning.planner import Plan
 from .commander import Commander
+from .schedule_chunks import schedule_chunks
 
 __all__ = ["ANOTHER_GOAL", "ExecutionLimits", "GoalExecutor", "GoalOutcome"]
 
@@ -158,21 +163,21 @@ class _Run:
             self.owner.warn(f"{failure}; replanning from {self.tracker.word}")
 
     def run_plan(self, p: Plan) -> GoalOutcome | str | None:
-        """Send the plan's steps; an ending, why a step failed, or ``None`` when all were done."""
-        steps = p.steps
-        for k, step in enumerate(steps):
+        """Send the plan's steps (or its schedule's chunks); an ending, why a command
+        failed, or ``None`` when all were done."""
+        count, commands = _commands(p)
+        for k, (before, moves, after, duration, timing) in enumerate(commands):
             if self.cancelled():
                 return GoalOutcome(False, f"canceled after {self.done} steps", "canceled")
             problem = self.arm_ready()
             if problem is not None:
                 return _abort(f"{problem} after {self.done} steps")
-            duration = p.times[k + 1] - p.times[k]
-            failure = self.commander.step(p.states[k], self.owner.encode(step), p.states[k + 1], duration,
-                                          step_timeout=self.limits.step_timeout, stop=self.arm_gone)
+            failure = self.commander.step(before, self.owner.encode(moves), after, duration,
+                                          step_timeout=self.limits.step_timeout, stop=self.arm_gone, timing=timing)
             if failure is not None:
                 return failure
             self.done += 1
-            self.feedback(k + 1, len(steps), p.states[k + 1])
+            self.feedback(k + 1, count, after)
         return None
 
     def arm_ready(self) -> str | None:
@@ -180,3 +185,19 @@ class _Run:
         if not self.link.alive():
             self.tracker.wait(self.link.alive, self.limits.arm_lost_timeout + LOST_MARGIN)
         return self.link.problem()
+
+
+#: The moves' starts and durations of a schedule command (``None``: a step).
+_Timing = tuple[tuple[float, ...], tuple[float, ...]] | None
+
+
+def _commands(p: Plan) -> tuple[int, Iterable[tuple[str, Any, str, float, _Timing]]]:
+    """How many commands ``p`` is sent as, and each: the state before, the moves, the
+    state after, its seconds and its timing — the plan's steps, or its schedule's
+    chunks (:mod:`~.schedule_chunks`)."""
+    if p.timed is not None:
+        chunks = schedule_chunks(p.timed)
+        return len(chunks), [(c.before, c.moves, c.after, c.length, (c.starts, c.durations)) for c in chunks]
+    times, states = p.times, p.states
+    return len(p.steps), ((states[k], step, states[k + 1], times[k + 1] - times[k], None)
+                          for k, step in enumerate(p.steps))

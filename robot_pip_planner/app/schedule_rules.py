@@ -133,7 +133,9 @@ class Timeline:
 
     def _sweep(self) -> str:
         """Check every start (see the module docstring); the state at the end."""
-        word, ends, running = self.word, [], set()
+        word = self.word
+        ends: list[tuple[float, int]] = []
+        running: set[int] = set()
         for k in sorted(range(len(self.moves)), key=self.starts.__getitem__):
             word = self._ended(word, ends, self.starts[k])
             running = {j for j in running if self.ends[j] > self.starts[k]} | {k}

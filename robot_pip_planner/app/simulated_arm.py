@@ -51,6 +51,7 @@ import time
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any, NamedTuple
 
 from ..errors import PipPlannerError
@@ -215,7 +216,7 @@ class SimulatedArm:
     def _report_changes(self, motion: Motion, timeline: Timeline, scale: float) -> None:
         """Report the state whenever moves of ``motion``'s schedule end (but the last time)."""
         for t in timeline.change_times[:-1]:
-            self._schedule(t * scale, lambda t=t: self._report_change(motion, timeline.state_at(t)))
+            self._schedule(t * scale, partial(self._report_change, motion, timeline.state_at(t)))
 
     def _report_change(self, motion: Motion, word: str) -> None:
         with self.lock:

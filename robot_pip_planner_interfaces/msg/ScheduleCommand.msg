@@ -1,10 +1,11 @@
 # A command to the arm: carry out these moves, each over its own interval of time.
 # Move k starts starts[k] seconds after the command is accepted and takes durations[k]
 # seconds.  The arm rejects it (and stays put) unless expected_state equals its state,
-# every move is legal there and, at every instant, the moves in progress start on the
-# state the moves ended so far lead to and pairwise commute (CommandStatus codes
-# REJECTED_ILLEGAL_MOVE, REJECTED_BAD_SCHEDULE).  Answered on arm/command_status like a
-# MoveCommand, under the same sequence numbers per commander.
+# there are moves, and at every instant the moves in progress are legal on the state the
+# moves ended so far lead to and pairwise commute there (else CommandStatus code
+# REJECTED_BAD_SCHEDULE, like times that are not one finite start and duration per move
+# in range).  Answered on arm/command_status like a MoveCommand, under the same sequence
+# numbers per commander.
 
 std_msgs/Header header
 # Who sends the command (see MoveCommand).
