@@ -4,7 +4,9 @@
 At rest the joint values are those of the state (:func:`~robot_pip_planner.models.kinematics.state_positions`);
 while the arm carries out a command, those of the motion model at the command's fraction
 done, with their rates (:class:`~robot_pip_planner.models.joint_motion.MovingChain`), and
-the markers show the arm in space.  :meth:`ArmJoints.configure` takes a new frame, joint
+the markers show the arm in space; during a schedule command, every move in progress at
+its own fraction and rate, from the state of the moves ended so far
+(:meth:`SimulatedArm.progress <robot_pip_planner.app.simulated_arm.SimulatedArm.progress>`).  :meth:`ArmJoints.configure` takes a new frame, joint
 prefix or rate at run time (the timer is made again at the new rate).
 """
 from __future__ import annotations
@@ -14,7 +16,7 @@ from typing import Any
 from sensor_msgs.msg import JointState
 from visualization_msgs.msg import MarkerArray
 
-from ..app.simulated_arm import Motion, SimulatedArm
+from ..app.simulated_arm import SimulatedArm
 from ..models.base import require_geometry
 from ..models.joint_motion import MovingChain
 from ..models.kinematics import joint_names, movable_joints, state_positions
@@ -38,7 +40,7 @@ class ArmJoints:
         self.frame_id, self.joint_prefix = frame_id, joint_prefix
         self._slots = [j.slot for j in movable_joints(self.geometry)]
         self._names = joint_names(joint_prefix, self.geometry)
-        self._chain: tuple[Motion, MovingChain] | None = None
+        self._chain: tuple[tuple[str, tuple[str, ...]], MovingChain] | None = None
         self._group = callback_group
         self._joints = node.create_publisher(JointState, "joint_states", JOINT_STATES_DEPTH)
         self._markers = node.create_publisher(MarkerArray, "arm/markers", STATE_QOS)
@@ -73,25 +75,26 @@ class ArmJoints:
         state changed."""
         arm = self.arm
         with arm.lock:
-            motion, word, f = arm.motion, arm.word, arm.fraction()
+            now = arm.progress()
         velocities = [0.0] * len(self._slots)
-        if motion is None:
-            positions = state_positions(word, self.geometry)
+        if not now.moves:
+            positions = state_positions(now.word, self.geometry)
             if state_changed:
-                self._markers.publish(arm_markers(word, self.geometry, frame_id=self.frame_id, stamp=stamp))
+                self._markers.publish(arm_markers(now.word, self.geometry, frame_id=self.frame_id, stamp=stamp))
         else:
-            chain = self._moving(motion)
-            positions = chain.values(f)[self._slots]
-            if f < 1.0:
-                velocities = chain.rates(f, 1.0 / motion.seconds)[self._slots].tolist()
-            self._markers.publish(arm_markers(motion.start, self.geometry, frame_id=self.frame_id, stamp=stamp,
-                                              moves=motion.moves, fraction=f))
+            chain = self._moving(now.word, now.moves)
+            positions = chain.values(now.fractions)[self._slots]
+            if min(now.fractions) < 1.0:
+                velocities = chain.rates(now.fractions, now.rates)[self._slots].tolist()
+            self._markers.publish(arm_markers(now.word, self.geometry, frame_id=self.frame_id, stamp=stamp,
+                                              moves=now.moves, fraction=now.fractions))
         msg = JointState(name=self._names, position=positions.tolist(), velocity=velocities)
         msg.header.stamp = stamp
         self._joints.publish(msg)
 
-    def _moving(self, motion: Motion) -> MovingChain:
-        """The joint chain of ``motion`` (made once per motion)."""
-        if self._chain is None or self._chain[0] is not motion:
-            self._chain = (motion, MovingChain(motion.start, motion.moves))
+    def _moving(self, word: str, moves: list[Any]) -> MovingChain:
+        """The joint chain of ``moves`` in progress from ``word`` (made once per set of moves)."""
+        key = (word, tuple(str(m) for m in moves))
+        if self._chain is None or self._chain[0] != key:
+            self._chain = (key, MovingChain(word, moves))
         return self._chain[1]

@@ -11,7 +11,9 @@ a state report (the planner ignores reports of an arm of another kind), and
 further command topics every command is published on as well: the planner sends a copy
 on the arm's ``arm/planner/move_command``, a queue of its own that a flood of the shared
 topic does not fill (the arm carries out whichever copy comes first,
-:mod:`robot_pip_planner.ros.command_intake`).
+:mod:`robot_pip_planner.ros.command_intake`).  ``schedule_topics`` (the shared one first,
+then the copies) carry schedule commands as ``ScheduleCommand`` messages; without them a
+link sends only ``MoveCommand``.
 """
 from __future__ import annotations
 
@@ -21,12 +23,12 @@ from typing import Any
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
-from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand
+from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand, ScheduleCommand
 
 from ..app.protocol import Command
 from ..app.tracker import ArmTracker
 from .arm_watch import ArmWatch
-from .conversions import command_msg, report_from_msg, status_from_msg
+from .conversions import command_msg, report_from_msg, schedule_msg, status_from_msg
 from .guard import callback
 from .qos import COMMAND_QOS, PLANNER_ARM_STATE_QOS
 
@@ -41,7 +43,7 @@ class RosArmLink:
                  accept: Callable[[ArmState], bool] = lambda _msg: True,
                  on_report: Callable[[bool], None] = lambda _changed: None,
                  topics: tuple[str, str, str] = ("arm/move_command", "arm/state", "arm/command_status"),
-                 copies_to: tuple[str, ...] = ()) -> None:
+                 copies_to: tuple[str, ...] = (), schedule_topics: tuple[str, ...] = ()) -> None:
         self.node = node
         self.trackers = list(trackers)
         self._accept = accept
@@ -50,6 +52,8 @@ class RosArmLink:
         self._watch = ArmWatch(node, node.resolve_topic_name(state), node.resolve_topic_name(command))
         self._publisher = node.create_publisher(MoveCommand, command, COMMAND_QOS)
         self._copies = [node.create_publisher(MoveCommand, t, COMMAND_QOS) for t in copies_to]
+        #: Schedule publishers: the copies first, then the shared topic (as ``send`` publishes).
+        self._schedules = [node.create_publisher(ScheduleCommand, t, COMMAND_QOS) for t in schedule_topics[::-1]]
         node.create_subscription(ArmState, state, self._on_state, state_qos, callback_group=callback_group,
                                  event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_liveliness))
         node.create_subscription(CommandStatus, status, self._on_status, COMMAND_QOS,
@@ -95,6 +99,12 @@ class RosArmLink:
         return self._watch.command_topic
 
     def send(self, command: Command) -> None:
+        if command.is_schedule and self._schedules:
+            schedule = schedule_msg(command)
+            schedule.header.stamp = self.node.get_clock().now().to_msg()
+            for publisher in self._schedules:  # first the own queue, then the shared topic
+                publisher.publish(schedule)
+            return
         msg = command_msg(command)
         msg.header.stamp = self.node.get_clock().now().to_msg()
         for publisher in self._copies:  # first the own queue, then the shared topic
@@ -102,9 +112,10 @@ class RosArmLink:
         self._publisher.publish(msg)
 
     def listening(self) -> bool:
-        """Whether a subscription to the command topic matched (a command published
-        before that would be lost)."""
-        return int(self._publisher.get_subscription_count()) > 0
+        """Whether a subscription to the command topic (and the schedule topic, if any)
+        matched (a command published before that would be lost)."""
+        publishers = [self._publisher, *self._schedules[-1:]]
+        return all(int(p.get_subscription_count()) > 0 for p in publishers)
 
     def all_listening(self) -> bool:
         """Whether every subscriber the graph lists on the command topic matched."""

@@ -3,7 +3,9 @@ drained in batches, copies of a command dropped, and the strings bounded before 
 message is read further.
 
 Each command topic (:data:`COMMAND_TOPICS`: the shared ``arm/move_command`` and the
-planner's own ``arm/planner/move_command``) has a subscription of its own, so a flood on
+planner's own ``arm/planner/move_command``; and for ``ScheduleCommand``,
+:data:`SCHEDULE_TOPICS`: ``arm/schedule_command`` and ``arm/planner/schedule_command``)
+has a subscription of its own, so a flood on
 one topic fills only that topic's queue: the planner publishes every command on both and
 the arm carries out whichever copy comes first (:class:`Copies` drops the other, when it
 is the same command to the letter; a different command under the same commander and
@@ -13,7 +15,9 @@ costs far more per callback than a message costs to check — and every topic ha
 budget of answers to rejections (:class:`~robot_pip_planner.app.simulated_arm.AnswerBudget`).
 
 A message whose commander, expected state or number of moves is too long is refused
-before its moves are converted (:func:`~robot_pip_planner.app.arm_rules.check_sizes`).
+before its moves are converted (:func:`~robot_pip_planner.app.arm_rules.check_sizes`; a
+schedule's moves, starts and durations are bounded by
+:data:`~robot_pip_planner.app.schedule_rules.MAX_SCHEDULE_MOVES`).
 """
 from __future__ import annotations
 
@@ -21,20 +25,28 @@ from collections import OrderedDict
 from collections.abc import Callable
 from typing import Any
 
-from robot_pip_planner_interfaces.msg import MoveCommand
+from robot_pip_planner_interfaces.msg import MoveCommand, ScheduleCommand
 
 from ..app.arm_rules import Rejection, check_sizes
 from ..app.protocol import Command
+from ..app.schedule_rules import MAX_SCHEDULE_MOVES
 from ..app.simulated_arm import AnswerBudget, SimulatedArm
 from .conversions import command_from_msg
 
-__all__ = ["COMMAND_TOPICS", "DRAIN_BATCH", "KEPT_COPIES", "PLANNER_COMMAND_TOPIC", "CommandIntake", "Copies"]
+__all__ = ["COMMAND_TOPICS", "DRAIN_BATCH", "KEPT_COPIES", "PLANNER_COMMAND_TOPIC", "PLANNER_SCHEDULE_TOPIC",
+           "SCHEDULE_TOPICS", "CommandIntake", "Copies"]
 
 #: The planner's own command topic (relative), beside the shared ``arm/move_command``.
 PLANNER_COMMAND_TOPIC = "arm/planner/move_command"
 
 #: Every topic the arm takes commands from, each with a queue of its own.
 COMMAND_TOPICS: tuple[str, ...] = ("arm/move_command", PLANNER_COMMAND_TOPIC)
+
+#: The planner's own schedule topic (relative), beside the shared ``arm/schedule_command``.
+PLANNER_SCHEDULE_TOPIC = "arm/planner/schedule_command"
+
+#: Every topic the arm takes schedule commands (``ScheduleCommand``) from.
+SCHEDULE_TOPICS: tuple[str, ...] = ("arm/schedule_command", PLANNER_SCHEDULE_TOPIC)
 
 #: Messages a subscription's callback takes from its queue at most (the first included).
 DRAIN_BATCH = 256
@@ -83,10 +95,11 @@ class CommandIntake:
         self.budgets: dict[str, AnswerBudget] = {}
         self._on_error = on_error
         self._subscriptions = []
-        for topic in COMMAND_TOPICS:
+        for msg_type, topic in [*((MoveCommand, t) for t in COMMAND_TOPICS),
+                                *((ScheduleCommand, t) for t in SCHEDULE_TOPICS)]:
             budget = self.budgets[topic] = make_budget()
             holder: list[Any] = []
-            sub = node.create_subscription(MoveCommand, topic, self._callback(holder, budget, topic), qos,
+            sub = node.create_subscription(msg_type, topic, self._callback(holder, budget, topic), qos,
                                            callback_group=callback_group)
             holder.append(sub)
             self._subscriptions.append(sub)
@@ -107,7 +120,7 @@ class CommandIntake:
         try:
             with arm.lock:
                 try:
-                    check_sizes(msg.commander, msg.expected_state, len(msg.moves), links=arm.model.size,
+                    check_sizes(msg.commander, msg.expected_state, _length(msg), links=_most_moves(msg, arm),
                                 state_chars=arm.model.max_state_chars)
                 except Rejection as r:
                     arm.refuse(Command(str(msg.commander), int(msg.sequence), "", (), 0.0), r, budget)
@@ -117,6 +130,18 @@ class CommandIntake:
                     arm.handle(command, budget)
         except Exception as exc:
             self._on_error(f"command {int(msg.sequence)} failed: {exc!r}")
+
+
+def _length(msg: Any) -> int:
+    """The longest array of a command message (a schedule's starts and durations too)."""
+    if isinstance(msg, ScheduleCommand):
+        return max(len(msg.moves), len(msg.starts), len(msg.durations))
+    return len(msg.moves)
+
+
+def _most_moves(msg: Any, arm: SimulatedArm) -> int:
+    """Most moves a command message may have: one per link, a schedule :data:`MAX_SCHEDULE_MOVES`."""
+    return MAX_SCHEDULE_MOVES if isinstance(msg, ScheduleCommand) else arm.model.size
 
 
 def _take_one(subscription: Any) -> MoveCommand | None:

@@ -36,11 +36,11 @@ from collections.abc import Iterable, Sequence
 from typing import Any
 
 from builtin_interfaces.msg import Duration
-from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand, Step
+from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, MoveCommand, ScheduleCommand, Step
 from robot_pip_planner_interfaces.msg import Move as MoveMsg
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from ..app.protocol import ArmReport, Command, Status
+from ..app.protocol import ArmReport, Command, Status, schedule_command
 from ..models.base import Feature, Model, vertical_positions
 from ..models.kinematics import movable_joints
 from ..models.moves import WireMove
@@ -60,6 +60,7 @@ __all__ = [
     "report_from_msg",
     "response_bytes",
     "response_too_large",
+    "schedule_msg",
     "status_from_msg",
     "status_msg",
     "steps_to_msgs",
@@ -109,11 +110,28 @@ def command_msg(command: Command) -> MoveCommand:
                        moves=[wire_to_msg(m) for m in command.moves])
 
 
-def command_from_msg(msg: MoveCommand) -> Command:
-    """A ``MoveCommand`` as a command (its strings and arrays as they came: bound them
-    before reading further)."""
-    return Command(str(msg.commander), int(msg.sequence), str(msg.expected_state),
-                   tuple(wire_from_msg(m) for m in msg.moves), float(msg.duration))
+def schedule_msg(command: Command) -> ScheduleCommand:
+    """A schedule command as a ``ScheduleCommand`` (the header is left for the sender).
+
+    >>> from robot_pip_planner.app.protocol import schedule_command
+    >>> c = schedule_command("p", 2, "EE", (WireMove((2,), "E", "N"),), (0.5,), (1.5,))
+    >>> command_from_msg(schedule_msg(c)) == c
+    True
+    """
+    return ScheduleCommand(commander=command.commander, sequence=int(command.sequence),
+                           expected_state=command.expected_state, moves=[wire_to_msg(m) for m in command.moves],
+                           starts=[float(s) for s in command.starts or ()],
+                           durations=[float(d) for d in command.durations or ()])
+
+
+def command_from_msg(msg: MoveCommand | ScheduleCommand) -> Command:
+    """A ``MoveCommand`` or ``ScheduleCommand`` as a command (its strings and arrays as
+    they came: bound them before reading further)."""
+    moves = tuple(wire_from_msg(m) for m in msg.moves)
+    if isinstance(msg, ScheduleCommand):
+        return schedule_command(str(msg.commander), int(msg.sequence), str(msg.expected_state), moves,
+                                tuple(float(s) for s in msg.starts), tuple(float(d) for d in msg.durations))
+    return Command(str(msg.commander), int(msg.sequence), str(msg.expected_state), moves, float(msg.duration))
 
 
 def status_msg(status: Status) -> CommandStatus:
