@@ -37,8 +37,9 @@ from typing import Any
 
 from ..errors import InvalidInputError
 from ..models.base import AnyModel, rooted_pip
+from ..planning.duration_forms import parse_durations
 from ..planning.durations import Durations
-from ..planning.planner import Plan, check_metric, plan
+from ..planning.planner import TIMED_METRIC, Plan, check_metric, plan
 from ..poset.pip import PIP
 from ..text import excerpt
 from .states import is_blank, read_state
@@ -52,7 +53,9 @@ __all__ = [
     "check_describable",
     "describe_rooted_pip",
     "plan_request",
+    "read_durations",
     "read_metric",
+    "timed_durations",
 ]
 
 #: The metric of a request that names none.
@@ -92,6 +95,30 @@ def read_metric(text: object) -> str:
     if len(text) > MAX_METRIC_CHARS:
         raise InvalidInputError(f"metric {excerpt(text)} is too long (at most {MAX_METRIC_CHARS} characters)")
     return check_metric(text.strip().lower() or DEFAULT_METRIC, shown=excerpt(text))
+
+
+def read_durations(text: object) -> Durations | None:
+    """A duration model in the text form of the command line's ``--durations``
+    (:mod:`~robot_pip_planner.planning.duration_forms`; a node's ``durations``
+    parameter); blank: ``None``, every move ``move_duration`` seconds.
+
+    >>> str(read_durations(" linear:2..1 ")), read_durations("")
+    ('linear:2..1', None)
+    """
+    if not isinstance(text, str):
+        raise InvalidInputError(f"durations must be a string, got {type(text).__name__}")
+    return parse_durations(text) if text.strip() else None
+
+
+def timed_durations(metric: str, durations: Durations | None) -> Durations | None:
+    """The ``durations`` a request of ``metric`` plans with: a standing duration model
+    (a node's parameter) times the moves of the ``time`` metric only; the other metrics
+    count moves, steps or length.
+
+    >>> d = read_durations("2"); timed_durations("time", d) is d, timed_durations("steps", d)
+    (True, None)
+    """
+    return durations if metric == TIMED_METRIC else None
 
 
 def plan_request(model: AnyModel, request: PlanRequest, *, current: str) -> Plan:

@@ -8,7 +8,11 @@ The arm goes through a plan as the motion model says
 1] * move_duration``; with the metric ``euclidean`` the plan's time is its arc length
 (:attr:`Plan.duration` for the whole geodesic) and each move of ``B`` runs evenly through
 its interval, so between two breakpoints of the geodesic some moves are in progress, each
-at its own pace (:func:`plan_segments`).
+at its own pace (:func:`plan_segments`); with the metric ``time`` and durations
+(:attr:`Plan.timed <robot_pip_planner.planning.planner.Plan.timed>`) each move runs from
+its start to its end in the earliest-start schedule, and the stretches lie between any
+two instants where a move starts or ends (the moves overlap as the simulated arm carries
+out the schedule command).
 
 Every segment is sampled at ``ceil(points_per_step * f)`` equal intervals of time, ``f``
 the largest change of a move's fraction in it (``points_per_step`` for a whole step).
@@ -46,6 +50,7 @@ from ..models.joint_motion import MovingChain
 from ..models.kinematics import ChainJoint, movable_joints, rest_joint_values
 from .euclidean import EuclideanPath
 from .planner import Plan
+from .timed import TimedPlan
 
 __all__ = ["DEFAULT_POINTS_PER_STEP", "INTERPOLATION_TOLERANCE", "MAX_POINTS_PER_STEP", "Segment",
            "TrajectoryArrays", "check_points_per_step", "plan_segments", "plan_trajectory", "trajectory_points"]
@@ -96,7 +101,21 @@ def check_points_per_step(points_per_step: int) -> int:
     return points_per_step
 
 
-def _stretches(e: EuclideanPath) -> Iterator[tuple[int, list[int], float]]:
+class _Spans(NamedTuple):
+    """Moves' intervals of time (``starts``, ``ends``) and the instants between stretches."""
+
+    starts: np.ndarray
+    ends: np.ndarray
+    times: np.ndarray
+
+
+def _schedule_spans(timed: TimedPlan) -> _Spans:
+    """The schedule's moves and every instant where one starts or ends."""
+    s = timed.schedule
+    return _Spans(s.starts, s.ends, np.unique(np.concatenate([s.starts, s.ends, [0.0]])))
+
+
+def _stretches(e: EuclideanPath | _Spans) -> Iterator[tuple[int, list[int], float]]:
     """For every stretch ``k`` between two breakpoints of the geodesic: the moves running
     through it (``start <= times[k]``, ``end >= times[k + 1]``) and the shortest of their
     intervals, found by one sweep over the moves sorted by start and by end."""
@@ -121,8 +140,28 @@ def _stretches(e: EuclideanPath) -> Iterator[tuple[int, list[int], float]]:
         yield k, list(running), widths[0][0] if widths else math.inf
 
 
+def _timed_segments(timed: TimedPlan) -> Iterator[Segment]:
+    """The stretches of a schedule: between two instants where a move starts or ends,
+    the state of the moves ended and the moves running, each at its own pace."""
+    spans = _schedule_spans(timed)
+    durations = spans.ends - spans.starts
+    by_end, ended, word = np.argsort(spans.ends, kind="stable").tolist(), 0, timed.start
+    for k, running, _ in _stretches(spans):
+        t0, t1 = float(spans.times[k]), float(spans.times[k + 1])
+        while ended < len(by_end) and spans.ends[by_end[ended]] <= t0:  # in order of end: respects B
+            word = timed.model.advance(word, [timed.move(by_end[ended])])
+            ended += 1
+        ids = np.array(running, dtype=int)
+        begin, end = ((t - spans.starts[ids]) / durations[ids] for t in (t0, t1))
+        yield Segment(word, tuple(timed.move(i) for i in running), tuple(np.clip(begin, 0.0, 1.0).tolist()),
+                      tuple(np.clip(end, 0.0, 1.0).tolist()), t0, t1)
+
+
 def plan_segments(plan: Plan) -> Iterator[Segment]:
     """The stretches of ``plan``'s motion, in order (see the module docstring)."""
+    if plan.timed is not None:
+        yield from _timed_segments(plan.timed)
+        return
     e = plan.euclidean
     if e is None:
         d = plan.move_duration
@@ -142,7 +181,7 @@ def trajectory_points(plan: Plan, points_per_step: int = DEFAULT_POINTS_PER_STEP
     """How many points :func:`plan_trajectory` gives ``plan``, counted without building
     them (nor, for the euclidean metric, the stretches' states)."""
     check_points_per_step(points_per_step)
-    e = plan.euclidean
+    e: EuclideanPath | _Spans | None = plan.euclidean if plan.timed is None else _schedule_spans(plan.timed)
     if e is None:
         return 1 + len(plan.steps) * points_per_step
     return 1 + sum(_intervals(points_per_step, (e.times[k + 1] - e.times[k]) / shortest)

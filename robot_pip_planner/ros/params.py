@@ -20,6 +20,10 @@ model itself is built by the application layer
                    a word, a vertical set such as ``{1,4,7,9}`` or ``home`` (read-only).  A
                    system's state of digits must be quoted as a string
                    (``initial_state:="'0011'"``), or it arrives as a number.
+
+The planner's ``durations`` (:func:`declare_durations`) is the duration model of the
+``time`` metric, in the text form of the command line's ``--durations``, read by the
+application layer (:func:`~robot_pip_planner.app.requests.read_durations`).
 """
 from __future__ import annotations
 
@@ -30,19 +34,23 @@ from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 
 from ..app.model_options import ARM_KINDS, ModelOptions, OptionError, build_model
+from ..app.requests import read_durations
 from ..app.states import read_state
 from ..errors import InvalidInputError, PipPlannerError
 from ..models.arms import MAX_LINKS
 from ..models.base import AnyModel
+from ..planning.durations import Durations
 from ..text import excerpt
 
 __all__ = [
     "PARAMETER_SPELLING",
     "ParameterError",
+    "declare_durations",
     "declare_float",
     "declare_int",
     "declare_model",
     "declare_string",
+    "durations_parameter",
     "parameter_error",
 ]
 
@@ -142,6 +150,22 @@ def declare_int(node: Node, name: str, default: int, description: str, *, low: i
     return int(_declare(node, name, int(default), ParameterDescriptor(
         type=ParameterType.PARAMETER_INTEGER, description=description,
         integer_range=[IntegerRange(from_value=int(low), to_value=int(high), step=1)])))
+
+
+def durations_parameter(value: object) -> Durations | None:
+    """The ``durations`` parameter's model (``None``: blank); a :class:`ParameterError`
+    naming the parameter for a bad text."""
+    try:
+        return read_durations(value)
+    except PipPlannerError as exc:
+        raise ParameterError(f"parameter 'durations': {exc}") from None
+
+
+def declare_durations(node: Node) -> Durations | None:
+    """Declare the planner's ``durations`` (default empty: every move ``move_duration``)."""
+    return durations_parameter(declare_string(
+        node, "durations", "", "Duration model of the time metric, as the command line's --durations "
+                               "(e.g. linear:2..1*kind:corner=1,flip=0.5); empty: move_duration per move"))
 
 
 def declare_string(node: Node, name: str, default: str, description: str) -> str:

@@ -12,12 +12,18 @@ Node ``robot_pip_planner``.  Interfaces (all relative names):
                              step on ``arm/move_command``, waits for the arm, publishes
                              feedback per step, honours cancel between steps, and replans
                              from the actual state (at most ``max_replans`` times) when the
-                             arm rejects a command or ends up somewhere unexpected.
+                             arm rejects a command or ends up somewhere unexpected.  With
+                             the metric ``time`` and a ``durations`` model, the moves
+                             overlap: one ScheduleCommand (per chunk of a long schedule)
+                             on ``arm/schedule_command``, each move at its own start and
+                             duration (:mod:`robot_pip_planner.app.schedule_chunks`).
 ``~/state`` (ArmState)       the planner's view of the arm's state (transient-local).
 
 It follows the arm on ``arm/state`` and ``arm/command_status``
 (:class:`~robot_pip_planner.ros.arm_link.RosArmLink`).  Parameters: the model's
-(:mod:`robot_pip_planner.ros.params`), ``move_duration`` (s per move), ``joint_prefix``,
+(:mod:`robot_pip_planner.ros.params`), ``move_duration`` (s per move), ``durations`` (the
+duration model of the ``time`` metric, as the command line's ``--durations``; empty:
+``move_duration`` per move), ``joint_prefix``,
 ``max_replans``, ``step_timeout``, ``points_per_step``, ``max_response_mb`` (a plan whose PlanPath response
 would be larger, estimated by :func:`~robot_pip_planner.ros.conversions.response_bytes`,
 is answered ``success: false``, also by ``~/execute``), ``arm_lost_timeout``.
@@ -78,11 +84,19 @@ from ..planning.trajectory import DEFAULT_POINTS_PER_STEP, MAX_POINTS_PER_STEP
 from ..text import bounded_message, excerpt
 from ._main import ServedNode, run_node
 from .arm_link import RosArmLink
-from .command_intake import PLANNER_COMMAND_TOPIC
+from .command_intake import PLANNER_COMMAND_TOPIC, SCHEDULE_TOPICS
 from .conversions import DEFAULT_MAX_RESPONSE_MB, arm_state_msg, wire_move
 from .diagnostics import DiagnosticsPublisher, PlannerCounters, planner_status
 from .offload import Offload
-from .params import ParameterError, declare_float, declare_int, declare_model, declare_string
+from .params import (
+    ParameterError,
+    declare_durations,
+    declare_float,
+    declare_int,
+    declare_model,
+    declare_string,
+    durations_parameter,
+)
 from .planner_services import PlanningServices
 from .qos import SERVICE_QOS, STATE_QOS
 
@@ -127,6 +141,7 @@ class PlannerNode(PlanningServices, ServedNode):
         """The node's own parameters (the model's are :func:`~.params.declare_model`'s)."""
         self._move_duration = declare_float(self, "move_duration", 1.0, "Seconds per move",
                                             low=1e-3, high=3600.0)
+        self._durations = declare_durations(self)
         self._joint_prefix = declare_string(self, "joint_prefix", "joint",
                                             "Trajectory joint names are <joint_prefix><i>_<axis>")
         if not self._joint_prefix:
@@ -162,7 +177,7 @@ class PlannerNode(PlanningServices, ServedNode):
         self._state_pub = self.create_publisher(ArmState, "~/state", STATE_QOS)
         self._link = RosArmLink(self, [self.tracker], callback_group=tracking, accept=self._accept_state,
                                 on_report=lambda changed: self._publish_state() if changed else None,
-                                copies_to=(PLANNER_COMMAND_TOPIC,))
+                                copies_to=(PLANNER_COMMAND_TOPIC,), schedule_topics=SCHEDULE_TOPICS)
         self.create_service(PlanPath, "~/plan", self._on_plan, qos_profile=SERVICE_QOS,
                             callback_group=parallel)
         self.create_service(GetPip, "~/get_pip", self._on_get_pip, qos_profile=SERVICE_QOS,
@@ -178,6 +193,12 @@ class PlannerNode(PlanningServices, ServedNode):
         for p in params:
             if p.name == "joint_prefix" and not p.value:
                 return SetParametersResult(successful=False, reason="joint_prefix must not be empty")
+        try:
+            durations = [durations_parameter(p.value) for p in params if p.name == "durations"]
+        except ParameterError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        if durations:
+            self._durations = durations[-1]
         for p in params:
             if p.name == "move_duration":
                 self._move_duration = float(p.value)

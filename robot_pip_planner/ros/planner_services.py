@@ -18,11 +18,12 @@ from collections import OrderedDict
 from rclpy.node import Node
 from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
-from ..app.requests import PlanRequest, describe_rooted_pip, plan_request, read_metric
+from ..app.requests import PlanRequest, describe_rooted_pip, plan_request, read_metric, timed_durations
 from ..app.states import is_blank, read_state
 from ..app.tracker import ArmTracker
 from ..errors import InvalidInputError, PipPlannerError
 from ..models.base import AnyModel, rooted_pip
+from ..planning.durations import Durations
 from ..planning.planner import Plan
 from ..poset.pip import PIP
 from .arm_link import RosArmLink
@@ -82,6 +83,7 @@ class PlanningServices(Node):
     _offload: Offload
     _counters: PlannerCounters
     _move_duration: float
+    _durations: Durations | None  #: the ``durations`` parameter's model (metric ``time``)
     _joint_prefix: str
 
     def __init__(self, *args: object, **kwargs: object) -> None:
@@ -105,7 +107,9 @@ class PlanningServices(Node):
         """Plan between two words (or a request's texts) and count its latency."""
         t0 = time.perf_counter()
         p = plan_request(self.model, PlanRequest(goal=goal, start=start, metric=metric,
-                                                 move_duration=self._move_duration), current=self.current_state)
+                                                 move_duration=self._move_duration,
+                                                 durations=timed_durations(read_metric(metric), self._durations)),
+                         current=self.current_state)
         self._counters.plan_done(time.perf_counter() - t0)  # latency for /diagnostics
         return p
 
