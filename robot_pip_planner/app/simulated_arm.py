@@ -218,12 +218,19 @@ class SimulatedArm:
 
     def _report_changes(self, motion: Motion, timeline: Timeline, scale: float) -> None:
         """Report the state whenever moves of ``motion``'s schedule end (but the last time)."""
+        reported = [motion.start]
         for t in timeline.change_times[:-1]:
-            self._schedule(t * scale, partial(self._report_change, motion, timeline.state_at(t)))
+            self._schedule(t * scale, partial(self._report_change, motion, t, scale, reported))
 
-    def _report_change(self, motion: Motion, word: str) -> None:
+    def _report_change(self, motion: Motion, t: float, scale: float, reported: list[str]) -> None:
+        """The state of ``motion`` now (not before ``t``), unless ``reported`` last: the
+        reports follow the schedule in order, however late their timers fire."""
         with self.lock:
-            if self.motion is motion:
+            if self.motion is not motion or motion.timeline is None:
+                return
+            word = motion.timeline.state_at(max(t, (self._clock() - motion.t0) / scale))
+            if word != reported[-1]:
+                reported.append(word)
                 self._report(word, self.last_command)
 
     def _check(self, c: Command) -> tuple[str, list[Any], Timeline | None]:
