@@ -64,7 +64,7 @@ def wire(model, moves):
 
 
 def snapshot(arm):
-    return arm.word, arm.last_command, arm.motion, dict(arm.book._last)  # noqa: SLF001 - the test's own look
+    return arm.word, arm.last_command, arm.motion, arm.book.last("p"), len(arm.book)
 
 
 def reference_goal(start, items):

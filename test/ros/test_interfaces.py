@@ -9,7 +9,7 @@ from ros_support import wait_until
 
 def test_interfaces_have_the_documented_fields() -> None:
     from robot_pip_planner_interfaces.action import ExecutePlan
-    from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, Move, MoveCommand, Step
+    from robot_pip_planner_interfaces.msg import ArmState, CommandStatus, Move, MoveCommand, ScheduleCommand, Step
     from robot_pip_planner_interfaces.srv import GetPip, PlanPath
 
     move = Move(links=[3, 4], from_directions="NE", to_directions="EN")
@@ -19,13 +19,18 @@ def test_interfaces_have_the_documented_fields() -> None:
         "header", "arm", "links", "width", "word", "vertical", "last_command"}
     assert set(MoveCommand.get_fields_and_field_types()) == {
         "header", "commander", "sequence", "expected_state", "moves", "duration"}
+    assert ScheduleCommand.get_fields_and_field_types() == {
+        "header": "std_msgs/Header", "commander": "string", "sequence": "uint64", "expected_state": "string",
+        "moves": "sequence<robot_pip_planner_interfaces/Move>", "starts": "sequence<double>",
+        "durations": "sequence<double>"}
     assert set(CommandStatus.get_fields_and_field_types()) == {
         "sequence", "commander", "accepted", "code", "message", "state"}
     codes = {name: getattr(CommandStatus, name) for name in dir(CommandStatus)
              if name.isupper() and isinstance(getattr(CommandStatus, name), int)}
     assert codes == {"ACCEPTED": 1, "DONE": 2, "REJECTED_BUSY": 10, "REJECTED_STALE": 11,
                      "REJECTED_DUPLICATE": 12, "REJECTED_WRONG_STATE": 13, "REJECTED_ILLEGAL_MOVE": 14,
-                     "REJECTED_BAD_DURATION": 15, "REJECTED_MALFORMED": 16, "REJECTED_INTERNAL": 17}
+                     "REJECTED_BAD_DURATION": 15, "REJECTED_MALFORMED": 16, "REJECTED_INTERNAL": 17,
+                     "REJECTED_CANNOT_PERSIST": 18, "REJECTED_BAD_SCHEDULE": 19}
     assert set(PlanPath.Request.get_fields_and_field_types()) == {"start", "goal", "metric"}
     response = PlanPath.Response.get_fields_and_field_types()
     assert response["trajectory"] == "trajectory_msgs/JointTrajectory"
