@@ -8,14 +8,15 @@ a whole goal in one command when the schedule has at most ``max_moves`` moves (e
 plan of an arm of up to 45 links), so that the arm overlaps the moves exactly as the
 earliest-start schedule says and the goal takes the least time; longer schedules in
 chunks, because a command's size is bounded (an arm checks all of a command before it
-moves, and a lost command should cost little).  Chunk ``k`` holds the moves ``k *
-max_moves ..`` in order of start, its times shifted so that it starts at 0; it is sent
-when the one before is done.  This is a legal motion: the moves of the chunks before
-are those started first, an order ideal of ``B`` (a move starts after everything below
-it ended), so every move of the chunk still starts once all below it are done, and the
-moves in progress at one instant of the chunk were in progress together in the
-schedule.  Each chunk boundary can only wait for the previous chunk's last moves: a
-chunked schedule takes at most the least time plus, per boundary, the longest move.
+moves, and a lost command should cost little).  A chunk holds the next moves in order of
+start, its times shifted so that it starts at 0; it is sent when the one before is done.
+This is a legal motion: the moves of the chunks before are those started first, an
+order ideal of ``B`` (a move starts after everything below it ended), so every move of
+the chunk still starts once all below it are done, and the moves in progress at one
+instant of the chunk were in progress together in the schedule.  A boundary costs the
+time the moves started before it still run after it (its *overhang*, at most the
+longest move), so each chunk ends, among its last ``max_moves / 2`` possible cuts, where
+the overhang is least (the latest such cut).
 
 Examples
 --------
@@ -27,7 +28,7 @@ Examples
 >>> len(whole.moves), whole.before, whole.after, whole.length == p.duration
 (19, 'EEEEEEEEE', 'NEESEENES', True)
 >>> [(c.before, c.after, len(c.moves), c.length) for c in schedule_chunks(p.timed, max_moves=8)]
-[('EEEEEEEEE', 'EEENEEESE', 8, 7.875), ('EEENEEESE', 'ENEESENEE', 8, 6.125), ('ENEESENEE', 'NEESEENES', 3, 2.0)]
+[('EEEEEEEEE', 'EEEENEESE', 7, 6.25), ('EEEENEESE', 'ENEESEENE', 8, 5.25), ('ENEESEENE', 'NEESEENES', 4, 2.375)]
 """
 from __future__ import annotations
 
@@ -63,12 +64,30 @@ def schedule_chunks(timed: TimedPlan, *, max_moves: int = MAX_SCHEDULE_MOVES) ->
     s = timed.schedule
     order = s.by_start()
     out, word = [], timed.start
-    for lo in range(0, len(order), max_moves):
-        idx = order[lo:lo + max_moves]
+    for lo, hi in _cuts(s.starts[order], s.ends[order], max_moves):
+        idx = order[lo:hi]
         starts = s.starts[idx] - float(s.starts[idx[0]])
         by_end = idx[np.argsort(s.ends[idx], kind="stable")]  # applied in order of end: respects B
         after = timed.model.advance(word, [timed.move(p) for p in by_end.tolist()])
         out.append(ScheduleChunk(word, after, [timed.move(p) for p in idx.tolist()], tuple(starts.tolist()),
                                  tuple(s.durations[idx].tolist())))
         word = after
+    return out
+
+
+def _cuts(starts: np.ndarray, ends: np.ndarray, max_moves: int) -> list[tuple[int, int]]:
+    """The chunks ``[lo, hi)`` of moves in order of start (their ``starts`` and ``ends``):
+    each at most ``max_moves`` long, cut where the overhang is least (module docstring)."""
+    m = len(starts)
+    overhang = np.zeros(m + 1)  # cutting before move k: how long the moves before run on
+    overhang[1:m] = np.maximum(0.0, np.maximum.accumulate(ends)[:-1] - starts[1:])
+    out, lo = [], 0
+    while lo < m:
+        if m - lo <= max_moves:
+            hi = m
+        else:
+            window = np.arange(lo + max(1, max_moves // 2), lo + max_moves + 1)
+            hi = int(window[len(window) - 1 - np.argmin(overhang[window][::-1])])
+        out.append((lo, hi))
+        lo = hi
     return out

@@ -12,9 +12,15 @@ message) gives every move its own start and duration.  The arm carries it out on
   they span a cube of the state complex (Definition ``def:cubePIP``) — the motion is a
   path in ``X(P)``.  The set of moves in progress grows only when a move starts, and a
   face of a cube is a cube, so it is enough to check at every start: the moves ended by
-  then are applied (in order of end; a move may start the instant another ends), and the
-  checked :meth:`~robot_pip_planner.models.base.Model.apply` of the moves then in
-  progress must succeed.
+  then are applied (in order of end; a move may start the instant another ends, or up to
+  :data:`START_TOLERANCE` before: times shifted by a sender round), and the
+  new move must be legal there and commute with each move in progress (the checked
+  :meth:`~robot_pip_planner.models.base.Model.apply` of the pair).  Pairs are enough:
+  the state complex is CAT(0), so its links are flag (Gromov's link condition) and moves
+  that pairwise commute at a state span a cube there; a move in progress stays legal as
+  others end, since it commuted with each of them.  On an arm two moves on links at least
+  two apart always commute, so a new move is checked with the moves in progress on its
+  links or next to them only: one check of the model per move.
 
 Otherwise it is rejected with ``REJECTED_BAD_SCHEDULE`` and nothing changes.  The
 earliest-start schedule of a plan (:mod:`robot_pip_planner.planning.schedule`) always
@@ -48,19 +54,24 @@ from __future__ import annotations
 import bisect
 import heapq
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from ..errors import PipPlannerError
-from ..models.base import AnyModel
+from ..models.base import AnyModel, Feature
 from ..text import bounded_message
 from .arm_rules import Rejection
 from .protocol import Code
 
-__all__ = ["MAX_SCHEDULE_MOVES", "Timeline", "check_schedule_times"]
+__all__ = ["MAX_SCHEDULE_MOVES", "START_TOLERANCE", "Timeline", "check_schedule_times"]
 
-#: Most moves one schedule command may carry (a longer plan is sent in chunks).
-MAX_SCHEDULE_MOVES = 1024
+#: Most moves one schedule command may carry (a longer plan is sent in chunks): the arm
+#: checks a command in about a millisecond per move on an arm of 500 links.
+MAX_SCHEDULE_MOVES = 256
+
+#: Seconds a move may start before a move it waits for ends (the rounding of times
+#: shifted by a sender: a chunk of a schedule starts at 0).
+START_TOLERANCE = 1e-9
 
 #: Longest reason a schedule's rejection gives.
 MAX_REASON_CHARS = 200
@@ -136,16 +147,30 @@ class Timeline:
         word = self.word
         ends: list[tuple[float, int]] = []
         running: set[int] = set()
+        near = self._near()
         for k in sorted(range(len(self.moves)), key=self.starts.__getitem__):
-            word = self._ended(word, ends, self.starts[k])
-            running = {j for j in running if self.ends[j] > self.starts[k]} | {k}
+            now = self.starts[k] + START_TOLERANCE
+            word = self._ended(word, ends, now)
+            running = {j for j in running if self.ends[j] > now}
             try:
-                self.model.apply(word, [self.moves[j] for j in sorted(running)])
+                self.model.apply(word, [self.moves[k]])
+                for j in sorted(running):
+                    if near(k, j):
+                        self.model.apply(word, [self.moves[j], self.moves[k]])
             except PipPlannerError as exc:
                 raise _bad(bounded_message(f"move {k + 1} ({self.moves[k]}) at {self.starts[k]:g} s: {exc}",
                                            MAX_REASON_CHARS)) from None
             heapq.heappush(ends, (self.ends[k], k))
+            running.add(k)
         return self._ended(word, ends, math.inf)
+
+    def _near(self) -> Callable[[int, int], bool]:
+        """Whether two moves (by index) may not commute: on an arm, moves on links less
+        than two apart; on any other model, every pair."""
+        if Feature.GRID not in self.model.features:
+            return lambda _a, _b: True
+        spans = [(min(m.links), max(m.links)) for m in self.moves]
+        return lambda a, b: spans[a][0] <= spans[b][1] + 1 and spans[b][0] <= spans[a][1] + 1
 
     def state_at(self, t: float) -> str:
         """The state the moves ended by ``t`` lead to."""
@@ -155,12 +180,16 @@ class Timeline:
         """The motion at ``t`` seconds (clipped to the schedule): the state of the moves
         ended, the moves in progress and the fraction of each done."""
         t = min(max(t, 0.0), self.length)
-        running = [k for k, (s, e) in enumerate(zip(self.starts, self.ends, strict=True)) if s <= t < e]
-        return (self.state_at(t), [self.moves[k] for k in running],
-                [(t - self.starts[k]) / self.durations[k] for k in running])
+        running = self._running(t)
+        return (self.state_at(t + START_TOLERANCE), [self.moves[k] for k in running],
+                [max(0.0, (t - self.starts[k]) / self.durations[k]) for k in running])
+
+    def _running(self, t: float) -> list[int]:
+        """The moves in progress at ``t`` (as :meth:`state_at` ``t + START_TOLERANCE`` sees them)."""
+        now = t + START_TOLERANCE
+        return [k for k, (s, e) in enumerate(zip(self.starts, self.ends, strict=True)) if s <= now < e]
 
     def rates_at(self, t: float) -> list[float]:
         """Per second, how fast the fraction of each move in progress at ``t`` grows (the
         moves of :meth:`at`)."""
-        t = min(max(t, 0.0), self.length)
-        return [1.0 / d for s, e, d in zip(self.starts, self.ends, self.durations, strict=True) if s <= t < e]
+        return [1.0 / self.durations[k] for k in self._running(min(max(t, 0.0), self.length))]

@@ -19,7 +19,7 @@ from robot_pip_planner.app.executor import ExecutionLimits, GoalExecutor
 from robot_pip_planner.app.links import InProcessLink
 from robot_pip_planner.app.protocol import ArmReport, Code, schedule_command
 from robot_pip_planner.app.schedule_chunks import schedule_chunks
-from robot_pip_planner.app.schedule_rules import MAX_SCHEDULE_MOVES
+from robot_pip_planner.app.schedule_rules import MAX_SCHEDULE_MOVES, START_TOLERANCE
 from robot_pip_planner.app.simulated_arm import SimulatedArm
 from robot_pip_planner.app.tracker import ArmTracker
 from robot_pip_planner.models.arms import make_arm
@@ -156,6 +156,26 @@ def test_the_arm_accepts_exactly_the_schedules_the_reference_replay_accepts(seed
     assert verdicts == {True, False}  # both kinds were tried
 
 
+@pytest.mark.parametrize(("kind", "links", "max_moves"), [("quadrant", 6, 3), ("strip", 7, 4), ("quadrant", 5, 1)])
+def test_chunks_of_a_schedule_are_legal_and_lose_at_most_their_overhangs(kind, links, max_moves):
+    model, ref = make_arm(kind, links), reference_arm(kind, links)
+    rng = random.Random(links)
+    for a, b in [(model.home, ref.states()[-1]), *(rng.sample(ref.states(), 2) for _ in range(30))]:
+        p = plan(model, a, b, "time", durations=DURATIONS)
+        chunks = schedule_chunks(p.timed, max_moves=max_moves)
+        assert [c.before for c in chunks[1:]] == [c.after for c in chunks[:-1]] and chunks[-1].after == b
+        assert sum(len(c.moves) for c in chunks) == p.num_moves and all(len(c.moves) <= max_moves for c in chunks)
+        longest = max(p.timed.schedule.durations)
+        assert p.duration - 1e-9 <= sum(c.length for c in chunks) <= p.duration + (len(chunks) - 1) * longest + 1e-9
+        for c in chunks:  # (the shifted times rounded: START_TOLERANCE)
+            items = [(m, round(s, 9), round(s + d, 9)) for m, s, d in zip(c.moves, c.starts, c.durations, strict=True)]
+            assert min(c.starts) == 0.0 and legal_by_reference(ref, c.before, items)
+            arm, answers, _reports, clock = make(model, c.before)
+            arm.handle(schedule_command("p", 1, c.before, wire(model, c.moves), c.starts, c.durations))
+            clock.run_until(c.length)
+            assert answers[-1].code == Code.DONE and arm.word == c.after
+
+
 ARM5 = make_arm("strip", 3)
 FLIP = WireMove((3,), "E", "N")
 CORNER = WireMove((2, 3), "EN", "NE")
@@ -170,7 +190,7 @@ CORNER = WireMove((2, 3), "EN", "NE")
     ((FLIP, CORNER), (0.0, 1.0), (0.0, 1.0), Code.REJECTED_BAD_SCHEDULE),         # zero duration
     ((FLIP, CORNER), (0.0, 1.0), (1.0, -1.0), Code.REJECTED_BAD_SCHEDULE),
     ((FLIP, CORNER), (0.0, DEFAULT_MAX_COMMAND_DURATION), (1.0, 1.0), Code.REJECTED_BAD_SCHEDULE),  # too late
-    ((FLIP, CORNER), (0.0, 0.999), (1.0, 1.0), Code.REJECTED_BAD_SCHEDULE),       # starts on an illegal state
+    ((FLIP, CORNER), (0.0, 1.0 - 1e-6), (1.0, 1.0), Code.REJECTED_BAD_SCHEDULE),  # starts on an illegal state
     ((FLIP, WireMove((3,), "E", "S")), (0.0, 0.5), (1.0, 1.0), Code.REJECTED_BAD_SCHEDULE),  # same link at once
     ((FLIP, WireMove((2,), "E", "N")), (0.0, 2.0), (1.0, 1.0), Code.REJECTED_BAD_SCHEDULE),  # never legal
     ((), (), (), Code.REJECTED_ILLEGAL_MOVE),                                        # no moves
@@ -184,6 +204,16 @@ def test_every_illegal_kind_is_rejected_with_its_code_and_changes_nothing(moves,
     arm.handle(schedule_command("p", 6, "EEE", moves, starts, durations))
     assert answers[-1].code == code, answers[-1]
     assert len(answers[-1].message) <= 240 and snapshot(arm) == before and len(reports) == n and not clock.pending
+
+
+def test_a_move_may_start_within_the_start_tolerance_of_the_end_it_waits_for():
+    arm, answers, reports, clock = make(ARM5, "EEE")
+    arm.handle(schedule_command("p", 1, "EEE", (FLIP, CORNER), (0.0, 1.0 - START_TOLERANCE / 2), (1.0, 1.0)))
+    assert answers[-1].code == Code.ACCEPTED
+    clock.run_until(1.0 - START_TOLERANCE / 4)
+    assert arm.progress().word == "EEN" and [str(m) for m in arm.progress().moves] == ["links 2,3 EN->NE"]
+    clock.run_until(2.0)
+    assert arm.word == "ENE" and answers[-1].code == Code.DONE
 
 
 def test_overlapping_corner_switch_and_end_flip_on_disjoint_links_are_legal():
