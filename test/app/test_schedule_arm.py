@@ -207,7 +207,7 @@ def test_every_illegal_kind_is_rejected_with_its_code_and_changes_nothing(moves,
 
 
 def test_a_move_may_start_within_the_start_tolerance_of_the_end_it_waits_for():
-    arm, answers, reports, clock = make(ARM5, "EEE")
+    arm, answers, _reports, clock = make(ARM5, "EEE")
     arm.handle(schedule_command("p", 1, "EEE", (FLIP, CORNER), (0.0, 1.0 - START_TOLERANCE / 2), (1.0, 1.0)))
     assert answers[-1].code == Code.ACCEPTED
     clock.run_until(1.0 - START_TOLERANCE / 4)
