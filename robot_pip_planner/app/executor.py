@@ -14,7 +14,8 @@ For a goal it
    (metric ``time``, :attr:`Plan.timed <robot_pip_planner.planning.planner.Plan.timed>`)
    as schedule commands instead, the moves overlapping at their own times — one command
    for the whole goal, or per chunk of a long schedule (:mod:`~.schedule_chunks`), each
-   chunk a step of the feedback;
+   chunk a step of the feedback, unless the chunks would take longer than the steps
+   (each as long as its slowest move: :attr:`Plan.times`), which are then sent;
 3. between steps honours a cancel request and checks that exactly one live arm listens
    (waiting up to ``arm_lost_timeout`` seconds for a lost one to come back);
 4. after a rejected, unanswered or unexpected step replans from the arm's actual state,
@@ -28,6 +29,7 @@ against an in-process arm (:class:`~.links.InProcessLink`) and over DDS.
 """
 from __future__ import annotations
 
+import math
 import threading
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
@@ -194,9 +196,10 @@ _Timing = tuple[tuple[float, ...], tuple[float, ...]] | None
 def _commands(p: Plan) -> tuple[int, Iterable[tuple[str, Any, str, float, _Timing]]]:
     """How many commands ``p`` is sent as, and each: the state before, the moves, the
     state after, its seconds and its timing — the plan's steps, or its schedule's
-    chunks (:mod:`~.schedule_chunks`)."""
-    if p.timed is not None:
-        chunks = schedule_chunks(p.timed)
+    chunks (:mod:`~.schedule_chunks`) when they are faster."""
+    chunks = [] if p.timed is None else schedule_chunks(p.timed)
+    steps_time = math.inf if p.timed is None else p.timed.schedule.step_by_step_time
+    if chunks and (len(chunks) == 1 or sum(c.length for c in chunks) < steps_time):
         return len(chunks), [(c.before, c.moves, c.after, c.length, (c.starts, c.durations)) for c in chunks]
     times, states = p.times, p.states
     return len(p.steps), ((states[k], step, states[k + 1], times[k + 1] - times[k], None)

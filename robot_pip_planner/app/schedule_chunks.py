@@ -16,7 +16,9 @@ the chunk still starts once all below it are done, and the moves in progress at 
 instant of the chunk were in progress together in the schedule.  A boundary costs the
 time the moves started before it still run after it (its *overhang*, at most the
 longest move), so each chunk ends, among its last ``max_moves / 2`` possible cuts, where
-the overhang is least (the latest such cut).
+the overhang is least (the latest such cut).  When moves overlap densely (hundreds in
+progress at once, as on arms of hundreds of links) every cut overhangs and chunks can
+take longer than the plan's steps one by one: the executor then sends the steps.
 
 Examples
 --------

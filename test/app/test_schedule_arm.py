@@ -277,3 +277,41 @@ def test_a_rejected_schedule_command_is_replanned_from_the_arms_state():
     assert out.success and arm.word == goal and "(1 replans)" in out.message
     assert len(link.sent) == 2 and arm.rejected == 1
     assert "rejected by the arm: move" in warnings[0] and link.sent[1].expected_state == model.home
+
+
+def run_goal(model, start, goal):
+    """Execute ``goal`` from ``start`` on an instantaneous in-process arm; the commands sent."""
+    link = InProcessLink()
+    tracker = ArmTracker(start, accepts=lambda who: addressed_to("planner", who))
+    link.attach(tracker)
+    arm = SimulatedArm(model, start, status=link.publish_status,
+                       report=lambda w, last: link.publish_report(ArmReport(w, last)))
+    arm.time_scale = 0.0
+    link.connect(arm)
+    link.publish_report(ArmReport(start, 0))
+    feedback = []
+    executor = GoalExecutor(Commander("planner", link, tracker, first_sequence=1),
+                            plan=lambda a, b, metric: plan(model, a, b, metric, durations=DURATIONS),
+                            encode=lambda moves: wire(model, moves))
+    out = executor.execute(goal, "time", feedback=lambda k, n, s: feedback.append((k, n, s)))
+    assert out.success and arm.word == goal, out
+    return link.sent, feedback
+
+
+def test_a_long_schedule_goes_in_chunks_when_they_beat_the_steps_else_step_by_step():
+    model = make_arm("tunnel", 50, 2)
+    rng = random.Random(50)
+    a, b = model.random_state(rng), model.random_state(rng)
+    p = plan(model, a, b, "time", durations=DURATIONS)
+    chunks = schedule_chunks(p.timed)
+    assert len(chunks) > 1 and sum(c.length for c in chunks) < p.timed.schedule.step_by_step_time
+    sent, feedback = run_goal(model, a, b)
+    assert [len(c.moves) for c in sent] == [len(c.moves) for c in chunks] and all(c.is_schedule for c in sent)
+    assert [(k, n) for k, n, _ in feedback] == [(k, len(chunks)) for k in range(1, len(chunks) + 1)]
+    # QR_30 to every link north: dense overlaps, each cut overhangs: the steps are faster
+    model = make_arm("quadrant", 30)
+    p = plan(model, model.home, "N" * 30, "time", durations=DURATIONS)
+    assert sum(c.length for c in schedule_chunks(p.timed)) > p.timed.schedule.step_by_step_time
+    sent, _ = run_goal(model, model.home, "N" * 30)
+    assert len(sent) == p.num_steps and not any(c.is_schedule for c in sent)
+    assert [c.duration for c in sent] == pytest.approx([t1 - t0 for t0, t1 in itertools.pairwise(p.times)])
