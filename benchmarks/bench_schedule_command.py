@@ -4,9 +4,10 @@ what the arm's side costs.
 For QR_n, SR_n and the tunnel arm (w = 2) at n = 9, 50, 500, home -> a far state
 (:mod:`far_states`) and a random pair, with durations ``linear:2..1*kind:corner=1,flip=0.5``,
 prints the least time, the time of its schedule commands (chunks of ``MAX_SCHEDULE_MOVES``
-moves, each sent when the one before is done), the step-by-step time, and the number of
-commands; then the arm's check of one command (``Timeline``: every start checked against
-the moves then in progress), per command and per move, and one ``joint_states`` sample
+moves, each sent when the one before is done), the step-by-step time, the number of
+chunks and what the executor sends (the chunks when they are faster than the steps);
+then the arm's check of one command (``Timeline``: every start checked against the moves
+then in progress), per command and per move, and one ``joint_states`` sample
 during a command (the progress and the joint values of the moves in progress), medians of
 wall-clock times.
 
@@ -65,8 +66,10 @@ def row(label: str, n: int, which: str, arm, start: str, goal: str, repeat: int)
 
     sampled = median_seconds(sample, repeat)
     s = tp.schedule
+    sends = "schedule" if len(chunks) == 1 or chunked < s.step_by_step_time else "steps"
     return (f"| {label} | {n} | {which} | {s.num_moves} | {s.length:.6g} | {chunked:.6g} | {s.step_by_step_time:.6g} "
-            f"| {len(chunks)} | {check * 1e3:.3g} | {check / len(biggest.moves) * 1e6:.3g} | {sampled * 1e3:.3g} |")
+            f"| {len(chunks)} | {sends} | {check * 1e3:.3g} | {check / len(biggest.moves) * 1e6:.3g} "
+            f"| {sampled * 1e3:.3g} |")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -75,9 +78,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     print(f"load average at the start: {os.getloadavg()[0]:.2f}; durations {DURATIONS}; "
           f"MAX_SCHEDULE_MOVES = {MAX_SCHEDULE_MOVES}\n")
-    print("| arm | n | plan | moves | least time s | as commands s | step by step s | commands "
+    print("| arm | n | plan | moves | least time s | as schedule commands s | step by step s | chunks | executor sends "
           "| arm's check ms (largest command) | per move µs | one joint_states sample ms |")
-    print("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---|---:|---:|---:|---:|---:|---|---:|---:|---:|")
     for name, width, label in ARMS:
         for n in SIZES:
             arm = make_arm(name, n, width)
