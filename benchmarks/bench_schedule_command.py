@@ -18,15 +18,14 @@ from __future__ import annotations
 import argparse
 import os
 import random
-import statistics
 import sys
-import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE))
 
+from bench_schedule import best  # noqa: E402  (the median of wall-clock seconds)
 from far_states import far_state  # noqa: E402
 
 from robot_pip_planner.app.schedule_chunks import schedule_chunks  # noqa: E402
@@ -41,21 +40,12 @@ SIZES = (9, 50, 500)
 DURATIONS = "linear:2..1*kind:corner=1,flip=0.5"
 
 
-def median_seconds(function, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
-
-
 def row(label: str, n: int, which: str, arm, start: str, goal: str, repeat: int) -> str:
     tp = plan_least_time(arm, start, goal, parse_durations(DURATIONS))
     chunks = schedule_chunks(tp)
     chunked = sum(c.length for c in chunks)
     biggest = max(chunks, key=lambda c: len(c.moves))
-    check = median_seconds(lambda: Timeline(arm, biggest.before, biggest.moves, biggest.starts, biggest.durations),
+    check = best(lambda: Timeline(arm, biggest.before, biggest.moves, biggest.starts, biggest.durations),
                            repeat)
     line = Timeline(arm, biggest.before, biggest.moves, biggest.starts, biggest.durations)
     middle = biggest.length / 2
@@ -64,7 +54,7 @@ def row(label: str, n: int, which: str, arm, start: str, goal: str, repeat: int)
         word, moves, fractions = line.at(middle)
         MovingChain(word, moves).values(fractions)
 
-    sampled = median_seconds(sample, repeat)
+    sampled = best(sample, repeat)
     s = tp.schedule
     sends = "schedule" if len(chunks) == 1 or chunked < s.step_by_step_time else "steps"
     return (f"| {label} | {n} | {which} | {s.num_moves} | {s.length:.6g} | {chunked:.6g} | {s.step_by_step_time:.6g} "
