@@ -16,6 +16,7 @@
     joint_prefix: joint   # joints are joint1 .. jointN
     # planner node
     move_duration: 1.0    # seconds per move
+    durations: ''         # the time metric's moves, as --durations (linear:2..1*kind:corner=1,flip=0.5); '': move_duration
     step_timeout: 10.0    # extra seconds to wait for the arm before replanning
     max_replans: 3
     # simulated arm

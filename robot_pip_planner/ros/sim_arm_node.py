@@ -16,7 +16,9 @@ of :mod:`robot_pip_planner.models.urdf`, joints named like ``joint_states``, roo
 last command, whether the state can be saved; :mod:`robot_pip_planner.ros.diagnostics`).
 
 Commands come from ``arm/move_command`` and the planner's own ``arm/planner/move_command``,
-each topic a queue of its own, drained in batches (:mod:`robot_pip_planner.ros.command_intake`);
+and schedule commands (``ScheduleCommand``: every move at its own start and duration,
+checked and carried out by the application layer) from ``arm/schedule_command`` and
+``arm/planner/schedule_command``, each topic a queue of its own, drained in batches (:mod:`robot_pip_planner.ros.command_intake`);
 rejections are not logged one by one: a summary line every :data:`REJECTION_LOG_PERIOD`
 seconds, and their answers spent from a budget of ``rejection_answers`` a second per topic.
 

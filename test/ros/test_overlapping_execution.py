@@ -174,3 +174,33 @@ def test_the_planners_trajectory_with_durations_follows_the_schedule(ros, pair):
                 assert error <= TOL, (at, error)
             worst = max(worst, error)
     assert worst <= INTERPOLATION_TOLERANCE, worst
+
+
+def test_the_arm_rejects_bad_schedules_over_dds_and_stays_put(ros, pair):
+    from robot_pip_planner_interfaces.msg import CommandStatus, Move, ScheduleCommand
+
+    from robot_pip_planner.app.schedule_rules import MAX_SCHEDULE_MOVES
+    from robot_pip_planner.ros.qos import COMMAND_QOS
+
+    answers = ros.collect(CommandStatus, f"{NS}/arm/command_status", COMMAND_QOS)
+    publisher = ros.node.create_publisher(ScheduleCommand, f"{NS}/arm/schedule_command", COMMAND_QOS)
+    wait_until(lambda: publisher.get_subscription_count() > 0, 10, what="the arm's schedule subscription")
+    flip = Move(links=[9], from_directions="E", to_directions="N")
+    corner = Move(links=[8, 9], from_directions="EN", to_directions="NE")
+    cases = [
+        (ScheduleCommand(commander="tester", sequence=1, expected_state=ARM.home, moves=[flip, corner],
+                         starts=[0.0, 0.5], durations=[1.0, 1.0]), CommandStatus.REJECTED_BAD_SCHEDULE),
+        (ScheduleCommand(commander="tester", sequence=2, expected_state=ARM.home, moves=[flip],
+                         starts=[0.0] * (MAX_SCHEDULE_MOVES + 1), durations=[1.0]), CommandStatus.REJECTED_MALFORMED),
+        (ScheduleCommand(commander="tester", sequence=3, expected_state=ARM.home, moves=[flip],
+                         starts=[0.0], durations=[float("nan")]), CommandStatus.REJECTED_BAD_SCHEDULE),
+    ]
+    for msg, code in cases:
+        publisher.publish(msg)
+        got = wait_until(lambda m=msg: [a for a in list(answers) if a.sequence == m.sequence], 10,
+                         what=f"the answer to {msg.sequence}")
+        assert got[-1].code == code and got[-1].state == ARM.home, got[-1]
+    publisher.publish(ScheduleCommand(commander="tester", sequence=1, expected_state=ARM.home, moves=[flip, corner],
+                                      starts=[0.0, 0.25], durations=[0.25, 0.25]))  # legal: 1 was not recorded
+    wait_until(lambda: any(a.sequence == 1 and a.code == CommandStatus.DONE for a in list(answers)), 10, what="DONE")
+    wait_until(lambda: pair.word() == "EEEEEEENE", 10, what="the new state")
