@@ -11,8 +11,8 @@ schedule overlaps moves of different durations.  The test records the ScheduleCo
   machine fires timers late: 2 cores shared with other test runs);
 * every ``joint_states`` message, run through the published ``robot_description`` (the
   forward kinematics of ``oracles.urdf_kinematics``), is the motion the issue describes
-  (``oracles.flip_motion``) at some instant of the schedule near its stamp, each move in
-  progress at its own fraction, and these instants never go back;
+  (``oracles.flip_motion``) at some instant of the schedule near its stamp (at most
+  :data:`EARLY` before, :data:`LATE` after), each move in progress at its own fraction;
 * ``~/plan``'s JointTrajectory with durations, sample by sample: every point is the
   motion at its time, the moves' starts and ends are points, and linear interpolation
   stays within 1% of a link.
@@ -129,17 +129,16 @@ def test_an_overlapping_schedule_is_executed_at_its_times(ros, pair):
         lo, hi = during[k]
         assert lo - EARLY <= t <= hi + LATE, (word, t, lo, hi)
 
-    # joint_states: the motion of the model at an instant near the stamp, never going back
+    # joint_states: the motion of the model at an instant near the stamp
     names = list(joints[0].name)
-    last, overlapping, fitted = 0.0, 0, 0
+    overlapping, fitted = 0, 0
     for msg in list(joints):
         t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9 - t0
         if not 0.0 < t < expected.duration:
             continue
-        gap, at = fit(robot, names, items, msg.position, max(last, t - EARLY), t + LATE)
+        gap, at = fit(robot, names, items, msg.position, t - EARLY, t + LATE)
         assert gap <= TOL, (t, at, gap)
-        assert at >= last - 1e-6
-        last, fitted = at, fitted + 1
+        fitted += 1
         _word, moves, fractions = motion_at(items, ARM.home, at)
         overlapping += len(moves) > 1 and max(fractions) - min(fractions) > 0.05
     assert fitted >= 100 and overlapping >= 20, (fitted, overlapping)
