@@ -27,7 +27,14 @@ The planner's own topic stays free unless it is flooded too; then its commands a
 dropped with the flood's, its steps time out and it replans or aborts with the reason,
 and it commands the arm again once the flood stops (``test/ros/test_flood.py``).
 
-One executor thread serves both topics: a command of the planner waits at most for the
+``ScheduleCommand`` (moves with their own starts and durations) comes the same way on
+:data:`SCHEDULE_TOPICS` (``arm/schedule_command`` and the planner's own
+``arm/planner/schedule_command``, the same queue depths), read by rclpy: its commander,
+expected state and arrays are bounded before its moves are converted
+(:func:`~robot_pip_planner.app.arm_rules.check_sizes`; a schedule's moves, starts and
+durations by :data:`~robot_pip_planner.app.schedule_rules.MAX_SCHEDULE_MOVES`).
+
+One executor thread serves every topic: a command of the planner waits at most for the
 batch being taken from the shared topic (:data:`DRAIN_BATCH` messages of 50 to 100 µs:
 13 to 26 ms).  Fairness per commander would not help: a commander's name is whatever the
 sender writes, and a flood from 50 names is as cheap as from one.
@@ -38,14 +45,18 @@ from collections.abc import Callable
 from typing import Any
 
 from rclpy.qos import QoSProfile
-from robot_pip_planner_interfaces.msg import MoveCommand
+from robot_pip_planner_interfaces.msg import MoveCommand, ScheduleCommand
 
+from ..app.arm_rules import Rejection, check_sizes
 from ..app.protocol import Command
+from ..app.schedule_rules import MAX_SCHEDULE_MOVES
 from ..app.simulated_arm import AnswerBudget, SimulatedArm
 from .command_wire import Unreadable, read_command
+from .conversions import command_from_msg
 from .qos import PLANNER_COMMAND_QOS, SHARED_COMMAND_QOS
 
-__all__ = ["COMMAND_TOPICS", "DRAIN_BATCH", "KEPT_COPIES", "PLANNER_COMMAND_TOPIC", "CommandIntake", "Copies"]
+__all__ = ["COMMAND_TOPICS", "DRAIN_BATCH", "KEPT_COPIES", "PLANNER_COMMAND_TOPIC", "PLANNER_SCHEDULE_TOPIC",
+           "SCHEDULE_TOPICS", "CommandIntake", "Copies"]
 
 #: The planner's own command topic (relative), beside the shared ``arm/move_command``.
 PLANNER_COMMAND_TOPIC = "arm/planner/move_command"
@@ -53,6 +64,13 @@ PLANNER_COMMAND_TOPIC = "arm/planner/move_command"
 #: Every topic the arm takes commands from, each with a queue of its own (its QoS).
 COMMAND_TOPICS: dict[str, QoSProfile] = {"arm/move_command": SHARED_COMMAND_QOS,
                                          PLANNER_COMMAND_TOPIC: PLANNER_COMMAND_QOS}
+
+#: The planner's own schedule topic (relative), beside the shared ``arm/schedule_command``.
+PLANNER_SCHEDULE_TOPIC = "arm/planner/schedule_command"
+
+#: Every topic the arm takes schedule commands (``ScheduleCommand``) from, with its QoS.
+SCHEDULE_TOPICS: dict[str, QoSProfile] = {"arm/schedule_command": SHARED_COMMAND_QOS,
+                                          PLANNER_SCHEDULE_TOPIC: PLANNER_COMMAND_QOS}
 
 #: Messages a subscription's callback takes from its queue at most (the first included).
 DRAIN_BATCH = 256
@@ -103,24 +121,29 @@ class CommandIntake:
         self.budgets: dict[str, AnswerBudget] = {}
         self._on_error = on_error
         self.subscriptions: list[Any] = []
-        for topic, qos in COMMAND_TOPICS.items():
+        topics: list[tuple[Any, str, QoSProfile, Callable[[Any, AnswerBudget, str], None]]] = [
+            (MoveCommand, topic, qos, self.take) for topic, qos in COMMAND_TOPICS.items()]
+        topics += [(ScheduleCommand, topic, qos, self.take_schedule) for topic, qos in SCHEDULE_TOPICS.items()]
+        for msg_type, topic, qos, take in topics:
             budget = self.budgets[topic] = make_budget()
             holder: list[Any] = []
-            sub = node.create_subscription(MoveCommand, topic, self._callback(holder, budget, topic), qos,
-                                           callback_group=callback_group, raw=True)
+            sub = node.create_subscription(msg_type, topic, self._callback(holder, budget, topic, take), qos,
+                                           callback_group=callback_group, raw=msg_type is MoveCommand)
             holder.append(sub)
             self.subscriptions.append(sub)
 
-    def _callback(self, holder: list[Any], budget: AnswerBudget, topic: str) -> Callable[[bytes], None]:
-        def on_message(data: bytes) -> None:
-            self.take(data, budget, topic)
-            handle, msg_type = holder[0].handle, holder[0].msg_type
+    def _callback(self, holder: list[Any], budget: AnswerBudget, topic: str,
+                  take: Callable[[Any, AnswerBudget, str], None]) -> Callable[[Any], None]:
+        def on_message(data: Any) -> None:
+            take(data, budget, topic)
+            sub = holder[0]
+            handle, msg_type, raw = sub.handle, sub.msg_type, sub.raw
             for _ in range(DRAIN_BATCH - 1):
                 with handle:  # what rclpy's executor does for one callback, without its overhead
-                    taken = handle.take_message(msg_type, True)
+                    taken = handle.take_message(msg_type, raw)
                 if taken is None:
                     return
-                self.take(taken[0], budget, topic)
+                take(taken[0], budget, topic)
         return on_message
 
     def take(self, data: bytes, budget: AnswerBudget, topic: str) -> None:
@@ -139,3 +162,20 @@ class CommandIntake:
         except Exception as exc:
             self._on_error(f"a command from {topic} failed: {exc!r}")
 
+    def take_schedule(self, msg: ScheduleCommand, budget: AnswerBudget, topic: str) -> None:
+        """One ``ScheduleCommand``: bounded, converted, handed to the arm (or dropped as a copy)."""
+        arm = self.arm
+        try:
+            with arm.lock:
+                try:
+                    check_sizes(msg.commander, msg.expected_state,
+                                max(len(msg.moves), len(msg.starts), len(msg.durations)),
+                                links=MAX_SCHEDULE_MOVES, state_chars=arm.model.max_state_chars)
+                except Rejection as r:
+                    arm.refuse(Command(str(msg.commander), int(msg.sequence), "", (), 0.0), r, budget)
+                    return
+                command = command_from_msg(msg)
+                if not self.copies.seen(command, topic):
+                    arm.handle(command, budget)
+        except Exception as exc:
+            self._on_error(f"a schedule command from {topic} failed: {exc!r}")
