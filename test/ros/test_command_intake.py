@@ -12,7 +12,13 @@ from robot_pip_planner.app.protocol import Code
 from robot_pip_planner.app.simulated_arm import SimulatedArm
 from robot_pip_planner.models.arms import make_arm
 from robot_pip_planner.models.base import Move
-from robot_pip_planner.ros.command_intake import COMMAND_TOPICS, DRAIN_BATCH, PLANNER_COMMAND_TOPIC, CommandIntake
+from robot_pip_planner.ros.command_intake import (
+    COMMAND_TOPICS,
+    DRAIN_BATCH,
+    PLANNER_COMMAND_TOPIC,
+    PLANNER_SCHEDULE_TOPIC,
+    CommandIntake,
+)
 from robot_pip_planner.ros.qos import COMMAND_QOS, PLANNER_COMMAND_DEPTH, SHARED_COMMAND_DEPTH
 
 ARM = make_arm("strip", links=9)
@@ -51,8 +57,11 @@ def _publishers(node):
 def test_each_topic_has_its_raw_queue_of_the_named_depth(intake):
     _node, _arm, taken, _executor, _answers = intake
     depths = {s.topic_name: (s.qos_profile.depth, s.raw) for s in taken.subscriptions}
+    # move commands are read from their bytes; schedule commands by rclpy, with the same depths
     assert depths == {f"/intake_test/{SHARED}": (SHARED_COMMAND_DEPTH, True),
-                      f"/intake_test/{PLANNER_COMMAND_TOPIC}": (PLANNER_COMMAND_DEPTH, True)}
+                      f"/intake_test/{PLANNER_COMMAND_TOPIC}": (PLANNER_COMMAND_DEPTH, True),
+                      "/intake_test/arm/schedule_command": (SHARED_COMMAND_DEPTH, False),
+                      f"/intake_test/{PLANNER_SCHEDULE_TOPIC}": (PLANNER_COMMAND_DEPTH, False)}
     assert DRAIN_BATCH < SHARED_COMMAND_DEPTH
 
 
