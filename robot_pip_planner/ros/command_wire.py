@@ -28,8 +28,9 @@ price (:func:`read_by_rclpy`); what rclpy cannot read either is ``REJECTED_MALFO
 >>> from robot_pip_planner_interfaces.msg import Move, MoveCommand
 >>> data = serialize_message(MoveCommand(commander="me", sequence=7, expected_state="EEN",
 ...     moves=[Move(links=[3], from_directions="N", to_directions="E")], duration=0.5))
->>> read_command(data, links=3, state_chars=3)
-Command(commander='me', sequence=7, expected_state='EEN', moves=(WireMove(positions=(3,), before='N', after='E'),), duration=0.5, starts=None, durations=None)
+>>> c = read_command(data, links=3, state_chars=3)
+>>> c.commander, c.sequence, c.expected_state, c.moves, c.duration, c.is_schedule
+('me', 7, 'EEN', (WireMove(positions=(3,), before='N', after='E'),), 0.5, False)
 >>> read_command(data[:30], links=3, state_chars=3)
 Traceback (most recent call last):
 ...
