@@ -7,6 +7,7 @@ import dataclasses
 import re
 import signal
 import subprocess
+import time
 from pathlib import Path
 
 import pytest
@@ -138,7 +139,12 @@ def test_bag_info_lists_topics_types_counts(demo_bag):
 
 def test_bag_record_sqlite3_stops_cleanly_on_ctrl_c(node_processes, ros, tmp_path):
     ns = "/bagsql"
+    from robot_pip_planner_interfaces.msg import CommandStatus
+
+    from robot_pip_planner.ros.qos import COMMAND_QOS
+
     pair = start_pair(node_processes, ros, ns=ns, links=LINKS, time_scale=0.2)
+    answers = ros.collect(CommandStatus, f"{ns}/arm/command_status", COMMAND_QOS)
     out = tmp_path / "sql"
     rec = node_processes([CLI, "bag", "record", str(out), "--storage", "sqlite3", "--namespace", ns])
     wait_until(lambda: "every topic has a publisher" in rec.output() or not rec.alive(), 20,
@@ -148,6 +154,10 @@ def test_bag_record_sqlite3_stops_cleanly_on_ctrl_c(node_processes, ros, tmp_pat
     assert result.success, result.message + pair.logs()
     assert not out.exists()  # the bag appears only once it is complete
     wait_until(lambda: pair.word() == GOAL, 15, what=f"the goal state\n{pair.logs()}")
+    # the arm reports its state before it answers DONE: let the last answer reach us (and
+    # the recorder, subscribed as long) before the recording stops
+    wait_until(lambda: sum(a.code == a.DONE for a in answers) == 5, 15, what="the last command's answer")
+    time.sleep(0.5)
     rec.proc.send_signal(signal.SIGINT)
     assert rec.proc.wait(20) == 0, rec.output()
     assert "bag: recorded" in rec.output()
